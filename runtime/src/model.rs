@@ -1,0 +1,104 @@
+//! The interface every generated model implements.
+//!
+//! Split in the spirit of Pinocchio: a model value holds the immutable description
+//! (its parameter values); solvers keep their own mutable workspaces.  The state
+//! vector is always laid out as `[q (n_coordinates), u = q' (n_coordinates), extra...]`
+//! so that second-order schemes (semi-implicit Euler) can find positions and speeds.
+
+use crate::error::ModelError;
+use nalgebra::DMatrix;
+
+/// Default simulation settings declared with the model (`simulate { .. }` in `linkage!`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSettings {
+    /// Solver name as accepted by [`crate::solver::SolverKind::from_name`].
+    pub solver: &'static str,
+    /// Fixed step (or initial step for adaptive solvers), seconds.
+    pub step: f64,
+    /// End time, seconds.
+    pub t_end: f64,
+}
+
+/// A parameter's description, as declared.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamInfo {
+    pub name: &'static str,
+    pub default: f64,
+    /// Unit as written in the declaration, e.g. `kg m^2`.
+    pub unit: &'static str,
+    pub doc: &'static str,
+}
+
+/// Everything a solver, the CLI or an optimizer needs from a model.
+///
+/// `x` is the full state, `inputs` the declared inputs in declaration order.
+pub trait Model: Send + Sync {
+    /// Model name (the file name under `models/`).
+    fn name(&self) -> &'static str;
+    /// One-line description.
+    fn title(&self) -> &'static str;
+    /// Number of generalized coordinates `q` (equal to the number of speeds `u`).
+    fn n_coordinates(&self) -> usize;
+    /// Length of the state vector (`2 * n_coordinates` plus any extra states).
+    fn n_states(&self) -> usize;
+    /// State names: coordinates, then speeds as `NAME_dot`, then extra states.
+    fn state_names(&self) -> Vec<String>;
+    /// Input names in declaration order.
+    fn input_names(&self) -> Vec<String>;
+    /// Output names (point positions/velocities, energies, ...).
+    fn output_names(&self) -> Vec<String>;
+
+    /// Declared parameters.
+    fn params_info(&self) -> Vec<ParamInfo>;
+    /// Current value of a parameter.
+    fn param(&self, name: &str) -> Result<f64, ModelError>;
+    /// Set a parameter; unknown names and non-finite values are errors.
+    fn set_param(&mut self, name: &str, value: f64) -> Result<(), ModelError>;
+
+    /// Declared initial state.
+    fn default_state(&self) -> Vec<f64>;
+    /// Declared simulation settings.
+    fn default_settings(&self) -> SimSettings;
+
+    /// `dx = f(t, x, inputs)`.
+    fn state_derivative(
+        &self,
+        t: f64,
+        x: &[f64],
+        inputs: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), ModelError>;
+
+    /// `jac[i][j] = d f_i / d x_j`.  Returns `Ok(false)` when the model has no
+    /// analytic Jacobian (callers then fall back to finite differences).
+    fn jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        inputs: &[f64],
+        jac: &mut DMatrix<f64>,
+    ) -> Result<bool, ModelError>;
+
+    /// Outputs in the order of [`Model::output_names`].
+    fn outputs(&self, t: f64, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError>;
+
+    /// Mass matrix `M(q)` (row-major, n_coordinates^2 entries).
+    fn mass_matrix(&self, x: &[f64], out: &mut DMatrix<f64>) -> Result<(), ModelError>;
+    /// Forcing vector `f(q, u, inputs)` of `M q'' = f`.
+    fn forcing(&self, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError>;
+    /// Kinetic energy.
+    fn kinetic_energy(&self, x: &[f64]) -> f64;
+    /// Potential energy (gravity).
+    fn potential_energy(&self, x: &[f64]) -> f64;
+
+    /// The derived equations of motion as readable text (generated at build time).
+    fn equations_text(&self) -> &'static str;
+    /// The same equations in LaTeX.
+    fn equations_latex(&self) -> &'static str;
+    /// Seconds the build script spent deriving and emitting this model.
+    fn derive_seconds(&self) -> f64;
+    /// Arithmetic operations in the generated mass matrix + forcing code.
+    fn op_count(&self) -> usize;
+    /// A fresh boxed copy (models are small: their parameter values).
+    fn boxed_clone(&self) -> Box<dyn Model>;
+}

@@ -1,0 +1,226 @@
+//! The checked model description (intermediate representation) shared by the
+//! `linkage!` macro, which only validates it, and the build script, which derives
+//! equations from it.  Everything here is plain data: no spans, no algebra.
+//! Names are resolved to indices, so the consumers never look names up again.
+
+/// Expression over parameters, inputs, coordinates and speeds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    Num(f64),
+    /// `pi`
+    Pi,
+    Param(usize),
+    Input(usize),
+    /// generalized coordinate `q[i]`
+    Coord(usize),
+    /// generalized speed `u[i] = q[i]'`
+    Speed(usize),
+    Neg(Box<Expr>),
+    Add(Box<Expr>, Box<Expr>),
+    Sub(Box<Expr>, Box<Expr>),
+    Mul(Box<Expr>, Box<Expr>),
+    Div(Box<Expr>, Box<Expr>),
+    Call(Func, Vec<Expr>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Exp,
+    Ln,
+    Sqrt,
+    Abs,
+    Atan2,
+    Pow,
+}
+
+impl Func {
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Sqrt => "sqrt",
+            Func::Abs => "abs",
+            Func::Atan2 => "atan2",
+            Func::Pow => "pow",
+        }
+    }
+    pub fn arity(self) -> usize {
+        match self {
+            Func::Atan2 | Func::Pow => 2,
+            _ => 1,
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Func> {
+        Some(match s {
+            "sin" => Func::Sin,
+            "cos" => Func::Cos,
+            "tan" => Func::Tan,
+            "exp" => Func::Exp,
+            "ln" => Func::Ln,
+            "sqrt" => Func::Sqrt,
+            "abs" => Func::Abs,
+            "atan2" => Func::Atan2,
+            "pow" => Func::Pow,
+            _ => return None,
+        })
+    }
+}
+
+pub type Vec2 = [Expr; 2];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Kane,
+    Lagrange,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub default: f64,
+    pub unit: String,
+    pub doc: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    pub name: String,
+    /// position in the segment frame
+    pub pos: Vec2,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    pub name: String,
+    pub mass: Expr,
+    /// central moment of inertia
+    pub inertia: Expr,
+    /// centre of mass in the segment frame
+    pub com: Vec2,
+    pub points: Vec<Point>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointKind {
+    /// one angle; `absolute` = measured from the ground x axis instead of the parent
+    Revolute { absolute: bool },
+    /// one distance along `direction` (parent frame, normalised by the generator);
+    /// the child is rotated by the fixed `angle` relative to the parent
+    Prismatic { direction: Vec2, angle: Expr },
+    /// x, y in the parent frame, then the angle relative to the parent
+    Planar,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    /// `None` = ground
+    pub parent: Option<usize>,
+    pub child: usize,
+    /// location on the parent, parent frame (a named point is resolved to its position)
+    pub at: Vec2,
+    /// indices into `Model::coordinates`, in the kind's order
+    pub coords: Vec<usize>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    pub name: String,
+    pub unit: String,
+    pub doc: String,
+}
+
+/// Frame a vector is expressed in: `None` = ground.
+pub type Frame = Option<usize>;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum LoadKind {
+    /// torque on the child of a revolute joint, reaction on its parent
+    JointTorque { joint: usize, torque: Expr },
+    /// force along a prismatic joint on its child, reaction on its parent
+    JointForce { joint: usize, force: Expr },
+    /// force applied at `point` (segment frame) of `segment`, components in `frame`
+    Force { segment: usize, point: Vec2, force: Vec2, frame: Frame },
+    /// pure torque on a segment
+    Torque { segment: usize, torque: Expr },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Load {
+    pub name: String,
+    pub kind: LoadKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulate {
+    /// one of `SOLVERS`
+    pub solver: String,
+    pub step: f64,
+    pub t_end: f64,
+}
+
+/// Solver names accepted in `simulate { solver: .. }` (underscored) — the CLI
+/// uses the same names with hyphens.
+pub const SOLVERS: &[&str] = &["euler", "semi_implicit_euler", "rk4", "dopri5", "backward_euler"];
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub name: String,
+    pub title: String,
+    pub method: Method,
+    pub gravity: Vec2,
+    pub params: Vec<Param>,
+    pub segments: Vec<Segment>,
+    /// in declaration order; joint i need not carry segment i
+    pub joints: Vec<Joint>,
+    /// generalized coordinate names, in joint declaration order
+    pub coordinates: Vec<String>,
+    pub inputs: Vec<Input>,
+    pub loads: Vec<Load>,
+    /// initial `[q..., u...]`
+    pub initial: Vec<f64>,
+    pub simulate: Simulate,
+}
+
+impl Model {
+    /// Joint carrying each segment (`segment_joint[s]` = index into `joints`).
+    pub fn segment_joint(&self) -> Vec<usize> {
+        let mut out = vec![usize::MAX; self.segments.len()];
+        for (j, joint) in self.joints.iter().enumerate() {
+            out[joint.child] = j;
+        }
+        out
+    }
+
+    /// Joints ordered so that every parent comes before its children.
+    pub fn topological_joints(&self) -> Vec<usize> {
+        let seg_joint = self.segment_joint();
+        let mut done = vec![false; self.joints.len()];
+        let mut order = Vec::with_capacity(self.joints.len());
+        while order.len() < self.joints.len() {
+            let before = order.len();
+            for (j, joint) in self.joints.iter().enumerate() {
+                if done[j] {
+                    continue;
+                }
+                let ready = match joint.parent {
+                    None => true,
+                    Some(p) => done[seg_joint[p]],
+                };
+                if ready {
+                    done[j] = true;
+                    order.push(j);
+                }
+            }
+            assert!(order.len() > before, "cycle in a checked model");
+        }
+        order
+    }
+}
