@@ -1,0 +1,14 @@
+//! biomotion: equations of motion of declared linkages, derived symbolically at
+//! build time and simulated by the runtime.
+//!
+//! Every file under `models/` holds one `linkage!` declaration; the build script
+//! derives it and `models::by_name` returns it as a runtime [`Model`].
+
+pub use biomotion_runtime as runtime;
+pub use biomotion_runtime::Model;
+pub use linkage_macro::linkage;
+
+/// The models declared under `models/`, one module each.
+pub mod models {
+    include!(concat!(env!("OUT_DIR"), "/models_index.rs"));
+}

@@ -1,0 +1,23 @@
+//! biomotion's build-time generator: from a checked `linkage!` declaration to
+//! symbolic equations of motion (Kane or Lagrange, with Symbolica) and on to
+//! plain Rust source.  Only the root build script and the single-threaded symbolic
+//! test binary may call into this crate (Symbolica runs one thread per user).
+
+pub mod dag;
+pub mod dynamics;
+pub mod emit;
+pub mod kane;
+pub mod kinematics;
+pub mod lagrange;
+pub mod loads;
+pub mod lower;
+pub mod symbols;
+pub mod tape;
+
+pub use linkage_spec;
+pub mod equations;
+pub mod generate;
+pub mod rust_model;
+
+pub use generate::{generate, Generated};
+pub mod build_script;

@@ -1,0 +1,37 @@
+//! biomotion runtime: integrate the equations of motion that `biomotion-codegen`
+//! generates.
+//!
+//! - [`model`]: the [`Model`] trait generated models implement.
+//! - [`system`]: [`OdeSystem`], what solvers integrate; [`ModelSystem`] binds a
+//!   model to its [`Inputs`]; finite-difference Jacobians.
+//! - [`solver`]: one file per method, [`SolverKind`], [`SolverOptions`].
+//! - [`integrate`]: the driver [`simulate`], sample sinks, stop events.
+//! - [`mod@step_halving`]: the chapter's accuracy check (rerun with `h/2`).
+//! - [`csv_sink`]: CSV output flushed row by row.
+//! - [`test_problems`]: problems with known solutions for tests.
+
+pub mod csv_sink;
+pub mod error;
+pub mod integrate;
+pub mod model;
+pub mod solver;
+pub mod step_halving;
+pub mod system;
+pub mod test_problems;
+
+pub use csv_sink::CsvSink;
+pub use error::{
+    ModelError, NamedState, SimulationError, SinkError, StepError, StepFailure, UnknownSolver,
+};
+pub use integrate::{
+    simulate, FnSink, LastSample, RunSummary, SampleSink, StopReason, Tee, Trajectory,
+};
+pub use model::{Model, ParamInfo, SimSettings};
+pub use solver::{ProgressHook, SolverKind, SolverOptions, StopCondition, StopEvent};
+pub use step_halving::{
+    converged_step, estimate_order, step_halving, ConvergedStep, OrderEstimate, StepHalvingError,
+    StepHalvingReport,
+};
+pub use system::{
+    finite_difference_jacobian, jacobian_mismatch, Counted, Inputs, ModelSystem, OdeSystem,
+};

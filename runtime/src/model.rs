@@ -80,16 +80,17 @@ pub trait Model: Send + Sync {
     ) -> Result<bool, ModelError>;
 
     /// Outputs in the order of [`Model::output_names`].
-    fn outputs(&self, t: f64, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError>;
+    fn outputs(&self, t: f64, x: &[f64], inputs: &[f64], out: &mut [f64])
+        -> Result<(), ModelError>;
 
     /// Mass matrix `M(q)` (row-major, n_coordinates^2 entries).
     fn mass_matrix(&self, x: &[f64], out: &mut DMatrix<f64>) -> Result<(), ModelError>;
     /// Forcing vector `f(q, u, inputs)` of `M q'' = f`.
     fn forcing(&self, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError>;
     /// Kinetic energy.
-    fn kinetic_energy(&self, x: &[f64]) -> f64;
+    fn kinetic_energy(&self, x: &[f64]) -> Result<f64, ModelError>;
     /// Potential energy (gravity).
-    fn potential_energy(&self, x: &[f64]) -> f64;
+    fn potential_energy(&self, x: &[f64]) -> Result<f64, ModelError>;
 
     /// The derived equations of motion as readable text (generated at build time).
     fn equations_text(&self) -> &'static str;

@@ -37,6 +37,19 @@ pub enum Func {
 }
 
 impl Func {
+    /// Every function, in the order the documentation lists them.
+    pub const ALL: [Func; 9] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Exp,
+        Func::Ln,
+        Func::Sqrt,
+        Func::Abs,
+        Func::Atan2,
+        Func::Pow,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Func::Sin => "sin",
@@ -69,6 +82,48 @@ impl Func {
             "pow" => Func::Pow,
             _ => return None,
         })
+    }
+
+    /// Numeric value; `args.len()` must be `self.arity()`.
+    /// `atan2(y, x)` and `pow(base, exponent)` take their arguments in that order.
+    pub fn apply(self, args: &[f64]) -> f64 {
+        match self {
+            Func::Sin => args[0].sin(),
+            Func::Cos => args[0].cos(),
+            Func::Tan => args[0].tan(),
+            Func::Exp => args[0].exp(),
+            Func::Ln => args[0].ln(),
+            Func::Sqrt => args[0].sqrt(),
+            Func::Abs => args[0].abs(),
+            Func::Atan2 => args[0].atan2(args[1]),
+            Func::Pow => args[0].powf(args[1]),
+        }
+    }
+}
+
+impl Expr {
+    /// Numeric value, given parameter values, inputs, coordinates and speeds
+    /// (indexed as in the model).  Used by the parser for constant expressions
+    /// (with empty slices) and handy as a reference evaluator in tests.
+    pub fn eval(&self, params: &[f64], inputs: &[f64], q: &[f64], u: &[f64]) -> f64 {
+        let ev = |e: &Expr| e.eval(params, inputs, q, u);
+        match self {
+            Expr::Num(x) => *x,
+            Expr::Pi => std::f64::consts::PI,
+            Expr::Param(i) => params[*i],
+            Expr::Input(i) => inputs[*i],
+            Expr::Coord(i) => q[*i],
+            Expr::Speed(i) => u[*i],
+            Expr::Neg(a) => -ev(a),
+            Expr::Add(a, b) => ev(a) + ev(b),
+            Expr::Sub(a, b) => ev(a) - ev(b),
+            Expr::Mul(a, b) => ev(a) * ev(b),
+            Expr::Div(a, b) => ev(a) / ev(b),
+            Expr::Call(f, args) => {
+                let vals: Vec<f64> = args.iter().map(ev).collect();
+                f.apply(&vals)
+            }
+        }
     }
 }
 
@@ -147,7 +202,12 @@ pub enum LoadKind {
     /// force along a prismatic joint on its child, reaction on its parent
     JointForce { joint: usize, force: Expr },
     /// force applied at `point` (segment frame) of `segment`, components in `frame`
-    Force { segment: usize, point: Vec2, force: Vec2, frame: Frame },
+    Force {
+        segment: usize,
+        point: Vec2,
+        force: Vec2,
+        frame: Frame,
+    },
     /// pure torque on a segment
     Torque { segment: usize, torque: Expr },
 }
@@ -168,7 +228,13 @@ pub struct Simulate {
 
 /// Solver names accepted in `simulate { solver: .. }` (underscored) — the CLI
 /// uses the same names with hyphens.
-pub const SOLVERS: &[&str] = &["euler", "semi_implicit_euler", "rk4", "dopri5", "backward_euler"];
+pub const SOLVERS: &[&str] = &[
+    "euler",
+    "semi_implicit_euler",
+    "rk4",
+    "dopri5",
+    "backward_euler",
+];
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -190,6 +256,17 @@ pub struct Model {
 }
 
 impl Model {
+    /// State names in the order of `initial`: the coordinates, then their speeds `NAME_dot`.
+    pub fn state_names(&self) -> Vec<String> {
+        let speeds = self.coordinates.iter().map(|c| format!("{c}_dot"));
+        self.coordinates.iter().cloned().chain(speeds).collect()
+    }
+
+    /// Parameter default values, indexed like `Expr::Param`.
+    pub fn param_defaults(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.default).collect()
+    }
+
     /// Joint carrying each segment (`segment_joint[s]` = index into `joints`).
     pub fn segment_joint(&self) -> Vec<usize> {
         let mut out = vec![usize::MAX; self.segments.len()];

@@ -1,0 +1,123 @@
+//! Hash-consed expression graph: the emitter's view of the derived equations.
+//!
+//! Every Symbolica expression that leaves the derivation is converted into nodes of
+//! one `Dag`.  Identical subexpressions (same canonical form) get the same node, so
+//! common subexpressions are shared by construction, across all outputs of a model;
+//! the emitter then only decides which shared nodes become named locals.
+
+use std::collections::HashMap;
+
+pub type NodeId = u32;
+
+/// A leaf: something the generated function receives, or a named quantity.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Leaf {
+    Param(usize),
+    Input(usize),
+    Coord(usize),
+    Speed(usize),
+    /// generalized acceleration (inputs of the inverse-dynamics Jacobian)
+    Accel(usize),
+    Pi,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// f64 stored as bits so that nodes hash
+    Num(u64),
+    Leaf(Leaf),
+    Add(Vec<NodeId>),
+    Mul(Vec<NodeId>),
+    /// integer power
+    Powi(NodeId, i32),
+    /// real power
+    Powf(NodeId, NodeId),
+    Call(Fun, Vec<NodeId>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fun {
+    Sin,
+    Cos,
+    Tan,
+    Exp,
+    Ln,
+    Sqrt,
+    Abs,
+    Atan2,
+    Sign,
+}
+
+impl Fun {
+    pub fn rust_method(self) -> &'static str {
+        match self {
+            Fun::Sin => "sin",
+            Fun::Cos => "cos",
+            Fun::Tan => "tan",
+            Fun::Exp => "exp",
+            Fun::Ln => "ln",
+            Fun::Sqrt => "sqrt",
+            Fun::Abs => "abs",
+            Fun::Atan2 => "atan2",
+            Fun::Sign => "signum",
+        }
+    }
+    pub fn latex(self) -> &'static str {
+        match self {
+            Fun::Sin => "\\sin",
+            Fun::Cos => "\\cos",
+            Fun::Tan => "\\tan",
+            Fun::Exp => "\\exp",
+            Fun::Ln => "\\ln",
+            Fun::Sqrt => "\\sqrt",
+            Fun::Abs => "\\operatorname{abs}",
+            Fun::Atan2 => "\\operatorname{atan2}",
+            Fun::Sign => "\\operatorname{sgn}",
+        }
+    }
+}
+
+#[derive(Default)]
+pub struct Dag {
+    pub nodes: Vec<Node>,
+    index: HashMap<Node, NodeId>,
+    /// readable names proposed for nodes that are named quantities of the derivation
+    pub names: HashMap<NodeId, String>,
+}
+
+impl Dag {
+    pub fn intern(&mut self, node: Node) -> NodeId {
+        if let Some(&id) = self.index.get(&node) {
+            return id;
+        }
+        let id = self.nodes.len() as NodeId;
+        self.nodes.push(node.clone());
+        self.index.insert(node, id);
+        id
+    }
+
+    pub fn num(&mut self, v: f64) -> NodeId {
+        // normalise -0.0 so that equal values share a node
+        let v = if v == 0.0 { 0.0 } else { v };
+        self.intern(Node::Num(v.to_bits()))
+    }
+
+    pub fn leaf(&mut self, l: Leaf) -> NodeId {
+        self.intern(Node::Leaf(l))
+    }
+
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id as usize]
+    }
+
+    pub fn as_num(&self, id: NodeId) -> Option<f64> {
+        match self.node(id) {
+            Node::Num(b) => Some(f64::from_bits(*b)),
+            _ => None,
+        }
+    }
+
+    pub fn name(&mut self, id: NodeId, name: &str) {
+        self.names.entry(id).or_insert_with(|| name.to_string());
+    }
+}

@@ -1,0 +1,114 @@
+//! The derived equations as a person reads them: text and LaTeX.  Named
+//! quantities are listed in evaluation order, then `M` and `f` in terms of them.
+//! For small models the fully substituted forms follow, as one would write them
+//! by hand.
+
+use crate::dag::{Leaf, NodeId};
+use crate::emit::{self, latex_name, Syntax};
+use crate::lower::Lowerer;
+use crate::rust_model::Roots;
+use linkage_spec::ir;
+use std::fmt::Write;
+
+fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_ {
+    move |l| {
+        let n = match l {
+            Leaf::Param(i) => model.params[*i].name.clone(),
+            Leaf::Input(i) => model.inputs[*i].name.clone(),
+            Leaf::Coord(i) => model.coordinates[*i].clone(),
+            Leaf::Speed(i) => format!("{}_dot", model.coordinates[*i]),
+            Leaf::Accel(i) => format!("{}_ddot", model.coordinates[*i]),
+            Leaf::Pi => "pi".into(),
+        };
+        match syntax {
+            Syntax::Latex => latex_name(&n),
+            _ => n,
+        }
+    }
+}
+
+fn entries(n: usize, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
+    let mut ids = Vec::new();
+    let mut labels = Vec::new();
+    for j in 0..n {
+        for k in j..n {
+            ids.push(roots.mass[j][k]);
+            labels.push((format!("M[{},{}]", j + 1, k + 1), format!("M_{{{}{}}}", j + 1, k + 1)));
+        }
+    }
+    for j in 0..n {
+        ids.push(roots.forcing[j]);
+        labels.push((format!("f[{}]", j + 1), format!("f_{{{}}}", j + 1)));
+    }
+    (ids, labels)
+}
+
+/// `(text, latex)` of the equations.  `expanded` holds the fully substituted
+/// mass matrix and forcing (lowered into their own graph), for small models.
+pub fn render(model: &ir::Model, lw: &Lowerer, roots: &Roots, expanded: Option<(&Lowerer, &Roots)>) -> (String, String) {
+    let n = model.coordinates.len();
+    let method = match model.method {
+        ir::Method::Kane => "Kane's method",
+        ir::Method::Lagrange => "Lagrange's equations",
+    };
+    let mut text = String::new();
+    let mut tex = String::new();
+    let _ = writeln!(text, "Model `{}`: {}", model.name, model.title);
+    let _ = writeln!(text, "Derived with {method}. Coordinates q = ({}), speeds u = q'.", model.coordinates.join(", "));
+    let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
+    let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
+    let (ids, labels) = entries(n, roots);
+    for (syntax, out) in [(Syntax::Text, &mut text), (Syntax::Latex, &mut tex)] {
+        let names = leaf_name(model, syntax);
+        let e = emit::emit(&lw.dag, &ids, syntax, &names);
+        if syntax == Syntax::Latex {
+            let _ = writeln!(out, "\\begin{{aligned}}");
+        } else if !e.locals.is_empty() {
+            let _ = writeln!(out, "where");
+        }
+        for st in &e.locals {
+            match syntax {
+                Syntax::Latex => {
+                    let _ = writeln!(out, "{} &= {} \\\\", st.name, st.expr);
+                }
+                _ => {
+                    let _ = writeln!(out, "  {} = {}", st.name, st.expr);
+                }
+            }
+        }
+        if syntax == Syntax::Text {
+            let _ = writeln!(out);
+        }
+        for ((t, l), r) in labels.iter().zip(&e.roots) {
+            match syntax {
+                Syntax::Latex => {
+                    let _ = writeln!(out, "{l} &= {r} \\\\");
+                }
+                _ => {
+                    let _ = writeln!(out, "  {t} = {r}");
+                }
+            }
+        }
+        if let Some((lx, rx)) = expanded {
+            let (xids, _) = entries(n, rx);
+            if syntax == Syntax::Text {
+                let _ = writeln!(out, "\nFully substituted:");
+            }
+            for (id, (t, l)) in xids.iter().zip(&labels) {
+                let full = emit::inline(&lx.dag, *id, syntax, &names);
+                match syntax {
+                    Syntax::Latex => {
+                        let _ = writeln!(out, "{l} &= {full} \\\\");
+                    }
+                    _ => {
+                        let _ = writeln!(out, "  {t} = {full}");
+                    }
+                }
+            }
+        }
+        if syntax == Syntax::Latex {
+            let _ = writeln!(out, "\\end{{aligned}}");
+        }
+    }
+    (text, tex)
+}

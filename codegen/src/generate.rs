@@ -1,0 +1,85 @@
+//! The generator's entry point: one checked model in, Rust source and readable
+//! equations out, with the figures the build reports (time, operation counts).
+
+use crate::dynamics::{self, Options};
+use crate::lower::Lowerer;
+use crate::rust_model::{self, Roots};
+use crate::{equations, tape::Tape};
+use linkage_spec::ir;
+use std::time::Instant;
+use symbolica::atom::{Atom, AtomCore};
+
+pub struct Generated {
+    pub rust: String,
+    pub text: String,
+    pub latex: String,
+    pub ops_mass_forcing: usize,
+    pub ops_jacobian: usize,
+    /// named quantities on the derivation tape
+    pub quantities: usize,
+    pub seconds: f64,
+}
+
+/// Models up to this many coordinates also get their fully substituted equations.
+pub const EXPANDED_MAX_COORDS: usize = 3;
+/// Above this many coordinates the symbolic Jacobian is not derived (the runtime
+/// then uses finite differences); its cost grows with the cube of the chain length.
+pub const JACOBIAN_MAX_COORDS: usize = 20;
+
+fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> Roots {
+    let n = d.mass.len();
+    let mut mass = vec![vec![0; n]; n];
+    for j in 0..n {
+        for k in 0..n {
+            mass[j][k] = lw.lower(&map(&d.mass[j][k]));
+        }
+    }
+    let forcing = d.forcing.iter().map(|f| lw.lower(&map(f))).collect();
+    let kinetic = lw.lower(&map(&d.kinetic));
+    let potential = lw.lower(&map(&d.potential));
+    let points = d
+        .points
+        .iter()
+        .map(|(name, pk)| {
+            let ids = [lw.lower(&map(&pk.pos[0])), lw.lower(&map(&pk.pos[1])), lw.lower(&map(&pk.vel[0])), lw.lower(&map(&pk.vel[1]))];
+            (name.clone(), ids)
+        })
+        .collect();
+    let lower_mat = |lw: &mut Lowerer, m: &Vec<Vec<Atom>>| -> Vec<Vec<u32>> { m.iter().map(|r| r.iter().map(|a| lw.lower(&map(a))).collect()).collect() };
+    let dtau_dq = lower_mat(lw, &d.dtau_dq);
+    let dtau_du = lower_mat(lw, &d.dtau_du);
+    Roots { mass, forcing, kinetic, potential, points, dtau_dq, dtau_du }
+}
+
+/// Fully substituted and expanded form of an expression of the tape.
+pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
+    tape.inline(a).expand()
+}
+
+pub fn generate(model: &ir::Model, source: &str) -> Generated {
+    let t0 = Instant::now();
+    let n = model.coordinates.len();
+    let opts = Options { method: model.method, jacobian: n <= JACOBIAN_MAX_COORDS };
+    let d = dynamics::derive(model, &opts);
+    let mut lw = Lowerer::new(&d.tape);
+    let roots = lower_roots(&mut lw, &d, &|a| a.clone());
+    let (text, latex) = if n <= EXPANDED_MAX_COORDS {
+        let mut lx = Lowerer::new(&d.tape);
+        let rx = lower_roots(&mut lx, &d, &|a| expanded(&d.tape, a));
+        equations::render(model, &lw, &roots, Some((&lx, &rx)))
+    } else {
+        equations::render(model, &lw, &roots, None)
+    };
+    let (rust, stats) = rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__");
+    let seconds = t0.elapsed().as_secs_f64();
+    let rust = rust.replace("__DERIVE_SECONDS__", &format!("{seconds:.6}"));
+    Generated {
+        rust,
+        text,
+        latex,
+        ops_mass_forcing: stats.ops_mass_forcing,
+        ops_jacobian: stats.ops_jacobian,
+        quantities: d.tape.quantities.len(),
+        seconds,
+    }
+}

@@ -1,0 +1,144 @@
+//! Kinematics built outward along the joint tree: for every segment its angle,
+//! cos/sin, origin, centre of mass and named points in the ground frame, their
+//! velocities (time derivatives through the tape), and the partial velocities and
+//! partial angular velocities with respect to each generalized speed.
+
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use linkage_spec::ir::{self, JointKind};
+use symbolica::atom::{Atom, AtomCore};
+
+pub type V2 = [Atom; 2];
+
+pub struct Frame {
+    pub angle: Atom,
+    pub cos: Atom,
+    pub sin: Atom,
+    pub origin: V2,
+}
+
+impl Frame {
+    pub fn ground() -> Frame {
+        Frame { angle: Atom::num(0), cos: Atom::num(1), sin: Atom::num(0), origin: [Atom::num(0), Atom::num(0)] }
+    }
+    /// rotate a frame-fixed vector into the ground frame
+    pub fn rotate(&self, v: &V2) -> V2 {
+        [
+            self.cos.clone() * v[0].clone() - self.sin.clone() * v[1].clone(),
+            self.sin.clone() * v[0].clone() + self.cos.clone() * v[1].clone(),
+        ]
+    }
+    /// ground position of a frame-fixed point
+    pub fn point(&self, v: &V2) -> V2 {
+        let r = self.rotate(v);
+        [self.origin[0].clone() + r[0].clone(), self.origin[1].clone() + r[1].clone()]
+    }
+}
+
+/// A point moving with a segment: position, velocity, velocity-product acceleration,
+/// and partial velocities `dv/du_j`.
+pub struct PointKin {
+    pub pos: V2,
+    pub vel: V2,
+    pub partial: Vec<V2>,
+}
+
+pub struct SegmentKin {
+    pub frame: Frame,
+    pub omega: Atom,
+    /// partial angular velocities d omega / d u_j
+    pub partial_omega: Vec<Atom>,
+    pub com: PointKin,
+    pub points: Vec<PointKin>,
+}
+
+pub struct Kinematics {
+    pub segments: Vec<SegmentKin>,
+}
+
+pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
+    let n = model.coordinates.len();
+    let mut frames: Vec<Option<Frame>> = (0..model.segments.len()).map(|_| None).collect();
+    // --- frames, parent before child ---------------------------------------------
+    for j in model.topological_joints() {
+        let joint = &model.joints[j];
+        let seg = &model.segments[joint.child].name;
+        let ground = Frame::ground();
+        let parent = match joint.parent {
+            Some(p) => frames[p].as_ref().expect("parent frame built first"),
+            None => &ground,
+        };
+        let at = sy.vec2(&joint.at, tape);
+        let at_g = parent.point(&at);
+        let q: Vec<Atom> = joint.coords.iter().map(|&c| sy.q[c].clone()).collect();
+        let (angle, origin) = match &joint.kind {
+            JointKind::Revolute { absolute } => {
+                let angle = if *absolute { q[0].clone() } else { parent.angle.clone() + q[0].clone() };
+                (angle, at_g)
+            }
+            JointKind::Prismatic { direction, angle } => {
+                let d = sy.vec2(direction, tape);
+                let norm = (d[0].clone() * d[0].clone() + d[1].clone() * d[1].clone()).pow(crate::symbols::number(0.5));
+                let unit = [d[0].clone() / norm.clone(), d[1].clone() / norm];
+                let dir_g = parent.rotate(&unit);
+                let fixed = sy.expr(angle, tape);
+                (
+                    parent.angle.clone() + fixed,
+                    [at_g[0].clone() + dir_g[0].clone() * q[0].clone(), at_g[1].clone() + dir_g[1].clone() * q[0].clone()],
+                )
+            }
+            JointKind::Planar => {
+                let off = parent.rotate(&[q[0].clone(), q[1].clone()]);
+                (parent.angle.clone() + q[2].clone(), [at_g[0].clone() + off[0].clone(), at_g[1].clone() + off[1].clone()])
+            }
+        };
+        let (cos, sin) = tape.trig(seg, &angle);
+        let origin = [tape.define(&format!("x_{seg}"), origin[0].clone()), tape.define(&format!("y_{seg}"), origin[1].clone())];
+        frames[joint.child] = Some(Frame { angle, cos, sin, origin });
+    }
+
+    // --- velocities and partial velocities ---------------------------------------
+    let dt = sy.dt();
+    let mut segments = Vec::new();
+    for (s, seg) in model.segments.iter().enumerate() {
+        let frame = frames[s].take().expect("every segment has a joint");
+        let omega = tape.derive(&frame.angle, &dt);
+        let partial_omega = (0..n).map(|j| tape.derive(&omega, &sy.d_u(j))).collect();
+        let com_local = sy.vec2(&seg.com, tape);
+        let com = point_kin(&format!("{}_com", seg.name), &frame, &com_local, sy, tape);
+        let points = seg
+            .points
+            .iter()
+            .map(|p| {
+                let local = sy.vec2(&p.pos, tape);
+                point_kin(&format!("{}_{}", seg.name, p.name), &frame, &local, sy, tape)
+            })
+            .collect();
+        segments.push(SegmentKin { frame, omega, partial_omega, com, points });
+    }
+    Kinematics { segments }
+}
+
+/// Kinematics of a point fixed in `frame` at `local` (frame coordinates).
+pub fn point_kin(name: &str, frame: &Frame, local: &V2, sy: &Symbols, tape: &mut Tape) -> PointKin {
+    let p = frame.point(local);
+    let pos = [tape.define(&format!("x_{name}"), p[0].clone()), tape.define(&format!("y_{name}"), p[1].clone())];
+    let dt = sy.dt();
+    let v = [tape.derive(&pos[0], &dt), tape.derive(&pos[1], &dt)];
+    let vel = [tape.define(&format!("vx_{name}"), v[0].clone()), tape.define(&format!("vy_{name}"), v[1].clone())];
+    let partial = (0..sy.u.len())
+        .map(|j| {
+            let d = sy.d_u(j);
+            [tape.derive(&vel[0], &d), tape.derive(&vel[1], &d)]
+        })
+        .collect();
+    PointKin { pos, vel, partial }
+}
+
+pub fn dot(a: &V2, b: &V2) -> Atom {
+    a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone()
+}
+
+pub fn is_zero_v(a: &V2) -> bool {
+    a[0].is_zero() && a[1].is_zero()
+}

@@ -1,0 +1,103 @@
+//! Generalized active forces of the declared loads, by partial velocities (virtual
+//! work): a force F at a point contributes `V_j . F`, a torque T on a segment
+//! `Omega_j T`, an action-reaction pair at a joint the difference of the two.
+//! Gravity is kept apart because Lagrange's method takes it from the potential.
+
+use crate::kinematics::{self, Kinematics};
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use linkage_spec::ir::{self, JointKind, LoadKind};
+use symbolica::atom::Atom;
+
+/// `Q_j` of the declared loads (without gravity).
+pub fn generalized_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Vec<Atom> {
+    let n = model.coordinates.len();
+    let mut q: Vec<Atom> = vec![Atom::num(0); n];
+    for load in &model.loads {
+        match &load.kind {
+            LoadKind::Torque { segment, torque } => {
+                let t = sy.expr(torque, tape);
+                let t = tape.define(&load.name, t);
+                for (j, qj) in q.iter_mut().enumerate() {
+                    let w = kin.segments[*segment].partial_omega[j].clone();
+                    *qj = qj.clone() + w * t.clone();
+                }
+            }
+            LoadKind::JointTorque { joint, torque } => {
+                let jt = &model.joints[*joint];
+                let t = sy.expr(torque, tape);
+                let t = tape.define(&load.name, t);
+                for (j, qj) in q.iter_mut().enumerate() {
+                    let mut w = kin.segments[jt.child].partial_omega[j].clone();
+                    if let Some(p) = jt.parent {
+                        w = w - kin.segments[p].partial_omega[j].clone();
+                    }
+                    *qj = qj.clone() + w * t.clone();
+                }
+            }
+            LoadKind::JointForce { joint, force } => {
+                // the pair does work F * (relative displacement along the slider) = F dq_k
+                let jt = &model.joints[*joint];
+                debug_assert!(matches!(jt.kind, JointKind::Prismatic { .. }));
+                let f = sy.expr(force, tape);
+                let f = tape.define(&load.name, f);
+                let k = jt.coords[0];
+                q[k] = q[k].clone() + f;
+            }
+            LoadKind::Force { segment, point, force, frame } => {
+                let seg = &kin.segments[*segment];
+                let local = sy.vec2(point, tape);
+                let pk = kinematics::point_kin(&format!("{}_at", load.name), &seg.frame, &local, sy, tape);
+                let fv = sy.vec2(force, tape);
+                let fg = match frame {
+                    None => fv,
+                    Some(f) => kin.segments[*f].frame.rotate(&fv),
+                };
+                let fg = [tape.define(&format!("Fx_{}", load.name), fg[0].clone()), tape.define(&format!("Fy_{}", load.name), fg[1].clone())];
+                for (j, qj) in q.iter_mut().enumerate() {
+                    *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
+                }
+            }
+        }
+    }
+    q
+}
+
+/// Gravity's generalized forces `sum_b m_b V_bj . g`.
+pub fn gravity_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Vec<Atom> {
+    let g = sy.vec2(&model.gravity, tape);
+    let n = model.coordinates.len();
+    (0..n)
+        .map(|j| {
+            let mut acc = Atom::num(0);
+            for (b, seg) in model.segments.iter().enumerate() {
+                let m = sy.expr(&seg.mass, tape);
+                acc = acc + m * kinematics::dot(&kin.segments[b].com.partial[j], &g);
+            }
+            acc
+        })
+        .collect()
+}
+
+/// Potential energy of gravity, zero at the ground origin: `-sum_b m_b g . r_b`.
+pub fn potential_energy(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Atom {
+    let g = sy.vec2(&model.gravity, tape);
+    let mut v = Atom::num(0);
+    for (b, seg) in model.segments.iter().enumerate() {
+        let m = sy.expr(&seg.mass, tape);
+        v = v - m * kinematics::dot(&kin.segments[b].com.pos, &g);
+    }
+    v
+}
+
+/// Kinetic energy `sum_b 1/2 m_b v_b.v_b + 1/2 I_b omega_b^2`.
+pub fn kinetic_energy(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Atom {
+    let mut t = Atom::num(0);
+    for (b, seg) in model.segments.iter().enumerate() {
+        let m = sy.expr(&seg.mass, tape);
+        let i = sy.expr(&seg.inertia, tape);
+        let k = &kin.segments[b];
+        t = t + m * kinematics::dot(&k.com.vel, &k.com.vel) / Atom::num(2) + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
+    }
+    t
+}

@@ -1,0 +1,135 @@
+//! Lowering of Symbolica atoms into the emitter's hash-consed graph.  Quantity
+//! symbols are lowered once each (memoised) and keep their readable names.
+
+use crate::dag::{Dag, Fun, Node, NodeId};
+use crate::tape::{Rule, Tape};
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomView, Symbol};
+use symbolica::coefficient::CoefficientView;
+
+pub struct Lowerer<'t> {
+    pub tape: &'t Tape,
+    pub dag: Dag,
+    memo: HashMap<usize, NodeId>,
+}
+
+impl<'t> Lowerer<'t> {
+    pub fn new(tape: &'t Tape) -> Self {
+        Lowerer { tape, dag: Dag::default(), memo: HashMap::new() }
+    }
+
+    pub fn lower(&mut self, a: &Atom) -> NodeId {
+        self.view(a.as_view())
+    }
+
+    fn quantity(&mut self, qi: usize) -> NodeId {
+        if let Some(&id) = self.memo.get(&qi) {
+            return id;
+        }
+        let q = &self.tape.quantities[qi];
+        let id = match &q.rule {
+            Some(Rule::Cos { angle, .. }) => {
+                let a = self.lower(angle);
+                self.dag.intern(Node::Call(Fun::Cos, vec![a]))
+            }
+            Some(Rule::Sin { angle, .. }) => {
+                let a = self.lower(angle);
+                self.dag.intern(Node::Call(Fun::Sin, vec![a]))
+            }
+            Some(Rule::Abs { arg, .. }) => {
+                let a = self.lower(arg);
+                self.dag.intern(Node::Call(Fun::Abs, vec![a]))
+            }
+            Some(Rule::Constant) => {
+                // the only constant-rule quantity is sign(arg)
+                let arg = match q.expr.as_view() {
+                    AtomView::Fun(f) => f.iter().next().map(|x| x.to_owned()).expect("sign has an argument"),
+                    _ => unreachable!("sign quantity is a function"),
+                };
+                let a = self.lower(&arg);
+                self.dag.intern(Node::Call(Fun::Sign, vec![a]))
+            }
+            Some(Rule::Atan2 { y, x }) => {
+                let (y, x) = (self.lower(y), self.lower(x));
+                self.dag.intern(Node::Call(Fun::Atan2, vec![y, x]))
+            }
+            None => {
+                let e = q.expr.clone();
+                self.lower(&e)
+            }
+        };
+        let name = sanitize(&self.tape.quantities[qi].name);
+        self.dag.name(id, &name);
+        self.memo.insert(qi, id);
+        id
+    }
+
+    fn symbol(&mut self, s: Symbol) -> NodeId {
+        if let Some(l) = self.tape.leaves.get(&s) {
+            return self.dag.leaf(l.clone());
+        }
+        if let Some(&qi) = self.tape.by_symbol.get(&s) {
+            return self.quantity(qi);
+        }
+        panic!("symbol {} is neither a leaf nor a quantity of the model", s.get_name());
+    }
+
+    fn view(&mut self, v: AtomView) -> NodeId {
+        match v {
+            AtomView::Num(n) => {
+                let x = match n.get_coeff_view() {
+                    CoefficientView::Natural(num, den, _, _) => num as f64 / den as f64,
+                    _ => v.to_string().parse::<f64>().unwrap_or_else(|_| panic!("number {v} has no f64 form")),
+                };
+                self.dag.num(x)
+            }
+            AtomView::Var(s) => self.symbol(s.get_symbol()),
+            AtomView::Fun(f) => {
+                let s = f.get_symbol();
+                let fun = if s == Symbol::COS {
+                    Fun::Cos
+                } else if s == Symbol::SIN {
+                    Fun::Sin
+                } else if s == Symbol::EXP {
+                    Fun::Exp
+                } else if s == Symbol::LOG {
+                    Fun::Ln
+                } else {
+                    panic!("function {} has no Rust form", s.get_name())
+                };
+                let args: Vec<NodeId> = f.iter().map(|a| self.view(a)).collect();
+                self.dag.intern(Node::Call(fun, args))
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let base = self.view(b);
+                if let AtomView::Num(n) = e {
+                    if let CoefficientView::Natural(num, 1, _, _) = n.get_coeff_view() {
+                        if num.abs() <= i32::MAX as i64 {
+                            return self.dag.intern(Node::Powi(base, num as i32));
+                        }
+                    }
+                }
+                let ex = self.view(e);
+                self.dag.intern(Node::Powf(base, ex))
+            }
+            AtomView::Mul(m) => {
+                let f: Vec<NodeId> = m.iter().map(|a| self.view(a)).collect();
+                self.dag.intern(Node::Mul(f))
+            }
+            AtomView::Add(a) => {
+                let t: Vec<NodeId> = a.iter().map(|x| self.view(x)).collect();
+                self.dag.intern(Node::Add(t))
+            }
+        }
+    }
+}
+
+/// A Rust identifier from a quantity name (`x_forearm.com` -> `x_forearm_com`).
+pub fn sanitize(name: &str) -> String {
+    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    s
+}

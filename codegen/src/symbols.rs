@@ -1,0 +1,122 @@
+//! Symbols of one model (parameters, inputs, coordinates, speeds, accelerations)
+//! and the translation of declared expressions into Symbolica atoms.
+
+use crate::dag::Leaf;
+use crate::tape::{Dir, Tape};
+use linkage_spec::ir::{self, Expr, Func};
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::function;
+
+pub struct Symbols {
+    pub params: Vec<Atom>,
+    pub inputs: Vec<Atom>,
+    pub q: Vec<Atom>,
+    pub u: Vec<Atom>,
+    pub a: Vec<Atom>,
+    pub pi: Atom,
+}
+
+impl Symbols {
+    pub fn new(model: &ir::Model, tape: &mut Tape) -> Symbols {
+        let n = model.coordinates.len();
+        Symbols {
+            params: (0..model.params.len()).map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i))).collect(),
+            inputs: (0..model.inputs.len()).map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i))).collect(),
+            q: (0..n).map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i))).collect(),
+            u: (0..n).map(|i| tape.leaf(&format!("s{i}"), Leaf::Speed(i))).collect(),
+            a: (0..n).map(|i| tape.leaf(&format!("a{i}"), Leaf::Accel(i))).collect(),
+            pi: tape.leaf("pi", Leaf::Pi),
+        }
+    }
+
+    fn sym(a: &Atom) -> Symbol {
+        *a.get_all_symbols(false).iter().next().expect("leaf atom is a symbol")
+    }
+
+    /// d/dt at the velocity level: q' = u, u' = 0 (what is left is the
+    /// velocity-product part of an acceleration).
+    pub fn dt(&self) -> Dir {
+        let seeds: HashMap<Symbol, Atom> = self.q.iter().zip(&self.u).map(|(q, u)| (Self::sym(q), u.clone())).collect();
+        Dir { key: "t".into(), seeds }
+    }
+
+    /// partial derivative with respect to coordinate k
+    pub fn d_q(&self, k: usize) -> Dir {
+        Dir { key: format!("q{k}"), seeds: HashMap::from([(Self::sym(&self.q[k]), Atom::num(1))]) }
+    }
+
+    /// partial derivative with respect to speed k
+    pub fn d_u(&self, k: usize) -> Dir {
+        Dir { key: format!("u{k}"), seeds: HashMap::from([(Self::sym(&self.u[k]), Atom::num(1))]) }
+    }
+
+    /// Atom of a declared expression.
+    pub fn expr(&self, e: &Expr, tape: &mut Tape) -> Atom {
+        match e {
+            Expr::Num(v) => number(*v),
+            Expr::Pi => self.pi.clone(),
+            Expr::Param(i) => self.params[*i].clone(),
+            Expr::Input(i) => self.inputs[*i].clone(),
+            Expr::Coord(i) => self.q[*i].clone(),
+            Expr::Speed(i) => self.u[*i].clone(),
+            Expr::Neg(a) => -self.expr(a, tape),
+            Expr::Add(a, b) => self.expr(a, tape) + self.expr(b, tape),
+            Expr::Sub(a, b) => self.expr(a, tape) - self.expr(b, tape),
+            Expr::Mul(a, b) => self.expr(a, tape) * self.expr(b, tape),
+            Expr::Div(a, b) => self.expr(a, tape) / self.expr(b, tape),
+            Expr::Call(f, args) => {
+                let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();
+                match f {
+                    Func::Sin => function!(Symbol::SIN, a[0].clone()),
+                    Func::Cos => function!(Symbol::COS, a[0].clone()),
+                    Func::Tan => function!(Symbol::SIN, a[0].clone()) / function!(Symbol::COS, a[0].clone()),
+                    Func::Exp => function!(Symbol::EXP, a[0].clone()),
+                    Func::Ln => function!(Symbol::LOG, a[0].clone()),
+                    Func::Sqrt => a[0].clone().pow(number(0.5)),
+                    Func::Pow => a[0].clone().pow(a[1].clone()),
+                    Func::Abs => tape.abs(a[0].clone()),
+                    Func::Atan2 => tape.atan2(a[0].clone(), a[1].clone()),
+                }
+            }
+        }
+    }
+
+    pub fn vec2(&self, v: &ir::Vec2, tape: &mut Tape) -> [Atom; 2] {
+        [self.expr(&v[0], tape), self.expr(&v[1], tape)]
+    }
+}
+
+/// An exact rational for a decimal literal (0.15 -> 3/20), so that the algebra
+/// stays exact; other values (not short decimals) become their nearest fraction
+/// with a power-of-two denominator, which is exact for an f64.
+pub fn number(v: f64) -> Atom {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        return Atom::num(v as i64);
+    }
+    let s = format!("{v}");
+    if let Some((int, frac)) = s.split_once('.') {
+        if frac.len() <= 15 && !s.contains('e') {
+            let den = 10i64.pow(frac.len() as u32);
+            let sign = if int.starts_with('-') { -1 } else { 1 };
+            let int_abs: i64 = int.trim_start_matches('-').parse().unwrap_or(0);
+            let frac_v: i64 = frac.parse().unwrap_or(0);
+            let num = sign * (int_abs * den + frac_v);
+            if num.unsigned_abs() < (1u64 << 62) {
+                return Atom::num(num) / Atom::num(den);
+            }
+        }
+    }
+    // exact binary fraction
+    let (mant, exp) = {
+        let bits = v.to_bits();
+        let e = ((bits >> 52) & 0x7ff) as i64 - 1075;
+        let m = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+        (m as i64 * if v < 0.0 { -1 } else { 1 }, e)
+    };
+    if exp >= 0 {
+        Atom::num(mant) * Atom::num(2).pow(Atom::num(exp))
+    } else {
+        Atom::num(mant) / Atom::num(2).pow(Atom::num(-exp))
+    }
+}

@@ -1,0 +1,233 @@
+//! The derivation tape: named intermediate quantities and differentiation through
+//! them by the chain rule (forward mode).
+//!
+//! Expanding multibody kinematics into single expressions grows exponentially with
+//! the number of links; Autolev and SD/FAST instead name each body's positions,
+//! velocities and partial velocities as they are built outward along the tree.  The
+//! tape does the same with Symbolica: a quantity is a fresh symbol standing for an
+//! expression in earlier symbols.  Symbolica differentiates each small expression
+//! (treating quantity symbols as independent), and the tape adds the chain-rule terms
+//! `d e/d s * D(s)` for every quantity `s` that appears, memoising `D(s)` per
+//! direction so each derivative of each quantity is derived once.
+
+use crate::dag::Leaf;
+use std::collections::HashMap;
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+use symbolica::{function, symbol};
+
+/// How a quantity differentiates when its expression is not left to Symbolica.
+#[derive(Clone)]
+pub enum Rule {
+    /// cos(angle), with `sin` the symbol of sin(angle)
+    Cos { angle: Atom, sin: Atom },
+    /// sin(angle), with `cos` the symbol of cos(angle)
+    Sin { angle: Atom, cos: Atom },
+    /// |arg|; derivative sign(arg) * D(arg)
+    Abs { arg: Atom, sign: Atom },
+    /// piecewise constant (sign): derivative zero
+    Constant,
+    /// atan2(y, x)
+    Atan2 { y: Atom, x: Atom },
+}
+
+#[derive(Clone)]
+pub struct Quantity {
+    /// readable name, used for locals in the generated code and in equations
+    pub name: String,
+    pub symbol: Symbol,
+    pub expr: Atom,
+    pub rule: Option<Rule>,
+}
+
+/// A direction of differentiation: the derivative of each leaf symbol (absent = 0).
+pub struct Dir {
+    pub key: String,
+    pub seeds: HashMap<Symbol, Atom>,
+}
+
+pub struct Tape {
+    pub quantities: Vec<Quantity>,
+    pub by_symbol: HashMap<Symbol, usize>,
+    pub leaves: HashMap<Symbol, Leaf>,
+    memo: HashMap<(usize, String), Atom>,
+    counter: usize,
+    prefix: String,
+}
+
+impl Tape {
+    pub fn new(prefix: &str) -> Tape {
+        Tape {
+            quantities: Vec::new(),
+            by_symbol: HashMap::new(),
+            leaves: HashMap::new(),
+            memo: HashMap::new(),
+            counter: 0,
+            prefix: prefix.to_string(),
+        }
+    }
+
+    /// A leaf symbol (parameter, coordinate, ...).
+    pub fn leaf(&mut self, tag: &str, leaf: Leaf) -> Atom {
+        let name = format!("{}{}", self.prefix, tag);
+        let s = symbol!(&name);
+        self.leaves.insert(s, leaf);
+        Atom::var(s)
+    }
+
+    fn fresh(&mut self) -> Symbol {
+        self.counter += 1;
+        let name = format!("{}q{}", self.prefix, self.counter);
+        symbol!(&name)
+    }
+
+    /// Name `expr` as a quantity, unless it is so small that naming it would only
+    /// hide it from simplification (numbers, symbols, short products).
+    pub fn define(&mut self, name: &str, expr: Atom) -> Atom {
+        if is_small(expr.as_view()) {
+            return expr;
+        }
+        self.push(name, expr, None)
+    }
+
+    /// Name `expr` as a quantity whatever its size.
+    pub fn define_always(&mut self, name: &str, expr: Atom) -> Atom {
+        self.push(name, expr, None)
+    }
+
+    fn push(&mut self, name: &str, expr: Atom, rule: Option<Rule>) -> Atom {
+        let s = self.fresh();
+        self.by_symbol.insert(s, self.quantities.len());
+        self.quantities.push(Quantity { name: name.to_string(), symbol: s, expr, rule });
+        Atom::var(s)
+    }
+
+    /// cos and sin of an angle, as named quantities with their own derivative rules.
+    pub fn trig(&mut self, name: &str, angle: &Atom) -> (Atom, Atom) {
+        if angle.is_zero() {
+            return (Atom::num(1), Atom::num(0));
+        }
+        let c_sym = self.fresh();
+        let s_sym = self.fresh();
+        let (c, s) = (Atom::var(c_sym), Atom::var(s_sym));
+        let c_expr = function!(Symbol::COS, angle.clone());
+        let s_expr = function!(Symbol::SIN, angle.clone());
+        self.by_symbol.insert(c_sym, self.quantities.len());
+        self.quantities.push(Quantity {
+            name: format!("cos_{name}"),
+            symbol: c_sym,
+            expr: c_expr,
+            rule: Some(Rule::Cos { angle: angle.clone(), sin: s.clone() }),
+        });
+        self.by_symbol.insert(s_sym, self.quantities.len());
+        self.quantities.push(Quantity {
+            name: format!("sin_{name}"),
+            symbol: s_sym,
+            expr: s_expr,
+            rule: Some(Rule::Sin { angle: angle.clone(), cos: c.clone() }),
+        });
+        (c, s)
+    }
+
+    /// |arg| as a quantity differentiated through sign(arg).
+    pub fn abs(&mut self, arg: Atom) -> Atom {
+        let sign = self.push("sign", function!(symbol!("bm_sign"), arg.clone()), Some(Rule::Constant));
+        self.push("abs", function!(symbol!("bm_abs"), arg.clone()), Some(Rule::Abs { arg, sign }))
+    }
+
+    /// atan2(y, x) as a quantity with its derivative rule.
+    pub fn atan2(&mut self, y: Atom, x: Atom) -> Atom {
+        let e = function!(symbol!("bm_atan2"), y.clone(), x.clone());
+        self.push("atan2", e, Some(Rule::Atan2 { y, x }))
+    }
+
+    fn order_key(&self, s: Symbol) -> (usize, String) {
+        match self.by_symbol.get(&s) {
+            Some(&qi) => (1 + qi, String::new()),
+            None => (0, s.get_name().to_string()),
+        }
+    }
+
+    /// Total derivative of `e` in direction `dir`, through all quantities.
+    pub fn derive(&mut self, e: &Atom, dir: &Dir) -> Atom {
+        let mut out = Atom::num(0);
+        // a fixed order keeps the generated code identical from build to build
+        let mut syms: Vec<Symbol> = e.get_all_symbols(false).into_iter().collect();
+        syms.sort_by_key(|s| self.order_key(*s));
+        for s in syms {
+            let ds = if let Some(d) = dir.seeds.get(&s) {
+                d.clone()
+            } else if let Some(&qi) = self.by_symbol.get(&s) {
+                self.derive_quantity(qi, dir)
+            } else {
+                continue;
+            };
+            if ds.is_zero() {
+                continue;
+            }
+            let partial = e.derivative(s);
+            if partial.is_zero() {
+                continue;
+            }
+            out = out + partial * ds;
+        }
+        out
+    }
+
+    /// `D(quantity)` in direction `dir`, memoised and itself named.
+    pub fn derive_quantity(&mut self, qi: usize, dir: &Dir) -> Atom {
+        let key = (qi, dir.key.clone());
+        if let Some(a) = self.memo.get(&key) {
+            return a.clone();
+        }
+        let q = self.quantities[qi].clone();
+        let raw = match &q.rule {
+            Some(Rule::Cos { angle, sin }) => -(sin.clone() * self.derive(angle, dir)),
+            Some(Rule::Sin { angle, cos }) => cos.clone() * self.derive(angle, dir),
+            Some(Rule::Abs { arg, sign }) => sign.clone() * self.derive(arg, dir),
+            Some(Rule::Constant) => Atom::num(0),
+            Some(Rule::Atan2 { y, x }) => {
+                let dy = self.derive(y, dir);
+                let dx = self.derive(x, dir);
+                (x.clone() * dy - y.clone() * dx) / (x.clone() * x.clone() + y.clone() * y.clone())
+            }
+            None => self.derive(&q.expr, dir),
+        };
+        let name = format!("{}_d{}", q.name, dir.key);
+        let d = self.define(&name, raw);
+        self.memo.insert(key, d.clone());
+        d
+    }
+
+    /// Substitute every quantity by its definition (for small models: the equations
+    /// as a person would write them, and the symbolic comparison with a hand
+    /// derivation).  Rules are replaced by the functions they stand for.
+    pub fn inline(&self, e: &Atom) -> Atom {
+        let mut cur = e.clone();
+        // quantities only refer to earlier ones: substituting from the newest down
+        // removes every quantity symbol in one pass
+        for q in self.quantities.iter().rev() {
+            let s = Atom::var(q.symbol);
+            if !cur.get_all_symbols(false).contains(&q.symbol) {
+                continue;
+            }
+            let def = match &q.rule {
+                Some(Rule::Abs { arg, .. }) => function!(symbol!("abs"), arg.clone()),
+                Some(Rule::Constant) => q.expr.clone(),
+                Some(Rule::Atan2 { y, x }) => function!(symbol!("atan2"), y.clone(), x.clone()),
+                _ => q.expr.clone(),
+            };
+            cur = cur.replace(s.to_pattern()).with(def.to_pattern());
+        }
+        cur
+    }
+}
+
+/// Small enough to inline: a number, a symbol, or a product of at most three such
+/// factors (e.g. `-l1*s1`).
+fn is_small(v: AtomView) -> bool {
+    match v {
+        AtomView::Num(_) | AtomView::Var(_) => true,
+        AtomView::Mul(m) => m.get_nargs() <= 3 && m.iter().all(|f| matches!(f, AtomView::Num(_) | AtomView::Var(_))),
+        _ => false,
+    }
+}

@@ -1,0 +1,58 @@
+//! The two-segment arm of the chapter's Listing 2 (Model 2): upper arm and forearm
+//! in a horizontal plane, absolute segment angles, no gravity.  Parameters and the
+//! initial state are the listing's (m2 = 20 kg as printed).  The torque inputs are
+//! zero by default (exercise 4 sets them).
+
+use crate::linkage;
+
+linkage! {
+    /// Two-segment arm in a horizontal plane (chapter Listing 2)
+    name: arm,
+    method: kane,
+    gravity: [0.0, 0.0],
+
+    parameters {
+        /// upper-arm mass
+        m1: 3.0 [kg],
+        /// forearm mass (as printed in the listing)
+        m2: 20.0 [kg],
+        /// upper-arm moment of inertia about its centre of mass
+        I1: 0.01 [kg m^2],
+        /// forearm moment of inertia about its centre of mass
+        I2: 0.01 [kg m^2],
+        /// upper-arm length (shoulder to elbow)
+        d1: 0.3 [m],
+        /// forearm length (unused by the dynamics, locates the hand)
+        d2: 0.3 [m],
+        /// shoulder to upper-arm centre of mass
+        cm1: 0.15 [m],
+        /// elbow to forearm centre of mass
+        cm2: 0.15 [m],
+    }
+
+    segments {
+        upper_arm { mass: m1, inertia: I1, com: [cm1, 0.0], points { elbow: [d1, 0.0] } }
+        forearm { mass: m2, inertia: I2, com: [cm2, 0.0], points { hand: [d2, 0.0] } }
+    }
+
+    joints {
+        shoulder: revolute { parent: ground, child: upper_arm, at: [0.0, 0.0], coordinate: phi1, angle: absolute }
+        elbow: revolute { parent: upper_arm, child: forearm, at: elbow, coordinate: phi2, angle: absolute }
+    }
+
+    inputs {
+        /// shoulder torque (upper arm from the trunk)
+        M_shoulder [N m],
+        /// elbow torque (forearm from the upper arm)
+        M_elbow [N m],
+    }
+
+    loads {
+        shoulder_torque: joint_torque(shoulder, M_shoulder),
+        elbow_torque: joint_torque(elbow, M_elbow),
+    }
+
+    initial { phi1: 1.0, phi2: 1.0, phi1_dot: 0.0, phi2_dot: 10.0 }
+
+    simulate { solver: semi_implicit_euler, step: 0.002, t_end: 2.0 }
+}

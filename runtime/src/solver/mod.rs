@@ -1,0 +1,275 @@
+//! The integration methods, one per file, and their shared options.
+//!
+//! Fixed-step methods implement [`FixedStepper`]: advance one step of size `h`
+//! in place.  The adaptive [`Dopri5`] has its own interface (it chooses `h`).
+//! Each solver owns its workspace, so a step does not allocate.
+
+// Index loops mirror the formulas (x[i] += h * k[i]) more clearly than iterator chains.
+#![allow(clippy::needless_range_loop)]
+
+pub mod backward_euler;
+pub mod dopri5;
+pub mod euler;
+pub mod rk4;
+pub mod semi_implicit_euler;
+
+pub use backward_euler::BackwardEuler;
+pub use dopri5::Dopri5;
+pub use euler::Euler;
+pub use rk4::Rk4;
+pub use semi_implicit_euler::SemiImplicitEuler;
+
+use crate::error::{StepFailure, UnknownSolver};
+use crate::model::SimSettings;
+use crate::system::OdeSystem;
+use std::sync::Arc;
+
+/// One step of a fixed-step method.
+pub trait FixedStepper {
+    /// Advance `x` from `t` to `t + h` in place.  On error `x` is unspecified;
+    /// the driver keeps its own copy of the last good state.
+    fn step(
+        &mut self,
+        system: &dyn OdeSystem,
+        t: f64,
+        h: f64,
+        x: &mut [f64],
+    ) -> Result<(), StepFailure>;
+}
+
+/// The available methods.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SolverKind {
+    /// Forward Euler, order 1 (Listing 1).
+    Euler,
+    /// Semi-implicit (symplectic) Euler, order 1 (Listings 2, 4, 5).
+    SemiImplicitEuler,
+    /// Classic fourth-order Runge-Kutta.
+    Rk4,
+    /// Adaptive Dormand-Prince 5(4).
+    Dopri5,
+    /// Backward (implicit) Euler with Newton iterations, order 1, for stiff systems.
+    BackwardEuler,
+}
+
+impl SolverKind {
+    /// All solvers, in the order they are listed in messages.
+    pub const ALL: [SolverKind; 5] = [
+        SolverKind::Euler,
+        SolverKind::SemiImplicitEuler,
+        SolverKind::Rk4,
+        SolverKind::Dopri5,
+        SolverKind::BackwardEuler,
+    ];
+
+    /// Canonical name (as written in `simulate { solver: .. }`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::Euler => "euler",
+            SolverKind::SemiImplicitEuler => "semi_implicit_euler",
+            SolverKind::Rk4 => "rk4",
+            SolverKind::Dopri5 => "dopri5",
+            SolverKind::BackwardEuler => "backward_euler",
+        }
+    }
+
+    /// Parse a solver name.  Case and `-` versus `_` do not matter, so
+    /// `semi-implicit-euler` (CLI style) and `semi_implicit_euler` (DSL style) both work.
+    pub fn from_name(name: &str) -> Result<SolverKind, UnknownSolver> {
+        let normalized = name.trim().to_ascii_lowercase().replace('-', "_");
+        SolverKind::ALL
+            .into_iter()
+            .find(|k| k.name() == normalized)
+            .ok_or_else(|| UnknownSolver {
+                name: name.to_string(),
+                valid: SolverKind::ALL.map(|k| k.name()).join(", "),
+            })
+    }
+
+    /// Nominal order of accuracy (global error ~ h^order).
+    pub fn order(self) -> u32 {
+        match self {
+            SolverKind::Euler | SolverKind::SemiImplicitEuler | SolverKind::BackwardEuler => 1,
+            SolverKind::Rk4 => 4,
+            SolverKind::Dopri5 => 5,
+        }
+    }
+
+    /// Whether the method chooses its own step size.
+    pub fn is_adaptive(self) -> bool {
+        matches!(self, SolverKind::Dopri5)
+    }
+}
+
+impl std::fmt::Display for SolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for SolverKind {
+    type Err = UnknownSolver;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        SolverKind::from_name(s)
+    }
+}
+
+/// `true` when the run should stop at `(t, x)`.
+pub type StopCondition = Arc<dyn Fn(f64, &[f64]) -> bool + Send + Sync>;
+
+/// A named condition that ends a run early, e.g. "full extension" (`phi >= pi`).
+/// Checked after every step (and at the initial state); the run stops at the
+/// first step where it is true.  No root finding: the event time is accurate
+/// to one step.
+#[derive(Clone)]
+pub struct StopEvent {
+    pub name: String,
+    pub condition: StopCondition,
+}
+
+impl std::fmt::Debug for StopEvent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StopEvent")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Called with the fraction of the time span done, in `[0, 1]`.
+pub type ProgressHook = Arc<dyn Fn(f64) + Send + Sync>;
+
+/// Settings shared by all solvers.  Fields a solver does not use are ignored.
+#[derive(Clone)]
+pub struct SolverOptions {
+    /// Fixed step for fixed-step solvers; initial step for `dopri5` (`<= 0`: automatic).
+    pub step: f64,
+    /// End time (absolute, not a duration).
+    pub t_end: f64,
+    /// Absolute tolerance (dopri5).
+    pub atol: f64,
+    /// Relative tolerance (dopri5).
+    pub rtol: f64,
+    /// Smallest step before dopri5 reports a step-size underflow.
+    pub h_min: f64,
+    /// Largest step dopri5 may take.
+    pub h_max: f64,
+    /// Step-size controller safety factor (dopri5).
+    pub safety: f64,
+    /// Smallest factor by which one step may shrink the step size (dopri5).
+    pub min_factor: f64,
+    /// Largest factor by which one step may grow the step size (dopri5).
+    pub max_factor: f64,
+    /// Most steps an adaptive run may take (accepted + rejected).
+    pub max_steps: usize,
+    /// Newton iterations per backward-Euler step before giving up.
+    pub max_newton_iter: usize,
+    /// Newton converges when every `|dx_i| <= newton_tol * max(1, |x_i|)`.
+    pub newton_tol: f64,
+    /// Sample spacing.  `None`: every step is sampled.  Fixed-step solvers sample
+    /// every `round(output_interval / step)` steps; dopri5 samples at
+    /// `t0 + k * output_interval` through its dense output instead of at its steps.
+    /// The final state is always sampled.
+    pub output_interval: Option<f64>,
+    /// Conditions that end the run early.
+    pub stop_events: Vec<StopEvent>,
+    /// Progress callback (the runtime calls it at most about 1000 times per run).
+    pub progress: Option<ProgressHook>,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            step: 1e-3,
+            t_end: 1.0,
+            atol: 1e-8,
+            rtol: 1e-6,
+            h_min: 1e-12,
+            h_max: f64::INFINITY,
+            safety: 0.9,
+            min_factor: 0.2,
+            max_factor: 10.0,
+            max_steps: 10_000_000,
+            max_newton_iter: 20,
+            newton_tol: 1e-10,
+            output_interval: None,
+            stop_events: Vec::new(),
+            progress: None,
+        }
+    }
+}
+
+impl std::fmt::Debug for SolverOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SolverOptions")
+            .field("step", &self.step)
+            .field("t_end", &self.t_end)
+            .field("atol", &self.atol)
+            .field("rtol", &self.rtol)
+            .field("h_min", &self.h_min)
+            .field("h_max", &self.h_max)
+            .field("safety", &self.safety)
+            .field("min_factor", &self.min_factor)
+            .field("max_factor", &self.max_factor)
+            .field("max_steps", &self.max_steps)
+            .field("max_newton_iter", &self.max_newton_iter)
+            .field("newton_tol", &self.newton_tol)
+            .field("output_interval", &self.output_interval)
+            .field("stop_events", &self.stop_events)
+            .field("progress", &self.progress.as_ref().map(|_| "<fn>"))
+            .finish()
+    }
+}
+
+impl SolverOptions {
+    /// Defaults with the given step and end time.
+    pub fn new(step: f64, t_end: f64) -> Self {
+        SolverOptions {
+            step,
+            t_end,
+            ..Default::default()
+        }
+    }
+
+    /// The model's declared solver, step and end time.
+    pub fn from_settings(settings: &SimSettings) -> Result<(SolverKind, Self), UnknownSolver> {
+        let kind = SolverKind::from_name(settings.solver)?;
+        Ok((kind, SolverOptions::new(settings.step, settings.t_end)))
+    }
+
+    /// Set the tolerances (dopri5).
+    pub fn with_tolerances(mut self, atol: f64, rtol: f64) -> Self {
+        self.atol = atol;
+        self.rtol = rtol;
+        self
+    }
+
+    /// Sample at a fixed interval instead of every step.
+    pub fn with_output_interval(mut self, dt: f64) -> Self {
+        self.output_interval = Some(dt);
+        self
+    }
+
+    /// Add a stop event.
+    pub fn with_stop_event(
+        mut self,
+        name: impl Into<String>,
+        condition: impl Fn(f64, &[f64]) -> bool + Send + Sync + 'static,
+    ) -> Self {
+        self.stop_events.push(StopEvent {
+            name: name.into(),
+            condition: Arc::new(condition),
+        });
+        self
+    }
+
+    /// Set the progress callback.
+    pub fn with_progress(mut self, hook: impl Fn(f64) + Send + Sync + 'static) -> Self {
+        self.progress = Some(Arc::new(hook));
+        self
+    }
+}
+
+/// `true` if every entry is finite.
+pub(crate) fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}

@@ -1,0 +1,305 @@
+//! What a solver integrates: `x' = f(t, x)`, optionally with a Jacobian.
+//!
+//! Solvers only see [`OdeSystem`].  A generated [`Model`] becomes one through
+//! [`ModelSystem`], which binds the model's inputs (constant, time-dependent, or
+//! state feedback).  [`finite_difference_jacobian`] is the fallback when a system
+//! has no analytic Jacobian, and the oracle that analytic Jacobians are tested
+//! against ([`jacobian_mismatch`]).
+
+use crate::error::ModelError;
+use crate::model::Model;
+use nalgebra::DMatrix;
+use std::cell::Cell;
+
+/// A first-order ODE system `x' = f(t, x)` of dimension [`OdeSystem::dim`].
+///
+/// Second-order structure: `x[0..n]` are positions and `x[n..2n]` their speeds
+/// (`n = n_coordinates()`), so `f(t, x)[0..n] == x[n..2n]`; everything after `2n` is
+/// first-order.  Semi-implicit Euler relies on this layout; other solvers ignore it.
+pub trait OdeSystem {
+    /// Length of the state vector.
+    fn dim(&self) -> usize;
+    /// Number of position coordinates `n` (0 = a purely first-order system).
+    fn n_coordinates(&self) -> usize {
+        0
+    }
+    /// `dx = f(t, x)`; `x` and `dx` have length [`OdeSystem::dim`].
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError>;
+    /// `jac[(i, j)] = d f_i / d x_j` (a `dim x dim` matrix).  `Ok(false)` means no
+    /// analytic Jacobian is available; callers then use finite differences.
+    fn jacobian(&self, _t: f64, _x: &[f64], _jac: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        Ok(false)
+    }
+    /// Names of the state components (used in error messages and CSV headers).
+    fn state_names(&self) -> Vec<String> {
+        (0..self.dim()).map(|i| format!("x{i}")).collect()
+    }
+}
+
+/// Central-difference Jacobian `jac[(i, j)] ~ (f(x + d e_j) - f(x - d e_j)) / 2d`.
+///
+/// The step is `d = eps^(1/3) * max(|x_j|, 1)`: the cube root of machine epsilon
+/// balances truncation (O(d^2)) against rounding (O(eps / d)) error, and scaling
+/// by `|x_j|` keeps the perturbation meaningful for large coordinates.  Costs
+/// `2 * dim` evaluations of the right-hand side.
+pub fn finite_difference_jacobian(
+    system: &dyn OdeSystem,
+    t: f64,
+    x: &[f64],
+    jac: &mut DMatrix<f64>,
+) -> Result<(), ModelError> {
+    let n = system.dim();
+    if jac.nrows() != n || jac.ncols() != n {
+        *jac = DMatrix::zeros(n, n);
+    }
+    let scale = f64::EPSILON.cbrt();
+    let mut xp = x.to_vec();
+    let mut fp = vec![0.0; n];
+    let mut fm = vec![0.0; n];
+    for j in 0..n {
+        let d = scale * x[j].abs().max(1.0);
+        // Use the steps actually representable in floating point.
+        let (hi, lo) = (x[j] + d, x[j] - d);
+        xp[j] = hi;
+        system.rhs(t, &xp, &mut fp)?;
+        xp[j] = lo;
+        system.rhs(t, &xp, &mut fm)?;
+        xp[j] = x[j];
+        let width = hi - lo;
+        for i in 0..n {
+            jac[(i, j)] = (fp[i] - fm[i]) / width;
+        }
+    }
+    Ok(())
+}
+
+/// Largest difference between the analytic and the finite-difference Jacobian,
+/// each entry scaled by `max(1, |J_fd[i][j]|)`.  `Ok(None)` if the system has no
+/// analytic Jacobian.  Expect about `1e-8` or smaller for a correct Jacobian.
+pub fn jacobian_mismatch(
+    system: &dyn OdeSystem,
+    t: f64,
+    x: &[f64],
+) -> Result<Option<f64>, ModelError> {
+    let n = system.dim();
+    let mut analytic = DMatrix::zeros(n, n);
+    if !system.jacobian(t, x, &mut analytic)? {
+        return Ok(None);
+    }
+    let mut fd = DMatrix::zeros(n, n);
+    finite_difference_jacobian(system, t, x, &mut fd)?;
+    let worst = analytic
+        .iter()
+        .zip(fd.iter())
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+        .fold(0.0, f64::max);
+    Ok(Some(worst))
+}
+
+/// Input function of time: writes the inputs at `t` into the slice.
+pub type TimeInputFn<'a> = Box<dyn Fn(f64, &mut [f64]) + Send + Sync + 'a>;
+/// Input function of time and state (feedback control).
+pub type FeedbackInputFn<'a> = Box<dyn Fn(f64, &[f64], &mut [f64]) + Send + Sync + 'a>;
+
+/// Input function of time and state returning a fresh vector.
+pub type VecInputFn<'a> = Box<dyn Fn(f64, &[f64]) -> Vec<f64> + Send + Sync + 'a>;
+
+/// How a model's inputs (torques, excitations, ...) are supplied during a run.
+pub enum Inputs<'a> {
+    /// The same input vector at every time.
+    Constant(Vec<f64>),
+    /// `u(t)`, written into a slice of length `n_inputs`.
+    Time(TimeInputFn<'a>),
+    /// `u(t, x)`.  The model's analytic Jacobian misses `df/du * du/dx`, so
+    /// [`ModelSystem`] reports no analytic Jacobian and solvers use finite differences.
+    Feedback(FeedbackInputFn<'a>),
+    /// `u(t, x)` returned as a vector; treated like [`Inputs::Feedback`].
+    VecFn(VecInputFn<'a>),
+}
+
+impl<'a> Inputs<'a> {
+    /// No inputs (models without declared inputs).
+    pub fn none() -> Self {
+        Inputs::Constant(Vec::new())
+    }
+    /// Inputs from a closure of time that writes into a slice.
+    pub fn time(f: impl Fn(f64, &mut [f64]) + Send + Sync + 'a) -> Self {
+        Inputs::Time(Box::new(f))
+    }
+    /// Inputs from a closure of time and state that writes into a slice.
+    pub fn feedback(f: impl Fn(f64, &[f64], &mut [f64]) + Send + Sync + 'a) -> Self {
+        Inputs::Feedback(Box::new(f))
+    }
+    /// Inputs from a closure `(t, x) -> Vec` (allocates per call; convenient for tests
+    /// and scripts).  A vector of the wrong length is an `InputLength` error.
+    pub fn from_vec_fn(f: impl Fn(f64, &[f64]) -> Vec<f64> + Send + Sync + 'a) -> Self {
+        Inputs::VecFn(Box::new(f))
+    }
+}
+
+impl std::fmt::Debug for Inputs<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Inputs::Constant(v) => f.debug_tuple("Constant").field(v).finish(),
+            Inputs::Time(_) => f.write_str("Time(<fn>)"),
+            Inputs::Feedback(_) => f.write_str("Feedback(<fn>)"),
+            Inputs::VecFn(_) => f.write_str("VecFn(<fn>)"),
+        }
+    }
+}
+
+/// Small input vectors live on the stack: the right-hand side runs millions of
+/// times and should not allocate.
+const STACK_INPUTS: usize = 16;
+
+/// A [`Model`] with bound inputs, seen as an [`OdeSystem`].
+pub struct ModelSystem<'a> {
+    model: &'a dyn Model,
+    inputs: Inputs<'a>,
+    n_inputs: usize,
+}
+
+impl<'a> ModelSystem<'a> {
+    /// Bind `inputs` to `model`.  A constant input vector of the wrong length is an
+    /// error here rather than at the first step.
+    pub fn new(model: &'a dyn Model, inputs: Inputs<'a>) -> Result<Self, ModelError> {
+        let n_inputs = model.input_names().len();
+        if let Inputs::Constant(v) = &inputs {
+            if v.len() != n_inputs {
+                return Err(ModelError::InputLength {
+                    model: model.name(),
+                    expected: n_inputs,
+                    got: v.len(),
+                });
+            }
+        }
+        Ok(ModelSystem {
+            model,
+            inputs,
+            n_inputs,
+        })
+    }
+
+    /// The wrapped model.
+    pub fn model(&self) -> &'a dyn Model {
+        self.model
+    }
+
+    /// Evaluate the inputs at `(t, x)` and pass them to `f`.
+    pub fn with_inputs<R>(
+        &self,
+        t: f64,
+        x: &[f64],
+        f: impl FnOnce(&[f64]) -> Result<R, ModelError>,
+    ) -> Result<R, ModelError> {
+        let fill = |buf: &mut [f64]| match &self.inputs {
+            Inputs::Time(g) => g(t, buf),
+            Inputs::Feedback(g) => g(t, x, buf),
+            Inputs::Constant(_) | Inputs::VecFn(_) => unreachable!("handled without a buffer"),
+        };
+        match &self.inputs {
+            Inputs::Constant(v) => f(v),
+            Inputs::VecFn(g) => {
+                let v = g(t, x);
+                if v.len() != self.n_inputs {
+                    return Err(ModelError::InputLength {
+                        model: self.model.name(),
+                        expected: self.n_inputs,
+                        got: v.len(),
+                    });
+                }
+                f(&v)
+            }
+            _ if self.n_inputs <= STACK_INPUTS => {
+                let mut buf = [0.0; STACK_INPUTS];
+                fill(&mut buf[..self.n_inputs]);
+                f(&buf[..self.n_inputs])
+            }
+            _ => {
+                let mut buf = vec![0.0; self.n_inputs];
+                fill(&mut buf);
+                f(&buf)
+            }
+        }
+    }
+
+    /// The model's outputs at `(t, x)` with the bound inputs.
+    pub fn outputs(&self, t: f64, x: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
+        self.with_inputs(t, x, |u| self.model.outputs(t, x, u, out))
+    }
+
+    /// The model's output names (extra CSV columns).
+    pub fn output_names(&self) -> Vec<String> {
+        self.model.output_names()
+    }
+}
+
+impl OdeSystem for ModelSystem<'_> {
+    fn dim(&self) -> usize {
+        self.model.n_states()
+    }
+    fn n_coordinates(&self) -> usize {
+        self.model.n_coordinates()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        self.with_inputs(t, x, |u| self.model.state_derivative(t, x, u, dx))
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        if matches!(self.inputs, Inputs::Feedback(_) | Inputs::VecFn(_)) {
+            return Ok(false);
+        }
+        self.with_inputs(t, x, |u| self.model.jacobian(t, x, u, jac))
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.model.state_names()
+    }
+}
+
+/// Counts right-hand side and Jacobian evaluations of the wrapped system (the
+/// driver reports them in [`crate::integrate::RunSummary`]).
+pub struct Counted<'a> {
+    inner: &'a dyn OdeSystem,
+    rhs_calls: Cell<usize>,
+    jacobian_calls: Cell<usize>,
+}
+
+impl<'a> Counted<'a> {
+    pub fn new(inner: &'a dyn OdeSystem) -> Self {
+        Counted {
+            inner,
+            rhs_calls: Cell::new(0),
+            jacobian_calls: Cell::new(0),
+        }
+    }
+    /// Right-hand side evaluations so far (including those of finite differences).
+    pub fn rhs_calls(&self) -> usize {
+        self.rhs_calls.get()
+    }
+    /// Analytic Jacobian evaluations that returned a Jacobian.
+    pub fn jacobian_calls(&self) -> usize {
+        self.jacobian_calls.get()
+    }
+}
+
+impl OdeSystem for Counted<'_> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn n_coordinates(&self) -> usize {
+        self.inner.n_coordinates()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        self.rhs_calls.set(self.rhs_calls.get() + 1);
+        self.inner.rhs(t, x, dx)
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        let got = self.inner.jacobian(t, x, jac)?;
+        if got {
+            self.jacobian_calls.set(self.jacobian_calls.get() + 1);
+        }
+        Ok(got)
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.inner.state_names()
+    }
+}

@@ -1,0 +1,367 @@
+//! Expressions: `syn::Expr` -> [`ir::Expr`], with the names an expression may use
+//! depending on where it stands.
+
+use crate::ir::{self, Func};
+use crate::names::{list, suggestion};
+use syn::{BinOp, Error, Expr, Ident, Lit, Result, UnOp};
+
+/// Which names an expression may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Allowed {
+    /// numbers, `pi`, arithmetic and functions only (parameter defaults, `initial`, `simulate`)
+    Constant,
+    /// parameters (geometry, masses, inertias, gravity)
+    Params,
+    /// parameters, inputs, coordinates and speeds (loads)
+    Loads,
+}
+
+/// The names declared in the model, in index order.
+pub struct Scope<'a> {
+    pub params: &'a [String],
+    pub inputs: &'a [String],
+    pub coords: &'a [String],
+}
+
+impl Scope<'_> {
+    pub const EMPTY: Scope<'static> = Scope {
+        params: &[],
+        inputs: &[],
+        coords: &[],
+    };
+
+    fn speeds(&self) -> Vec<String> {
+        self.coords.iter().map(|c| format!("{c}_dot")).collect()
+    }
+}
+
+/// Where an expression stands: what it may use and how to name the place in messages.
+#[derive(Clone, Copy)]
+pub struct Ctx<'a> {
+    pub allowed: Allowed,
+    /// e.g. "a parameter default", "the mass of a segment", "a load"
+    pub place: &'a str,
+}
+
+const CONSTANT_FORMS: &str = "numbers, `pi`, + - * /, parentheses and functions";
+
+/// Converts `e`; the first problem found is returned as an error at its span.
+pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
+    let conv = |e: &Expr| convert(e, scope, ctx).map(Box::new);
+    match e {
+        Expr::Lit(lit) => number(&lit.lit).map(ir::Expr::Num),
+        Expr::Paren(p) => convert(&p.expr, scope, ctx),
+        Expr::Group(g) => convert(&g.expr, scope, ctx),
+        Expr::Path(_) => match single_ident(e) {
+            Some(id) => resolve(id, scope, ctx),
+            None => Err(Error::new_spanned(
+                e,
+                "expected a plain name here, not a path",
+            )),
+        },
+        Expr::Unary(u) => match u.op {
+            UnOp::Neg(_) => Ok(ir::Expr::Neg(conv(&u.expr)?)),
+            _ => Err(Error::new_spanned(
+                u.op,
+                "unsupported operator; the only unary operator is `-`",
+            )),
+        },
+        Expr::Binary(b) => {
+            let (l, r) = (&*b.left, &*b.right);
+            match b.op {
+                BinOp::Add(_) => Ok(ir::Expr::Add(conv(l)?, conv(r)?)),
+                BinOp::Sub(_) => Ok(ir::Expr::Sub(conv(l)?, conv(r)?)),
+                BinOp::Mul(_) => Ok(ir::Expr::Mul(conv(l)?, conv(r)?)),
+                BinOp::Div(_) => Ok(ir::Expr::Div(conv(l)?, conv(r)?)),
+                BinOp::BitXor(_) => Err(Error::new_spanned(
+                    b.op,
+                    "`^` is not a power operator here; write `pow(base, exponent)`",
+                )),
+                _ => Err(Error::new_spanned(
+                    b.op,
+                    "unsupported operator; expected one of + - * /",
+                )),
+            }
+        }
+        Expr::Call(call) => {
+            let Some(fname) = single_ident(&call.func) else {
+                return Err(Error::new_spanned(
+                    &call.func,
+                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow",
+                ));
+            };
+            let name = fname.to_string();
+            let Some(f) = Func::from_name(&name) else {
+                let all: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
+                return Err(Error::new(
+                    fname.span(),
+                    format!(
+                        "unknown function `{name}`; functions are: {}{}",
+                        all.join(", "),
+                        suggestion(&name, all.iter().copied())
+                    ),
+                ));
+            };
+            if call.args.len() != f.arity() {
+                let usage = match f {
+                    Func::Atan2 => "atan2(y, x)".to_string(),
+                    Func::Pow => "pow(base, exponent)".to_string(),
+                    _ => format!("{name}(x)"),
+                };
+                let plural = if f.arity() == 1 { "" } else { "s" };
+                return Err(Error::new_spanned(
+                    call,
+                    format!(
+                        "`{name}` takes {} argument{plural}, found {}: write `{usage}`",
+                        f.arity(),
+                        call.args.len()
+                    ),
+                ));
+            }
+            let args = call
+                .args
+                .iter()
+                .map(|a| convert(a, scope, ctx))
+                .collect::<Result<Vec<_>>>()?;
+            Ok(ir::Expr::Call(f, args))
+        }
+        Expr::MethodCall(m) => Err(Error::new_spanned(
+            e,
+            format!(
+                "method calls are not supported; write `{}(..)` as a function call",
+                m.method
+            ),
+        )),
+        _ => Err(Error::new_spanned(
+            e,
+            format!("unsupported expression; expected {CONSTANT_FORMS}, and names"),
+        )),
+    }
+}
+
+/// Converts a constant expression and evaluates it (`scope` only serves the
+/// messages about names, which a constant may not use).
+pub fn constant(e: &Expr, scope: &Scope, place: &str) -> Result<f64> {
+    let ctx = Ctx {
+        allowed: Allowed::Constant,
+        place,
+    };
+    let v = convert(e, scope, ctx)?.eval(&[], &[], &[], &[]);
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::new_spanned(
+            e,
+            format!("{place} must be a finite number, but this evaluates to {v}"),
+        ))
+    }
+}
+
+/// The identifier of a path expression that is a single plain name.
+pub fn single_ident(e: &Expr) -> Option<&Ident> {
+    match e {
+        Expr::Path(p) if p.qself.is_none() => p.path.get_ident(),
+        Expr::Group(g) => single_ident(&g.expr),
+        Expr::Paren(p) => single_ident(&p.expr),
+        _ => None,
+    }
+}
+
+fn number(lit: &Lit) -> Result<f64> {
+    let (value, suffix) = match lit {
+        Lit::Int(i) => (i.base10_parse::<f64>(), i.suffix()),
+        Lit::Float(f) => (f.base10_parse::<f64>(), f.suffix()),
+        _ => {
+            return Err(Error::new(
+                lit.span(),
+                "expected a number (like `2`, `0.5` or `1e-3`)",
+            ))
+        }
+    };
+    if !suffix.is_empty() {
+        return Err(Error::new(
+            lit.span(),
+            format!("numeric suffixes are not supported; remove `{suffix}`"),
+        ));
+    }
+    value
+}
+
+fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
+    let name = id.to_string();
+    if name == "pi" {
+        return Ok(ir::Expr::Pi);
+    }
+    let pos = |names: &[String], n: &str| names.iter().position(|x| x == n);
+    let found = if let Some(i) = pos(scope.params, &name) {
+        Some((ir::Expr::Param(i), "a parameter"))
+    } else if let Some(i) = pos(scope.inputs, &name) {
+        Some((ir::Expr::Input(i), "an input"))
+    } else if let Some(i) = pos(scope.coords, &name) {
+        Some((ir::Expr::Coord(i), "a coordinate"))
+    } else {
+        name.strip_suffix("_dot")
+            .and_then(|c| pos(scope.coords, c))
+            .map(|i| (ir::Expr::Speed(i), "a speed"))
+    };
+    let place = ctx.place;
+    let msg = match (ctx.allowed, found) {
+        (Allowed::Loads, Some((e, _))) => return Ok(e),
+        (Allowed::Params, Some((e @ ir::Expr::Param(_), _))) => return Ok(e),
+        (Allowed::Constant, Some((_, what))) => {
+            format!("`{name}` is {what}, but {place} must be a constant: {CONSTANT_FORMS}")
+        }
+        (Allowed::Constant, None) => {
+            format!("unknown name `{name}`; {place} must be a constant: {CONSTANT_FORMS}")
+        }
+        (Allowed::Params, Some((_, what))) => format!(
+            "`{name}` is {what}, but {place} may only use parameters{}",
+            if scope.params.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", list(scope.params))
+            }
+        ),
+        (Allowed::Params, None) if scope.params.is_empty() => format!(
+            "unknown parameter `{name}`; the model declares no parameters \
+             (declare it in `parameters {{ {name}: VALUE, }}`)"
+        ),
+        (Allowed::Params, None) => format!(
+            "unknown parameter `{name}`; parameters are: {}{}",
+            list(scope.params),
+            suggestion(&name, scope.params.iter().map(String::as_str))
+        ),
+        (Allowed::Loads, None) => {
+            let speeds = scope.speeds();
+            let mut known = Vec::new();
+            for (what, names) in [
+                ("parameters", scope.params),
+                ("inputs", scope.inputs),
+                ("coordinates", scope.coords),
+                ("speeds", &speeds[..]),
+            ] {
+                if !names.is_empty() {
+                    known.push(format!("{what} {}", list(names)));
+                }
+            }
+            let all = scope
+                .params
+                .iter()
+                .chain(scope.inputs)
+                .chain(scope.coords)
+                .chain(&speeds)
+                .map(String::as_str);
+            format!(
+                "unknown name `{name}` in {place}; known names are: {}{}",
+                if known.is_empty() {
+                    "none (declare parameters or inputs)".to_string()
+                } else {
+                    known.join("; ")
+                },
+                suggestion(&name, all)
+            )
+        }
+    };
+    Err(Error::new(id.span(), msg))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn conv(src: &str, allowed: Allowed) -> Result<ir::Expr> {
+        let e: Expr = syn::parse_str(src).unwrap();
+        let params = ["m".to_string(), "l".to_string()];
+        let inputs = ["F".to_string()];
+        let coords = ["x".to_string(), "phi".to_string()];
+        let scope = Scope {
+            params: &params,
+            inputs: &inputs,
+            coords: &coords,
+        };
+        convert(
+            &e,
+            &scope,
+            Ctx {
+                allowed,
+                place: "this place",
+            },
+        )
+    }
+
+    #[test]
+    fn converts_all_forms() {
+        use ir::Expr::*;
+        let e = conv("-m * l / (2 + 3.5) - F + x * phi_dot", Allowed::Loads).unwrap();
+        let b = Box::new;
+        let expected = Add(
+            b(Sub(
+                b(Div(
+                    b(Mul(b(Neg(b(Param(0)))), b(Param(1)))),
+                    b(Add(b(Num(2.0)), b(Num(3.5)))),
+                )),
+                b(Input(0)),
+            )),
+            b(Mul(b(Coord(0)), b(Speed(1)))),
+        );
+        assert_eq!(e, expected);
+        let e = conv("atan2(sin(phi), pow(l, 2)) + pi", Allowed::Loads).unwrap();
+        assert_eq!(
+            e,
+            Add(
+                b(Call(
+                    Func::Atan2,
+                    vec![
+                        Call(Func::Sin, vec![Coord(1)]),
+                        Call(Func::Pow, vec![Param(1), Num(2.0)])
+                    ]
+                )),
+                b(Pi)
+            )
+        );
+    }
+
+    #[test]
+    fn scopes() {
+        assert!(conv("m * l", Allowed::Params).is_ok());
+        let err = conv("m * x", Allowed::Params).unwrap_err().to_string();
+        assert!(err.contains("`x` is a coordinate"), "{err}");
+        let err = conv("F", Allowed::Params).unwrap_err().to_string();
+        assert!(err.contains("`F` is an input"), "{err}");
+        let err = conv("m", Allowed::Constant).unwrap_err().to_string();
+        assert!(err.contains("must be a constant"), "{err}");
+        let err = conv("ll", Allowed::Params).unwrap_err().to_string();
+        assert!(err.contains("did you mean `l`?"), "{err}");
+        let err = conv("G", Allowed::Loads).unwrap_err().to_string();
+        assert!(err.contains("unknown name `G`"), "{err}");
+    }
+
+    #[test]
+    fn rejects_unsupported() {
+        for (src, msg) in [
+            ("sine(x)", "unknown function `sine`"),
+            ("atan2(x)", "`atan2` takes 2 arguments, found 1"),
+            ("sin(x, m)", "`sin` takes 1 argument, found 2"),
+            ("x ^ 2", "`^` is not a power"),
+            ("x % 2", "unsupported operator"),
+            ("!x", "unary operator"),
+            ("x.sin()", "method calls"),
+            ("1.0f32", "suffixes"),
+            ("\"a\"", "expected a number"),
+            ("[1, 2]", "unsupported expression"),
+            ("a::b", "plain name"),
+        ] {
+            let err = conv(src, Allowed::Loads).unwrap_err().to_string();
+            assert!(err.contains(msg), "{src}: {err}");
+        }
+    }
+
+    #[test]
+    fn constants_evaluate() {
+        let e: Expr = syn::parse_str("2 * pi / 4 + sqrt(9) - 1e-1").unwrap();
+        let v = constant(&e, &Scope::EMPTY, "x").unwrap();
+        assert!((v - (std::f64::consts::PI / 2.0 + 3.0 - 0.1)).abs() < 1e-15);
+        let e: Expr = syn::parse_str("1 / 0").unwrap();
+        assert!(constant(&e, &Scope::EMPTY, "x").is_err());
+    }
+}

@@ -1,0 +1,912 @@
+//! Checks of a parsed declaration and its conversion to the IR: names resolved
+//! to indices, fields checked per joint kind, the joint tree verified.
+//!
+//! Errors are collected (combined into one `syn::Error`), and checks that would
+//! only repeat an earlier error (a segment "without a joint" because the joint
+//! naming it had a typo) are skipped.
+
+mod loads;
+mod settings;
+mod tree;
+
+use std::collections::HashMap;
+
+use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
+use crate::ir;
+use crate::names::{list, suggestion};
+use crate::parse::{self as raw, Block, Field};
+use proc_macro2::Span;
+use syn::{Error, Expr, Ident, Result};
+
+/// Collected errors.
+#[derive(Default)]
+struct Diag {
+    err: Option<Error>,
+    count: usize,
+}
+
+impl Diag {
+    fn push(&mut self, e: Error) {
+        self.count += 1;
+        match &mut self.err {
+            Some(all) => all.combine(e),
+            None => self.err = Some(e),
+        }
+    }
+    fn ok<T>(&mut self, r: Result<T>) -> Option<T> {
+        match r {
+            Ok(v) => Some(v),
+            Err(e) => {
+                self.push(e);
+                None
+            }
+        }
+    }
+}
+
+fn entries<T>(b: &Option<Block<T>>) -> &[T] {
+    b.as_ref().map_or(&[], |b| &b.entries[..])
+}
+
+fn err(span: Span, msg: impl std::fmt::Display) -> Error {
+    Error::new(span, msg)
+}
+
+/// The names expressions may use (parameters, inputs, coordinates, speeds) share one namespace.
+#[derive(Default)]
+struct Namespace {
+    /// name -> (kind, joint that declares it, for coordinates and speeds)
+    seen: HashMap<String, (&'static str, Option<String>)>,
+}
+
+impl Namespace {
+    /// Declares `name` (spanned by `id`); reports reserved names and clashes.
+    fn declare(
+        &mut self,
+        d: &mut Diag,
+        id: &Ident,
+        name: &str,
+        kind: &'static str,
+        joint: Option<&str>,
+    ) -> bool {
+        if name == "pi" {
+            d.push(err(
+                id.span(),
+                format!("`pi` is reserved for the constant π; choose another {kind} name"),
+            ));
+            return false;
+        }
+        if let Some((prev, prev_joint)) = self.seen.get(name) {
+            let of_joint = prev_joint
+                .as_ref()
+                .map_or(String::new(), |j| format!(" of joint `{j}`"));
+            let subject = match name.strip_suffix("_dot") {
+                Some(c) if kind == "speed" => format!("speed `{name}` of coordinate `{c}`"),
+                _ => format!("{kind} `{name}`"),
+            };
+            let msg = if *prev == kind {
+                match prev_joint {
+                    Some(j) => format!("duplicate {kind} `{name}`; joint `{j}` already has it"),
+                    None => format!("duplicate {kind} `{name}`; it is already declared"),
+                }
+            } else {
+                format!(
+                    "{subject} clashes with the {prev} `{name}`{of_joint}; parameters, \
+                     inputs, coordinates and speeds (`COORD_dot`) need distinct names"
+                )
+            };
+            d.push(err(id.span(), msg));
+            return false;
+        }
+        self.seen
+            .insert(name.to_string(), (kind, joint.map(str::to_string)));
+        true
+    }
+}
+
+/// Checks names within one list (segments, joints, points, loads, fields).
+#[derive(Default)]
+struct Unique(HashMap<String, ()>);
+
+impl Unique {
+    fn first(&mut self, name: &str) -> bool {
+        self.0.insert(name.to_string(), ()).is_none()
+    }
+}
+
+fn ident<'a>(e: &'a Expr, expected: &str) -> Result<&'a Ident> {
+    single_ident(e).ok_or_else(|| Error::new_spanned(e, format!("expected {expected}")))
+}
+
+fn strip(e: &Expr) -> &Expr {
+    match e {
+        Expr::Group(g) => strip(&g.expr),
+        Expr::Paren(p) => strip(&p.expr),
+        _ => e,
+    }
+}
+
+fn vec2(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Vec2> {
+    match strip(e) {
+        Expr::Array(a) if a.elems.len() == 2 => Ok([
+            expr::convert(&a.elems[0], scope, ctx)?,
+            expr::convert(&a.elems[1], scope, ctx)?,
+        ]),
+        Expr::Array(a) => Err(Error::new_spanned(
+            e,
+            format!(
+                "expected a vector `[x, y]` for {}, found {} components",
+                ctx.place,
+                a.elems.len()
+            ),
+        )),
+        _ => Err(Error::new_spanned(
+            e,
+            format!("expected a vector `[x, y]` for {}", ctx.place),
+        )),
+    }
+}
+
+fn zero2() -> ir::Vec2 {
+    [ir::Expr::Num(0.0), ir::Expr::Num(0.0)]
+}
+
+fn params_ctx(place: &str) -> Ctx<'_> {
+    Ctx {
+        allowed: Allowed::Params,
+        place,
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Revolute,
+    Prismatic,
+    Planar,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Revolute => "revolute",
+            Kind::Prismatic => "prismatic",
+            Kind::Planar => "planar",
+        }
+    }
+    fn fields(self) -> &'static [&'static str] {
+        match self {
+            Kind::Revolute => &["parent", "child", "at", "coordinate", "angle"],
+            Kind::Prismatic => &["parent", "child", "at", "coordinate", "direction", "angle"],
+            Kind::Planar => &["parent", "child", "at", "coordinates"],
+        }
+    }
+}
+
+/// A segment's raw fields, sorted out.
+struct Seg<'a> {
+    ident: &'a Ident,
+    name: String,
+    mass: Option<&'a Expr>,
+    inertia: Option<&'a Expr>,
+    com: Option<&'a Expr>,
+    points: Vec<(&'a Ident, String, &'a Expr)>,
+}
+
+/// A joint's raw fields, sorted out.
+struct Jnt<'a> {
+    ident: &'a Ident,
+    name: String,
+    kind: Option<Kind>,
+    /// `Some(None)` = ground
+    parent: Option<Option<usize>>,
+    child: Option<usize>,
+    child_expr: Option<&'a Expr>,
+    fields: HashMap<&'static str, &'a Expr>,
+    coords: Vec<usize>,
+}
+
+pub fn check(m: &raw::Model) -> Result<ir::Model> {
+    let mut d = Diag::default();
+    let mut ns = Namespace::default();
+
+    // ---- name, title
+    let name = match &m.name {
+        Some(f) => d
+            .ok(ident(&f.value, "the model name, an identifier: `name: arm,`"))
+            .map(|i| i.to_string()),
+        None => {
+            d.push(err(
+                Span::call_site(),
+                "missing `name: IDENT,`; every model needs a name (the stem of its file under `models/`)",
+            ));
+            None
+        }
+    }
+    .unwrap_or_default();
+    let title = m
+        .title_docs
+        .iter()
+        .find(|l| !l.is_empty())
+        .cloned()
+        .unwrap_or_default();
+
+    // ---- parameters
+    let mut params = Vec::new();
+    // default value and its expression, for the mass/inertia checks
+    let mut defaults: Vec<(Option<f64>, Option<&Expr>)> = Vec::new();
+    // all parameter names, for the message when a default uses one
+    let declared_names: Vec<String> = entries(&m.parameters)
+        .iter()
+        .map(|p| p.name.to_string())
+        .collect();
+    let declared = Scope {
+        params: &declared_names,
+        ..Scope::EMPTY
+    };
+    for p in entries(&m.parameters) {
+        let pname = p.name.to_string();
+        if !ns.declare(&mut d, &p.name, &pname, "parameter", None) {
+            continue;
+        }
+        let value = match &p.default {
+            None => {
+                d.push(err(
+                    p.name.span(),
+                    format!(
+                        "parameter `{pname}` has no default value; write `{pname}: VALUE [UNIT],`"
+                    ),
+                ));
+                None
+            }
+            Some(e) => d.ok(expr::constant(e, &declared, "a parameter default")),
+        };
+        defaults.push((value, p.default.as_ref()));
+        params.push(ir::Param {
+            name: pname,
+            default: value.unwrap_or(0.0),
+            unit: p.unit.clone(),
+            doc: p.docs.join(" ").trim().to_string(),
+        });
+    }
+    let param_names: Vec<String> = params.iter().map(|p| p.name.clone()).collect();
+
+    // ---- inputs
+    let mut inputs = Vec::new();
+    for i in entries(&m.inputs) {
+        let iname = i.name.to_string();
+        if !ns.declare(&mut d, &i.name, &iname, "input", None) {
+            continue;
+        }
+        inputs.push(ir::Input {
+            name: iname,
+            unit: i.unit.clone(),
+            doc: i.docs.join(" ").trim().to_string(),
+        });
+    }
+    let input_names: Vec<String> = inputs.iter().map(|i| i.name.clone()).collect();
+
+    // ---- segments: names and fields (expressions are converted once all names are known)
+    let mut segs: Vec<Seg> = Vec::new();
+    match &m.segments {
+        None => d.push(err(
+            Span::call_site(),
+            "missing `segments { .. }`; a model needs at least one segment",
+        )),
+        Some(b) if b.entries.is_empty() => d.push(err(
+            b.key.span(),
+            "`segments` is empty; a model needs at least one segment",
+        )),
+        Some(_) => {}
+    }
+    let mut seg_unique = Unique::default();
+    for s in entries(&m.segments) {
+        let sname = s.name.to_string();
+        if sname == "ground" {
+            d.push(err(
+                s.name.span(),
+                "`ground` is reserved for the fixed frame; choose another segment name",
+            ));
+            continue;
+        }
+        if !seg_unique.first(&sname) {
+            d.push(err(
+                s.name.span(),
+                format!("duplicate segment `{sname}`; it is already declared"),
+            ));
+            continue;
+        }
+        let mut seg = Seg {
+            ident: &s.name,
+            name: sname.clone(),
+            mass: None,
+            inertia: None,
+            com: None,
+            points: Vec::new(),
+        };
+        for Field { key, value } in &s.fields {
+            let slot = match key.to_string().as_str() {
+                "mass" => &mut seg.mass,
+                "inertia" => &mut seg.inertia,
+                "com" => &mut seg.com,
+                other => {
+                    d.push(err(
+                        key.span(),
+                        format!(
+                            "unknown field `{other}` in segment `{sname}`; segments take: \
+                             mass, inertia, com, points {{ .. }}{}",
+                            suggestion(other, ["mass", "inertia", "com", "points"])
+                        ),
+                    ));
+                    continue;
+                }
+            };
+            if slot.is_some() {
+                d.push(err(
+                    key.span(),
+                    format!("duplicate field `{key}` in segment `{sname}`"),
+                ));
+            } else {
+                *slot = Some(value);
+            }
+        }
+        for (field, what) in [(seg.mass, "mass"), (seg.inertia, "inertia")] {
+            if field.is_none() {
+                d.push(err(
+                    s.name.span(),
+                    format!("segment `{sname}` has no `{what}`; add `{what}: EXPR`"),
+                ));
+            }
+        }
+        let mut point_unique = Unique::default();
+        for Field { key, value } in &s.points {
+            let pname = key.to_string();
+            if pname == "com" {
+                d.push(err(
+                    key.span(),
+                    "`com` is reserved for the segment's centre of mass; choose another point name",
+                ));
+            } else if !point_unique.first(&pname) {
+                d.push(err(
+                    key.span(),
+                    format!("duplicate point `{pname}` in segment `{sname}`"),
+                ));
+            } else {
+                seg.points.push((key, pname, value));
+            }
+        }
+        segs.push(seg);
+    }
+    let seg_names: Vec<String> = segs.iter().map(|s| s.name.clone()).collect();
+
+    // ---- joints: kinds, fields, parent/child, coordinates
+    let mut coords: Vec<String> = Vec::new();
+    let mut jnts: Vec<Jnt> = Vec::new();
+    let mut parents_children_ok = true;
+    // some joint's coordinates could not be read: unknown names in `initial` are then not reported
+    let mut coords_incomplete = false;
+    if m.joints.is_none() {
+        d.push(err(
+            Span::call_site(),
+            "missing `joints { .. }`; every segment is carried by a joint",
+        ));
+        parents_children_ok = false;
+    }
+    let mut joint_unique = Unique::default();
+    for j in entries(&m.joints) {
+        let jname = j.name.to_string();
+        if !joint_unique.first(&jname) {
+            d.push(err(
+                j.name.span(),
+                format!("duplicate joint `{jname}`; it is already declared"),
+            ));
+        }
+        let kind = match j.kind.to_string().as_str() {
+            "revolute" => Some(Kind::Revolute),
+            "prismatic" => Some(Kind::Prismatic),
+            "planar" => Some(Kind::Planar),
+            other => {
+                d.push(err(
+                    j.kind.span(),
+                    format!(
+                        "unknown joint kind `{other}`; expected revolute, prismatic or planar{}",
+                        suggestion(other, ["revolute", "prismatic", "planar"])
+                    ),
+                ));
+                None
+            }
+        };
+        let mut jnt = Jnt {
+            ident: &j.name,
+            name: jname.clone(),
+            kind,
+            parent: None,
+            child: None,
+            child_expr: None,
+            fields: HashMap::new(),
+            coords: Vec::new(),
+        };
+        const ALL_FIELDS: &[&str] = &[
+            "parent",
+            "child",
+            "at",
+            "coordinate",
+            "coordinates",
+            "direction",
+            "angle",
+        ];
+        // `coordinates` on a revolute joint (or the reverse) is reported once, as the wrong field
+        let mut misnamed_coords = false;
+        for Field { key, value } in &j.fields {
+            let k = key.to_string();
+            let allowed = kind.map_or(ALL_FIELDS, Kind::fields);
+            let Some(&known) = allowed.iter().find(|f| **f == k) else {
+                let kname = kind.map_or("", Kind::name);
+                let hint = match (kind, k.as_str()) {
+                    (Some(Kind::Planar), "coordinate") => {
+                        misnamed_coords = true;
+                        "; planar joints have three: `coordinates: [x, y, theta]`".to_string()
+                    }
+                    (Some(_), "coordinates") => {
+                        misnamed_coords = true;
+                        format!("; {kname} joints have one: `coordinate: NAME`")
+                    }
+                    _ => suggestion(&k, allowed.iter().copied()),
+                };
+                d.push(err(
+                    key.span(),
+                    format!(
+                        "unknown field `{k}` for a {kname} joint; {kname} joints take: {}{hint}",
+                        allowed.join(", ")
+                    ),
+                ));
+                continue;
+            };
+            if jnt.fields.insert(known, value).is_some() {
+                d.push(err(
+                    key.span(),
+                    format!("duplicate field `{k}` in joint `{jname}`"),
+                ));
+            }
+        }
+        // parent and child
+        match jnt.fields.get("parent") {
+            None => {
+                d.push(err(
+                    j.name.span(),
+                    format!(
+                        "joint `{jname}` has no `parent`; add `parent: ground` or `parent: SEGMENT`"
+                    ),
+                ));
+                parents_children_ok = false;
+            }
+            Some(e) => match d.ok(resolve_segment(e, &seg_names, true)) {
+                Some(p) => jnt.parent = Some(p),
+                None => parents_children_ok = false,
+            },
+        }
+        match jnt.fields.get("child") {
+            None => {
+                d.push(err(
+                    j.name.span(),
+                    format!("joint `{jname}` has no `child`; add `child: SEGMENT` (the segment it carries)"),
+                ));
+                parents_children_ok = false;
+            }
+            Some(e) => {
+                jnt.child_expr = Some(e);
+                match d.ok(resolve_segment(e, &seg_names, false)) {
+                    Some(c) => jnt.child = c,
+                    None => parents_children_ok = false,
+                }
+            }
+        }
+        // coordinates
+        let mut declare_coord = |d: &mut Diag, id: &Ident, coords: &mut Vec<String>| {
+            let c = id.to_string();
+            // a clash is reported, but the coordinate is kept so that its uses
+            // do not raise follow-up errors (the model is rejected anyway)
+            if ns.declare(d, id, &c, "coordinate", Some(&jname)) {
+                ns.declare(d, id, &format!("{c}_dot"), "speed", Some(&jname));
+            }
+            coords.push(c);
+            Some(coords.len() - 1)
+        };
+        match kind {
+            _ if misnamed_coords => coords_incomplete = true,
+            Some(Kind::Revolute | Kind::Prismatic) => match jnt.fields.get("coordinate") {
+                None => {
+                    coords_incomplete = true;
+                    d.push(err(
+                        j.name.span(),
+                        format!("joint `{jname}` has no `coordinate`; add `coordinate: NAME`"),
+                    ))
+                }
+                Some(e) => match d.ok(ident(e, "a coordinate name")) {
+                    Some(id) => jnt.coords.extend(declare_coord(&mut d, id, &mut coords)),
+                    None => coords_incomplete = true,
+                },
+            },
+            Some(Kind::Planar) => match jnt.fields.get("coordinates") {
+                None => {
+                    coords_incomplete = true;
+                    d.push(err(
+                        j.name.span(),
+                        format!(
+                            "planar joint `{jname}` has no `coordinates`; add `coordinates: [x, y, theta]`"
+                        ),
+                    ))
+                }
+                Some(e) => match strip(e) {
+                    Expr::Array(a) if a.elems.len() == 3 => {
+                        for el in &a.elems {
+                            match d.ok(ident(el, "a coordinate name")) {
+                                Some(id) => {
+                                    jnt.coords.extend(declare_coord(&mut d, id, &mut coords))
+                                }
+                                None => coords_incomplete = true,
+                            }
+                        }
+                    }
+                    _ => {
+                        coords_incomplete = true;
+                        d.push(Error::new_spanned(
+                            e,
+                            "expected three coordinate names: `coordinates: [x, y, theta]`",
+                        ))
+                    }
+                },
+            },
+            None => coords_incomplete = true,
+        }
+        jnts.push(jnt);
+    }
+
+    let scope = Scope {
+        params: &param_names,
+        inputs: &input_names,
+        coords: &coords,
+    };
+
+    // ---- segment expressions
+    let mut segments = Vec::new();
+    // point positions by segment: (name, position), `com` included
+    let mut seg_points: Vec<Vec<(String, Option<ir::Vec2>)>> = Vec::new();
+    // a parameter used as several masses has its bad default reported once
+    let mut reported = vec![false; params.len()];
+    for s in &segs {
+        let mut positive_field = |e: &Expr, what: &str, d: &mut Diag| {
+            let ctx = params_ctx(if what == "mass" {
+                "a segment's mass"
+            } else {
+                "a segment's inertia"
+            });
+            let v = d.ok(expr::convert(e, &scope, ctx))?;
+            if let ir::Expr::Param(i) = v {
+                if std::mem::replace(&mut reported[i], true) {
+                    return Some(v);
+                }
+            }
+            d.ok(positive(&v, e, what, &s.name, &params, &defaults))?;
+            Some(v)
+        };
+        let mass = s.mass.and_then(|e| positive_field(e, "mass", &mut d));
+        let inertia = s.inertia.and_then(|e| positive_field(e, "inertia", &mut d));
+        let com = match s.com {
+            None => Some(zero2()),
+            Some(e) => d.ok(vec2(e, &scope, params_ctx("a centre of mass (`com`)"))),
+        };
+        let mut points = Vec::new();
+        let mut named = vec![("com".to_string(), com.clone())];
+        for (_, pname, e) in &s.points {
+            let pos = d.ok(vec2(e, &scope, params_ctx("a point's position")));
+            named.push((pname.clone(), pos.clone()));
+            if let Some(pos) = pos {
+                points.push(ir::Point {
+                    name: pname.clone(),
+                    pos,
+                });
+            }
+        }
+        seg_points.push(named);
+        segments.push(ir::Segment {
+            name: s.name.clone(),
+            mass: mass.unwrap_or(ir::Expr::Num(1.0)),
+            inertia: inertia.unwrap_or(ir::Expr::Num(1.0)),
+            com: com.unwrap_or_else(zero2),
+            points,
+        });
+    }
+
+    // ---- joint expressions
+    let mut joints = Vec::new();
+    for j in &jnts {
+        let at = match j.fields.get("at") {
+            None => Some(zero2()),
+            Some(e) => match single_ident(e) {
+                Some(pid) => match j.parent {
+                    Some(None) => {
+                        d.push(err(
+                            pid.span(),
+                            format!("`ground` has no named points; write the location as `at: [x, y]` instead of `{pid}`"),
+                        ));
+                        None
+                    }
+                    Some(Some(p)) => d.ok(resolve_point(pid, &segs[p], &seg_points[p])).flatten(),
+                    None => None,
+                },
+                None if !matches!(strip(e), Expr::Array(_)) => {
+                    d.push(Error::new_spanned(
+                        e,
+                        "expected a named point of the parent (`at: elbow`) or a vector in the \
+                         parent frame (`at: [x, y]`)",
+                    ));
+                    None
+                }
+                None => d.ok(vec2(e, &scope, params_ctx("a joint location (`at`)"))),
+            },
+        };
+        let kind = match j.kind {
+            Some(Kind::Revolute) => {
+                let absolute = match j.fields.get("angle") {
+                    None => Some(false),
+                    Some(e) => match single_ident(e).map(|i| i.to_string()).as_deref() {
+                        Some("relative") => Some(false),
+                        Some("absolute") => Some(true),
+                        _ => {
+                            d.push(Error::new_spanned(
+                                e,
+                                "expected `angle: relative` (to the parent, the default) or \
+                                 `angle: absolute` (from the ground x axis) for a revolute joint",
+                            ));
+                            None
+                        }
+                    },
+                };
+                absolute.map(|absolute| ir::JointKind::Revolute { absolute })
+            }
+            Some(Kind::Prismatic) => {
+                let direction = match j.fields.get("direction") {
+                    None => Some([ir::Expr::Num(1.0), ir::Expr::Num(0.0)]),
+                    Some(e) => {
+                        let ctx = params_ctx("a prismatic joint's direction");
+                        d.ok(vec2(e, &scope, ctx).and_then(|v| {
+                            let p = params.iter().map(|p| p.default).collect::<Vec<_>>();
+                            let (x, y) =
+                                (v[0].eval(&p, &[], &[], &[]), v[1].eval(&p, &[], &[], &[]));
+                            if x == 0.0 && y == 0.0 {
+                                Err(Error::new_spanned(
+                                    e,
+                                    "the direction of a prismatic joint must not be zero",
+                                ))
+                            } else {
+                                Ok(v)
+                            }
+                        }))
+                    }
+                };
+                let angle = match j.fields.get("angle") {
+                    None => Some(ir::Expr::Num(0.0)),
+                    Some(e) => d.ok(expr::convert(
+                        e,
+                        &scope,
+                        params_ctx("a prismatic joint's fixed angle"),
+                    )),
+                };
+                direction
+                    .zip(angle)
+                    .map(|(direction, angle)| ir::JointKind::Prismatic { direction, angle })
+            }
+            Some(Kind::Planar) => Some(ir::JointKind::Planar),
+            None => None,
+        };
+        if let (Some(kind), Some(parent), Some(child), Some(at)) = (kind, j.parent, j.child, at) {
+            joints.push(ir::Joint {
+                name: j.name.clone(),
+                kind,
+                parent,
+                child,
+                at,
+                coords: j.coords.clone(),
+            });
+        }
+    }
+
+    // ---- the tree: one joint per segment, every chain of parents ends at ground
+    if parents_children_ok {
+        tree::check_tree(&mut d, &segs, &jnts);
+    }
+
+    // ---- gravity, method
+    let gravity = match &m.gravity {
+        None => Some(zero2()),
+        Some(f) => d.ok(vec2(&f.value, &scope, params_ctx("gravity"))),
+    }
+    .unwrap_or_else(zero2);
+    let method = match &m.method {
+        None => ir::Method::Kane,
+        Some(f) => match single_ident(&f.value).map(|i| i.to_string()).as_deref() {
+            Some("kane") => ir::Method::Kane,
+            Some("lagrange") => ir::Method::Lagrange,
+            _ => {
+                d.push(Error::new_spanned(
+                    &f.value,
+                    "unknown method; expected `kane` or `lagrange`",
+                ));
+                ir::Method::Kane
+            }
+        },
+    };
+
+    // ---- loads
+    let mut loads = Vec::new();
+    let mut load_unique = Unique::default();
+    for f in entries(&m.loads) {
+        let lname = f.key.to_string();
+        if !load_unique.first(&lname) {
+            d.push(err(
+                f.key.span(),
+                format!("duplicate load `{lname}`; it is already declared"),
+            ));
+            continue;
+        }
+        let env = loads::Env {
+            scope: &scope,
+            segs: &segs,
+            seg_points: &seg_points,
+            jnts: &jnts,
+        };
+        if let Some(kind) = d.ok(loads::load(&f.value, &env)) {
+            loads.push(ir::Load { name: lname, kind });
+        }
+    }
+
+    // ---- initial state, simulation settings
+    let initial = settings::initial(&mut d, &m.initial, &scope, coords_incomplete);
+    let simulate = settings::simulate(&mut d, &m.simulate, &scope);
+
+    if let Some(e) = d.err {
+        return Err(e);
+    }
+    Ok(ir::Model {
+        name,
+        title,
+        method,
+        gravity,
+        params,
+        segments,
+        joints,
+        coordinates: coords,
+        inputs,
+        loads,
+        initial,
+        simulate,
+    })
+}
+
+/// `parent`/`child` value: a segment, or `ground` where allowed (`None`).
+fn resolve_segment(e: &Expr, segs: &[String], parent: bool) -> Result<Option<usize>> {
+    let what = if parent {
+        "`ground` or a segment name"
+    } else {
+        "a segment name"
+    };
+    let id = ident(e, what)?;
+    let name = id.to_string();
+    if name == "ground" {
+        return if parent {
+            Ok(None)
+        } else {
+            Err(err(
+                id.span(),
+                format!(
+                    "`ground` cannot be a joint's child; expected one of the segments: {}",
+                    list(segs)
+                ),
+            ))
+        };
+    }
+    match segs.iter().position(|s| *s == name) {
+        Some(i) => Ok(Some(i)),
+        None => Err(err(
+            id.span(),
+            format!(
+                "unknown segment `{name}`; {}{}",
+                if parent {
+                    format!("expected `ground` or one of the segments: {}", list(segs))
+                } else {
+                    format!("segments are: {}", list(segs))
+                },
+                suggestion(&name, segs.iter().map(String::as_str))
+            ),
+        )),
+    }
+}
+
+/// A named point (or `com`) of `seg`; `Ok(None)` when its position had an error already.
+fn resolve_point(
+    id: &Ident,
+    seg: &Seg,
+    points: &[(String, Option<ir::Vec2>)],
+) -> Result<Option<ir::Vec2>> {
+    let name = id.to_string();
+    if let Some((_, pos)) = points.iter().find(|(n, _)| *n == name) {
+        return Ok(pos.clone());
+    }
+    let declared: Vec<&str> = seg.points.iter().map(|p| p.1.as_str()).collect();
+    let msg = if declared.is_empty() {
+        format!(
+            "segment `{}` has no point `{name}`; it declares no points (add `points {{ {name}: [x, y] }}` \
+             to it), and `com` is its centre of mass",
+            seg.name
+        )
+    } else {
+        format!(
+            "segment `{}` has no point `{name}`; its points are: {}, and `com` for its centre of mass{}",
+            seg.name,
+            declared.join(", "),
+            suggestion(&name, declared.iter().copied().chain(["com"]))
+        )
+    };
+    Err(err(id.span(), msg))
+}
+
+/// Mass and inertia must be positive with the parameter defaults.
+fn positive(
+    v: &ir::Expr,
+    e: &Expr,
+    what: &str,
+    seg: &str,
+    params: &[ir::Param],
+    defaults: &[(Option<f64>, Option<&Expr>)],
+) -> Result<()> {
+    if let ir::Expr::Param(i) = v {
+        return match defaults[*i] {
+            (Some(x), Some(def)) if x <= 0.0 => Err(Error::new_spanned(
+                def,
+                format!(
+                    "parameter `{}` is the {what} of segment `{seg}`, so its default must be positive; found {x}",
+                    params[*i].name
+                ),
+            )),
+            _ => Ok(()),
+        };
+    }
+    let mut uses_params = false;
+    let mut all_known = true;
+    visit_params(v, &mut |i| {
+        uses_params = true;
+        all_known &= defaults[i].0.is_some();
+    });
+    if !all_known {
+        return Ok(());
+    }
+    let vals: Vec<f64> = defaults.iter().map(|d| d.0.unwrap_or(0.0)).collect();
+    let x = v.eval(&vals, &[], &[], &[]);
+    if x > 0.0 && x.is_finite() {
+        Ok(())
+    } else if uses_params {
+        Err(Error::new_spanned(
+            e,
+            format!("the {what} of segment `{seg}` must be positive, but this is {x} with the parameter defaults"),
+        ))
+    } else {
+        Err(Error::new_spanned(
+            e,
+            format!("the {what} of segment `{seg}` must be positive, found {x}"),
+        ))
+    }
+}
+
+fn visit_params(e: &ir::Expr, f: &mut impl FnMut(usize)) {
+    use ir::Expr::*;
+    match e {
+        Param(i) => f(*i),
+        Num(_) | Pi | Input(_) | Coord(_) | Speed(_) => {}
+        Neg(a) => visit_params(a, f),
+        Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) => {
+            visit_params(a, f);
+            visit_params(b, f)
+        }
+        Call(_, args) => args.iter().for_each(|a| visit_params(a, f)),
+    }
+}

@@ -1,0 +1,177 @@
+//! Loads: `joint_torque`, `joint_force`, `force` and `torque`.
+
+use super::{err, ident, resolve_point, resolve_segment, strip, vec2, zero2, Jnt, Kind, Seg};
+use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
+use crate::ir;
+use crate::names::{list, suggestion};
+use syn::{Error, Expr, Member, Result};
+
+pub(super) struct Env<'a> {
+    pub scope: &'a Scope<'a>,
+    pub segs: &'a [Seg<'a>],
+    pub seg_points: &'a [Vec<(String, Option<ir::Vec2>)>],
+    pub jnts: &'a [Jnt<'a>],
+}
+
+const LOAD_FORMS: &str = "joint_torque(JOINT, EXPR), joint_force(JOINT, EXPR), \
+                          force(SEGMENT.POINT, [EXPR, EXPR], FRAME) or torque(SEGMENT, EXPR)";
+
+pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
+    let ctx = Ctx {
+        allowed: Allowed::Loads,
+        place: "a load",
+    };
+    let scope = env.scope;
+    let Expr::Call(call) = strip(value) else {
+        return Err(Error::new_spanned(
+            value,
+            format!("expected a load: {LOAD_FORMS}"),
+        ));
+    };
+    let Some(fid) = single_ident(&call.func) else {
+        return Err(Error::new_spanned(
+            &call.func,
+            format!("expected a load: {LOAD_FORMS}"),
+        ));
+    };
+    let f = fid.to_string();
+    let (arity, usage) = match f.as_str() {
+        "joint_torque" => (2, "joint_torque(JOINT, EXPR)"),
+        "joint_force" => (2, "joint_force(JOINT, EXPR)"),
+        "force" => (3, "force(SEGMENT.POINT, [EXPR, EXPR], FRAME)"),
+        "torque" => (2, "torque(SEGMENT, EXPR)"),
+        _ => {
+            return Err(err(
+                fid.span(),
+                format!(
+                    "unknown load `{f}`; expected {LOAD_FORMS}{}",
+                    suggestion(&f, ["joint_torque", "joint_force", "force", "torque"])
+                ),
+            ))
+        }
+    };
+    let args: Vec<&Expr> = call.args.iter().collect();
+    if args.len() != arity {
+        return Err(Error::new_spanned(
+            call,
+            format!(
+                "`{f}` takes {arity} arguments, found {}: write `{usage}`",
+                args.len()
+            ),
+        ));
+    }
+    let seg_names: Vec<String> = env.segs.iter().map(|s| s.name.clone()).collect();
+    match f.as_str() {
+        "joint_torque" | "joint_force" => {
+            let id = ident(args[0], "a joint name")?;
+            let jname = id.to_string();
+            let Some(ji) = env.jnts.iter().position(|j| j.name == jname) else {
+                let mut names: Vec<&str> = Vec::new();
+                for j in env.jnts {
+                    if !names.contains(&j.name.as_str()) {
+                        names.push(&j.name);
+                    }
+                }
+                return Err(err(
+                    id.span(),
+                    format!(
+                        "unknown joint `{jname}`; joints are: {}{}",
+                        list(&names),
+                        suggestion(&jname, names.iter().copied())
+                    ),
+                ));
+            };
+            let (want, hint) = if f == "joint_torque" {
+                (
+                    Kind::Revolute,
+                    match env.jnts[ji].kind {
+                        Some(Kind::Prismatic) => {
+                            format!("; use `joint_force({jname}, ..)` for a force along it")
+                        }
+                        _ => "; use `torque(SEGMENT, ..)` on its child instead".to_string(),
+                    },
+                )
+            } else {
+                (
+                    Kind::Prismatic,
+                    match env.jnts[ji].kind {
+                        Some(Kind::Revolute) => {
+                            format!("; use `joint_torque({jname}, ..)` for a torque about it")
+                        }
+                        _ => "; use `force(SEGMENT.POINT, ..)` on its child instead".to_string(),
+                    },
+                )
+            };
+            match env.jnts[ji].kind {
+                Some(k) if k != want => {
+                    return Err(err(
+                        id.span(),
+                        format!(
+                            "`{f}` needs a {} joint, but `{jname}` is {}{hint}",
+                            want.name(),
+                            k.name()
+                        ),
+                    ))
+                }
+                _ => {}
+            }
+            let e = expr::convert(args[1], scope, ctx)?;
+            Ok(if f == "joint_torque" {
+                ir::LoadKind::JointTorque {
+                    joint: ji,
+                    torque: e,
+                }
+            } else {
+                ir::LoadKind::JointForce {
+                    joint: ji,
+                    force: e,
+                }
+            })
+        }
+        "torque" => {
+            let id = ident(args[0], "a segment name")?;
+            let segment = resolve_segment(args[0], &seg_names, false)?
+                .ok_or_else(|| err(id.span(), "expected a segment"))?;
+            let torque = expr::convert(args[1], scope, ctx)?;
+            Ok(ir::LoadKind::Torque { segment, torque })
+        }
+        _ => {
+            // force(SEGMENT.POINT, [fx, fy], FRAME)
+            let Expr::Field(field) = strip(args[0]) else {
+                return Err(Error::new_spanned(
+                    args[0],
+                    "expected `SEGMENT.POINT` (a named point of the segment, or `SEGMENT.com`)",
+                ));
+            };
+            let (Some(_), Member::Named(pid)) = (single_ident(&field.base), &field.member) else {
+                return Err(Error::new_spanned(
+                    args[0],
+                    "expected `SEGMENT.POINT` (a named point of the segment, or `SEGMENT.com`)",
+                ));
+            };
+            let segment = resolve_segment(&field.base, &seg_names, false)?.unwrap();
+            let point = resolve_point(pid, &env.segs[segment], &env.seg_points[segment])?
+                .unwrap_or_else(zero2);
+            let force = vec2(args[1], scope, ctx)?;
+            let fr = ident(args[2], "a frame: `ground` or a segment name")?;
+            let frame = if fr == "ground" {
+                None
+            } else if let Some(i) = seg_names.iter().position(|s| fr == s) {
+                Some(i)
+            } else {
+                let msg = format!(
+                    "unknown frame `{fr}`; expected `ground` or one of the segments: {}{}",
+                    list(&seg_names),
+                    suggestion(&fr.to_string(), seg_names.iter().map(String::as_str))
+                );
+                return Err(err(fr.span(), msg));
+            };
+            Ok(ir::LoadKind::Force {
+                segment,
+                point,
+                force,
+                frame,
+            })
+        }
+    }
+}

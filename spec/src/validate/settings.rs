@@ -1,0 +1,119 @@
+//! `initial { .. }` and `simulate { .. }`: constants by name.
+
+use super::{entries, err, Diag, Unique};
+use crate::expr::{self, single_ident, Scope};
+use crate::ir;
+use crate::names::{list, suggestion};
+use crate::parse::{Block, Field};
+use syn::Error;
+
+/// The initial state `[q.., u..]`; unknown states are not reported when some
+/// joint's coordinates could not be read (`coords_incomplete`).
+pub(super) fn initial(
+    d: &mut Diag,
+    block: &Option<Block<Field>>,
+    scope: &Scope,
+    coords_incomplete: bool,
+) -> Vec<f64> {
+    let coords = scope.coords;
+    let n = coords.len();
+    let mut initial = vec![0.0; 2 * n];
+    let mut init_unique = Unique::default();
+    let state_names: Vec<String> = coords
+        .iter()
+        .cloned()
+        .chain(coords.iter().map(|c| format!("{c}_dot")))
+        .collect();
+    for Field { key, value } in entries(block) {
+        let k = key.to_string();
+        let Some(i) = state_names.iter().position(|s| *s == k) else {
+            if coords_incomplete {
+                continue;
+            }
+            d.push(err(
+                key.span(),
+                format!(
+                    "unknown state `{k}` in `initial`; states are: {}{}",
+                    list(&state_names),
+                    suggestion(&k, state_names.iter().map(String::as_str))
+                ),
+            ));
+            continue;
+        };
+        if !init_unique.first(&k) {
+            d.push(err(
+                key.span(),
+                format!("duplicate initial value for `{k}`"),
+            ));
+            continue;
+        }
+        if let Some(v) = d.ok(expr::constant(value, scope, "an initial value")) {
+            initial[i] = v;
+        }
+    }
+    initial
+}
+
+pub(super) fn simulate(d: &mut Diag, block: &Option<Block<Field>>, scope: &Scope) -> ir::Simulate {
+    let mut simulate = ir::Simulate {
+        solver: "rk4".to_string(),
+        step: 0.001,
+        t_end: 1.0,
+    };
+    let mut sim_unique = Unique::default();
+    for Field { key, value } in entries(block) {
+        let k = key.to_string();
+        if !["solver", "step", "t_end"].contains(&k.as_str()) {
+            d.push(err(
+                key.span(),
+                format!(
+                    "unknown setting `{k}` in `simulate`; settings are: solver, step, t_end{}",
+                    suggestion(&k, ["solver", "step", "t_end"])
+                ),
+            ));
+            continue;
+        }
+        if !sim_unique.first(&k) {
+            d.push(err(key.span(), format!("duplicate setting `{k}`")));
+            continue;
+        }
+        if k == "solver" {
+            let solvers = list(ir::SOLVERS);
+            match single_ident(value) {
+                Some(id) if ir::SOLVERS.contains(&id.to_string().as_str()) => {
+                    simulate.solver = id.to_string()
+                }
+                Some(id) => d.push(err(
+                    id.span(),
+                    format!(
+                        "unknown solver `{id}`; solvers are: {solvers}{}",
+                        suggestion(&id.to_string(), ir::SOLVERS.iter().copied())
+                    ),
+                )),
+                None => d.push(Error::new_spanned(
+                    value,
+                    format!("expected a solver name (with underscores), one of: {solvers}"),
+                )),
+            }
+            continue;
+        }
+        let place = if k == "step" {
+            "the step"
+        } else {
+            "the end time"
+        };
+        if let Some(v) = d.ok(expr::constant(value, scope, place)) {
+            if v <= 0.0 {
+                d.push(Error::new_spanned(
+                    value,
+                    format!("`{k}` must be positive, found {v}"),
+                ));
+            } else if k == "step" {
+                simulate.step = v;
+            } else {
+                simulate.t_end = v;
+            }
+        }
+    }
+    simulate
+}
