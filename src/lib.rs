@@ -12,3 +12,10 @@ pub use linkage_macro::linkage;
 pub mod models {
     include!(concat!(env!("OUT_DIR"), "/models_index.rs"));
 }
+
+pub mod dynamics_json;
+pub mod hand;
+pub mod hand_check;
+pub mod plot;
+pub mod setup;
+pub mod simulation;

@@ -50,10 +50,16 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let (mass, forcing) = match opts.method {
         Method::Kane => {
             let g = loads::gravity_forces(model, &kin, &sy, &mut tape);
-            let q: Vec<Atom> = q_loads.iter().zip(&g).map(|(a, b)| a.clone() + b.clone()).collect();
+            let q: Vec<Atom> = q_loads
+                .iter()
+                .zip(&g)
+                .map(|(a, b)| a.clone() + b.clone())
+                .collect();
             kane::equations(model, &kin, &sy, &mut tape, &q)
         }
-        Method::Lagrange => lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads),
+        Method::Lagrange => {
+            lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)
+        }
     };
 
     // --- inverse-dynamics derivatives for the Jacobian ---------------------------------
@@ -78,5 +84,15 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             points.push((format!("{sname}.{}", model.segments[b].points[p].name), pk));
         }
     }
-    Dynamics { tape, symbols: sy, mass, forcing, kinetic, potential, points, dtau_dq, dtau_du }
+    Dynamics {
+        tape,
+        symbols: sy,
+        mass,
+        forcing,
+        kinetic,
+        potential,
+        points,
+        dtau_dq,
+        dtau_du,
+    }
 }

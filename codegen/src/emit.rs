@@ -35,16 +35,34 @@ pub struct Emitted {
 }
 
 /// Emit code for `roots`.  `leaf_name` names each leaf in the chosen syntax.
-pub fn emit(dag: &Dag, roots: &[NodeId], syntax: Syntax, leaf_name: &dyn Fn(&Leaf) -> String) -> Emitted {
+pub fn emit(
+    dag: &Dag,
+    roots: &[NodeId],
+    syntax: Syntax,
+    leaf_name: &dyn Fn(&Leaf) -> String,
+) -> Emitted {
     emit_with(dag, roots, syntax, leaf_name, true)
 }
 
 /// One expression written out in full, without locals (for small models' equations).
-pub fn inline(dag: &Dag, root: NodeId, syntax: Syntax, leaf_name: &dyn Fn(&Leaf) -> String) -> String {
-    emit_with(dag, &[root], syntax, leaf_name, false).roots.remove(0)
+pub fn inline(
+    dag: &Dag,
+    root: NodeId,
+    syntax: Syntax,
+    leaf_name: &dyn Fn(&Leaf) -> String,
+) -> String {
+    emit_with(dag, &[root], syntax, leaf_name, false)
+        .roots
+        .remove(0)
 }
 
-fn emit_with(dag: &Dag, roots: &[NodeId], syntax: Syntax, leaf_name: &dyn Fn(&Leaf) -> String, share: bool) -> Emitted {
+fn emit_with(
+    dag: &Dag,
+    roots: &[NodeId],
+    syntax: Syntax,
+    leaf_name: &dyn Fn(&Leaf) -> String,
+    share: bool,
+) -> Emitted {
     // --- reachability and use counts -------------------------------------------
     let mut uses: HashMap<NodeId, usize> = HashMap::new();
     let mut seen: HashSet<NodeId> = HashSet::new();
@@ -115,7 +133,13 @@ fn emit_with(dag: &Dag, roots: &[NodeId], syntax: Syntax, leaf_name: &dyn Fn(&Le
     }
 
     // --- print ----------------------------------------------------------------
-    let mut p = Printer { dag, syntax, names: &names, is_local: &is_local, ops: 0 };
+    let mut p = Printer {
+        dag,
+        syntax,
+        names: &names,
+        is_local: &is_local,
+        ops: 0,
+    };
     let mut locals = Vec::new();
     for &id in &order {
         if is_local.contains(&id) {
@@ -124,11 +148,22 @@ fn emit_with(dag: &Dag, roots: &[NodeId], syntax: Syntax, leaf_name: &dyn Fn(&Le
                 Syntax::Latex => latex_name(&names[&id]),
                 _ => names[&id].clone(),
             };
-            locals.push(Stmt { name: display, expr });
+            locals.push(Stmt {
+                name: display,
+                expr,
+            });
         }
     }
-    let roots_txt = roots.iter().map(|&r| p.expr(r, Prec::Top, !is_local.contains(&r))).collect();
-    Emitted { locals, roots: roots_txt, leaves, ops: p.ops }
+    let roots_txt = roots
+        .iter()
+        .map(|&r| p.expr(r, Prec::Top, !is_local.contains(&r)))
+        .collect();
+    Emitted {
+        locals,
+        roots: roots_txt,
+        leaves,
+        ops: p.ops,
+    }
 }
 
 pub fn children(node: &Node) -> Vec<NodeId> {
@@ -239,7 +274,10 @@ impl Printer<'_> {
                 let (neg, body) = self.signed_body(id);
                 if neg {
                     self.ops += 1;
-                    (format!("-{}", self.wrap(body, Prec::Product, Prec::Unary)), Prec::Unary)
+                    (
+                        format!("-{}", self.wrap(body, Prec::Product, Prec::Unary)),
+                        Prec::Unary,
+                    )
                 } else {
                     (body, Prec::Product)
                 }
@@ -251,8 +289,14 @@ impl Printer<'_> {
                 match self.dag.as_num(e) {
                     Some(v) if v == 0.5 => match self.syntax {
                         Syntax::Rust => (format!("{base}.sqrt()"), Prec::Atom),
-                        Syntax::Text => (format!("sqrt({})", self.expr(b, Prec::Top, false)), Prec::Atom),
-                        Syntax::Latex => (format!("\\sqrt{{{}}}", self.expr(b, Prec::Top, false)), Prec::Atom),
+                        Syntax::Text => (
+                            format!("sqrt({})", self.expr(b, Prec::Top, false)),
+                            Prec::Atom,
+                        ),
+                        Syntax::Latex => (
+                            format!("\\sqrt{{{}}}", self.expr(b, Prec::Top, false)),
+                            Prec::Atom,
+                        ),
                     },
                     _ => {
                         let ex = self.expr(e, Prec::Top, false);
@@ -277,12 +321,21 @@ impl Printer<'_> {
                         (format!("{a}.{}()", f.rust_method()), Prec::Atom)
                     }
                     (Syntax::Text, _) => {
-                        let a: Vec<String> = args.iter().map(|&x| self.expr(x, Prec::Top, false)).collect();
+                        let a: Vec<String> = args
+                            .iter()
+                            .map(|&x| self.expr(x, Prec::Top, false))
+                            .collect();
                         (format!("{}({})", text_fun(f), a.join(", ")), Prec::Atom)
                     }
                     (Syntax::Latex, _) => {
-                        let a: Vec<String> = args.iter().map(|&x| self.expr(x, Prec::Top, false)).collect();
-                        (format!("{}\\left({}\\right)", f.latex(), a.join(", ")), Prec::Atom)
+                        let a: Vec<String> = args
+                            .iter()
+                            .map(|&x| self.expr(x, Prec::Top, false))
+                            .collect();
+                        (
+                            format!("{}\\left({}\\right)", f.latex(), a.join(", ")),
+                            Prec::Atom,
+                        )
                     }
                 }
             }
@@ -307,10 +360,18 @@ impl Printer<'_> {
             }
             Syntax::Text => {
                 self.ops += (n as usize).saturating_sub(1);
-                if n == 1 { base.clone() } else { format!("{base}^{n}") }
+                if n == 1 {
+                    base.clone()
+                } else {
+                    format!("{base}^{n}")
+                }
             }
             Syntax::Latex => {
-                if n == 1 { base.clone() } else { format!("{{{base}}}^{{{n}}}") }
+                if n == 1 {
+                    base.clone()
+                } else {
+                    format!("{{{base}}}^{{{n}}}")
+                }
             }
         };
         if e < 0 {
@@ -319,7 +380,10 @@ impl Printer<'_> {
             match self.syntax {
                 Syntax::Latex => (format!("\\frac{{1}}{{{pos}}}"), Prec::Atom),
                 _ => {
-                    let p = if n == 1 || self.syntax != Syntax::Rust || (n == 2 && self.named(b).is_some()) {
+                    let p = if n == 1
+                        || self.syntax != Syntax::Rust
+                        || (n == 2 && self.named(b).is_some())
+                    {
                         format!("({pos})")
                     } else {
                         pos
@@ -329,7 +393,11 @@ impl Printer<'_> {
                 }
             }
         } else {
-            let prec = if pos.contains(" * ") { Prec::Product } else { Prec::Atom };
+            let prec = if pos.contains(" * ") {
+                Prec::Product
+            } else {
+                Prec::Atom
+            };
             (pos, prec)
         }
     }
@@ -357,7 +425,9 @@ impl Printer<'_> {
                     for f in factors {
                         match self.dag.node(f) {
                             Node::Num(b) => coef *= f64::from_bits(*b),
-                            Node::Powi(b, e) if *e < 0 && !self.is_local.contains(&f) => den.push((*b, -*e)),
+                            Node::Powi(b, e) if *e < 0 && !self.is_local.contains(&f) => {
+                                den.push((*b, -*e))
+                            }
                             _ => num.push(f),
                         }
                     }
@@ -414,8 +484,9 @@ fn text_fun(f: Fun) -> &'static str {
 }
 
 const GREEK: &[&str] = &[
-    "alpha", "beta", "gamma", "delta", "epsilon", "theta", "kappa", "lambda", "mu", "nu", "xi", "pi", "rho",
-    "sigma", "tau", "phi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Phi", "Psi", "Omega",
+    "alpha", "beta", "gamma", "delta", "epsilon", "theta", "kappa", "lambda", "mu", "nu", "xi",
+    "pi", "rho", "sigma", "tau", "phi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Phi",
+    "Psi", "Omega",
 ];
 
 /// `phi1_dot` -> `\dot{\phi}_{1}`, `m2` -> `m_{2}`, `x_forearm` -> `x_{forearm}`.
@@ -430,8 +501,18 @@ pub fn latex_name(name: &str) -> String {
         (true, Some((h, s))) => (h, s.replace('_', ",")),
         _ => (head, digits.to_string()),
     };
-    let head = if GREEK.contains(&head) { format!("\\{head}") } else if head.len() > 1 { format!("\\mathrm{{{head}}}") } else { head.to_string() };
-    let head = if dot { format!("\\dot{{{head}}}") } else { head };
+    let head = if GREEK.contains(&head) {
+        format!("\\{head}")
+    } else if head.len() > 1 {
+        format!("\\mathrm{{{head}}}")
+    } else {
+        head.to_string()
+    };
+    let head = if dot {
+        format!("\\dot{{{head}}}")
+    } else {
+        head
+    };
     if sub.is_empty() {
         head
     } else {

@@ -33,7 +33,10 @@ fn entries(n: usize, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
     for j in 0..n {
         for k in j..n {
             ids.push(roots.mass[j][k]);
-            labels.push((format!("M[{},{}]", j + 1, k + 1), format!("M_{{{}{}}}", j + 1, k + 1)));
+            labels.push((
+                format!("M[{},{}]", j + 1, k + 1),
+                format!("M_{{{}{}}}", j + 1, k + 1),
+            ));
         }
     }
     for j in 0..n {
@@ -45,7 +48,12 @@ fn entries(n: usize, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
 
 /// `(text, latex)` of the equations.  `expanded` holds the fully substituted
 /// mass matrix and forcing (lowered into their own graph), for small models.
-pub fn render(model: &ir::Model, lw: &Lowerer, roots: &Roots, expanded: Option<(&Lowerer, &Roots)>) -> (String, String) {
+pub fn render(
+    model: &ir::Model,
+    lw: &Lowerer,
+    roots: &Roots,
+    expanded: Option<(&Lowerer, &Roots)>,
+) -> (String, String) {
     let n = model.coordinates.len();
     let method = match model.method {
         ir::Method::Kane => "Kane's method",
@@ -54,7 +62,11 @@ pub fn render(model: &ir::Model, lw: &Lowerer, roots: &Roots, expanded: Option<(
     let mut text = String::new();
     let mut tex = String::new();
     let _ = writeln!(text, "Model `{}`: {}", model.name, model.title);
-    let _ = writeln!(text, "Derived with {method}. Coordinates q = ({}), speeds u = q'.", model.coordinates.join(", "));
+    let _ = writeln!(
+        text,
+        "Derived with {method}. Coordinates q = ({}), speeds u = q'.",
+        model.coordinates.join(", ")
+    );
     let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
     let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
     let (ids, labels) = entries(n, roots);

@@ -25,6 +25,8 @@ pub const EXPANDED_MAX_COORDS: usize = 3;
 /// Above this many coordinates the symbolic Jacobian is not derived (the runtime
 /// then uses finite differences); its cost grows with the cube of the chain length.
 pub const JACOBIAN_MAX_COORDS: usize = 20;
+/// Models up to this many coordinates are also derived by the other method.
+pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
 fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> Roots {
     let n = d.mass.len();
@@ -41,14 +43,31 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
         .points
         .iter()
         .map(|(name, pk)| {
-            let ids = [lw.lower(&map(&pk.pos[0])), lw.lower(&map(&pk.pos[1])), lw.lower(&map(&pk.vel[0])), lw.lower(&map(&pk.vel[1]))];
+            let ids = [
+                lw.lower(&map(&pk.pos[0])),
+                lw.lower(&map(&pk.pos[1])),
+                lw.lower(&map(&pk.vel[0])),
+                lw.lower(&map(&pk.vel[1])),
+            ];
             (name.clone(), ids)
         })
         .collect();
-    let lower_mat = |lw: &mut Lowerer, m: &Vec<Vec<Atom>>| -> Vec<Vec<u32>> { m.iter().map(|r| r.iter().map(|a| lw.lower(&map(a))).collect()).collect() };
+    let lower_mat = |lw: &mut Lowerer, m: &Vec<Vec<Atom>>| -> Vec<Vec<u32>> {
+        m.iter()
+            .map(|r| r.iter().map(|a| lw.lower(&map(a))).collect())
+            .collect()
+    };
     let dtau_dq = lower_mat(lw, &d.dtau_dq);
     let dtau_du = lower_mat(lw, &d.dtau_du);
-    Roots { mass, forcing, kinetic, potential, points, dtau_dq, dtau_du }
+    Roots {
+        mass,
+        forcing,
+        kinetic,
+        potential,
+        points,
+        dtau_dq,
+        dtau_du,
+    }
 }
 
 /// Fully substituted and expanded form of an expression of the tape.
@@ -59,7 +78,10 @@ pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let t0 = Instant::now();
     let n = model.coordinates.len();
-    let opts = Options { method: model.method, jacobian: n <= JACOBIAN_MAX_COORDS };
+    let opts = Options {
+        method: model.method,
+        jacobian: n <= JACOBIAN_MAX_COORDS,
+    };
     let d = dynamics::derive(model, &opts);
     let mut lw = Lowerer::new(&d.tape);
     let roots = lower_roots(&mut lw, &d, &|a| a.clone());
@@ -70,8 +92,26 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     } else {
         equations::render(model, &lw, &roots, None)
     };
-    let (rust, stats) = rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__");
-    let seconds = t0.elapsed().as_secs_f64();
+    let (mut rust, stats) = rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__");
+    let seconds_main = t0.elapsed().as_secs_f64();
+    if n <= CROSS_CHECK_MAX_COORDS {
+        let other = match model.method {
+            ir::Method::Kane => ir::Method::Lagrange,
+            ir::Method::Lagrange => ir::Method::Kane,
+        };
+        let d2 = dynamics::derive(
+            model,
+            &Options {
+                method: other,
+                jacobian: false,
+            },
+        );
+        let mut l2 = Lowerer::new(&d2.tape);
+        let r2 = lower_roots(&mut l2, &d2, &|a| a.clone());
+        rust.push_str(&rust_model::cross_check_module(model, &l2, &r2, other));
+    }
+    // the reported time is that of the model's own method, as a user would run it
+    let seconds = seconds_main;
     let rust = rust.replace("__DERIVE_SECONDS__", &format!("{seconds:.6}"));
     Generated {
         rust,

@@ -1,8 +1,9 @@
 //! Kane's method: for each generalized speed j,
-//! `sum_b m_b V_bj . a_b + I_b W_bj alpha_b = Q_j + sum_b m_b V_bj . g`,
+//! `sum_b m_b V_bj . a_b + I_b W_bj alpha_b = Q_j`,
 //! with `a_b = sum_k V_bk u_k' + gamma_b` (gamma: the velocity-product part, the
 //! time derivative of v_b at u' = 0).  Hence `M_jk = sum_b m_b V_bj.V_bk + I_b W_bj W_bk`
-//! and `f_j = Q_j + sum_b m_b V_bj.(g - gamma_b) - I_b W_bj omega_rem_b`.
+//! and `f_j = Q_j - sum_b m_b V_bj.gamma_b - I_b W_bj omega_rem_b`, where `Q_j`
+//! (from `loads`) already holds gravity's `sum_b m_b V_bj . g`.
 
 use crate::kinematics::{self, Kinematics};
 use crate::symbols::Symbols;
@@ -10,11 +11,20 @@ use crate::tape::Tape;
 use linkage_spec::ir;
 use symbolica::atom::Atom;
 
-pub fn equations(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape, q_loads: &[Atom]) -> (Vec<Vec<Atom>>, Vec<Atom>) {
+pub fn equations(
+    model: &ir::Model,
+    kin: &Kinematics,
+    sy: &Symbols,
+    tape: &mut Tape,
+    q_loads: &[Atom],
+) -> (Vec<Vec<Atom>>, Vec<Atom>) {
     let n = model.coordinates.len();
     let dt = sy.dt();
-    let g = sy.vec2(&model.gravity, tape);
-    let masses: Vec<(Atom, Atom)> = model.segments.iter().map(|s| (sy.expr(&s.mass, tape), sy.expr(&s.inertia, tape))).collect();
+    let masses: Vec<(Atom, Atom)> = model
+        .segments
+        .iter()
+        .map(|s| (sy.expr(&s.mass, tape), sy.expr(&s.inertia, tape)))
+        .collect();
     // velocity-product accelerations of each centre of mass and angular remainder
     let mut gamma = Vec::new();
     for (b, k) in kin.segments.iter().enumerate() {
@@ -54,8 +64,7 @@ pub fn equations(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut T
             let vj = &seg.com.partial[j];
             let (gam, alpha) = &gamma[b];
             if !kinematics::is_zero_v(vj) {
-                let rel = [g[0].clone() - gam[0].clone(), g[1].clone() - gam[1].clone()];
-                acc = acc + m.clone() * kinematics::dot(vj, &rel);
+                acc = acc - m.clone() * kinematics::dot(vj, gam);
             }
             let wj = &seg.partial_omega[j];
             if !wj.is_zero() && !alpha.is_zero() {

@@ -19,7 +19,12 @@ pub struct Frame {
 
 impl Frame {
     pub fn ground() -> Frame {
-        Frame { angle: Atom::num(0), cos: Atom::num(1), sin: Atom::num(0), origin: [Atom::num(0), Atom::num(0)] }
+        Frame {
+            angle: Atom::num(0),
+            cos: Atom::num(1),
+            sin: Atom::num(0),
+            origin: [Atom::num(0), Atom::num(0)],
+        }
     }
     /// rotate a frame-fixed vector into the ground frame
     pub fn rotate(&self, v: &V2) -> V2 {
@@ -31,7 +36,10 @@ impl Frame {
     /// ground position of a frame-fixed point
     pub fn point(&self, v: &V2) -> V2 {
         let r = self.rotate(v);
-        [self.origin[0].clone() + r[0].clone(), self.origin[1].clone() + r[1].clone()]
+        [
+            self.origin[0].clone() + r[0].clone(),
+            self.origin[1].clone() + r[1].clone(),
+        ]
     }
 }
 
@@ -73,28 +81,50 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
         let q: Vec<Atom> = joint.coords.iter().map(|&c| sy.q[c].clone()).collect();
         let (angle, origin) = match &joint.kind {
             JointKind::Revolute { absolute } => {
-                let angle = if *absolute { q[0].clone() } else { parent.angle.clone() + q[0].clone() };
+                let angle = if *absolute {
+                    q[0].clone()
+                } else {
+                    parent.angle.clone() + q[0].clone()
+                };
                 (angle, at_g)
             }
             JointKind::Prismatic { direction, angle } => {
                 let d = sy.vec2(direction, tape);
-                let norm = (d[0].clone() * d[0].clone() + d[1].clone() * d[1].clone()).pow(crate::symbols::number(0.5));
+                let norm = (d[0].clone() * d[0].clone() + d[1].clone() * d[1].clone())
+                    .pow(crate::symbols::number(0.5));
                 let unit = [d[0].clone() / norm.clone(), d[1].clone() / norm];
                 let dir_g = parent.rotate(&unit);
                 let fixed = sy.expr(angle, tape);
                 (
                     parent.angle.clone() + fixed,
-                    [at_g[0].clone() + dir_g[0].clone() * q[0].clone(), at_g[1].clone() + dir_g[1].clone() * q[0].clone()],
+                    [
+                        at_g[0].clone() + dir_g[0].clone() * q[0].clone(),
+                        at_g[1].clone() + dir_g[1].clone() * q[0].clone(),
+                    ],
                 )
             }
             JointKind::Planar => {
                 let off = parent.rotate(&[q[0].clone(), q[1].clone()]);
-                (parent.angle.clone() + q[2].clone(), [at_g[0].clone() + off[0].clone(), at_g[1].clone() + off[1].clone()])
+                (
+                    parent.angle.clone() + q[2].clone(),
+                    [
+                        at_g[0].clone() + off[0].clone(),
+                        at_g[1].clone() + off[1].clone(),
+                    ],
+                )
             }
         };
         let (cos, sin) = tape.trig(seg, &angle);
-        let origin = [tape.define(&format!("x_{seg}"), origin[0].clone()), tape.define(&format!("y_{seg}"), origin[1].clone())];
-        frames[joint.child] = Some(Frame { angle, cos, sin, origin });
+        let origin = [
+            tape.define(&format!("x_{seg}"), origin[0].clone()),
+            tape.define(&format!("y_{seg}"), origin[1].clone()),
+        ];
+        frames[joint.child] = Some(Frame {
+            angle,
+            cos,
+            sin,
+            origin,
+        });
     }
 
     // --- velocities and partial velocities ---------------------------------------
@@ -111,10 +141,22 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
             .iter()
             .map(|p| {
                 let local = sy.vec2(&p.pos, tape);
-                point_kin(&format!("{}_{}", seg.name, p.name), &frame, &local, sy, tape)
+                point_kin(
+                    &format!("{}_{}", seg.name, p.name),
+                    &frame,
+                    &local,
+                    sy,
+                    tape,
+                )
             })
             .collect();
-        segments.push(SegmentKin { frame, omega, partial_omega, com, points });
+        segments.push(SegmentKin {
+            frame,
+            omega,
+            partial_omega,
+            com,
+            points,
+        });
     }
     Kinematics { segments }
 }
@@ -122,10 +164,16 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
 /// Kinematics of a point fixed in `frame` at `local` (frame coordinates).
 pub fn point_kin(name: &str, frame: &Frame, local: &V2, sy: &Symbols, tape: &mut Tape) -> PointKin {
     let p = frame.point(local);
-    let pos = [tape.define(&format!("x_{name}"), p[0].clone()), tape.define(&format!("y_{name}"), p[1].clone())];
+    let pos = [
+        tape.define(&format!("x_{name}"), p[0].clone()),
+        tape.define(&format!("y_{name}"), p[1].clone()),
+    ];
     let dt = sy.dt();
     let v = [tape.derive(&pos[0], &dt), tape.derive(&pos[1], &dt)];
-    let vel = [tape.define(&format!("vx_{name}"), v[0].clone()), tape.define(&format!("vy_{name}"), v[1].clone())];
+    let vel = [
+        tape.define(&format!("vx_{name}"), v[0].clone()),
+        tape.define(&format!("vy_{name}"), v[1].clone()),
+    ];
     let partial = (0..sy.u.len())
         .map(|j| {
             let d = sy.d_u(j);

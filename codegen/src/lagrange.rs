@@ -7,7 +7,14 @@ use crate::tape::Tape;
 use linkage_spec::ir;
 use symbolica::atom::Atom;
 
-pub fn equations(model: &ir::Model, sy: &Symbols, tape: &mut Tape, t: &Atom, v: &Atom, q_loads: &[Atom]) -> (Vec<Vec<Atom>>, Vec<Atom>) {
+pub fn equations(
+    model: &ir::Model,
+    sy: &Symbols,
+    tape: &mut Tape,
+    t: &Atom,
+    v: &Atom,
+    q_loads: &[Atom],
+) -> (Vec<Vec<Atom>>, Vec<Atom>) {
     let n = model.coordinates.len();
     let dt = sy.dt();
     let p: Vec<Atom> = (0..n)
@@ -28,7 +35,9 @@ pub fn equations(model: &ir::Model, sy: &Symbols, tape: &mut Tape, t: &Atom, v: 
     let f = (0..n)
         .map(|j| {
             let dq = sy.d_q(j);
-            let e = q_loads[j].clone() + tape.derive(t, &dq) - tape.derive(v, &dq) - tape.derive(&p[j], &dt);
+            let e = q_loads[j].clone() + tape.derive(t, &dq)
+                - tape.derive(v, &dq)
+                - tape.derive(&p[j], &dt);
             tape.define(&format!("f_{}", j + 1), e)
         })
         .collect();

@@ -10,7 +10,12 @@ use linkage_spec::ir::{self, JointKind, LoadKind};
 use symbolica::atom::Atom;
 
 /// `Q_j` of the declared loads (without gravity).
-pub fn generalized_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Vec<Atom> {
+pub fn generalized_forces(
+    model: &ir::Model,
+    kin: &Kinematics,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Vec<Atom> {
     let n = model.coordinates.len();
     let mut q: Vec<Atom> = vec![Atom::num(0); n];
     for load in &model.loads {
@@ -44,16 +49,30 @@ pub fn generalized_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tap
                 let k = jt.coords[0];
                 q[k] = q[k].clone() + f;
             }
-            LoadKind::Force { segment, point, force, frame } => {
+            LoadKind::Force {
+                segment,
+                point,
+                force,
+                frame,
+            } => {
                 let seg = &kin.segments[*segment];
                 let local = sy.vec2(point, tape);
-                let pk = kinematics::point_kin(&format!("{}_at", load.name), &seg.frame, &local, sy, tape);
+                let pk = kinematics::point_kin(
+                    &format!("{}_at", load.name),
+                    &seg.frame,
+                    &local,
+                    sy,
+                    tape,
+                );
                 let fv = sy.vec2(force, tape);
                 let fg = match frame {
                     None => fv,
                     Some(f) => kin.segments[*f].frame.rotate(&fv),
                 };
-                let fg = [tape.define(&format!("Fx_{}", load.name), fg[0].clone()), tape.define(&format!("Fy_{}", load.name), fg[1].clone())];
+                let fg = [
+                    tape.define(&format!("Fx_{}", load.name), fg[0].clone()),
+                    tape.define(&format!("Fy_{}", load.name), fg[1].clone()),
+                ];
                 for (j, qj) in q.iter_mut().enumerate() {
                     *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
                 }
@@ -64,7 +83,12 @@ pub fn generalized_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tap
 }
 
 /// Gravity's generalized forces `sum_b m_b V_bj . g`.
-pub fn gravity_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Vec<Atom> {
+pub fn gravity_forces(
+    model: &ir::Model,
+    kin: &Kinematics,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Vec<Atom> {
     let g = sy.vec2(&model.gravity, tape);
     let n = model.coordinates.len();
     (0..n)
@@ -80,7 +104,12 @@ pub fn gravity_forces(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &
 }
 
 /// Potential energy of gravity, zero at the ground origin: `-sum_b m_b g . r_b`.
-pub fn potential_energy(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Atom {
+pub fn potential_energy(
+    model: &ir::Model,
+    kin: &Kinematics,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Atom {
     let g = sy.vec2(&model.gravity, tape);
     let mut v = Atom::num(0);
     for (b, seg) in model.segments.iter().enumerate() {
@@ -97,7 +126,9 @@ pub fn kinetic_energy(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &
         let m = sy.expr(&seg.mass, tape);
         let i = sy.expr(&seg.inertia, tape);
         let k = &kin.segments[b];
-        t = t + m * kinematics::dot(&k.com.vel, &k.com.vel) / Atom::num(2) + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
+        t = t
+            + m * kinematics::dot(&k.com.vel, &k.com.vel) / Atom::num(2)
+            + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
     }
     t
 }

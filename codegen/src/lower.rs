@@ -15,7 +15,11 @@ pub struct Lowerer<'t> {
 
 impl<'t> Lowerer<'t> {
     pub fn new(tape: &'t Tape) -> Self {
-        Lowerer { tape, dag: Dag::default(), memo: HashMap::new() }
+        Lowerer {
+            tape,
+            dag: Dag::default(),
+            memo: HashMap::new(),
+        }
     }
 
     pub fn lower(&mut self, a: &Atom) -> NodeId {
@@ -43,7 +47,11 @@ impl<'t> Lowerer<'t> {
             Some(Rule::Constant) => {
                 // the only constant-rule quantity is sign(arg)
                 let arg = match q.expr.as_view() {
-                    AtomView::Fun(f) => f.iter().next().map(|x| x.to_owned()).expect("sign has an argument"),
+                    AtomView::Fun(f) => f
+                        .iter()
+                        .next()
+                        .map(|x| x.to_owned())
+                        .expect("sign has an argument"),
                     _ => unreachable!("sign quantity is a function"),
                 };
                 let a = self.lower(&arg);
@@ -71,7 +79,10 @@ impl<'t> Lowerer<'t> {
         if let Some(&qi) = self.tape.by_symbol.get(&s) {
             return self.quantity(qi);
         }
-        panic!("symbol {} is neither a leaf nor a quantity of the model", s.get_name());
+        panic!(
+            "symbol {} is neither a leaf nor a quantity of the model",
+            s.get_name()
+        );
     }
 
     fn view(&mut self, v: AtomView) -> NodeId {
@@ -79,7 +90,10 @@ impl<'t> Lowerer<'t> {
             AtomView::Num(n) => {
                 let x = match n.get_coeff_view() {
                     CoefficientView::Natural(num, den, _, _) => num as f64 / den as f64,
-                    _ => v.to_string().parse::<f64>().unwrap_or_else(|_| panic!("number {v} has no f64 form")),
+                    _ => v
+                        .to_string()
+                        .parse::<f64>()
+                        .unwrap_or_else(|_| panic!("number {v} has no f64 form")),
                 };
                 self.dag.num(x)
             }
@@ -127,7 +141,16 @@ impl<'t> Lowerer<'t> {
 
 /// A Rust identifier from a quantity name (`x_forearm.com` -> `x_forearm_com`).
 pub fn sanitize(name: &str) -> String {
-    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     if s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, '_');
     }

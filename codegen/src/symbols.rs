@@ -21,34 +21,61 @@ impl Symbols {
     pub fn new(model: &ir::Model, tape: &mut Tape) -> Symbols {
         let n = model.coordinates.len();
         Symbols {
-            params: (0..model.params.len()).map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i))).collect(),
-            inputs: (0..model.inputs.len()).map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i))).collect(),
-            q: (0..n).map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i))).collect(),
-            u: (0..n).map(|i| tape.leaf(&format!("s{i}"), Leaf::Speed(i))).collect(),
-            a: (0..n).map(|i| tape.leaf(&format!("a{i}"), Leaf::Accel(i))).collect(),
+            params: (0..model.params.len())
+                .map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i)))
+                .collect(),
+            inputs: (0..model.inputs.len())
+                .map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i)))
+                .collect(),
+            q: (0..n)
+                .map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i)))
+                .collect(),
+            u: (0..n)
+                .map(|i| tape.leaf(&format!("s{i}"), Leaf::Speed(i)))
+                .collect(),
+            a: (0..n)
+                .map(|i| tape.leaf(&format!("a{i}"), Leaf::Accel(i)))
+                .collect(),
             pi: tape.leaf("pi", Leaf::Pi),
         }
     }
 
     fn sym(a: &Atom) -> Symbol {
-        *a.get_all_symbols(false).iter().next().expect("leaf atom is a symbol")
+        *a.get_all_symbols(false)
+            .iter()
+            .next()
+            .expect("leaf atom is a symbol")
     }
 
     /// d/dt at the velocity level: q' = u, u' = 0 (what is left is the
     /// velocity-product part of an acceleration).
     pub fn dt(&self) -> Dir {
-        let seeds: HashMap<Symbol, Atom> = self.q.iter().zip(&self.u).map(|(q, u)| (Self::sym(q), u.clone())).collect();
-        Dir { key: "t".into(), seeds }
+        let seeds: HashMap<Symbol, Atom> = self
+            .q
+            .iter()
+            .zip(&self.u)
+            .map(|(q, u)| (Self::sym(q), u.clone()))
+            .collect();
+        Dir {
+            key: "t".into(),
+            seeds,
+        }
     }
 
     /// partial derivative with respect to coordinate k
     pub fn d_q(&self, k: usize) -> Dir {
-        Dir { key: format!("q{k}"), seeds: HashMap::from([(Self::sym(&self.q[k]), Atom::num(1))]) }
+        Dir {
+            key: format!("q{k}"),
+            seeds: HashMap::from([(Self::sym(&self.q[k]), Atom::num(1))]),
+        }
     }
 
     /// partial derivative with respect to speed k
     pub fn d_u(&self, k: usize) -> Dir {
-        Dir { key: format!("u{k}"), seeds: HashMap::from([(Self::sym(&self.u[k]), Atom::num(1))]) }
+        Dir {
+            key: format!("u{k}"),
+            seeds: HashMap::from([(Self::sym(&self.u[k]), Atom::num(1))]),
+        }
     }
 
     /// Atom of a declared expression.
@@ -70,7 +97,9 @@ impl Symbols {
                 match f {
                     Func::Sin => function!(Symbol::SIN, a[0].clone()),
                     Func::Cos => function!(Symbol::COS, a[0].clone()),
-                    Func::Tan => function!(Symbol::SIN, a[0].clone()) / function!(Symbol::COS, a[0].clone()),
+                    Func::Tan => {
+                        function!(Symbol::SIN, a[0].clone()) / function!(Symbol::COS, a[0].clone())
+                    }
                     Func::Exp => function!(Symbol::EXP, a[0].clone()),
                     Func::Ln => function!(Symbol::LOG, a[0].clone()),
                     Func::Sqrt => a[0].clone().pow(number(0.5)),

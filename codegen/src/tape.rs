@@ -97,7 +97,12 @@ impl Tape {
     fn push(&mut self, name: &str, expr: Atom, rule: Option<Rule>) -> Atom {
         let s = self.fresh();
         self.by_symbol.insert(s, self.quantities.len());
-        self.quantities.push(Quantity { name: name.to_string(), symbol: s, expr, rule });
+        self.quantities.push(Quantity {
+            name: name.to_string(),
+            symbol: s,
+            expr,
+            rule,
+        });
         Atom::var(s)
     }
 
@@ -116,22 +121,36 @@ impl Tape {
             name: format!("cos_{name}"),
             symbol: c_sym,
             expr: c_expr,
-            rule: Some(Rule::Cos { angle: angle.clone(), sin: s.clone() }),
+            rule: Some(Rule::Cos {
+                angle: angle.clone(),
+                sin: s.clone(),
+            }),
         });
         self.by_symbol.insert(s_sym, self.quantities.len());
         self.quantities.push(Quantity {
             name: format!("sin_{name}"),
             symbol: s_sym,
             expr: s_expr,
-            rule: Some(Rule::Sin { angle: angle.clone(), cos: c.clone() }),
+            rule: Some(Rule::Sin {
+                angle: angle.clone(),
+                cos: c.clone(),
+            }),
         });
         (c, s)
     }
 
     /// |arg| as a quantity differentiated through sign(arg).
     pub fn abs(&mut self, arg: Atom) -> Atom {
-        let sign = self.push("sign", function!(symbol!("bm_sign"), arg.clone()), Some(Rule::Constant));
-        self.push("abs", function!(symbol!("bm_abs"), arg.clone()), Some(Rule::Abs { arg, sign }))
+        let sign = self.push(
+            "sign",
+            function!(symbol!("bm_sign"), arg.clone()),
+            Some(Rule::Constant),
+        );
+        self.push(
+            "abs",
+            function!(symbol!("bm_abs"), arg.clone()),
+            Some(Rule::Abs { arg, sign }),
+        )
     }
 
     /// atan2(y, x) as a quantity with its derivative rule.
@@ -227,7 +246,11 @@ impl Tape {
 fn is_small(v: AtomView) -> bool {
     match v {
         AtomView::Num(_) | AtomView::Var(_) => true,
-        AtomView::Mul(m) => m.get_nargs() <= 3 && m.iter().all(|f| matches!(f, AtomView::Num(_) | AtomView::Var(_))),
+        AtomView::Mul(m) => {
+            m.get_nargs() <= 3
+                && m.iter()
+                    .all(|f| matches!(f, AtomView::Num(_) | AtomView::Var(_)))
+        }
         _ => false,
     }
 }

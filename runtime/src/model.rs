@@ -43,6 +43,8 @@ pub trait Model: Send + Sync {
     fn n_states(&self) -> usize;
     /// State names: coordinates, then speeds as `NAME_dot`, then extra states.
     fn state_names(&self) -> Vec<String>;
+    /// For each coordinate: is it an angle (radians) rather than a length (metres)?
+    fn coordinate_is_angle(&self) -> Vec<bool>;
     /// Input names in declaration order.
     fn input_names(&self) -> Vec<String>;
     /// Output names (point positions/velocities, energies, ...).

@@ -346,6 +346,9 @@ impl Model for SpringModel {
     fn state_names(&self) -> Vec<String> {
         vec!["q".into(), "q_dot".into()]
     }
+    fn coordinate_is_angle(&self) -> Vec<bool> {
+        vec![false]
+    }
     fn input_names(&self) -> Vec<String> {
         vec!["force".into()]
     }

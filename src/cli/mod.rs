@@ -1,0 +1,56 @@
+//! Argument parsing (clap derive) and dispatch: one file per command.
+
+mod dynamics;
+mod equations;
+mod list;
+mod plot;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Planar multibody models: equations derived at build time, simulated here.
+#[derive(Debug, Parser)]
+#[command(name = "biomotion", version, about, allow_negative_numbers = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the models with their size and default simulation settings.
+    List(list::Args),
+    /// Simulate a model and write the samples to CSV (and optionally a plot).
+    Simulate(simulate::Args),
+    /// Print a model's derived equations of motion.
+    Equations(equations::Args),
+    /// Evaluate mass matrix, forcing, accelerations and energies at states read from JSON.
+    Dynamics(dynamics::Args),
+    /// Plot the coordinates from a CSV file written by `simulate`.
+    Plot(plot::Args),
+}
+
+/// Parse, run, and turn an error into a message on stderr and exit status 1.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::List(a) => list::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Equations(a) => equations::run(a),
+        Command::Dynamics(a) => dynamics::run(a),
+        Command::Plot(a) => plot::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `NAME=VALUE` for clap.
+pub(crate) fn assignment(s: &str) -> Result<(String, f64), String> {
+    biomotion::setup::parse_assignment(s).map_err(|e| e.to_string())
+}

@@ -1,0 +1,150 @@
+//! `biomotion simulate MODEL --out FILE.csv [--plot FILE.png] ...`
+
+use anyhow::{bail, Context, Result};
+use biomotion::runtime::{ProgressHook, StopReason};
+use biomotion::simulation::{PreparedRun, RunRequest};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Runs with more steps than this show a progress bar from the start; shorter
+/// ones only once they have taken longer than [`SLOW_AFTER`].
+const PROGRESS_STEPS: usize = 20_000;
+const SLOW_AFTER: Duration = Duration::from_secs(1);
+
+#[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct Args {
+    /// Model name (see `biomotion list`).
+    pub model: String,
+    /// Solver: euler, semi-implicit-euler, rk4, dopri5, backward-euler (default: the model's).
+    #[arg(long)]
+    pub solver: Option<String>,
+    /// Step in seconds (initial step for dopri5; default: the model's).
+    #[arg(long = "h", value_name = "STEP")]
+    pub h: Option<f64>,
+    /// End time in seconds (default: the model's).
+    #[arg(long, value_name = "T")]
+    pub t_end: Option<f64>,
+    /// Set a parameter, e.g. `--set m2=2.0` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub set: Vec<(String, f64)>,
+    /// Set an initial state entry, e.g. `--init phi1=0.5 --init phi1_dot=2` (repeatable).
+    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub init: Vec<(String, f64)>,
+    /// Set a constant input, e.g. `--input M_elbow=1.5` (repeatable; others are 0).
+    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub input: Vec<(String, f64)>,
+    /// CSV output file: t, coordinates, speeds (NAME_dot), outputs; SI units.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Also plot the coordinates against time (PNG, or SVG for a `.svg` name).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+    /// Absolute tolerance (dopri5 only).
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Relative tolerance (dopri5 only).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal), shown from the
+/// start for long runs and after [`SLOW_AFTER`] for the others.
+fn progress_bar(steps: Option<usize>) -> (ProgressBar, ProgressHook) {
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    let style = ProgressStyle::with_template(
+        "{spinner} simulating [{bar:40}] {percent:>3}% ({elapsed} elapsed, about {eta} left)",
+    )
+    .map(|s| s.progress_chars("=> "))
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    let shown = Arc::new(AtomicBool::new(false));
+    if steps.is_some_and(|n| n > PROGRESS_STEPS) {
+        bar.set_draw_target(ProgressDrawTarget::stderr());
+        shown.store(true, Ordering::Relaxed);
+    }
+    let start = Instant::now();
+    let hook_bar = bar.clone();
+    let hook: ProgressHook = Arc::new(move |fraction: f64| {
+        if !shown.load(Ordering::Relaxed) && start.elapsed() > SLOW_AFTER {
+            hook_bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown.store(true, Ordering::Relaxed);
+        }
+        hook_bar.set_position((fraction * 1000.0).round() as u64);
+    });
+    (bar, hook)
+}
+
+fn rows(n: usize) -> String {
+    if n == 1 {
+        "1 row".to_string()
+    } else {
+        format!("{n} rows")
+    }
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let request = RunRequest {
+        model: a.model.clone(),
+        solver: a.solver,
+        step: a.h,
+        t_end: a.t_end,
+        params: a.set,
+        init: a.init,
+        inputs: a.input,
+        atol: a.atol,
+        rtol: a.rtol,
+    };
+    let prepared = PreparedRun::new(&request).context("cannot set up the simulation")?;
+    let (bar, hook) = progress_bar(prepared.fixed_steps());
+    let outcome = prepared
+        .run(&a.out, a.plot.as_deref(), Some(hook))
+        .with_context(|| format!("cannot simulate `{}`", a.model))?;
+    bar.finish_and_clear();
+
+    let csv = a.out.display();
+    if let (Some(path), Some(Err(e))) = (&a.plot, &outcome.plot) {
+        eprintln!("error: plotting to `{}` failed: {e}", path.display());
+    }
+    match &outcome.result {
+        Ok(summary) => {
+            let stop = match &summary.stop {
+                StopReason::EndTime => String::new(),
+                StopReason::Event { name, t } => format!(", stopped by `{name}` at t = {t}"),
+            };
+            println!(
+                "{}: {} from t = {} to {} s in {} steps{stop}; {} written to {csv}",
+                a.model,
+                outcome.solver,
+                summary.t_start,
+                summary.t_final,
+                summary.steps,
+                rows(outcome.rows)
+            );
+            if let Some(path) = &a.plot {
+                if let Some(Ok(())) = outcome.plot {
+                    println!("plot written to {}", path.display());
+                }
+            }
+        }
+        Err(e) => {
+            let plotted = match (&a.plot, &outcome.plot) {
+                (Some(p), Some(Ok(()))) => format!(", plotted to {}", p.display()),
+                _ => String::new(),
+            };
+            bail!(
+                "simulation of `{}` failed: {e}\n({} up to the failure {} in {csv}{plotted})",
+                a.model,
+                rows(outcome.rows),
+                if outcome.rows == 1 { "is" } else { "are" }
+            );
+        }
+    }
+    if matches!(outcome.plot, Some(Err(_))) {
+        bail!("the plot could not be written (the CSV is complete)");
+    }
+    Ok(())
+}

@@ -1,0 +1,232 @@
+//! Evaluate a model's dynamics at given states, JSON in and JSON out
+//! (`biomotion dynamics MODEL --input FILE.json`).
+//!
+//! Input:
+//! ```json
+//! {"params": {"m2": 5.0}, "states": [{"q": [1.0, 1.0], "u": [0.0, 10.0], "inputs": [0.0, 0.0]}]}
+//! ```
+//! `params` is optional (missing parameters keep their defaults), `inputs` is optional
+//! per state (zeros).  Models with states beyond `[q, u]` take them from an optional
+//! `extra` array (default: the declared initial values).
+//!
+//! Output: `{"model", "coordinates", "results": [{"mass_matrix", "forcing",
+//! "accelerations", "kinetic_energy", "potential_energy"}]}`, one result per state,
+//! computed through the [`Model`] trait.
+
+use crate::runtime::{Model, ModelError};
+use crate::setup::{apply_params, model_by_name, SetupError};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The request.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsRequest {
+    #[serde(default)]
+    pub params: BTreeMap<String, f64>,
+    pub states: Vec<StateInput>,
+}
+
+/// One state to evaluate.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateInput {
+    pub q: Vec<f64>,
+    pub u: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extra: Option<Vec<f64>>,
+}
+
+/// The answer.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct DynamicsResponse {
+    pub model: String,
+    pub coordinates: Vec<String>,
+    pub results: Vec<DynamicsResult>,
+}
+
+/// Dynamics at one state.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct DynamicsResult {
+    pub mass_matrix: Vec<Vec<f64>>,
+    pub forcing: Vec<f64>,
+    pub accelerations: Vec<f64>,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+}
+
+/// What can go wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum DynamicsError {
+    #[error("invalid JSON input: {0}")]
+    Json(serde_json::Error),
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    #[error(
+        "states[{index}].{field} has {got} entries, model `{model}` needs {expected} ({names})"
+    )]
+    Length {
+        index: usize,
+        field: &'static str,
+        model: String,
+        expected: usize,
+        got: usize,
+        names: String,
+    },
+    #[error("\"states\" is empty: give at least one state")]
+    NoStates,
+    #[error("states[{index}]: {cause}")]
+    Model { index: usize, cause: ModelError },
+}
+
+/// Parse a request from JSON text.
+pub fn parse_request(json: &str) -> Result<DynamicsRequest, DynamicsError> {
+    serde_json::from_str(json).map_err(DynamicsError::Json)
+}
+
+/// Evaluate `request` for the model called `model_name`.
+pub fn evaluate_by_name(
+    model_name: &str,
+    request: &DynamicsRequest,
+) -> Result<DynamicsResponse, DynamicsError> {
+    let mut model = model_by_name(model_name)?;
+    apply_params(
+        model.as_mut(),
+        request.params.iter().map(|(k, v)| (k.as_str(), *v)),
+    )?;
+    evaluate(model.as_ref(), &request.states)
+}
+
+/// Evaluate the dynamics of `model` (with its current parameters) at `states`.
+pub fn evaluate(
+    model: &dyn Model,
+    states: &[StateInput],
+) -> Result<DynamicsResponse, DynamicsError> {
+    if states.is_empty() {
+        return Err(DynamicsError::NoStates);
+    }
+    let n = model.n_coordinates();
+    let nx = model.n_states();
+    let state_names = model.state_names();
+    let input_names = model.input_names();
+    let n_inputs = input_names.len();
+    let default_state = model.default_state();
+    let length = |index, field, expected, got, names: &[String]| DynamicsError::Length {
+        index,
+        field,
+        model: model.name().to_string(),
+        expected,
+        got,
+        names: if names.is_empty() {
+            "none".to_string()
+        } else {
+            names.join(", ")
+        },
+    };
+
+    let mut results = Vec::with_capacity(states.len());
+    let mut mass = DMatrix::zeros(n, n);
+    let mut dx = vec![0.0; nx];
+    for (index, s) in states.iter().enumerate() {
+        if s.q.len() != n {
+            return Err(length(index, "q", n, s.q.len(), &state_names[..n]));
+        }
+        if s.u.len() != n {
+            return Err(length(index, "u", n, s.u.len(), &state_names[n..2 * n]));
+        }
+        let inputs = s.inputs.clone().unwrap_or_else(|| vec![0.0; n_inputs]);
+        if inputs.len() != n_inputs {
+            return Err(length(
+                index,
+                "inputs",
+                n_inputs,
+                inputs.len(),
+                &input_names,
+            ));
+        }
+        let mut x = Vec::with_capacity(nx);
+        x.extend_from_slice(&s.q);
+        x.extend_from_slice(&s.u);
+        match &s.extra {
+            Some(e) if e.len() != nx - 2 * n => {
+                return Err(length(
+                    index,
+                    "extra",
+                    nx - 2 * n,
+                    e.len(),
+                    &state_names[2 * n..],
+                ))
+            }
+            Some(e) => x.extend_from_slice(e),
+            None => x.extend_from_slice(&default_state[2 * n..]),
+        }
+        let model_err = |cause| DynamicsError::Model { index, cause };
+        model.mass_matrix(&x, &mut mass).map_err(model_err)?;
+        let mut forcing = vec![0.0; n];
+        model
+            .forcing(&x, &inputs, &mut forcing)
+            .map_err(model_err)?;
+        model
+            .state_derivative(0.0, &x, &inputs, &mut dx)
+            .map_err(model_err)?;
+        results.push(DynamicsResult {
+            mass_matrix: (0..n)
+                .map(|r| (0..n).map(|c| mass[(r, c)]).collect())
+                .collect(),
+            forcing,
+            accelerations: dx[n..2 * n].to_vec(),
+            kinetic_energy: model.kinetic_energy(&x).map_err(model_err)?,
+            potential_energy: model.potential_energy(&x).map_err(model_err)?,
+        });
+    }
+    Ok(DynamicsResponse {
+        model: model.name().to_string(),
+        coordinates: state_names[..n].to_vec(),
+        results,
+    })
+}
+
+/// JSON text in, pretty JSON text out.
+pub fn evaluate_json(model_name: &str, json: &str) -> Result<String, DynamicsError> {
+    let request = parse_request(json)?;
+    let response = evaluate_by_name(model_name, &request)?;
+    serde_json::to_string_pretty(&response).map_err(DynamicsError::Json)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arm_at_rest_has_zero_accelerations_and_energy() {
+        let out = evaluate_json("arm", r#"{"states": [{"q": [0.3, -0.2], "u": [0, 0]}]}"#).unwrap();
+        let r: DynamicsResponse = serde_json::from_str(&out).unwrap();
+        assert_eq!(r.coordinates, vec!["phi1", "phi2"]);
+        assert_eq!(r.results[0].accelerations, vec![0.0, 0.0]);
+        assert_eq!(r.results[0].kinetic_energy, 0.0);
+        assert_eq!(r.results[0].mass_matrix.len(), 2);
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        let e = evaluate_json("arm", r#"{"states": [{"q": [0.3], "u": [0, 0]}]}"#).unwrap_err();
+        assert!(e.to_string().contains("states[0].q has 1 entries"), "{e}");
+        let e = evaluate_json("arm", r#"{"params": {"mm": 1}, "states": []}"#).unwrap_err();
+        assert!(e.to_string().contains("`mm`"), "{e}");
+        let e = evaluate_json("arm", r#"{"states": []}"#).unwrap_err();
+        assert!(matches!(e, DynamicsError::NoStates));
+        let e = evaluate_json(
+            "arm",
+            r#"{"states": [{"q": [0, 0], "u": [0, 0], "inputs": [1]}]}"#,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("M_shoulder, M_elbow"), "{e}");
+        assert!(matches!(
+            evaluate_json("arm", "{not json"),
+            Err(DynamicsError::Json(_))
+        ));
+    }
+}

@@ -1,0 +1,168 @@
+//! Symbolic checks (Symbolica): the generated arm equations equal the listing's
+//! hand derivation, and Kane's and Lagrange's derivations are identical.
+//!
+//! Symbolica (unlicensed) allows one thread per user, so this binary has no test
+//! harness: `main` runs every case in turn on the main thread, under the same
+//! global lock the build script takes.
+
+use biomotion_codegen::build_script::symbolica_lock_path;
+use biomotion_codegen::dynamics::{self, Dynamics, Options};
+use biomotion_codegen::generate::expanded;
+use linkage_spec::ir::{Method, Model};
+use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::{function, parse};
+
+fn load(name: &str) -> Model {
+    let path = format!("{}/models/{name}.rs", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("model file");
+    let tokens = linkage_spec::find_linkage(&text).expect("one linkage! in the file");
+    linkage_spec::parse_model(tokens)
+        .unwrap_or_else(|e| panic!("{}", linkage_spec::format_error(&path, &e)))
+}
+
+/// sin(x)^2 -> 1 - cos(x)^2, then expand: a normal form for polynomials in the
+/// sines and cosines of the coordinates.
+fn trig_normal(a: &Atom) -> Atom {
+    let lhs = parse!("sin(x_)^2");
+    let rhs = parse!("1 - cos(x_)^2");
+    let mut cur = a.expand();
+    for _ in 0..4 {
+        let next = cur
+            .replace(lhs.to_pattern())
+            .with(rhs.to_pattern())
+            .expand();
+        if next == cur {
+            break;
+        }
+        cur = next;
+    }
+    cur
+}
+
+fn is_identically_zero(a: &Atom) -> Result<(), String> {
+    let z = trig_normal(a);
+    if z.is_zero() {
+        Ok(())
+    } else {
+        Err(format!("difference does not simplify to zero: {z}"))
+    }
+}
+
+fn derive(model: &Model, method: Method) -> Dynamics {
+    dynamics::derive(
+        model,
+        &Options {
+            method,
+            jacobian: false,
+        },
+    )
+}
+
+/// Generated M and f of `arm` minus the listing's A..F, symbolically.
+fn arm_equals_hand() -> Result<(), String> {
+    let model = load("arm");
+    let d = derive(&model, Method::Kane);
+    let p = |name: &str| {
+        d.symbols.params[model.params.iter().position(|p| p.name == name).unwrap()].clone()
+    };
+    let (m1, m2, i1, i2, d1, cm1, cm2) = (
+        p("m1"),
+        p("m2"),
+        p("I1"),
+        p("I2"),
+        p("d1"),
+        p("cm1"),
+        p("cm2"),
+    );
+    let (phi1, phi2) = (d.symbols.q[0].clone(), d.symbols.q[1].clone());
+    let (w1, w2) = (d.symbols.u[0].clone(), d.symbols.u[1].clone());
+    let (msh, mel) = (d.symbols.inputs[0].clone(), d.symbols.inputs[1].clone());
+    let cos = |x: Atom| function!(Symbol::COS, x);
+    let sin = |x: Atom| function!(Symbol::SIN, x);
+    // the angle-difference identities, written out (Symbolica keeps cos(phi1 - phi2) as is)
+    let cos_diff = cos(phi1.clone()) * cos(phi2.clone()) + sin(phi1.clone()) * sin(phi2.clone());
+    let sin_diff = sin(phi1.clone()) * cos(phi2.clone()) - cos(phi1.clone()) * sin(phi2.clone());
+    let k = m2.clone() * d1.clone() * cm2.clone();
+    let a = i1 + m1 * cm1.clone() * cm1 + m2.clone() * d1.clone() * d1;
+    let b = k.clone() * cos_diff.clone();
+    let c = b.clone();
+    let dd = i2 + m2 * cm2.clone() * cm2;
+    let e = -(k.clone() * sin_diff.clone());
+    let f = k * sin_diff; // -K sin(phi2 - phi1) = K sin(phi1 - phi2)
+    let hand_m = [[a, b], [c, dd]];
+    let hand_f = [
+        e * w2.clone() * w2 + msh - mel.clone(),
+        f * w1.clone() * w1 + mel,
+    ];
+    for j in 0..2 {
+        for l in 0..2 {
+            let diff = expanded(&d.tape, &d.mass[j][l]) - hand_m[j][l].clone();
+            is_identically_zero(&diff).map_err(|e| format!("M[{}][{}]: {e}", j + 1, l + 1))?;
+        }
+        let diff = expanded(&d.tape, &d.forcing[j]) - hand_f[j].clone();
+        is_identically_zero(&diff).map_err(|e| format!("f[{}]: {e}", j + 1))?;
+    }
+    // and the check can fail: a wrong hand entry (A without the m2 d1^2 term) must not cancel
+    let wrong = expanded(&d.tape, &d.mass[0][0]) - hand_m[1][1].clone();
+    if is_identically_zero(&wrong).is_ok() {
+        return Err("a deliberately wrong entry simplified to zero".into());
+    }
+    Ok(())
+}
+
+/// Kane and Lagrange give identical M and f after substitution and expansion.
+fn kane_equals_lagrange(name: &str) -> Result<(), String> {
+    let model = load(name);
+    let k = derive(&model, Method::Kane);
+    let l = derive(&model, Method::Lagrange);
+    let n = model.coordinates.len();
+    // the two tapes use the same leaf symbols (same names), so atoms compare directly
+    for j in 0..n {
+        for c in 0..n {
+            let diff = expanded(&k.tape, &k.mass[j][c]) - expanded(&l.tape, &l.mass[j][c]);
+            is_identically_zero(&diff)
+                .map_err(|e| format!("{name} M[{}][{}]: {e}", j + 1, c + 1))?;
+        }
+        let diff = expanded(&k.tape, &k.forcing[j]) - expanded(&l.tape, &l.forcing[j]);
+        is_identically_zero(&diff).map_err(|e| format!("{name} f[{}]: {e}", j + 1))?;
+    }
+    Ok(())
+}
+
+fn main() {
+    let lock_path = symbolica_lock_path();
+    let lock = std::fs::File::create(&lock_path).expect("lock file");
+    lock.lock().expect("take the Symbolica lock");
+    let cases: Vec<(&str, Box<dyn Fn() -> Result<(), String>>)> = vec![
+        ("arm_equals_hand_derivation", Box::new(arm_equals_hand)),
+        (
+            "kane_equals_lagrange_arm",
+            Box::new(|| kane_equals_lagrange("arm")),
+        ),
+        (
+            "kane_equals_lagrange_nlink2",
+            Box::new(|| kane_equals_lagrange("nlink2")),
+        ),
+        (
+            "kane_equals_lagrange_nlink3",
+            Box::new(|| kane_equals_lagrange("nlink3")),
+        ),
+    ];
+    let (mut passed, mut failed) = (0, 0);
+    for (name, case) in &cases {
+        match case() {
+            Ok(()) => {
+                println!("test {name} ... ok");
+                passed += 1;
+            }
+            Err(e) => {
+                println!("test {name} ... FAILED\n  {e}");
+                failed += 1;
+            }
+        }
+    }
+    println!("\nsymbolic: {passed} passed, {failed} failed");
+    if failed > 0 {
+        std::process::exit(1);
+    }
+}
