@@ -1,0 +1,64 @@
+//! Cost of the generated dynamics per call: accelerations, state derivative and
+//! Jacobian of every n-link model, and a full simulation of the arm (2 s at the
+//! listing's h = 0.002 s).  Run with `cargo bench --bench dynamics`.
+
+use biomotion::models;
+use biomotion::runtime::{simulate, Inputs, LastSample, ModelSystem, SolverKind, SolverOptions};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+
+/// A fixed, non-trivial state: every angle 0.3 rad, every speed 0.5 rad/s.
+fn state(n: usize) -> Vec<f64> {
+    let mut x = vec![0.3; n];
+    x.extend(vec![0.5; n]);
+    x
+}
+
+macro_rules! per_model {
+    ($c:expr, $($m:ident),*) => {$({
+        use models::$m::*;
+        let p = Params::default();
+        let x = state(NQ);
+        let (mut q, mut u, mut xs) = ([0.0; NQ], [0.0; NQ], [0.0; NX]);
+        q.copy_from_slice(&x[..NQ]);
+        u.copy_from_slice(&x[NQ..]);
+        xs.copy_from_slice(&x);
+        let inputs = [0.1; NI];
+        $c.benchmark_group("accelerations").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+            b.iter(|| accelerations(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+        });
+        $c.benchmark_group("state_derivative").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+            b.iter(|| state_derivative(black_box(&p), black_box(&xs), black_box(&inputs)))
+        });
+        $c.benchmark_group("jacobian").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+            b.iter(|| jacobian(black_box(&p), black_box(&xs), black_box(&inputs)))
+        });
+    })*};
+}
+
+fn dynamics(c: &mut Criterion) {
+    per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20);
+}
+
+fn simulation(c: &mut Criterion) {
+    let model = models::by_name("arm").unwrap();
+    let x0 = model.default_state();
+    let sys = ModelSystem::new(model.as_ref(), Inputs::Constant(vec![0.0; 2])).unwrap();
+    let opts = SolverOptions::new(0.002, 2.0);
+    for solver in [SolverKind::SemiImplicitEuler, SolverKind::Rk4] {
+        c.bench_function(&format!("simulate_arm_2s/{}", solver.name()), |b| {
+            b.iter(|| {
+                let mut last = LastSample::default();
+                simulate(&sys, solver, black_box(&x0), 0.0, &opts, &mut last).unwrap();
+                last
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = dynamics, simulation
+}
+criterion_main!(benches);

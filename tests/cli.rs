@@ -1,0 +1,469 @@
+//! The `biomotion` command line, run as a user would (the built binary), plus the
+//! library functions behind it.  Nothing here touches Symbolica: the models were
+//! derived when the package was built.
+
+use biomotion::hand::arm as hand;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_biomotion");
+
+/// A fresh directory for one test's files.
+fn scratch(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("biomotion-cli")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("run biomotion")
+}
+
+fn run_stdin(args: &[&str], stdin: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run biomotion");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn success(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "biomotion failed ({}):\n{}",
+        o.status,
+        stderr(o)
+    );
+    stdout(o)
+}
+
+fn failure(o: &Output) -> String {
+    assert!(
+        !o.status.success(),
+        "biomotion should have failed:\n{}",
+        stdout(o)
+    );
+    assert_eq!(o.status.code(), Some(1), "a clean error, not a crash");
+    stderr(o)
+}
+
+/// Header and numeric rows of a CSV file.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Decode a PNG; returns (width, height, RGB(A) pixels, bytes per pixel).
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>, usize) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert!(bytes.len() > 10_000, "a real plot, not {} bytes", bytes.len());
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().expect("PNG header");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("PNG data decodes");
+    buf.truncate(info.buffer_size());
+    let bpp = info.color_type.samples();
+    (info.width, info.height, buf, bpp)
+}
+
+/// Pixels close to an RGB colour.
+fn count_color(pixels: &[u8], bpp: usize, rgb: [u8; 3]) -> usize {
+    pixels
+        .chunks(bpp)
+        .filter(|p| (0..3).all(|i| (p[i] as i32 - rgb[i] as i32).abs() <= 30))
+        .count()
+}
+
+#[test]
+fn list_shows_every_model_with_its_settings() {
+    let out = success(&run(&["list"]));
+    let line = |name: &str| {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("no line for `{name}` in\n{out}"))
+            .to_string()
+    };
+    let arm: Vec<String> = line("arm").split_whitespace().map(String::from).collect();
+    assert_eq!(&arm[1..5], ["2", "semi_implicit_euler", "0.002", "2"]);
+    assert!(line("arm").contains("Two-segment arm"));
+    let nlink20: Vec<String> = line("nlink20")
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    assert_eq!(nlink20[1], "20");
+    for name in biomotion::models::NAMES {
+        line(name);
+    }
+}
+
+#[test]
+fn simulate_arm_with_defaults_writes_csv_and_png() {
+    let dir = scratch("simulate_defaults");
+    let (csv, png) = (dir.join("arm.csv"), dir.join("arm.png"));
+    let out = success(&run(&[
+        "simulate",
+        "arm",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&png),
+    ]));
+    assert!(out.contains("1001 rows"), "{out}");
+
+    let (header, rows) = read_csv(&csv);
+    let model = biomotion::models::by_name("arm").unwrap();
+    let mut expected = vec!["t", "phi1", "phi2", "phi1_dot", "phi2_dot"]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+    expected.extend(model.output_names());
+    assert_eq!(header, expected);
+    assert!(header.iter().any(|h| h == "kinetic_energy"));
+    let settings = model.default_settings();
+    assert_eq!(
+        rows.len(),
+        (settings.t_end / settings.step).round() as usize + 1
+    );
+    assert_eq!(rows.len(), 1001);
+    assert_eq!(rows[0][..5], [0.0, 1.0, 1.0, 0.0, 10.0]);
+    let last = rows.last().unwrap();
+    assert!((last[0] - 2.0).abs() < 1e-12);
+    // The chapter: the arm turns about one revolution in two seconds.
+    let turned = (last[1] - rows[0][1]).to_degrees();
+    assert!((300.0..450.0).contains(&turned), "phi1 turned {turned} deg");
+
+    let (w, h, pixels, bpp) = decode_png(&png);
+    assert_eq!((w, h), (biomotion::plot::WIDTH, biomotion::plot::HEIGHT));
+    // Both coordinate lines are drawn in their colours (blue phi1, red phi2).
+    assert!(count_color(&pixels, bpp, [31, 119, 180]) > 500);
+    assert!(count_color(&pixels, bpp, [214, 39, 40]) > 500);
+}
+
+#[test]
+fn kinetic_energy_column_is_conserved_with_rk4() {
+    let dir = scratch("energy");
+    let csv = dir.join("arm.csv");
+    success(&run(&[
+        "simulate", "arm", "--solver", "rk4", "--h", "0.0005", "--out", s(&csv),
+    ]));
+    let (header, rows) = read_csv(&csv);
+    let k = header.iter().position(|h| h == "kinetic_energy").unwrap();
+    assert_eq!(rows.len(), 4001);
+    assert_eq!(rows[0][k], 23.0); // 1/2 (I2 + m2 cm2^2) phi2'^2
+    let drift = rows.iter().map(|r| (r[k] - 23.0).abs()).fold(0.0, f64::max);
+    assert!(drift < 1e-6 * 23.0, "energy drift {drift}");
+}
+
+#[test]
+fn unknown_parameter_is_named_with_the_valid_ones() {
+    let dir = scratch("unknown_param");
+    let csv = dir.join("x.csv");
+    let err = failure(&run(&[
+        "simulate",
+        "arm",
+        "--set",
+        "mass_upper=3",
+        "--out",
+        s(&csv),
+    ]));
+    assert!(err.contains("`mass_upper`"), "{err}");
+    assert!(err.contains("m1, m2, I1, I2, d1, d2, cm1, cm2"), "{err}");
+    assert!(!csv.exists(), "no file is written for a setup error");
+
+    let err = failure(&run(&["simulate", "arm", "--set", "m1", "--out", s(&csv)]));
+    assert!(err.contains("NAME=VALUE"), "{err}");
+    let err = failure(&run(&[
+        "simulate", "arm", "--solver", "verlet", "--out", s(&csv),
+    ]));
+    assert!(err.contains("`verlet`") && err.contains("dopri5"), "{err}");
+    let err = failure(&run(&["simulate", "arm", "--input", "M_knee=1", "--out", s(&csv)]));
+    assert!(err.contains("M_shoulder, M_elbow"), "{err}");
+    let err = failure(&run(&["simulate", "armm", "--out", s(&csv)]));
+    assert!(err.contains("unknown model `armm`"), "{err}");
+}
+
+#[test]
+fn set_and_init_and_input_change_the_run() {
+    let dir = scratch("init");
+    let csv = dir.join("x.csv");
+    success(&run(&[
+        "simulate",
+        "arm",
+        "--init",
+        "phi1=0.25",
+        "--init",
+        "phi2_dot=-3",
+        "--t-end",
+        "0.1",
+        "--out",
+        s(&csv),
+    ]));
+    let (_, rows) = read_csv(&csv);
+    assert_eq!(rows[0][..5], [0.0, 0.25, 1.0, 0.0, -3.0]);
+    assert_eq!(rows.len(), 51);
+
+    let err = failure(&run(&["simulate", "arm", "--init", "phi3=1", "--out", s(&csv)]));
+    assert!(err.contains("phi1, phi2, phi1_dot, phi2_dot"), "{err}");
+
+    // An elbow torque from rest accelerates the forearm (and not at all without it).
+    let run_rest = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "arm",
+            "--init",
+            "phi2_dot=0",
+            "--t-end",
+            "0.01",
+            "--out",
+            s(&csv),
+        ];
+        args.extend_from_slice(extra);
+        success(&run(&args));
+        read_csv(&csv).1.last().unwrap()[4]
+    };
+    assert_eq!(run_rest(&[]), 0.0);
+    let with_torque = run_rest(&["--input", "M_elbow=1.0"]);
+    assert!(with_torque > 0.0, "{with_torque}");
+    let heavier = run_rest(&["--input", "M_elbow=1.0", "--set", "m2=40"]);
+    assert!(heavier > 0.0 && heavier < with_torque, "{heavier} vs {with_torque}");
+}
+
+#[test]
+fn failing_run_keeps_rows_and_names_the_step() {
+    let dir = scratch("failing");
+    let (csv, png) = (dir.join("f.csv"), dir.join("f.png"));
+    // Forward Euler with a huge step blows up the double pendulum.
+    let err = failure(&run(&[
+        "simulate", "nlink2", "--solver", "euler", "--h", "0.05", "--t-end", "1000", "--init",
+        "q1=1", "--out", s(&csv), "--plot", s(&png),
+    ]));
+    assert!(err.contains("failed in step"), "{err}");
+    assert!(err.contains("non-finite") && err.contains("q1 ="), "{err}");
+    let step: usize = err
+        .split("failed in step ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .expect("step number in the message");
+    let (_, rows) = read_csv(&csv);
+    // The initial state plus every good step before the failing one.
+    assert_eq!(rows.len(), step);
+    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+    decode_png(&png);
+}
+
+#[test]
+fn dopri5_takes_tolerances_other_solvers_refuse_them() {
+    let dir = scratch("dopri5");
+    let (csv, svg) = (dir.join("d.csv"), dir.join("d.svg"));
+    success(&run(&[
+        "simulate", "arm", "--solver", "dopri5", "--atol", "1e-10", "--rtol", "1e-10", "--out",
+        s(&csv), "--plot", s(&svg),
+    ]));
+    let (_, rows) = read_csv(&csv);
+    assert_eq!(rows.last().unwrap()[0], 2.0);
+    assert!(rows.len() > 10);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let err = failure(&run(&["simulate", "arm", "--atol", "1e-9", "--out", s(&csv)]));
+    assert!(err.contains("dopri5"), "{err}");
+    let err = failure(&run(&["simulate", "arm", "--h", "-1", "--out", s(&csv)]));
+    assert!(err.contains("--h must be a positive number"), "{err}");
+    let err = failure(&run(&["simulate", "arm", "--out", s(&csv), "--plot", "x.jpg"]));
+    assert!(err.contains(".png or .svg"), "{err}");
+}
+
+/// Pseudo-random numbers for test states (splitmix64).
+fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+}
+
+fn rel(a: f64, b: f64, scale: f64) -> f64 {
+    (a - b).abs() / scale.max(f64::MIN_POSITIVE)
+}
+
+#[test]
+fn dynamics_json_round_trip_matches_the_hand_derivation() {
+    let dir = scratch("dynamics");
+    let mut seed = 42u64;
+    let params = hand::ArmParams {
+        m2: 5.0,
+        cm1: 0.12,
+        ..hand::ArmParams::default()
+    };
+    let mut states = Vec::new();
+    let mut expected = Vec::new();
+    for k in 0..8 {
+        let q = [uniform(&mut seed, -3.0, 3.0), uniform(&mut seed, -3.0, 3.0)];
+        let u = [uniform(&mut seed, -10.0, 10.0), uniform(&mut seed, -10.0, 10.0)];
+        let torques = [uniform(&mut seed, -5.0, 5.0), uniform(&mut seed, -5.0, 5.0)];
+        // Every other state leaves "inputs" out: zeros.
+        let (state, t) = if k % 2 == 0 {
+            (serde_json::json!({"q": q, "u": u, "inputs": torques}), torques)
+        } else {
+            (serde_json::json!({"q": q, "u": u}), [0.0, 0.0])
+        };
+        states.push(state);
+        expected.push((
+            hand::accelerations(&params, q, u, t),
+            hand::mass_matrix_and_forcing(&params, q, u, t),
+        ));
+    }
+    let request = serde_json::json!({"params": {"m2": 5.0, "cm1": 0.12}, "states": states});
+    let file = dir.join("in.json");
+    std::fs::write(&file, request.to_string()).unwrap();
+
+    let out = success(&run(&["dynamics", "arm", "--input", s(&file)]));
+    let v: serde_json::Value = serde_json::from_str(&out).expect("stdout is JSON");
+    assert_eq!(v["model"], "arm");
+    assert_eq!(v["coordinates"], serde_json::json!(["phi1", "phi2"]));
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), expected.len());
+    for (r, (acc, (mass, forcing))) in results.iter().zip(&expected) {
+        let got: Vec<f64> = serde_json::from_value(r["accelerations"].clone()).unwrap();
+        let scale = acc[0].abs().max(acc[1].abs());
+        for i in 0..2 {
+            assert!(rel(got[i], acc[i], scale) < 1e-12, "{got:?} vs {acc:?}");
+        }
+        let m: Vec<Vec<f64>> = serde_json::from_value(r["mass_matrix"].clone()).unwrap();
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(rel(m[i][j], mass[i][j], mass[0][0]) < 1e-12);
+            }
+        }
+        let f: Vec<f64> = serde_json::from_value(r["forcing"].clone()).unwrap();
+        let fscale = forcing[0].abs().max(forcing[1].abs());
+        for i in 0..2 {
+            assert!(rel(f[i], forcing[i], fscale) < 1e-12, "{f:?} vs {forcing:?}");
+        }
+        assert!(r["kinetic_energy"].as_f64().unwrap() > 0.0);
+        assert_eq!(r["potential_energy"].as_f64(), Some(0.0));
+    }
+
+    // The same through stdin.
+    let out2 = success(&run_stdin(
+        &["dynamics", "arm", "--input", "-"],
+        &request.to_string(),
+    ));
+    assert_eq!(out2, out);
+}
+
+#[test]
+fn dynamics_rejects_bad_input_clearly() {
+    let bad = |json: &str| failure(&run_stdin(&["dynamics", "arm", "--input", "-"], json));
+    let err = bad("{\"states\": [");
+    assert!(err.contains("invalid JSON"), "{err}");
+    let err = bad(r#"{"states": [{"q": [1, 2, 3], "u": [0, 0]}]}"#);
+    assert!(
+        err.contains("states[0].q has 3 entries") && err.contains("needs 2"),
+        "{err}"
+    );
+    let err = bad(r#"{"states": [{"q": [1, 2], "u": [0, 0]}, {"q": [1, 2], "u": [0]}]}"#);
+    assert!(err.contains("states[1].u has 1 entries"), "{err}");
+    let err = bad(r#"{"states": [{"q": [1, 2], "u": [0, 0], "inputs": [1]}]}"#);
+    assert!(err.contains("M_shoulder, M_elbow"), "{err}");
+    let err = bad(r#"{"params": {"m3": 1}, "states": [{"q": [1, 2], "u": [0, 0]}]}"#);
+    assert!(err.contains("`m3`") && err.contains("m1, m2"), "{err}");
+    let err = bad(r#"{"states": [{"q": [1, 2], "v": [0, 0]}]}"#);
+    assert!(err.contains("unknown field `v`"), "{err}");
+    let err = bad(r#"{"states": []}"#);
+    assert!(err.contains("at least one state"), "{err}");
+    let err = failure(&run(&["dynamics", "arm", "--input", "/nonexistent/in.json"]));
+    assert!(err.contains("/nonexistent/in.json"), "{err}");
+}
+
+#[test]
+fn equations_compare_hand_prints_both_and_a_tiny_difference() {
+    let out = success(&run(&["equations", "arm", "--compare-hand"]));
+    assert!(out.contains("=== Generated equations"), "{out}");
+    assert!(out.contains("=== Hand derivation"), "{out}");
+    assert!(out.contains(hand::TEXT.trim_end()));
+    let model = biomotion::models::by_name("arm").unwrap();
+    assert!(out.contains(model.equations_text().trim_end()));
+    let max: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("max relative difference: "))
+        .expect("max difference line")
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(max < 1e-12, "{max}");
+
+    let err = failure(&run(&["equations", "nlink2", "--compare-hand"]));
+    assert!(err.contains("only `arm` has a hand derivation"), "{err}");
+    let plain = success(&run(&["equations", "nlink2"]));
+    assert!(plain.contains("nlink2") && plain.contains("M[1,1]"), "{plain}");
+    let latex = success(&run(&["equations", "arm", "--latex"]));
+    assert!(latex.contains("\\begin{aligned}"), "{latex}");
+}
+
+#[test]
+fn plot_command_redraws_a_csv() {
+    let dir = scratch("plot");
+    let (csv, png) = (dir.join("n.csv"), dir.join("n.png"));
+    success(&run(&[
+        "simulate", "nlink3", "--init", "q1=1", "--t-end", "1", "--out", s(&csv),
+    ]));
+    let out = success(&run(&["plot", "nlink3", s(&csv), "--out", s(&png)]));
+    assert!(out.contains("1001 samples"), "{out}");
+    decode_png(&png);
+    let err = failure(&run(&["plot", "arm", s(&csv), "--out", s(&png)]));
+    assert!(err.contains("no column `phi1`"), "{err}");
+}
+
+#[test]
+fn library_plot_draws_a_trajectory() {
+    // A trajectory plotted directly through the library, as tests and scripts can.
+    let dir = scratch("library_plot");
+    let model = biomotion::models::by_name("arm").unwrap();
+    let times: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
+    let states: Vec<Vec<f64>> = times.iter().map(|t| vec![*t, -*t, 1.0, -1.0]).collect();
+    let png = dir.join("lib.png");
+    biomotion::plot::plot_coordinates(model.as_ref(), &times, &states, &png).unwrap();
+    let (w, _, pixels, bpp) = decode_png(&png);
+    assert_eq!(w, biomotion::plot::WIDTH);
+    assert!(count_color(&pixels, bpp, [214, 39, 40]) > 200);
+    let wrong = vec![vec![0.0; 3]];
+    assert!(biomotion::plot::plot_coordinates(model.as_ref(), &[0.0], &wrong, &png).is_err());
+    assert!(biomotion::plot::plot_coordinates(model.as_ref(), &[], &[], &png).is_err());
+}
