@@ -195,38 +195,3 @@ pub fn evaluate_json(model_name: &str, json: &str) -> Result<String, DynamicsErr
     let response = evaluate_by_name(model_name, &request)?;
     serde_json::to_string_pretty(&response).map_err(DynamicsError::Json)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn arm_at_rest_has_zero_accelerations_and_energy() {
-        let out = evaluate_json("arm", r#"{"states": [{"q": [0.3, -0.2], "u": [0, 0]}]}"#).unwrap();
-        let r: DynamicsResponse = serde_json::from_str(&out).unwrap();
-        assert_eq!(r.coordinates, vec!["phi1", "phi2"]);
-        assert_eq!(r.results[0].accelerations, vec![0.0, 0.0]);
-        assert_eq!(r.results[0].kinetic_energy, 0.0);
-        assert_eq!(r.results[0].mass_matrix.len(), 2);
-    }
-
-    #[test]
-    fn errors_name_the_problem() {
-        let e = evaluate_json("arm", r#"{"states": [{"q": [0.3], "u": [0, 0]}]}"#).unwrap_err();
-        assert!(e.to_string().contains("states[0].q has 1 entries"), "{e}");
-        let e = evaluate_json("arm", r#"{"params": {"mm": 1}, "states": []}"#).unwrap_err();
-        assert!(e.to_string().contains("`mm`"), "{e}");
-        let e = evaluate_json("arm", r#"{"states": []}"#).unwrap_err();
-        assert!(matches!(e, DynamicsError::NoStates));
-        let e = evaluate_json(
-            "arm",
-            r#"{"states": [{"q": [0, 0], "u": [0, 0], "inputs": [1]}]}"#,
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("M_shoulder, M_elbow"), "{e}");
-        assert!(matches!(
-            evaluate_json("arm", "{not json"),
-            Err(DynamicsError::Json(_))
-        ));
-    }
-}

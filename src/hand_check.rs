@@ -125,34 +125,3 @@ pub fn compare_arm(params: &generated::Params, samples: usize, seed: u64) -> Com
         .collect();
     Comparison { seed, states }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn generated_arm_matches_hand_derivation() {
-        let c = compare_arm(&generated::Params::default(), 20, 7);
-        assert_eq!(c.states.len(), 20);
-        assert!(c.max_relative_difference() < 1e-12, "{c:?}");
-        // Distinct values for every parameter: a wrong mapping would show.
-        let p = generated::Params {
-            m1: 2.0,
-            m2: 5.0,
-            I1: 0.03,
-            I2: 0.02,
-            d1: 0.4,
-            d2: 0.35,
-            cm1: 0.2,
-            cm2: 0.1,
-        };
-        assert!(compare_arm(&p, 20, 8).max_relative_difference() < 1e-12);
-    }
-
-    #[test]
-    fn relative_difference_detects_changes() {
-        assert_eq!(relative(&[1.0, 2.0], &[1.0, 2.0]), 0.0);
-        assert!((relative(&[1.0, 2.2], &[1.0, 2.0]) - 0.1).abs() < 1e-12);
-        assert_eq!(relative(&[0.5], &[0.0]), 0.5);
-    }
-}

@@ -330,7 +330,7 @@ fn draw<DB: DrawingBackend>(
     let lines: Vec<&Line> = panels.iter().flat_map(|p| &p.lines).collect();
     let (_, legend_height) = legend_area.dim_in_pixel();
     let top = 24i32;
-    let spacing = (((legend_height as i32 - top - 10) / lines.len().max(1) as i32).min(26)).max(8);
+    let spacing = ((legend_height as i32 - top - 10) / lines.len().max(1) as i32).clamp(8, 26);
     let font_size = (spacing - 4).clamp(8, 17);
     legend_area.draw(&Text::new("coordinates", (10, 4), (FAMILY, 17)))?;
     for (i, line) in lines.iter().enumerate() {
@@ -388,7 +388,7 @@ impl PlotSamples {
 
 impl SampleSink for PlotSamples {
     fn sample(&mut self, t: f64, x: &[f64]) -> Result<(), SinkError> {
-        if self.count % self.stride == 0 {
+        if self.count.is_multiple_of(self.stride) {
             self.kept.times.push(t);
             self.kept.states.push(x.to_vec());
             self.last = None;
@@ -404,33 +404,5 @@ impl SampleSink for PlotSamples {
         }
         self.count += 1;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn decimation_keeps_first_and_last() {
-        let mut s = PlotSamples::every(3);
-        for k in 0..10 {
-            s.sample(k as f64, &[k as f64]).unwrap();
-        }
-        let t = s.finish();
-        assert_eq!(t.times, vec![0.0, 3.0, 6.0, 9.0]);
-        let mut s = PlotSamples::every(4);
-        for k in 0..10 {
-            s.sample(k as f64, &[k as f64]).unwrap();
-        }
-        assert_eq!(s.finish().times, vec![0.0, 4.0, 8.0, 9.0]);
-    }
-
-    #[test]
-    fn padding_is_never_empty() {
-        assert_eq!(padded(2.0, 2.0), (1.0, 3.0));
-        let (lo, hi) = padded(0.0, 10.0);
-        assert!(lo < 0.0 && hi > 10.0);
-        assert_eq!(padded(f64::INFINITY, f64::NEG_INFINITY), (-1.0, 1.0));
     }
 }

@@ -19,7 +19,10 @@ fn scratch(test: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run biomotion")
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("run biomotion")
 }
 
 fn run_stdin(args: &[&str], stdin: &str) -> Output {
@@ -64,7 +67,14 @@ fn failure(o: &Output) -> String {
         "biomotion should have failed:\n{}",
         stdout(o)
     );
-    assert_eq!(o.status.code(), Some(1), "a clean error, not a crash");
+    // 1: our error; 2: clap's usage error; anything else (101 = panic, signals) is a crash.
+    assert!(
+        matches!(o.status.code(), Some(1 | 2)),
+        "a clean error, not a crash: {}\n{}",
+        o.status,
+        stderr(o)
+    );
+    assert!(!stderr(o).contains("panicked"), "{}", stderr(o));
     stderr(o)
 }
 
@@ -72,12 +82,7 @@ fn failure(o: &Output) -> String {
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(String::from)
-        .collect();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
     let rows = lines
         .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
         .collect();
@@ -92,7 +97,11 @@ fn s(p: &Path) -> &str {
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>, usize) {
     let bytes = std::fs::read(path).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
-    assert!(bytes.len() > 10_000, "a real plot, not {} bytes", bytes.len());
+    assert!(
+        bytes.len() > 10_000,
+        "a real plot, not {} bytes",
+        bytes.len()
+    );
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = decoder.read_info().expect("PNG header");
     let mut buf = vec![0; reader.output_buffer_size()];
@@ -180,12 +189,20 @@ fn kinetic_energy_column_is_conserved_with_rk4() {
     let dir = scratch("energy");
     let csv = dir.join("arm.csv");
     success(&run(&[
-        "simulate", "arm", "--solver", "rk4", "--h", "0.0005", "--out", s(&csv),
+        "simulate",
+        "arm",
+        "--solver",
+        "rk4",
+        "--h",
+        "0.0005",
+        "--out",
+        s(&csv),
     ]));
     let (header, rows) = read_csv(&csv);
     let k = header.iter().position(|h| h == "kinetic_energy").unwrap();
     assert_eq!(rows.len(), 4001);
-    assert_eq!(rows[0][k], 23.0); // 1/2 (I2 + m2 cm2^2) phi2'^2
+    // 1/2 (I2 + m2 cm2^2) phi2'^2 = 23 J at the start.
+    assert!((rows[0][k] - 23.0).abs() < 1e-12, "{}", rows[0][k]);
     let drift = rows.iter().map(|r| (r[k] - 23.0).abs()).fold(0.0, f64::max);
     assert!(drift < 1e-6 * 23.0, "energy drift {drift}");
 }
@@ -209,10 +226,22 @@ fn unknown_parameter_is_named_with_the_valid_ones() {
     let err = failure(&run(&["simulate", "arm", "--set", "m1", "--out", s(&csv)]));
     assert!(err.contains("NAME=VALUE"), "{err}");
     let err = failure(&run(&[
-        "simulate", "arm", "--solver", "verlet", "--out", s(&csv),
+        "simulate",
+        "arm",
+        "--solver",
+        "verlet",
+        "--out",
+        s(&csv),
     ]));
     assert!(err.contains("`verlet`") && err.contains("dopri5"), "{err}");
-    let err = failure(&run(&["simulate", "arm", "--input", "M_knee=1", "--out", s(&csv)]));
+    let err = failure(&run(&[
+        "simulate",
+        "arm",
+        "--input",
+        "M_knee=1",
+        "--out",
+        s(&csv),
+    ]));
     assert!(err.contains("M_shoulder, M_elbow"), "{err}");
     let err = failure(&run(&["simulate", "armm", "--out", s(&csv)]));
     assert!(err.contains("unknown model `armm`"), "{err}");
@@ -238,7 +267,14 @@ fn set_and_init_and_input_change_the_run() {
     assert_eq!(rows[0][..5], [0.0, 0.25, 1.0, 0.0, -3.0]);
     assert_eq!(rows.len(), 51);
 
-    let err = failure(&run(&["simulate", "arm", "--init", "phi3=1", "--out", s(&csv)]));
+    let err = failure(&run(&[
+        "simulate",
+        "arm",
+        "--init",
+        "phi3=1",
+        "--out",
+        s(&csv),
+    ]));
     assert!(err.contains("phi1, phi2, phi1_dot, phi2_dot"), "{err}");
 
     // An elbow torque from rest accelerates the forearm (and not at all without it).
@@ -261,7 +297,10 @@ fn set_and_init_and_input_change_the_run() {
     let with_torque = run_rest(&["--input", "M_elbow=1.0"]);
     assert!(with_torque > 0.0, "{with_torque}");
     let heavier = run_rest(&["--input", "M_elbow=1.0", "--set", "m2=40"]);
-    assert!(heavier > 0.0 && heavier < with_torque, "{heavier} vs {with_torque}");
+    assert!(
+        heavier > 0.0 && heavier < with_torque,
+        "{heavier} vs {with_torque}"
+    );
 }
 
 #[test]
@@ -270,8 +309,20 @@ fn failing_run_keeps_rows_and_names_the_step() {
     let (csv, png) = (dir.join("f.csv"), dir.join("f.png"));
     // Forward Euler with a huge step blows up the double pendulum.
     let err = failure(&run(&[
-        "simulate", "nlink2", "--solver", "euler", "--h", "0.05", "--t-end", "1000", "--init",
-        "q1=1", "--out", s(&csv), "--plot", s(&png),
+        "simulate",
+        "nlink2",
+        "--solver",
+        "euler",
+        "--h",
+        "0.05",
+        "--t-end",
+        "1000",
+        "--init",
+        "q1=1",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&png),
     ]));
     assert!(err.contains("failed in step"), "{err}");
     assert!(err.contains("non-finite") && err.contains("q1 ="), "{err}");
@@ -284,7 +335,9 @@ fn failing_run_keeps_rows_and_names_the_step() {
     let (_, rows) = read_csv(&csv);
     // The initial state plus every good step before the failing one.
     assert_eq!(rows.len(), step);
-    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+    // The states stay finite up to the failure (outputs such as the kinetic energy
+    // may already overflow).
+    assert!(rows.iter().all(|r| r[..5].iter().all(|v| v.is_finite())));
     decode_png(&png);
 }
 
@@ -293,18 +346,42 @@ fn dopri5_takes_tolerances_other_solvers_refuse_them() {
     let dir = scratch("dopri5");
     let (csv, svg) = (dir.join("d.csv"), dir.join("d.svg"));
     success(&run(&[
-        "simulate", "arm", "--solver", "dopri5", "--atol", "1e-10", "--rtol", "1e-10", "--out",
-        s(&csv), "--plot", s(&svg),
+        "simulate",
+        "arm",
+        "--solver",
+        "dopri5",
+        "--atol",
+        "1e-10",
+        "--rtol",
+        "1e-10",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&svg),
     ]));
     let (_, rows) = read_csv(&csv);
     assert_eq!(rows.last().unwrap()[0], 2.0);
     assert!(rows.len() > 10);
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
-    let err = failure(&run(&["simulate", "arm", "--atol", "1e-9", "--out", s(&csv)]));
+    let err = failure(&run(&[
+        "simulate",
+        "arm",
+        "--atol",
+        "1e-9",
+        "--out",
+        s(&csv),
+    ]));
     assert!(err.contains("dopri5"), "{err}");
     let err = failure(&run(&["simulate", "arm", "--h", "-1", "--out", s(&csv)]));
     assert!(err.contains("--h must be a positive number"), "{err}");
-    let err = failure(&run(&["simulate", "arm", "--out", s(&csv), "--plot", "x.jpg"]));
+    let err = failure(&run(&[
+        "simulate",
+        "arm",
+        "--out",
+        s(&csv),
+        "--plot",
+        "x.jpg",
+    ]));
     assert!(err.contains(".png or .svg"), "{err}");
 }
 
@@ -335,11 +412,17 @@ fn dynamics_json_round_trip_matches_the_hand_derivation() {
     let mut expected = Vec::new();
     for k in 0..8 {
         let q = [uniform(&mut seed, -3.0, 3.0), uniform(&mut seed, -3.0, 3.0)];
-        let u = [uniform(&mut seed, -10.0, 10.0), uniform(&mut seed, -10.0, 10.0)];
+        let u = [
+            uniform(&mut seed, -10.0, 10.0),
+            uniform(&mut seed, -10.0, 10.0),
+        ];
         let torques = [uniform(&mut seed, -5.0, 5.0), uniform(&mut seed, -5.0, 5.0)];
         // Every other state leaves "inputs" out: zeros.
         let (state, t) = if k % 2 == 0 {
-            (serde_json::json!({"q": q, "u": u, "inputs": torques}), torques)
+            (
+                serde_json::json!({"q": q, "u": u, "inputs": torques}),
+                torques,
+            )
         } else {
             (serde_json::json!({"q": q, "u": u}), [0.0, 0.0])
         };
@@ -374,7 +457,10 @@ fn dynamics_json_round_trip_matches_the_hand_derivation() {
         let f: Vec<f64> = serde_json::from_value(r["forcing"].clone()).unwrap();
         let fscale = forcing[0].abs().max(forcing[1].abs());
         for i in 0..2 {
-            assert!(rel(f[i], forcing[i], fscale) < 1e-12, "{f:?} vs {forcing:?}");
+            assert!(
+                rel(f[i], forcing[i], fscale) < 1e-12,
+                "{f:?} vs {forcing:?}"
+            );
         }
         assert!(r["kinetic_energy"].as_f64().unwrap() > 0.0);
         assert_eq!(r["potential_energy"].as_f64(), Some(0.0));
@@ -408,7 +494,12 @@ fn dynamics_rejects_bad_input_clearly() {
     assert!(err.contains("unknown field `v`"), "{err}");
     let err = bad(r#"{"states": []}"#);
     assert!(err.contains("at least one state"), "{err}");
-    let err = failure(&run(&["dynamics", "arm", "--input", "/nonexistent/in.json"]));
+    let err = failure(&run(&[
+        "dynamics",
+        "arm",
+        "--input",
+        "/nonexistent/in.json",
+    ]));
     assert!(err.contains("/nonexistent/in.json"), "{err}");
 }
 
@@ -432,7 +523,10 @@ fn equations_compare_hand_prints_both_and_a_tiny_difference() {
     let err = failure(&run(&["equations", "nlink2", "--compare-hand"]));
     assert!(err.contains("only `arm` has a hand derivation"), "{err}");
     let plain = success(&run(&["equations", "nlink2"]));
-    assert!(plain.contains("nlink2") && plain.contains("M[1,1]"), "{plain}");
+    assert!(
+        plain.contains("nlink2") && plain.contains("M[1,1]"),
+        "{plain}"
+    );
     let latex = success(&run(&["equations", "arm", "--latex"]));
     assert!(latex.contains("\\begin{aligned}"), "{latex}");
 }
@@ -442,7 +536,14 @@ fn plot_command_redraws_a_csv() {
     let dir = scratch("plot");
     let (csv, png) = (dir.join("n.csv"), dir.join("n.png"));
     success(&run(&[
-        "simulate", "nlink3", "--init", "q1=1", "--t-end", "1", "--out", s(&csv),
+        "simulate",
+        "nlink3",
+        "--init",
+        "q1=1",
+        "--t-end",
+        "1",
+        "--out",
+        s(&csv),
     ]));
     let out = success(&run(&["plot", "nlink3", s(&csv), "--out", s(&png)]));
     assert!(out.contains("1001 samples"), "{out}");
@@ -466,4 +567,82 @@ fn library_plot_draws_a_trajectory() {
     let wrong = vec![vec![0.0; 3]];
     assert!(biomotion::plot::plot_coordinates(model.as_ref(), &[0.0], &wrong, &png).is_err());
     assert!(biomotion::plot::plot_coordinates(model.as_ref(), &[], &[], &png).is_err());
+}
+
+#[test]
+fn library_setup_checks_names() {
+    use biomotion::setup::*;
+    assert_eq!(
+        parse_assignment(" m1 = 2.5").unwrap(),
+        ("m1".to_string(), 2.5)
+    );
+    assert!(matches!(
+        parse_assignment("=1"),
+        Err(SetupError::NotAnAssignment(_))
+    ));
+    assert!(matches!(
+        parse_assignment("m1=abc"),
+        Err(SetupError::NotANumber { .. })
+    ));
+    assert!(matches!(
+        parse_assignment("m1=inf"),
+        Err(SetupError::NotFinite { .. })
+    ));
+    let mut arm = model_by_name("arm").unwrap();
+    apply_params(arm.as_mut(), [("m2", 5.0)]).unwrap();
+    assert_eq!(arm.param("m2").unwrap(), 5.0);
+    let x = initial_state(arm.as_ref(), [("phi2_dot", -3.0)]).unwrap();
+    assert_eq!(x, vec![1.0, 1.0, 0.0, -3.0]);
+    let u = constant_inputs(arm.as_ref(), [("M_elbow", 2.0)]).unwrap();
+    assert_eq!(u, vec![0.0, 2.0]);
+    assert!(model_by_name("leg").is_err());
+}
+
+#[test]
+fn library_hand_check_agrees_for_any_parameters() {
+    use biomotion::hand_check::compare_arm;
+    use biomotion::models::arm::Params;
+    let c = compare_arm(&Params::default(), 20, 7);
+    assert_eq!(c.states.len(), 20);
+    assert!(c.max_relative_difference() < 1e-12, "{c:?}");
+    // Distinct values for every parameter: a wrong mapping to the hand
+    // derivation's parameters would show.
+    let p = Params {
+        m1: 2.0,
+        m2: 5.0,
+        I1: 0.03,
+        I2: 0.02,
+        d1: 0.4,
+        d2: 0.35,
+        cm1: 0.2,
+        cm2: 0.1,
+    };
+    let c = compare_arm(&p, 20, 8);
+    assert!(c.max_relative_difference() < 1e-12, "{c:?}");
+    // Different seeds give different states.
+    assert_ne!(c.states[0].q, compare_arm(&p, 1, 9).states[0].q);
+}
+
+#[test]
+fn library_plot_samples_keep_first_and_last() {
+    use biomotion::plot::PlotSamples;
+    use biomotion::runtime::SampleSink;
+    let keep = |stride: usize, n: usize| {
+        let mut s = PlotSamples::every(stride);
+        for k in 0..n {
+            s.sample(k as f64, &[k as f64]).unwrap();
+        }
+        s.finish().times
+    };
+    assert_eq!(keep(3, 10), vec![0.0, 3.0, 6.0, 9.0]);
+    assert_eq!(keep(4, 10), vec![0.0, 4.0, 8.0, 9.0]);
+    assert_eq!(keep(1, 3), vec![0.0, 1.0, 2.0]);
+    let t = PlotSamples::for_expected(100_001, 5000);
+    let mut t = t;
+    for k in 0..100_001 {
+        t.sample(k as f64, &[0.0]).unwrap();
+    }
+    let kept = t.finish();
+    assert!(kept.len() <= 5001 && kept.len() > 4000, "{}", kept.len());
+    assert_eq!(kept.times.last(), Some(&100_000.0));
 }

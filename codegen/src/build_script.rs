@@ -137,6 +137,7 @@ pub fn run() {
             fs::write(tmp.join("model.stats.json"), &stats).unwrap();
             let _ = fs::remove_dir_all(&dir);
             fs::rename(&tmp, &dir).expect("publish cache entry");
+            prune_stale(&cache, &m.name, &dir);
             copy_out(&dir, &out_models, &m.name);
             eprint!("derived {stats}");
         }
@@ -185,6 +186,21 @@ fn copy_out(dir: &Path, out_models: &Path, name: &str) {
         // leave an identical file untouched so rustc sees no change
         if fs::read(&dst).ok().as_deref() != Some(&new[..]) {
             fs::write(&dst, new).expect("write OUT_DIR model");
+        }
+    }
+}
+
+/// Remove older cache entries of a model once a new one is published.
+fn prune_stale(cache: &Path, name: &str, keep: &Path) {
+    let prefix = format!("{name}-");
+    for e in fs::read_dir(cache).into_iter().flatten().flatten() {
+        let p = e.path();
+        let file = e.file_name().to_string_lossy().to_string();
+        let is_entry = file
+            .strip_prefix(&prefix)
+            .is_some_and(|h| h.len() == 16 && h.chars().all(|c| c.is_ascii_hexdigit()));
+        if is_entry && p != keep {
+            let _ = fs::remove_dir_all(&p);
         }
     }
 }

@@ -70,9 +70,38 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     }
 }
 
-/// Fully substituted and expanded form of an expression of the tape.
+/// Fully substituted and expanded form of an expression of the tape, with
+/// `sin(x)^2 = 1 - cos(x)^2` applied until it no longer changes anything.
 pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
-    tape.inline(a).expand()
+    let lhs = symbolica::parse!("sin(x_)^2");
+    let rhs = symbolica::parse!("1 - cos(x_)^2");
+    let mut cur = tape.inline(a).expand();
+    for _ in 0..8 {
+        let next = cur
+            .replace(lhs.to_pattern())
+            .with(rhs.to_pattern())
+            .expand();
+        if next == cur {
+            break;
+        }
+        cur = next;
+    }
+    cur
+}
+
+/// Operations of mass matrix + forcing as the emitter would write them.
+fn ops_mass_forcing(lw: &Lowerer, roots: &Roots) -> usize {
+    let ids: Vec<u32> = roots
+        .mass
+        .iter()
+        .flatten()
+        .chain(&roots.forcing)
+        .copied()
+        .collect();
+    crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| {
+        String::from("x")
+    })
+    .ops
 }
 
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
@@ -85,14 +114,19 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let d = dynamics::derive(model, &opts);
     let mut lw = Lowerer::new(&d.tape);
     let roots = lower_roots(&mut lw, &d, &|a| a.clone());
-    let (text, latex) = if n <= EXPANDED_MAX_COORDS {
-        let mut lx = Lowerer::new(&d.tape);
-        let rx = lower_roots(&mut lx, &d, &|a| expanded(&d.tape, a));
-        equations::render(model, &lw, &roots, Some((&lx, &rx)))
-    } else {
-        equations::render(model, &lw, &roots, None)
+    // small models: also the fully substituted, trig-reduced form; the generated
+    // code uses whichever form needs fewer operations
+    let mut lx = Lowerer::new(&d.tape);
+    let rx =
+        (n <= EXPANDED_MAX_COORDS).then(|| lower_roots(&mut lx, &d, &|a| expanded(&d.tape, a)));
+    let (text, latex) = equations::render(model, &lw, &roots, rx.as_ref().map(|r| (&lx, r)));
+    let use_expanded = rx
+        .as_ref()
+        .is_some_and(|r| ops_mass_forcing(&lx, r) < ops_mass_forcing(&lw, &roots));
+    let (mut rust, stats) = match (&rx, use_expanded) {
+        (Some(r), true) => rust_model::generate(model, &lx, r, source, "__DERIVE_SECONDS__"),
+        _ => rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__"),
     };
-    let (mut rust, stats) = rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__");
     let seconds_main = t0.elapsed().as_secs_f64();
     if n <= CROSS_CHECK_MAX_COORDS {
         let other = match model.method {

@@ -62,8 +62,8 @@ impl std::fmt::Display for NamedState {
             }
             // Names may be missing when a system reports fewer names than states.
             match self.names.get(i) {
-                Some(n) => write!(f, "{n} = {v}")?,
-                None => write!(f, "x{i} = {v}")?,
+                Some(n) => write!(f, "{n} = {v:?}")?,
+                None => write!(f, "x{i} = {v:?}")?,
             }
         }
         write!(f, "]")

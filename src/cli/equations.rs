@@ -83,7 +83,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let max = c.max_relative_difference();
     println!("max relative difference: {max:.3e}");
-    if !(max <= TOLERANCE) {
+    if max.is_nan() || max > TOLERANCE {
         bail!("the generated and hand-derived equations disagree (max relative difference {max:e} > {TOLERANCE:e})");
     }
     Ok(())
