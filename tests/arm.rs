@@ -4,22 +4,11 @@
 mod common;
 
 use biomotion::hand::arm as hand;
+use biomotion::hand_check::hand_params;
 use biomotion::models::arm;
 use biomotion::runtime::SolverKind;
 use biomotion::Model;
 use common::*;
-
-fn hand_params(p: &arm::Params) -> hand::ArmParams {
-    hand::ArmParams {
-        m1: p.m1,
-        m2: p.m2,
-        i1: p.I1,
-        i2: p.I2,
-        d1: p.d1,
-        cm1: p.cm1,
-        cm2: p.cm2,
-    }
-}
 
 /// 1000 random states, random torques and random parameters: mass matrix and
 /// forcing equal the hand derivation (A..F) to 1e-12 relative.

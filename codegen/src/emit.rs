@@ -380,16 +380,14 @@ impl Printer<'_> {
             match self.syntax {
                 Syntax::Latex => (format!("\\frac{{1}}{{{pos}}}"), Prec::Atom),
                 _ => {
-                    let p = if n == 1
-                        || self.syntax != Syntax::Rust
-                        || (n == 2 && self.named(b).is_some())
-                    {
-                        format!("({pos})")
-                    } else {
-                        pos
+                    // the denominator needs parentheses unless it is one term
+                    let den = match (self.syntax, n) {
+                        (_, 1) => base,
+                        (Syntax::Rust, 2) if self.named(b).is_some() => format!("({pos})"),
+                        (Syntax::Rust, _) => pos,
+                        _ => format!("({pos})"),
                     };
-                    let p = if n == 1 { base } else { p };
-                    (format!("{one} / {p}"), Prec::Product)
+                    (format!("{one} / {den}"), Prec::Product)
                 }
             }
         } else {

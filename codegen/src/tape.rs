@@ -89,11 +89,6 @@ impl Tape {
         self.push(name, expr, None)
     }
 
-    /// Name `expr` as a quantity whatever its size.
-    pub fn define_always(&mut self, name: &str, expr: Atom) -> Atom {
-        self.push(name, expr, None)
-    }
-
     fn push(&mut self, name: &str, expr: Atom, rule: Option<Rule>) -> Atom {
         let s = self.fresh();
         self.by_symbol.insert(s, self.quantities.len());
