@@ -131,6 +131,19 @@ impl PreparedRun {
                 "t_end / h = {fixed_steps:e} steps is too many; use a larger --h"
             )));
         }
+        // the model's declared stop conditions (full extension, landing, ...)
+        let stop_names = model.stop_names();
+        if !stop_names.is_empty() {
+            let shared: std::sync::Arc<dyn Model> = std::sync::Arc::from(model.boxed_clone());
+            let count = stop_names.len();
+            for (i, name) in stop_names.into_iter().enumerate() {
+                let m = shared.clone();
+                options = options.with_stop_event(name, move |_t, x| {
+                    let mut v = vec![0.0; count];
+                    m.stop_values(x, &mut v).is_ok() && v[i] >= 0.0
+                });
+            }
+        }
         Ok(PreparedRun {
             model,
             solver,

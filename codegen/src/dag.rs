@@ -19,6 +19,10 @@ pub enum Leaf {
     /// generalized acceleration (inputs of the inverse-dynamics Jacobian)
     Accel(usize),
     Pi,
+    /// time (muscle lengths and excitations only)
+    Time,
+    /// force of muscle i (computed at run time from the muscle's state)
+    MuscleForce(usize),
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]

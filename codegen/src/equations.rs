@@ -19,6 +19,8 @@ fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_
             Leaf::Speed(i) => format!("{}_dot", model.coordinates[*i]),
             Leaf::Accel(i) => format!("{}_ddot", model.coordinates[*i]),
             Leaf::Pi => "pi".into(),
+            Leaf::Time => "t".into(),
+            Leaf::MuscleForce(i) => format!("F_{}", model.muscles[*i].name),
         };
         match syntax {
             Syntax::Latex => latex_name(&n),
@@ -27,7 +29,8 @@ fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_
     }
 }
 
-fn entries(n: usize, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
+fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
+    let n = model.coordinates.len();
     let mut ids = Vec::new();
     let mut labels = Vec::new();
     for j in 0..n {
@@ -43,6 +46,18 @@ fn entries(n: usize, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
         ids.push(roots.forcing[j]);
         labels.push((format!("f[{}]", j + 1), format!("f_{{{}}}", j + 1)));
     }
+    // muscle-tendon lengths and moment arms -dL/dq (their forces enter f through these)
+    for (i, mu) in model.muscles.iter().enumerate() {
+        ids.push(roots.muscle_lengths[i]);
+        labels.push((format!("L[{}]", mu.name), format!("L_{{\\mathrm{{{}}}}}", mu.name.replace('_', "\\_"))));
+        for (k, c) in model.coordinates.iter().enumerate() {
+            ids.push(roots.moment_arms[i][k]);
+            labels.push((
+                format!("moment_arm[{}, {c}] = -dL/d{c}", mu.name),
+                format!("r_{{\\mathrm{{{}}},{}}}", mu.name.replace('_', "\\_"), latex_name(c)),
+            ));
+        }
+    }
     (ids, labels)
 }
 
@@ -54,7 +69,6 @@ pub fn render(
     roots: &Roots,
     expanded: Option<(&Lowerer, &Roots)>,
 ) -> (String, String) {
-    let n = model.coordinates.len();
     let method = match model.method {
         ir::Method::Kane => "Kane's method",
         ir::Method::Lagrange => "Lagrange's equations",
@@ -69,7 +83,7 @@ pub fn render(
     );
     let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
     let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
-    let (ids, labels) = entries(n, roots);
+    let (ids, labels) = entries(model, roots);
     for (syntax, out) in [(Syntax::Text, &mut text), (Syntax::Latex, &mut tex)] {
         let names = leaf_name(model, syntax);
         let e = emit::emit(&lw.dag, &ids, syntax, &names);
@@ -102,7 +116,7 @@ pub fn render(
             }
         }
         if let Some((lx, rx)) = expanded {
-            let (xids, _) = entries(n, rx);
+            let (xids, _) = entries(model, rx);
             if syntax == Syntax::Text {
                 let _ = writeln!(out, "\nFully substituted:");
             }

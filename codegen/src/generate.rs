@@ -59,6 +59,11 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     };
     let dtau_dq = lower_mat(lw, &d.dtau_dq);
     let dtau_du = lower_mat(lw, &d.dtau_du);
+    let muscle_lengths = d.muscle_lengths.iter().map(|a| lw.lower(&map(a))).collect();
+    let excitations = d.excitations.iter().map(|a| lw.lower(&map(a))).collect();
+    let moment_arms = lower_mat(lw, &d.moment_arms);
+    let muscle_fields = lower_mat(lw, &d.muscle_fields);
+    let stops = d.stops.iter().map(|a| lw.lower(&map(a))).collect();
     Roots {
         mass,
         forcing,
@@ -67,6 +72,11 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
         points,
         dtau_dq,
         dtau_du,
+        muscle_lengths,
+        moment_arms,
+        excitations,
+        muscle_fields,
+        stops,
     }
 }
 
@@ -109,7 +119,9 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let n = model.coordinates.len();
     let opts = Options {
         method: model.method,
-        jacobian: n <= JACOBIAN_MAX_COORDS,
+        // with muscles the state derivative also goes through the runtime's muscle
+        // elements, whose partials are not symbolic: the runtime differences instead
+        jacobian: n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
     };
     let d = dynamics::derive(model, &opts);
     let mut lw = Lowerer::new(&d.tape);

@@ -109,13 +109,26 @@ impl<'t> Lowerer<'t> {
                 } else if s == Symbol::LOG {
                     Fun::Ln
                 } else {
-                    panic!("function {} has no Rust form", s.get_name())
+                    // inlined rule quantities (the fully substituted form of small models)
+                    match s.get_name().rsplit("::").next().unwrap_or("") {
+                        "abs" | "bm_abs" => Fun::Abs,
+                        "atan2" | "bm_atan2" => Fun::Atan2,
+                        "bm_sign" => Fun::Sign,
+                        other => panic!("function {other} has no Rust form"),
+                    }
                 };
                 let args: Vec<NodeId> = f.iter().map(|a| self.view(a)).collect();
                 self.dag.intern(Node::Call(fun, args))
             }
             AtomView::Pow(p) => {
                 let (b, e) = p.get_base_exp();
+                // Symbolica writes exp(x) of a sum as 𝑒^x when it expands
+                if let AtomView::Var(v) = b {
+                    if v.get_symbol().get_name().ends_with('𝑒') {
+                        let ex = self.view(e);
+                        return self.dag.intern(Node::Call(Fun::Exp, vec![ex]));
+                    }
+                }
                 let base = self.view(b);
                 if let AtomView::Num(n) = e {
                     if let CoefficientView::Natural(num, 1, _, _) = n.get_coeff_view() {

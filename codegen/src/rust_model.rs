@@ -20,6 +20,11 @@ pub struct Roots {
     pub points: Vec<(String, [NodeId; 4])>,
     pub dtau_dq: Vec<Vec<NodeId>>,
     pub dtau_du: Vec<Vec<NodeId>>,
+    pub muscle_lengths: Vec<NodeId>,
+    pub moment_arms: Vec<Vec<NodeId>>,
+    pub excitations: Vec<NodeId>,
+    pub muscle_fields: Vec<Vec<NodeId>>,
+    pub stops: Vec<NodeId>,
 }
 
 pub struct Stats {
@@ -36,6 +41,8 @@ fn leaf_rust(model: &ir::Model) -> impl Fn(&Leaf) -> String + '_ {
         Leaf::Speed(i) => format!("{}_dot", model.coordinates[*i]),
         Leaf::Accel(i) => format!("{}_ddot", model.coordinates[*i]),
         Leaf::Pi => "pi".to_string(),
+        Leaf::Time => "t".to_string(),
+        Leaf::MuscleForce(i) => format!("F_{}", model.muscles[*i].name),
     }
 }
 
@@ -47,6 +54,8 @@ fn leaf_source(l: &Leaf, model: &ir::Model) -> String {
         Leaf::Speed(i) => format!("__u[{i}]"),
         Leaf::Accel(i) => format!("__a[{i}]"),
         Leaf::Pi => "::core::f64::consts::PI".to_string(),
+        Leaf::Time => "__t".to_string(),
+        Leaf::MuscleForce(i) => format!("__fm[{i}]"),
     }
 }
 
@@ -80,6 +89,16 @@ fn str_list(items: &[String]) -> String {
         .join(", ")
 }
 
+/// The extra parameter of the rigid-body functions of a model with muscles: the
+/// muscle forces, which the runtime's muscle elements compute from the state.
+fn fm_param(model: &ir::Model) -> &'static str {
+    if model.muscles.is_empty() {
+        ""
+    } else {
+        ", __fm: &[f64; NM]"
+    }
+}
+
 /// `mass_matrix_and_forcing` of the model derived by the other method, in a
 /// module `cross_check`, so that tests can hold Kane and Lagrange against each other.
 pub fn cross_check_module(
@@ -105,8 +124,9 @@ pub fn cross_check_module(
         ir::Method::Lagrange => "lagrange",
     };
     format!(
-        "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n        let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n        let mut __f = SVector::<f64, NQ>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
+        "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n        let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n        let mut __f = SVector::<f64, NQ>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
         e.ops,
+        fm_param(model),
         b.lines().map(|l| format!("    {l}\n")).collect::<String>()
     )
 }
@@ -123,6 +143,10 @@ pub fn generate(
     let ni = model.inputs.len();
     let npt = roots.points.len();
     let has_jac = !roots.dtau_dq.is_empty();
+    let nm = model.muscles.len();
+    let has_m = nm > 0;
+    let fmp = fm_param(model);
+    let fma = if has_m { ", &fm" } else { "" };
     let mut out = String::new();
     let w = &mut out;
 
@@ -145,6 +169,15 @@ pub fn generate(
     let coords = model.coordinates.clone();
     let mut states = coords.clone();
     states.extend(coords.iter().map(|c| format!("{c}_dot")));
+    // muscle states after [q, u]: each muscle's L_CE, then A with activation dynamics
+    let mut muscle_idx = Vec::new();
+    for mu in &model.muscles {
+        let names = mu.state_names();
+        let l = states.len();
+        muscle_idx.push((l, (names.len() > 1).then_some(l + 1)));
+        states.extend(names);
+    }
+    let ns = states.len();
     let inputs: Vec<String> = model.inputs.iter().map(|i| i.name.clone()).collect();
     let mut outputs = Vec::new();
     for (name, _) in &roots.points {
@@ -155,6 +188,15 @@ pub fn generate(
     }
     outputs.push("kinetic_energy".into());
     outputs.push("potential_energy".into());
+    for mu in &model.muscles {
+        let px = &mu.prefix;
+        for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {
+            outputs.push(format!("{px}{o}"));
+        }
+        for c in &coords {
+            outputs.push(format!("{px}moment_arm_{c}"));
+        }
+    }
     let method = match model.method {
         ir::Method::Kane => "Kane's method",
         ir::Method::Lagrange => "Lagrange's equations",
@@ -182,6 +224,9 @@ pub fn generate(
         "#[allow(unused_imports)]\nuse ::nalgebra::{{SMatrix, SVector}};"
     );
     let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::{{ModelError, ParamInfo, SimSettings}};\n");
+    if has_m {
+        let _ = writeln!(w, "use ::biomotion_runtime::muscle::{{Activation, Eccentric, HillMuscle, MuscleEval, QuadraticSpring}};\n");
+    }
     let _ = writeln!(
         w,
         "/// Model name.\npub const NAME: &str = {:?};",
@@ -198,7 +243,11 @@ pub fn generate(
     );
     let _ = writeln!(
         w,
-        "/// Length of the state vector `[q, u]`.\npub const NX: usize = {nx};"
+        "/// Length of the rigid-body state `[q, u]`.\npub const NX: usize = {nx};"
+    );
+    let _ = writeln!(
+        w,
+        "/// Number of muscles.\npub const NM: usize = {nm};\n/// Length of the whole state: `[q, u]`, then the muscle states.\npub const NS: usize = {ns};"
     );
     let _ = writeln!(w, "/// Number of inputs.\npub const NI: usize = {ni};");
     let _ = writeln!(w, "/// Number of named points (centres of mass first, per segment).\npub const NPT: usize = {npt};");
@@ -218,7 +267,7 @@ pub fn generate(
     let _ = writeln!(w, "/// Which coordinates are angles (radians); the others are lengths (metres).\npub const COORDINATE_IS_ANGLE: [bool; NQ] = {is_angle:?};");
     let _ = writeln!(
         w,
-        "/// State names: coordinates, then speeds.\npub const STATE_NAMES: [&str; NX] = [{}];",
+        "/// State names: coordinates, then speeds, then muscle states.\npub const STATE_NAMES: [&str; NS] = [{}];",
         str_list(&states)
     );
     let _ = writeln!(w, "/// Input names, in the order inputs are passed.\npub const INPUT_NAMES: [&str; NI] = [{}];", str_list(&inputs));
@@ -236,7 +285,7 @@ pub fn generate(
     let init: Vec<String> = model.initial.iter().map(|v| format!("{v:?}")).collect();
     let _ = writeln!(
         w,
-        "/// Declared initial state.\npub const DEFAULT_STATE: [f64; NX] = [{}];",
+        "/// Declared initial state.\npub const DEFAULT_STATE: [f64; NS] = [{}];",
         init.join(", ")
     );
     let _ = writeln!(
@@ -314,7 +363,8 @@ pub fn generate(
     );
     let _ = writeln!(
         w,
-        "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity and velocity-product terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> SVector<f64, NQ> {{"
+        "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity, velocity-product{} terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> SVector<f64, NQ> {{",
+        if has_m { " and muscle" } else { "" }
     );
     let _ = writeln!(
         w,
@@ -322,30 +372,38 @@ pub fn generate(
     );
     let _ = writeln!(
         w,
-        "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{"
+        "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{"
     );
     let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
     let _ = writeln!(
         w,
         r#"/// Generalized accelerations `q''`, by Cholesky factorisation of `M` (no symbolic inverse).
-pub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]) -> Result<SVector<f64, NQ>, ModelError> {{
-    let (m, f) = mass_matrix_and_forcing(p, q, u, inputs);
+pub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NQ>, ModelError> {{
+    let (m, f) = mass_matrix_and_forcing(p, q, u, inputs{fm_c});
     match m.cholesky() {{
         Some(c) => Ok(c.solve(&f)),
         None => Err(ModelError::SingularMassMatrix {{ q: q.to_vec() }}),
     }}
 }}
 
-/// Split a state `[q, u]`.
-pub fn split_state(x: &[f64; NX]) -> ([f64; NQ], [f64; NQ]) {{
+/// Positions and speeds `(q, u)` of a state `[q, u, ..]`.
+pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
     let mut q = [0.0; NQ];
     let mut u = [0.0; NQ];
     q.copy_from_slice(&x[..NQ]);
-    u.copy_from_slice(&x[NQ..]);
+    u.copy_from_slice(&x[NQ..NX]);
     (q, u)
 }}
-
-/// First-order state derivative (chapter eqs. 9-11): `[q' = u, u' = q'']`.
+"#,
+        fm_a = if has_m { ", fm: &[f64; NM]" } else { "" },
+        fm_c = if has_m { ", fm" } else { "" },
+    );
+    if has_m {
+        muscle_functions(w, model, lw, roots, &muscle_idx);
+    } else {
+        let _ = writeln!(
+            w,
+            r#"/// First-order state derivative (chapter eqs. 9-11): `[q' = u, u' = q'']`.
 pub fn state_derivative(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<[f64; NX], ModelError> {{
     let (q, u) = split_state(x);
     let a = accelerations(p, &q, &u, inputs)?;
@@ -355,7 +413,8 @@ pub fn state_derivative(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result
     Ok(dx)
 }}
 "#
-    );
+        );
+    }
 
     // --- Jacobian ------------------------------------------------------------------------
     let mut ops_jac = 0;
@@ -430,6 +489,13 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
         "/// Position and velocity `[x, y, vx, vy]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [[f64; 4]; NPT] {{\n    let mut __out = [[0.0; 4]; NPT];\n{pb}    __out\n}}\n"
     );
 
+    // --- stop conditions -------------------------------------------------------------------
+    let nstop = model.stops.len();
+    let stop_names: Vec<String> = model.stops.iter().map(|(n, _)| n.clone()).collect();
+    let (sb, _) = body(lw, model, &roots.stops, &(0..nstop).map(|i| format!("__s[{i}]")).collect::<Vec<_>>());
+    let _ = writeln!(w, "/// Names of the declared stop conditions.\npub const STOP_NAMES: [&str; {nstop}] = [{}];\n", str_list(&stop_names));
+    let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
+
     // --- runtime interface -----------------------------------------------------------------
     let jac_impl = if has_jac {
         "let j = jacobian(&self.params, &x, &i)?;\n        jac.resize_mut(NX, NX, 0.0);\n        for r in 0..NX {\n            for c in 0..NX {\n                jac[(r, c)] = j[(r, c)];\n            }\n        }\n        Ok(true)"
@@ -444,8 +510,8 @@ pub struct Model {{
     pub params: Params,
 }}
 
-fn state_of(x: &[f64]) -> Result<[f64; NX], ModelError> {{
-    x.try_into().map_err(|_| ModelError::StateLength {{ model: NAME, expected: NX, got: x.len() }})
+fn state_of(x: &[f64]) -> Result<[f64; NS], ModelError> {{
+    x.try_into().map_err(|_| ModelError::StateLength {{ model: NAME, expected: NS, got: x.len() }})
 }}
 
 fn inputs_of(i: &[f64]) -> Result<[f64; NI], ModelError> {{
@@ -456,7 +522,7 @@ impl ::biomotion_runtime::Model for Model {{
     fn name(&self) -> &'static str {{ NAME }}
     fn title(&self) -> &'static str {{ TITLE }}
     fn n_coordinates(&self) -> usize {{ NQ }}
-    fn n_states(&self) -> usize {{ NX }}
+    fn n_states(&self) -> usize {{ NS }}
     fn state_names(&self) -> Vec<String> {{ STATE_NAMES.iter().map(|s| s.to_string()).collect() }}
     fn coordinate_is_angle(&self) -> Vec<bool> {{ COORDINATE_IS_ANGLE.to_vec() }}
     fn input_names(&self) -> Vec<String> {{ INPUT_NAMES.iter().map(|s| s.to_string()).collect() }}
@@ -472,8 +538,8 @@ impl ::biomotion_runtime::Model for Model {{
     fn default_state(&self) -> Vec<f64> {{ DEFAULT_STATE.to_vec() }}
     fn default_settings(&self) -> SimSettings {{ SETTINGS }}
     fn state_derivative(&self, _t: f64, x: &[f64], inputs: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {{
-        let d = state_derivative(&self.params, &state_of(x)?, &inputs_of(inputs)?)?;
-        dx[..NX].copy_from_slice(&d);
+        let d = state_derivative(&self.params, {time_arg}&state_of(x)?, &inputs_of(inputs)?)?;
+        dx[..NS].copy_from_slice(&d);
         Ok(())
     }}
     fn jacobian(&self, _t: f64, x: &[f64], inputs: &[f64], jac: &mut ::nalgebra::DMatrix<f64>) -> Result<bool, ModelError> {{
@@ -482,14 +548,15 @@ impl ::biomotion_runtime::Model for Model {{
         {jac_impl}
     }}
     fn outputs(&self, _t: f64, x: &[f64], _inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
-        let (q, u) = split_state(&state_of(x)?);
+        let x = state_of(x)?;
+        let (q, u) = split_state(&x);
         let pts = points(&self.params, &q, &u);
         for (i, p) in pts.iter().enumerate() {{
             out[4 * i..4 * i + 4].copy_from_slice(p);
         }}
         out[4 * NPT] = kinetic_energy(&self.params, &q, &u);
         out[4 * NPT + 1] = potential_energy(&self.params, &q);
-        Ok(())
+        {muscle_outputs}Ok(())
     }}
     fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), ModelError> {{
         let (q, _) = split_state(&state_of(x)?);
@@ -499,8 +566,10 @@ impl ::biomotion_runtime::Model for Model {{
         Ok(())
     }}
     fn forcing(&self, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
-        let (q, u) = split_state(&state_of(x)?);
-        let f = forcing(&self.params, &q, &u, &inputs_of(inputs)?);
+        let x = state_of(x)?;
+        let (q, u) = split_state(&x);
+        let inputs = inputs_of(inputs)?;
+        {forcing_fm}let f = forcing(&self.params, &q, &u, &inputs{fma});
         out[..NQ].copy_from_slice(f.as_slice());
         Ok(())
     }}
@@ -517,7 +586,25 @@ impl ::biomotion_runtime::Model for Model {{
     fn derive_seconds(&self) -> f64 {{ DERIVE_SECONDS }}
     fn op_count(&self) -> usize {{ OP_COUNT }}
     fn boxed_clone(&self) -> Box<dyn ::biomotion_runtime::Model> {{ Box::new(self.clone()) }}
-}}"#
+    fn stop_names(&self) -> Vec<String> {{ STOP_NAMES.iter().map(|s| s.to_string()).collect() }}
+    fn stop_values(&self, x: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
+        let (q, u) = split_state(&state_of(x)?);
+        let s = stop_values(&self.params, &q, &u);
+        out[..s.len()].copy_from_slice(&s);
+        Ok(())
+    }}
+}}"#,
+        time_arg = if has_m { "_t, " } else { "" },
+        muscle_outputs = if has_m {
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+        } else {
+            ""
+        },
+        forcing_fm = if has_m {
+            "// muscle forces at t = 0 (the trait's forcing has no time)\n        let ms = muscle_states(&self.params, 0.0, &x, &inputs)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
+        } else {
+            ""
+        },
     );
     (
         out,
@@ -526,4 +613,110 @@ impl ::biomotion_runtime::Model for Model {{
             ops_jacobian: ops_jac,
         },
     )
+}
+
+/// The muscle part of a model with muscles: lengths, moment arms, excitations,
+/// force elements, and the state derivative `[u, q'', L_CE', A']`.
+fn muscle_functions(
+    w: &mut String,
+    model: &ir::Model,
+    lw: &Lowerer,
+    roots: &Roots,
+    muscle_idx: &[(usize, Option<usize>)],
+) {
+    let attrs = "#[allow(non_snake_case, unused_variables, clippy::all)]";
+    let nm = model.muscles.len();
+    let n = model.coordinates.len();
+    let (lb, _) = body(lw, model, &roots.muscle_lengths, &(0..nm).map(|i| format!("__l[{i}]")).collect::<Vec<_>>());
+    let _ = writeln!(w, "/// Muscle-tendon lengths `L(q, t)` (eq. 23 or as declared).\n{attrs}\npub fn muscle_lengths(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __l = [0.0; NM];\n{lb}    __l\n}}\n");
+    let mut ar = Vec::new();
+    let mut at = Vec::new();
+    for i in 0..nm {
+        for k in 0..n {
+            ar.push(roots.moment_arms[i][k]);
+            at.push(format!("__r[{i}][{k}]"));
+        }
+    }
+    let (rb, _) = body(lw, model, &ar, &at);
+    let _ = writeln!(w, "/// Moment arms `-dL/dq_k` of each muscle about each coordinate (eqs. 25-27, derived symbolically):\n/// metres for angles, dimensionless for lengths.\n{attrs}\npub fn moment_arms(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [[f64; NQ]; NM] {{\n    let mut __r = [[0.0; NQ]; NM];\n{rb}    __r\n}}\n");
+    let (eb, _) = body(lw, model, &roots.excitations, &(0..nm).map(|i| format!("__e[{i}]")).collect::<Vec<_>>());
+    let _ = writeln!(w, "/// Neural excitation of each muscle.\n{attrs}\npub fn excitations(__t: f64, __p: &Params, __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __e = [0.0; NM];\n{eb}    __e\n}}\n");
+    let mut fr = Vec::new();
+    let mut ft = Vec::new();
+    for i in 0..nm {
+        for (j, id) in roots.muscle_fields[i].iter().enumerate() {
+            fr.push(*id);
+            ft.push(format!("__v[{i}][{j}]"));
+        }
+    }
+    let (fb, _) = body(lw, model, &fr, &ft);
+    let mut elems = String::new();
+    for (i, mu) in model.muscles.iter().enumerate() {
+        let v = |j: usize| format!("__v[{i}][{j}]");
+        let pee = match mu.pee {
+            Some(_) => format!("Some(QuadraticSpring::from_strain_at_force({}, {}, {}))", v(7), v(8), v(0)),
+            None => "None".to_string(),
+        };
+        let ecc = match mu.eccentric {
+            ir::Eccentric::Abort => "Eccentric::Abort".to_string(),
+            ir::Eccentric::Hyperbola { .. } => format!("Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}", v(9), v(10)),
+        };
+        let act = match mu.activation {
+            ir::Activation::Fixed => "Activation::Fixed".to_string(),
+            ir::Activation::Linear { .. } => format!("Activation::Linear {{ t: {} }}", v(11)),
+            ir::Activation::He { .. } => format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12)),
+        };
+        let _ = writeln!(
+            elems,
+            "        (\n            HillMuscle {{\n                name: {:?},\n                f_max: {},\n                l_ce_opt: {},\n                width: {},\n                a_rel: {},\n                b_rel: {},\n                see: QuadraticSpring::from_strain_at_force({}, {}, {}),\n                pee: {pee},\n                eccentric: {ecc},\n                min_activation: {},\n            }},\n            {act},\n        ),",
+            mu.name, v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(0), v(13)
+        );
+    }
+    let _ = writeln!(w, "/// Each muscle's force elements (runtime `HillMuscle`) and activation dynamics, with the parameter values.\n{attrs}\npub fn muscle_elements(__p: &Params) -> [(HillMuscle, Activation); NM] {{\n    let mut __v = [[0.0f64; {}]; NM];\n{fb}    [\n{elems}    ]\n}}\n", crate::dynamics::MUSCLE_FIELDS.len());
+    let mut evals = String::new();
+    let mut forces = Vec::new();
+    let mut rates = String::new();
+    for (i, (l_idx, a_idx)) in muscle_idx.iter().enumerate() {
+        let act = match a_idx {
+            Some(a) => format!("x[{a}]"),
+            None => format!("e[{i}]"),
+        };
+        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            el[{i}].0.eval(l[{i}], x[{l_idx}], {act})?\n        }},");
+        forces.push(format!("ms[{i}].force"));
+        let _ = writeln!(rates, "    dx[{l_idx}] = ms[{i}].v_ce;");
+        if let Some(a) = a_idx {
+            let _ = writeln!(rates, "    dx[{a}] = el[{i}].1.rate(e[{i}], x[{a}]);");
+        }
+    }
+    let _ = writeln!(
+        w,
+        r#"/// Each muscle's force elements evaluated at state `x` and time `t`: the force of the
+/// series elastic element `F_SEE(L - L_CE)`, and the contractile-element velocity from
+/// the muscle equilibrium (eqs. 19-20).
+pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[MuscleEval; NM], ModelError> {{
+    let (q, _) = split_state(x);
+    let l = muscle_lengths(t, p, &q, inputs);
+    let e = excitations(t, p, inputs);
+    let el = muscle_elements(p);
+    Ok([
+{evals}    ])
+}}
+
+/// First-order state derivative `[q' = u, u' = q'', L_CE' = V_CE, A' = activation rate]`.
+#[allow(unused_variables)]
+pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[f64; NS], ModelError> {{
+    let (q, u) = split_state(x);
+    let ms = muscle_states(p, t, x, inputs)?;
+    let fm: [f64; NM] = [{}];
+    let a = accelerations(p, &q, &u, inputs, &fm)?;
+    let e = excitations(t, p, inputs);
+    let el = muscle_elements(p);
+    let mut dx = [0.0; NS];
+    dx[..NQ].copy_from_slice(&u);
+    dx[NQ..NX].copy_from_slice(a.as_slice());
+{rates}    Ok(dx)
+}}
+"#,
+        forces.join(", ")
+    );
 }

@@ -15,6 +15,9 @@ pub struct Symbols {
     pub u: Vec<Atom>,
     pub a: Vec<Atom>,
     pub pi: Atom,
+    pub time: Atom,
+    /// muscle forces, inputs of the rigid-body equations
+    pub muscle_force: Vec<Atom>,
 }
 
 impl Symbols {
@@ -37,6 +40,10 @@ impl Symbols {
                 .map(|i| tape.leaf(&format!("a{i}"), Leaf::Accel(i)))
                 .collect(),
             pi: tape.leaf("pi", Leaf::Pi),
+            time: tape.leaf("time", Leaf::Time),
+            muscle_force: (0..model.muscles.len())
+                .map(|i| tape.leaf(&format!("fm{i}"), Leaf::MuscleForce(i)))
+                .collect(),
         }
     }
 
@@ -87,6 +94,7 @@ impl Symbols {
             Expr::Input(i) => self.inputs[*i].clone(),
             Expr::Coord(i) => self.q[*i].clone(),
             Expr::Speed(i) => self.u[*i].clone(),
+            Expr::Time => self.time.clone(),
             Expr::Neg(a) => -self.expr(a, tape),
             Expr::Add(a, b) => self.expr(a, tape) + self.expr(b, tape),
             Expr::Sub(a, b) => self.expr(a, tape) - self.expr(b, tape),
@@ -106,6 +114,15 @@ impl Symbols {
                     Func::Pow => a[0].clone().pow(a[1].clone()),
                     Func::Abs => tape.abs(a[0].clone()),
                     Func::Atan2 => tape.atan2(a[0].clone(), a[1].clone()),
+                    // min/max through |a - b|, whose derivative rule the tape knows
+                    Func::Min => {
+                        let d = tape.abs(a[0].clone() - a[1].clone());
+                        (a[0].clone() + a[1].clone() - d) / Atom::num(2)
+                    }
+                    Func::Max => {
+                        let d = tape.abs(a[0].clone() - a[1].clone());
+                        (a[0].clone() + a[1].clone() + d) / Atom::num(2)
+                    }
                 }
             }
         }

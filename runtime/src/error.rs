@@ -22,6 +22,22 @@ pub enum ModelError {
         expected: usize,
         got: usize,
     },
+    /// A Hill muscle with `eccentric: abort` was loaded beyond its isometric force
+    /// (the listings' "cannot do eccentric").  `force` is the force the CE must
+    /// carry (`F_SEE - F_PEE`), `f0` the isometric CE force `A F0` it exceeds.
+    #[error("muscle `{muscle}`: force {force} N exceeds the isometric force {f0} N (the muscle cannot do eccentric work with `eccentric: abort`)")]
+    Eccentric {
+        muscle: &'static str,
+        force: f64,
+        f0: f64,
+    },
+    #[error("muscle `{muscle}`: parameter `{field}` = {value} is invalid (must be {requirement})")]
+    InvalidMuscleParameter {
+        muscle: &'static str,
+        field: &'static str,
+        value: f64,
+        requirement: &'static str,
+    },
     #[error("{0}")]
     Other(String),
 }

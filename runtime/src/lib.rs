@@ -8,12 +8,17 @@
 //! - [`integrate`]: the driver [`simulate`], sample sinks, stop events.
 //! - [`mod@step_halving`]: the chapter's accuracy check (rerun with `h/2`).
 //! - [`csv_sink`]: CSV output flushed row by row.
+//! - [`optimize`]: Nelder–Mead (Matlab's `fmins`) and simulated annealing over argmin.
+//! - [`muscle`]: Hill-type muscle elements (SEE/PEE springs, force-length,
+//!   force-velocity with an eccentric branch, activation dynamics).
 //! - [`test_problems`]: problems with known solutions for tests.
 
 pub mod csv_sink;
 pub mod error;
 pub mod integrate;
 pub mod model;
+pub mod muscle;
+pub mod optimize;
 pub mod solver;
 pub mod step_halving;
 pub mod system;

@@ -104,4 +104,14 @@ pub trait Model: Send + Sync {
     fn op_count(&self) -> usize;
     /// A fresh boxed copy (models are small: their parameter values).
     fn boxed_clone(&self) -> Box<dyn Model>;
+
+    /// Names of the declared stop conditions (`stop { .. }` in `linkage!`).
+    fn stop_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Values of the stop conditions at state `x`, in the order of
+    /// [`Model::stop_names`]; a run ends when one becomes `>= 0`.
+    fn stop_values(&self, _x: &[f64], _out: &mut [f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
 }

@@ -14,6 +14,12 @@ pub enum Allowed {
     Params,
     /// parameters, inputs, coordinates and speeds (loads)
     Loads,
+    /// parameters, inputs, coordinates and time `t` (a muscle's length)
+    MuscleLength,
+    /// parameters, inputs and time `t` (a muscle's excitation)
+    Excitation,
+    /// parameters, coordinates and speeds (stop conditions)
+    Stop,
 }
 
 /// The names declared in the model, in index order.
@@ -87,7 +93,7 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             let Some(fname) = single_ident(&call.func) else {
                 return Err(Error::new_spanned(
                     &call.func,
-                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow",
+                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow, min, max",
                 ));
             };
             let name = fname.to_string();
@@ -106,6 +112,7 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
                 let usage = match f {
                     Func::Atan2 => "atan2(y, x)".to_string(),
                     Func::Pow => "pow(base, exponent)".to_string(),
+                    Func::Min | Func::Max => format!("{name}(a, b)"),
                     _ => format!("{name}(x)"),
                 };
                 let plural = if f.arity() == 1 { "" } else { "s" };
@@ -192,6 +199,19 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
     if name == "pi" {
         return Ok(ir::Expr::Pi);
     }
+    if name == "t" {
+        return match ctx.allowed {
+            Allowed::MuscleLength | Allowed::Excitation => Ok(ir::Expr::Time),
+            _ => Err(Error::new(
+                id.span(),
+                format!(
+                    "time `t` may be used only in a muscle's `length` and `excitation`, not in {}; \
+                     supply time-varying loads as inputs",
+                    ctx.place
+                ),
+            )),
+        };
+    }
     let pos = |names: &[String], n: &str| names.iter().position(|x| x == n);
     let found = if let Some(i) = pos(scope.params, &name) {
         Some((ir::Expr::Param(i), "a parameter"))
@@ -207,6 +227,48 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
     let place = ctx.place;
     let msg = match (ctx.allowed, found) {
         (Allowed::Loads, Some((e, _))) => return Ok(e),
+        (Allowed::Stop, Some((e, _))) if !matches!(e, ir::Expr::Input(_)) => return Ok(e),
+        (Allowed::Stop, Some((_, what))) => {
+            format!("`{name}` is {what}, but {place} may use only parameters, coordinates and speeds")
+        }
+        (Allowed::Stop, None) => {
+            let speeds = scope.speeds();
+            let known: Vec<&str> = scope
+                .params
+                .iter()
+                .chain(scope.coords)
+                .chain(&speeds)
+                .map(String::as_str)
+                .collect();
+            format!(
+                "unknown name `{name}` in {place}; known names are: {}{}",
+                known.join(", "),
+                suggestion(&name, known.iter().copied())
+            )
+        }
+        (Allowed::MuscleLength, Some((e, _))) if !matches!(e, ir::Expr::Speed(_)) => return Ok(e),
+        (Allowed::Excitation, Some((e @ (ir::Expr::Param(_) | ir::Expr::Input(_)), _))) => {
+            return Ok(e)
+        }
+        (Allowed::MuscleLength | Allowed::Excitation, Some((_, what))) => format!(
+            "`{name}` is {what}, but {place} may use only {}",
+            if ctx.allowed == Allowed::MuscleLength {
+                "parameters, inputs, coordinates and time `t`"
+            } else {
+                "parameters, inputs and time `t`"
+            }
+        ),
+        (Allowed::MuscleLength | Allowed::Excitation, None) => {
+            let mut known: Vec<&str> = scope.params.iter().chain(scope.inputs).map(String::as_str).collect();
+            if ctx.allowed == Allowed::MuscleLength {
+                known.extend(scope.coords.iter().map(String::as_str));
+            }
+            format!(
+                "unknown name `{name}` in {place}; known names are: {}, t{}",
+                known.join(", "),
+                suggestion(&name, known.iter().copied())
+            )
+        }
         (Allowed::Params, Some((e @ ir::Expr::Param(_), _))) => return Ok(e),
         (Allowed::Constant, Some((_, what))) => {
             format!("`{name}` is {what}, but {place} must be a constant: {CONSTANT_FORMS}")

@@ -15,6 +15,8 @@ pub enum Expr {
     Coord(usize),
     /// generalized speed `u[i] = q[i]'`
     Speed(usize),
+    /// time `t` (only in muscle lengths and excitations)
+    Time,
     Neg(Box<Expr>),
     Add(Box<Expr>, Box<Expr>),
     Sub(Box<Expr>, Box<Expr>),
@@ -34,11 +36,13 @@ pub enum Func {
     Abs,
     Atan2,
     Pow,
+    Min,
+    Max,
 }
 
 impl Func {
     /// Every function, in the order the documentation lists them.
-    pub const ALL: [Func; 9] = [
+    pub const ALL: [Func; 11] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -48,6 +52,8 @@ impl Func {
         Func::Abs,
         Func::Atan2,
         Func::Pow,
+        Func::Min,
+        Func::Max,
     ];
 
     pub fn name(self) -> &'static str {
@@ -61,11 +67,13 @@ impl Func {
             Func::Abs => "abs",
             Func::Atan2 => "atan2",
             Func::Pow => "pow",
+            Func::Min => "min",
+            Func::Max => "max",
         }
     }
     pub fn arity(self) -> usize {
         match self {
-            Func::Atan2 | Func::Pow => 2,
+            Func::Atan2 | Func::Pow | Func::Min | Func::Max => 2,
             _ => 1,
         }
     }
@@ -80,6 +88,8 @@ impl Func {
             "abs" => Func::Abs,
             "atan2" => Func::Atan2,
             "pow" => Func::Pow,
+            "min" => Func::Min,
+            "max" => Func::Max,
             _ => return None,
         })
     }
@@ -97,6 +107,8 @@ impl Func {
             Func::Abs => args[0].abs(),
             Func::Atan2 => args[0].atan2(args[1]),
             Func::Pow => args[0].powf(args[1]),
+            Func::Min => args[0].min(args[1]),
+            Func::Max => args[0].max(args[1]),
         }
     }
 }
@@ -106,7 +118,12 @@ impl Expr {
     /// (indexed as in the model).  Used by the parser for constant expressions
     /// (with empty slices) and handy as a reference evaluator in tests.
     pub fn eval(&self, params: &[f64], inputs: &[f64], q: &[f64], u: &[f64]) -> f64 {
-        let ev = |e: &Expr| e.eval(params, inputs, q, u);
+        self.eval_at(0.0, params, inputs, q, u)
+    }
+
+    /// [`Expr::eval`] at time `t`.
+    pub fn eval_at(&self, t: f64, params: &[f64], inputs: &[f64], q: &[f64], u: &[f64]) -> f64 {
+        let ev = |e: &Expr| e.eval_at(t, params, inputs, q, u);
         match self {
             Expr::Num(x) => *x,
             Expr::Pi => std::f64::consts::PI,
@@ -114,6 +131,7 @@ impl Expr {
             Expr::Input(i) => inputs[*i],
             Expr::Coord(i) => q[*i],
             Expr::Speed(i) => u[*i],
+            Expr::Time => t,
             Expr::Neg(a) => -ev(a),
             Expr::Add(a, b) => ev(a) + ev(b),
             Expr::Sub(a, b) => ev(a) - ev(b),
@@ -218,6 +236,72 @@ pub struct Load {
     pub kind: LoadKind,
 }
 
+/// What a muscle does when the force it must carry exceeds its isometric force.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Eccentric {
+    /// stop with an error, as the chapter's listings do ("cannot do eccentric")
+    Abort,
+    /// Katz-type hyperbola towards `force_ratio` times the isometric force,
+    /// with `slope_ratio` times the concentric slope at zero velocity (exercise 6)
+    Hyperbola { force_ratio: Expr, slope_ratio: Expr },
+}
+
+/// Activation dynamics of a muscle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Activation {
+    /// no state: activation equals the excitation
+    Fixed,
+    /// eq. (21), `dA/dt = (u - A) / T`
+    Linear { t: Expr },
+    /// eq. (22) (He et al. 1991), `dA/dt = (u - A) (u / T_act + (1 - u) / T_deact)`
+    He { t_act: Expr, t_deact: Expr },
+}
+
+/// A Hill-type muscle (contractile element with force-length and force-velocity,
+/// series elastic element, optional parallel elastic element).  Its state is the
+/// contractile-element length (and the activation with activation dynamics); its
+/// force acts on the coordinates through the moment arms `-dL/dq`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Muscle {
+    pub name: String,
+    /// muscle-tendon length: parameters, inputs, coordinates and time
+    pub length: Expr,
+    /// neural excitation (0..1): parameters, inputs and time
+    pub excitation: Expr,
+    /// the remaining fields use parameters only
+    pub f_max: Expr,
+    pub l_ce_opt: Expr,
+    /// width of the force-length parabola, relative to `l_ce_opt`
+    pub width: Expr,
+    /// Hill's `a / F_max`
+    pub a_rel: Expr,
+    /// Hill's `b / L_CEopt`, 1/s
+    pub b_rel: Expr,
+    /// series elastic element: slack length and strain at `f_max`
+    pub l_slack: Expr,
+    pub see_strain: Expr,
+    /// parallel elastic element: slack length and strain at `f_max`
+    pub pee: Option<[Expr; 2]>,
+    pub eccentric: Eccentric,
+    pub activation: Activation,
+    /// lower bound of the activation used in the force-velocity relation
+    pub min_activation: Expr,
+    /// prefix of its state and output names: empty for a model's only muscle,
+    /// `NAME_` otherwise (`L_CE` or `vastus_L_CE`)
+    pub prefix: String,
+}
+
+impl Muscle {
+    /// Names of this muscle's states: `L_CE`, then `A` with activation dynamics.
+    pub fn state_names(&self) -> Vec<String> {
+        let mut v = vec![format!("{}L_CE", self.prefix)];
+        if self.activation != Activation::Fixed {
+            v.push(format!("{}A", self.prefix));
+        }
+        v
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulate {
     /// one of `SOLVERS`
@@ -250,16 +334,26 @@ pub struct Model {
     pub coordinates: Vec<String>,
     pub inputs: Vec<Input>,
     pub loads: Vec<Load>,
-    /// initial `[q..., u...]`
+    pub muscles: Vec<Muscle>,
+    /// named stop conditions: the run ends when the expression becomes >= 0
+    pub stops: Vec<(String, Expr)>,
+    /// initial `[q..., u..., muscle states...]`
     pub initial: Vec<f64>,
     pub simulate: Simulate,
 }
 
 impl Model {
-    /// State names in the order of `initial`: the coordinates, then their speeds `NAME_dot`.
+    /// State names in the order of `initial`: the coordinates, then their speeds
+    /// `NAME_dot`, then each muscle's states.
     pub fn state_names(&self) -> Vec<String> {
         let speeds = self.coordinates.iter().map(|c| format!("{c}_dot"));
-        self.coordinates.iter().cloned().chain(speeds).collect()
+        let muscles = self.muscles.iter().flat_map(|m| m.state_names());
+        self.coordinates
+            .iter()
+            .cloned()
+            .chain(speeds)
+            .chain(muscles)
+            .collect()
     }
 
     /// Parameter default values, indexed like `Expr::Param`.

@@ -58,12 +58,16 @@ pub struct Model {
     pub joints: Option<Block<Joint>>,
     pub inputs: Option<Block<Input>>,
     pub loads: Option<Block<Field>>,
+    /// `NAME: hill { FIELD: VALUE, .. }` entries, the same shape as joints
+    pub muscles: Option<Block<Joint>>,
+    /// `NAME: EXPR,`: the run stops when EXPR becomes >= 0
+    pub stop: Option<Block<Field>>,
     pub initial: Option<Block<Field>>,
     pub simulate: Option<Block<Field>>,
 }
 
 pub const ITEMS: &str =
-    "name, method, gravity, parameters, segments, joints, inputs, loads, initial, simulate";
+    "name, method, gravity, parameters, segments, joints, inputs, loads, muscles, initial, simulate, stop";
 
 impl Parse for Model {
     fn parse(input: ParseStream) -> Result<Self> {
@@ -107,6 +111,8 @@ impl Parse for Model {
                 "joints" => set(&mut m.joints, block(&key, input, parse_joint)?, dup)?,
                 "inputs" => set(&mut m.inputs, block(&key, input, parse_input)?, dup)?,
                 "loads" => set(&mut m.loads, block(&key, input, parse_field)?, dup)?,
+                "muscles" => set(&mut m.muscles, block(&key, input, parse_muscle)?, dup)?,
+                "stop" => set(&mut m.stop, block(&key, input, parse_field)?, dup)?,
                 "initial" => set(&mut m.initial, block(&key, input, parse_field)?, dup)?,
                 "simulate" => set(&mut m.simulate, block(&key, input, parse_field)?, dup)?,
                 other => {
@@ -308,6 +314,31 @@ fn parse_joint(input: ParseStream) -> Result<Joint> {
     if !input.peek(token::Brace) {
         return Err(input.error(format!(
             "expected `{{` after `{kind}`: `{name}: {kind} {{ parent: .., child: .., .. }}`"
+        )));
+    }
+    let content;
+    braced!(content in input);
+    let mut fields = Vec::new();
+    while !content.is_empty() {
+        fields.push(parse_field(&content)?);
+    }
+    if input.peek(Token![,]) {
+        input.parse::<Token![,]>()?;
+    }
+    Ok(Joint { name, kind, fields })
+}
+
+/// `NAME: hill { FIELD: VALUE, ... }`
+fn parse_muscle(input: ParseStream) -> Result<Joint> {
+    parse_docs(input)?;
+    let name: Ident = input.parse()?;
+    input.parse::<Token![:]>()?;
+    let kind: Ident = input
+        .parse()
+        .map_err(|e| Error::new(e.span(), "expected a muscle kind: hill"))?;
+    if !input.peek(token::Brace) {
+        return Err(input.error(format!(
+            "expected `{{` after `{kind}`: `{name}: {kind} {{ length: .., f_max: .., .. }}`"
         )));
     }
     let content;

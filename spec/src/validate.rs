@@ -6,6 +6,7 @@
 //! naming it had a typo) are skipped.
 
 mod loads;
+mod muscles;
 mod settings;
 mod tree;
 
@@ -69,10 +70,11 @@ impl Namespace {
         kind: &'static str,
         joint: Option<&str>,
     ) -> bool {
-        if name == "pi" {
+        if name == "pi" || name == "t" {
+            let what = if name == "pi" { "the constant π" } else { "time" };
             d.push(err(
                 id.span(),
-                format!("`pi` is reserved for the constant π; choose another {kind} name"),
+                format!("`{name}` is reserved for {what}; choose another {kind} name"),
             ));
             return false;
         }
@@ -287,16 +289,18 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
 
     // ---- segments: names and fields (expressions are converted once all names are known)
     let mut segs: Vec<Seg> = Vec::new();
+    // a model of muscles alone (an imposed muscle-tendon length) has no segments
+    let has_muscles = !entries(&m.muscles).is_empty();
     match &m.segments {
-        None => d.push(err(
+        None if !has_muscles => d.push(err(
             Span::call_site(),
-            "missing `segments { .. }`; a model needs at least one segment",
+            "missing `segments { .. }`; a model needs at least one segment (or a muscle)",
         )),
-        Some(b) if b.entries.is_empty() => d.push(err(
+        Some(b) if b.entries.is_empty() && !has_muscles => d.push(err(
             b.key.span(),
-            "`segments` is empty; a model needs at least one segment",
+            "`segments` is empty; a model needs at least one segment (or a muscle)",
         )),
-        Some(_) => {}
+        _ => {}
     }
     let mut seg_unique = Unique::default();
     for s in entries(&m.segments) {
@@ -384,7 +388,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     let mut parents_children_ok = true;
     // some joint's coordinates could not be read: unknown names in `initial` are then not reported
     let mut coords_incomplete = false;
-    if m.joints.is_none() {
+    if m.joints.is_none() && !(has_muscles && entries(&m.segments).is_empty()) {
         d.push(err(
             Span::call_site(),
             "missing `joints { .. }`; every segment is carried by a joint",
@@ -760,8 +764,69 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         }
     }
 
+    // ---- muscles, their state names in the shared namespace
+    let muscles = muscles::muscles(&mut d, entries(&m.muscles), &scope);
+    let mut muscle_states = Vec::new();
+    for mu in &muscles {
+        let id = &entries(&m.muscles)
+            .iter()
+            .find(|e| e.name == mu.name.as_str())
+            .expect("muscle from its entry")
+            .name;
+        for st in mu.state_names() {
+            if ns.declare(&mut d, id, &st, "muscle state", None) {
+                muscle_states.push(st);
+            }
+        }
+    }
+
+    // ---- stop conditions
+    let mut stops = Vec::new();
+    let mut stop_unique = Unique::default();
+    for f in entries(&m.stop) {
+        let sname = f.key.to_string();
+        if !stop_unique.first(&sname) {
+            d.push(err(
+                f.key.span(),
+                format!("duplicate stop condition `{sname}`"),
+            ));
+            continue;
+        }
+        let ctx = Ctx {
+            allowed: Allowed::Stop,
+            place: "a stop condition",
+        };
+        if let Some(e) = d.ok(expr::convert(&f.value, &scope, ctx)) {
+            stops.push((sname, e));
+        }
+    }
+
     // ---- initial state, simulation settings
-    let initial = settings::initial(&mut d, &m.initial, &scope, coords_incomplete);
+    let mut initial = settings::initial(
+        &mut d,
+        &m.initial,
+        &scope,
+        &muscle_states,
+        coords_incomplete,
+    );
+    // a contractile-element length not given starts with the SEE just slack
+    // (Listing 3's `L_CE(0) = L_m(0) - L_slack`); activations start at 0
+    let n = coords.len();
+    let pdef: Vec<f64> = params.iter().map(|p| p.default).collect();
+    let mut k = 2 * n;
+    for mu in &muscles {
+        for (j, _) in mu.state_names().iter().enumerate() {
+            if k < initial.len() && initial[k].is_nan() {
+                initial[k] = if j == 0 {
+                    let lm = mu.length.eval_at(0.0, &pdef, &vec![0.0; inputs.len()], &initial[..n], &[]);
+                    lm - mu.l_slack.eval(&pdef, &[], &[], &[])
+                } else {
+                    0.0
+                };
+            }
+            k += 1;
+        }
+    }
     let simulate = settings::simulate(&mut d, &m.simulate, &scope);
 
     if let Some(e) = d.err {
@@ -778,6 +843,8 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         coordinates: coords,
         inputs,
         loads,
+        muscles,
+        stops,
         initial,
         simulate,
     })
@@ -850,7 +917,8 @@ fn resolve_point(
     Err(err(id.span(), msg))
 }
 
-/// Mass and inertia must be positive with the parameter defaults.
+/// Masses must be positive and inertias non-negative (0 is a point mass) with the
+/// parameter defaults.
 fn positive(
     v: &ir::Expr,
     e: &Expr,
@@ -859,13 +927,21 @@ fn positive(
     params: &[ir::Param],
     defaults: &[(Option<f64>, Option<&Expr>)],
 ) -> Result<()> {
+    let inertia = what == "inertia";
+    let ok = |x: f64| x.is_finite() && (x > 0.0 || (inertia && x == 0.0));
+    let must = if inertia {
+        "must not be negative (0 for a point mass)"
+    } else {
+        "must be positive"
+    };
     if let ir::Expr::Param(i) = v {
         return match defaults[*i] {
-            (Some(x), Some(def)) if x <= 0.0 => Err(Error::new_spanned(
+            (Some(x), Some(def)) if !ok(x) => Err(Error::new_spanned(
                 def,
                 format!(
-                    "parameter `{}` is the {what} of segment `{seg}`, so its default must be positive; found {x}",
-                    params[*i].name
+                    "parameter `{}` is the {what} of segment `{seg}`, so its default {}; found {x}",
+                    params[*i].name,
+                    must
                 ),
             )),
             _ => Ok(()),
@@ -882,17 +958,17 @@ fn positive(
     }
     let vals: Vec<f64> = defaults.iter().map(|d| d.0.unwrap_or(0.0)).collect();
     let x = v.eval(&vals, &[], &[], &[]);
-    if x > 0.0 && x.is_finite() {
+    if ok(x) {
         Ok(())
     } else if uses_params {
         Err(Error::new_spanned(
             e,
-            format!("the {what} of segment `{seg}` must be positive, but this is {x} with the parameter defaults"),
+            format!("the {what} of segment `{seg}` {must}, but this is {x} with the parameter defaults"),
         ))
     } else {
         Err(Error::new_spanned(
             e,
-            format!("the {what} of segment `{seg}` must be positive, found {x}"),
+            format!("the {what} of segment `{seg}` {must}, found {x}"),
         ))
     }
 }
@@ -901,7 +977,7 @@ fn visit_params(e: &ir::Expr, f: &mut impl FnMut(usize)) {
     use ir::Expr::*;
     match e {
         Param(i) => f(*i),
-        Num(_) | Pi | Input(_) | Coord(_) | Speed(_) => {}
+        Num(_) | Pi | Input(_) | Coord(_) | Speed(_) | Time => {}
         Neg(a) => visit_params(a, f),
         Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) => {
             visit_params(a, f);

@@ -7,22 +7,26 @@ use crate::names::{list, suggestion};
 use crate::parse::{Block, Field};
 use syn::Error;
 
-/// The initial state `[q.., u..]`; unknown states are not reported when some
-/// joint's coordinates could not be read (`coords_incomplete`).
+/// The initial state `[q.., u.., extra..]`; unknown states are not reported when
+/// some joint's coordinates could not be read (`coords_incomplete`).  Entries of
+/// `extra` (muscle states) not given are NaN, for the caller to default.
 pub(super) fn initial(
     d: &mut Diag,
     block: &Option<Block<Field>>,
     scope: &Scope,
+    extra: &[String],
     coords_incomplete: bool,
 ) -> Vec<f64> {
     let coords = scope.coords;
     let n = coords.len();
     let mut initial = vec![0.0; 2 * n];
+    initial.extend(extra.iter().map(|_| f64::NAN));
     let mut init_unique = Unique::default();
     let state_names: Vec<String> = coords
         .iter()
         .cloned()
         .chain(coords.iter().map(|c| format!("{c}_dot")))
+        .chain(extra.iter().cloned())
         .collect();
     for Field { key, value } in entries(block) {
         let k = key.to_string();

@@ -1,0 +1,25 @@
+//! Hill-type muscle force elements (the chapter's Models 3 and 4, eqs. 15-22).
+//!
+//! - [`elastic`]: [`QuadraticSpring`], eq. (15), for the SEE (tendon) and PEE.
+//! - [`force_length`](mod@force_length): the clipped parabola `F0(L_CE)`, eq. (17).
+//! - [`force_velocity`]: the CE velocity from the force it carries, eq. (20),
+//!   and the eccentric branch of exercise 6 ([`Eccentric`]), with the caps that
+//!   keep it finite.
+//! - [`activation`]: activation dynamics, eqs. (21) and (22).
+//! - [`hill`]: [`HillMuscle`], the muscle-tendon unit, eq. (19).
+//!
+//! Sign convention: CE velocity `dL_CE/dt` positive = lengthening (eccentric),
+//! negative = shortening (concentric).  Forces are tensions, >= 0 for the
+//! elastic elements.  SI units (N, m, s).
+
+pub mod activation;
+pub mod elastic;
+pub mod force_length;
+pub mod force_velocity;
+pub mod hill;
+
+pub use activation::Activation;
+pub use elastic::QuadraticSpring;
+pub use force_length::{force_length, force_length_derivative};
+pub use force_velocity::{Eccentric, ForceVelocity, ABORT_TOLERANCE, ECCENTRIC_CAP_FRACTION};
+pub use hill::{HillMuscle, MuscleEval};
