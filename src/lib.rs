@@ -14,6 +14,7 @@ pub mod models {
 }
 
 pub mod dynamics_json;
+pub mod experiments;
 pub mod hand;
 pub mod hand_check;
 pub mod plot;

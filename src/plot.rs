@@ -1,6 +1,8 @@
 //! Plots of a simulated trajectory: the generalized coordinates against time,
 //! angles in degrees and lengths in metres (one panel each when a model has both),
-//! with labelled axes, a legend and the model title.
+//! and for a model with muscles their forces and lengths, with labelled axes, a
+//! legend and the model title.  [`plot_figure`] draws any set of labelled series
+//! (the experiments' figures).
 //!
 //! Drawing uses plotters without system font libraries: the embedded DejaVu Sans
 //! (`assets/fonts/`) is registered as `sans-serif` before the first plot.  The file
@@ -85,8 +87,97 @@ struct Line {
 
 /// One panel: lines sharing a y axis.
 struct Panel {
-    y_label: &'static str,
+    y_label: String,
     lines: Vec<Line>,
+}
+
+/// A figure of labelled series: panels stacked vertically sharing the x axis.
+#[derive(Debug, Clone, Default)]
+pub struct Figure {
+    pub title: String,
+    pub x_label: String,
+    /// heading of the legend column
+    pub legend_title: String,
+    pub panels: Vec<FigurePanel>,
+}
+
+/// One panel of a [`Figure`]: its y-axis label (with unit) and its series.
+#[derive(Debug, Clone, Default)]
+pub struct FigurePanel {
+    pub y_label: String,
+    /// (label, points)
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// Draw `figure` to `path` (`.png` or `.svg`).
+pub fn plot_figure(figure: &Figure, path: &Path) -> Result<(), PlotError> {
+    let mut k = 0;
+    let panels: Vec<Panel> = figure
+        .panels
+        .iter()
+        .map(|p| Panel {
+            y_label: p.y_label.clone(),
+            lines: p
+                .series
+                .iter()
+                .map(|(label, points)| {
+                    k += 1;
+                    Line {
+                        label: label.clone(),
+                        color: color(k - 1),
+                        points: points
+                            .iter()
+                            .copied()
+                            .filter(|(x, y)| x.is_finite() && y.is_finite())
+                            .collect(),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    let xs: Vec<f64> = panels
+        .iter()
+        .flat_map(|p| p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0)))
+        .collect();
+    if xs.is_empty() {
+        return Err(PlotError::Empty);
+    }
+    render(path, &figure.title, &figure.x_label, &figure.legend_title, &xs, &panels)
+}
+
+fn render(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    legend_title: &str,
+    xs: &[f64],
+    panels: &[Panel],
+) -> Result<(), PlotError> {
+    register_embedded_font()?;
+    let svg = image_format(path)? == ImageFormat::Svg;
+    let draw_error = |e: &dyn std::fmt::Display| PlotError::Draw(e.to_string());
+    let labels = Labels {
+        title,
+        x_label,
+        legend_title,
+    };
+    if svg {
+        let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        draw(&root, &labels, xs, panels)
+            .and_then(|()| root.present())
+            .map_err(|e| draw_error(&e))
+    } else {
+        let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        draw(&root, &labels, xs, panels)
+            .and_then(|()| root.present())
+            .map_err(|e| draw_error(&e))
+    }
+}
+
+struct Labels<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    legend_title: &'a str,
 }
 
 fn color(i: usize) -> RGBColor {
@@ -99,16 +190,18 @@ fn color(i: usize) -> RGBColor {
     }
 }
 
-/// Group the coordinates into an angle panel (degrees) and a length panel (metres).
+/// Group the coordinates into an angle panel (degrees) and a length panel (metres);
+/// muscles add a force panel and a length panel (contractile element and
+/// muscle-tendon lengths), from the model's outputs.
 fn panels(model: &dyn Model, times: &[f64], states: &[Vec<f64>]) -> Vec<Panel> {
     let names = model.state_names();
     let is_angle = model.coordinate_is_angle();
     let mut angles = Panel {
-        y_label: "angle [deg]",
+        y_label: "angle [deg]".into(),
         lines: Vec::new(),
     };
     let mut lengths = Panel {
-        y_label: "position [m]",
+        y_label: "position [m]".into(),
         lines: Vec::new(),
     };
     for (i, &angle) in is_angle.iter().enumerate() {
@@ -134,10 +227,75 @@ fn panels(model: &dyn Model, times: &[f64], states: &[Vec<f64>]) -> Vec<Panel> {
             lengths.lines.push(line);
         }
     }
-    [angles, lengths]
+    let (forces, muscle_lengths) = muscle_panels(model, times, states, is_angle.len());
+    [angles, lengths, forces, muscle_lengths]
         .into_iter()
         .filter(|p| !p.lines.is_empty())
         .collect()
+}
+
+/// Muscle forces `F` and lengths `L_CE`, `L_m` (outputs named `[PREFIX]F` next to
+/// `[PREFIX]L_m`), evaluated with zero inputs.
+fn muscle_panels(
+    model: &dyn Model,
+    times: &[f64],
+    states: &[Vec<f64>],
+    first_color: usize,
+) -> (Panel, Panel) {
+    let outs = model.output_names();
+    let snames = model.state_names();
+    let mut forces = Panel {
+        y_label: "muscle force [N]".into(),
+        lines: Vec::new(),
+    };
+    let mut lengths = Panel {
+        y_label: "muscle length [m]".into(),
+        lines: Vec::new(),
+    };
+    let muscles: Vec<(usize, usize, String)> = outs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, n)| {
+            let prefix = n.strip_suffix('F')?;
+            let lm = outs.iter().position(|o| *o == format!("{prefix}L_m"))?;
+            Some((i, lm, prefix.to_string()))
+        })
+        .collect();
+    if muscles.is_empty() {
+        return (forces, lengths);
+    }
+    let inputs = vec![0.0; model.input_names().len()];
+    let mut out = vec![0.0; outs.len()];
+    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 3 * muscles.len()];
+    for (&t, x) in times.iter().zip(states) {
+        if model.outputs(t, x, &inputs, &mut out).is_err() {
+            continue;
+        }
+        for (k, (fi, li, prefix)) in muscles.iter().enumerate() {
+            series[3 * k].push((t, out[*fi]));
+            series[3 * k + 1].push((t, out[*li]));
+            if let Some(s) = snames.iter().position(|n| *n == format!("{prefix}L_CE")) {
+                series[3 * k + 2].push((t, x[s]));
+            }
+        }
+    }
+    let mut c = first_color;
+    for (k, (_, _, prefix)) in muscles.iter().enumerate() {
+        let mut line = |label: String, points: &Vec<(f64, f64)>| {
+            c += 1;
+            Line {
+                label,
+                color: color(c - 1),
+                points: points.clone(),
+            }
+        };
+        forces.lines.push(line(format!("{prefix}F [N]"), &series[3 * k]));
+        lengths.lines.push(line(format!("{prefix}L_m [m]"), &series[3 * k + 1]));
+        if !series[3 * k + 2].is_empty() {
+            lengths.lines.push(line(format!("{prefix}L_CE [m]"), &series[3 * k + 2]));
+        }
+    }
+    (forces, lengths)
 }
 
 /// `[lo, hi]` with a margin, never empty.
@@ -191,21 +349,8 @@ pub fn plot_coordinates(
             got: x.len(),
         });
     }
-    register_embedded_font()?;
     let panels = panels(model, times, states);
-    let svg = image_format(path)? == ImageFormat::Svg;
-    let draw_error = |e: &dyn std::fmt::Display| PlotError::Draw(e.to_string());
-    if svg {
-        let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, model.title(), times, &panels)
-            .and_then(|()| root.present())
-            .map_err(|e| draw_error(&e))
-    } else {
-        let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, model.title(), times, &panels)
-            .and_then(|()| root.present())
-            .map_err(|e| draw_error(&e))
-    }
+    render(path, model.title(), "time [s]", "series", times, &panels)
 }
 
 /// Plot a [`Trajectory`] of `model`.
@@ -278,12 +423,12 @@ type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::Er
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    title: &str,
+    labels: &Labels,
     times: &[f64],
     panels: &[Panel],
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
-    let body = root.margin(8, 0, 0, 0).titled(title, (FAMILY, 26))?;
+    let body = root.margin(8, 0, 0, 0).titled(labels.title, (FAMILY, 26))?;
     let (width, _) = body.dim_in_pixel();
     let (plot_area, legend_area) = body.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
     let areas = plot_area.split_evenly((panels.len(), 1));
@@ -312,8 +457,8 @@ fn draw<DB: DrawingBackend>(
             .build_cartesian_2d(t_lo..t_hi, y_lo..y_hi)?;
         chart
             .configure_mesh()
-            .x_desc("time [s]")
-            .y_desc(panel.y_label)
+            .x_desc(labels.x_label)
+            .y_desc(panel.y_label.as_str())
             .label_style((FAMILY, 15))
             .axis_desc_style((FAMILY, 18))
             .light_line_style(RGBColor(235, 235, 235))
@@ -332,7 +477,7 @@ fn draw<DB: DrawingBackend>(
     let top = 24i32;
     let spacing = ((legend_height as i32 - top - 10) / lines.len().max(1) as i32).clamp(8, 26);
     let font_size = (spacing - 4).clamp(8, 17);
-    legend_area.draw(&Text::new("coordinates", (10, 4), (FAMILY, 17)))?;
+    legend_area.draw(&Text::new(labels.legend_title, (10, 4), (FAMILY, 17)))?;
     for (i, line) in lines.iter().enumerate() {
         let y = top + spacing * i as i32 + spacing / 2;
         legend_area.draw(&PathElement::new(

@@ -5,7 +5,7 @@
 use crate::plot::{image_format, plot_trajectory, PlotError, PlotSamples};
 use crate::runtime::{
     simulate, CsvSink, Inputs, Model, ModelSystem, ProgressHook, RunSummary, SimulationError,
-    SinkError, SolverKind, SolverOptions, Tee, UnknownSolver,
+    SinkError, SolverKind, SolverOptions, StopEvent, Tee, UnknownSolver,
 };
 use crate::setup::{apply_params, constant_inputs, initial_state, model_by_name, SetupError};
 use std::fs::File;
@@ -14,6 +14,31 @@ use std::path::{Path, PathBuf};
 
 /// At most this many samples are kept in memory for a plot.
 pub const MAX_PLOT_POINTS: usize = 5000;
+
+/// The stop events of a model's declared stop conditions (`stop { .. }`): each
+/// ends a run at the first sample where its value is `>= 0`.
+pub fn stop_events(model: &dyn Model) -> Vec<StopEvent> {
+    let names = model.stop_names();
+    if names.is_empty() {
+        return Vec::new();
+    }
+    let shared: std::sync::Arc<dyn Model> = std::sync::Arc::from(model.boxed_clone());
+    let count = names.len();
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let m = shared.clone();
+            StopEvent {
+                name,
+                condition: std::sync::Arc::new(move |_t: f64, x: &[f64]| {
+                    let mut v = vec![0.0; count];
+                    m.stop_values(x, &mut v).is_ok() && v[i] >= 0.0
+                }),
+            }
+        })
+        .collect()
+}
 
 /// What the user asked for; `None` means the model's declared default.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -132,18 +157,7 @@ impl PreparedRun {
             )));
         }
         // the model's declared stop conditions (full extension, landing, ...)
-        let stop_names = model.stop_names();
-        if !stop_names.is_empty() {
-            let shared: std::sync::Arc<dyn Model> = std::sync::Arc::from(model.boxed_clone());
-            let count = stop_names.len();
-            for (i, name) in stop_names.into_iter().enumerate() {
-                let m = shared.clone();
-                options = options.with_stop_event(name, move |_t, x| {
-                    let mut v = vec![0.0; count];
-                    m.stop_values(x, &mut v).is_ok() && v[i] >= 0.0
-                });
-            }
-        }
+        options.stop_events = stop_events(model.as_ref());
         Ok(PreparedRun {
             model,
             solver,

@@ -596,12 +596,12 @@ impl ::biomotion_runtime::Model for Model {{
 }}"#,
         time_arg = if has_m { "_t, " } else { "" },
         muscle_outputs = if has_m {
-            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, true)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
         } else {
             ""
         },
         forcing_fm = if has_m {
-            "// muscle forces at t = 0 (the trait's forcing has no time)\n        let ms = muscle_states(&self.params, 0.0, &x, &inputs)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
+            "// muscle forces at t = 0 (the trait's forcing has no time)\n        let ms = muscle_states(&self.params, 0.0, &x, &inputs, true)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
         } else {
             ""
         },
@@ -681,7 +681,7 @@ fn muscle_functions(
             Some(a) => format!("x[{a}]"),
             None => format!("e[{i}]"),
         };
-        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            el[{i}].0.eval(l[{i}], x[{l_idx}], {act})?\n        }},");
+        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            if for_output {{ el[{i}].0.eval_for_output(l[{i}], x[{l_idx}], {act})? }} else {{ el[{i}].0.eval(l[{i}], x[{l_idx}], {act})? }}\n        }},");
         forces.push(format!("ms[{i}].force"));
         let _ = writeln!(rates, "    dx[{l_idx}] = ms[{i}].v_ce;");
         if let Some(a) = a_idx {
@@ -692,8 +692,10 @@ fn muscle_functions(
         w,
         r#"/// Each muscle's force elements evaluated at state `x` and time `t`: the force of the
 /// series elastic element `F_SEE(L - L_CE)`, and the contractile-element velocity from
-/// the muscle equilibrium (eqs. 19-20).
-pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[MuscleEval; NM], ModelError> {{
+/// the muscle equilibrium (eqs. 19-20).  `for_output`: report forces where the
+/// listing's eccentric abort would stop (V_CE is then NaN).
+#[allow(unused_variables)]
+pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], for_output: bool) -> Result<[MuscleEval; NM], ModelError> {{
     let (q, _) = split_state(x);
     let l = muscle_lengths(t, p, &q, inputs);
     let e = excitations(t, p, inputs);
@@ -706,7 +708,7 @@ pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> R
 #[allow(unused_variables)]
 pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[f64; NS], ModelError> {{
     let (q, u) = split_state(x);
-    let ms = muscle_states(p, t, x, inputs)?;
+    let ms = muscle_states(p, t, x, inputs, false)?;
     let fm: [f64; NM] = [{}];
     let a = accelerations(p, &q, &u, inputs, &fm)?;
     let e = excitations(t, p, inputs);

@@ -2,6 +2,8 @@
 
 mod dynamics;
 mod equations;
+mod experiment;
+mod javelin;
 mod list;
 mod plot;
 mod simulate;
@@ -29,6 +31,10 @@ enum Command {
     Dynamics(dynamics::Args),
     /// Plot the coordinates from a CSV file written by `simulate`.
     Plot(plot::Args),
+    /// Run one of the chapter's experiments (omit the name to list them).
+    Experiment(experiment::Args),
+    /// Throw the javelin with release parameters; prints the distance in metres.
+    Javelin(javelin::Args),
 }
 
 /// Parse, run, and turn an error into a message on stderr and exit status 1.
@@ -40,6 +46,8 @@ pub fn main() -> ExitCode {
         Command::Equations(a) => equations::run(a),
         Command::Dynamics(a) => dynamics::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Experiment(a) => experiment::run(a),
+        Command::Javelin(a) => javelin::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

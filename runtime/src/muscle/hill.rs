@@ -137,6 +137,27 @@ impl HillMuscle {
 
     /// Forces and CE velocity at muscle-tendon length `l_m`, CE length `l_ce`
     /// and `activation` (clamped to `[min_activation, 1]`).
+    /// [`HillMuscle::eval`] for reporting: where `Eccentric::Abort` stops a run the
+    /// forces are still reported (so the last sample of an aborted run has its
+    /// force in the output), with `v_ce` NaN since the listing's model has none.
+    pub fn eval_for_output(
+        &self,
+        l_m: f64,
+        l_ce: f64,
+        activation: f64,
+    ) -> Result<MuscleEval, ModelError> {
+        match self.eval(l_m, l_ce, activation) {
+            Err(ModelError::Eccentric { .. }) => {
+                let mut m = *self;
+                m.eccentric = Eccentric::DEFAULT_HYPERBOLA;
+                let mut e = m.eval(l_m, l_ce, activation)?;
+                e.v_ce = f64::NAN;
+                Ok(e)
+            }
+            r => r,
+        }
+    }
+
     pub fn eval(&self, l_m: f64, l_ce: f64, activation: f64) -> Result<MuscleEval, ModelError> {
         self.check_finite(&[("l_m", l_m), ("l_ce", l_ce), ("activation", activation)])?;
         let act = self.clamped_activation(activation);
