@@ -646,3 +646,58 @@ fn library_plot_samples_keep_first_and_last() {
     assert!(kept.len() <= 5001 && kept.len() > 4000, "{}", kept.len());
     assert_eq!(kept.times.last(), Some(&100_000.0));
 }
+
+#[test]
+fn javelin_command_prints_the_distance_of_the_throw() {
+    let out = run(&["javelin", "--release", "0.5,0,0.1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let d: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    let lib = biomotion::experiments::javelin::throw_distance(
+        [0.5, 0.0, 0.1],
+        biomotion::experiments::javelin::Landing::FirstStepBelowGround,
+    )
+    .unwrap()
+    .distance;
+    assert!((d - lib).abs() < 1e-4 && d > 50.0, "{d} vs {lib}");
+    let out = run(&["javelin", "--release", "0.5,0"]);
+    assert!(!out.status.success());
+}
+
+#[test]
+fn experiment_command_prints_a_table_and_writes_the_figure() {
+    let dir = scratch("experiment");
+    let out = run(&["experiment", "cyclist-step-size", "--out-dir", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("h [s]") && text.contains("20.00"), "{text}");
+    let png = std::fs::read(dir.join("cyclist-step-size.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    let listing = run(&["experiment"]);
+    assert!(String::from_utf8_lossy(&listing.stdout).contains("knee-moment-arm-sweep"));
+    let bad = run(&["experiment", "cyclist-stepsize"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("cyclist-step-size"));
+}
+
+#[test]
+fn every_chapter_model_simulates_with_its_listing_defaults() {
+    let dir = scratch("chapter-models");
+    for (model, first_columns) in [
+        ("cyclist", "t,x,x_dot"),
+        ("arm_vertical", "t,phi1,phi2,phi1_dot,phi2_dot"),
+        ("muscle_ramp", "t,L_CE"),
+        ("knee_extension", "t,phi,phi_dot,L_CE"),
+        ("javelin", "t,x,y,theta"),
+    ] {
+        let csv = dir.join(format!("{model}.csv"));
+        let png = dir.join(format!("{model}.png"));
+        let out = run(&["simulate", model, "--out", csv.to_str().unwrap(), "--plot", png.to_str().unwrap()]);
+        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert!(text.starts_with(first_columns), "{model}: {}", text.lines().next().unwrap());
+        assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    }
+    // muscle models also have the force column
+    let text = std::fs::read_to_string(dir.join("muscle_ramp.csv")).unwrap();
+    assert!(text.lines().next().unwrap().split(',').any(|c| c == "F"));
+}
