@@ -30,6 +30,23 @@ macro_rules! per_model {
         $c.benchmark_group("state_derivative").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
             b.iter(|| state_derivative(black_box(&p), black_box(&xs), black_box(&inputs)))
         });
+        $c.benchmark_group("accelerations_dense").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+            b.iter(|| accelerations_dense(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+        });
+        $c.benchmark_group("accelerations_recursive").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+            b.iter(|| accelerations_recursive(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+        });
+    })*};
+}
+
+macro_rules! jacobian_per_model {
+    ($c:expr, $($m:ident),*) => {$({
+        use models::$m::*;
+        let p = Params::default();
+        let x = state(NQ);
+        let mut xs = [0.0; NX];
+        xs.copy_from_slice(&x);
+        let inputs = [0.1; NI];
         $c.benchmark_group("jacobian").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
             b.iter(|| jacobian(black_box(&p), black_box(&xs), black_box(&inputs)))
         });
@@ -37,7 +54,9 @@ macro_rules! per_model {
 }
 
 fn dynamics(c: &mut Criterion) {
-    per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20);
+    per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20, nlink50);
+    // no generated Jacobian above 20 coordinates
+    jacobian_per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20);
 }
 
 fn simulation(c: &mut Criterion) {

@@ -9,7 +9,7 @@ Run from the project root: python3 scripts/nlink_models.py
 """
 import sys
 
-SIZES = [1, 2, 3, 5, 8, 10, 20]
+SIZES = [1, 2, 3, 5, 8, 10, 20, 50]
 
 
 def model(n: int) -> str:

@@ -13,6 +13,7 @@ pub mod models {
     include!(concat!(env!("OUT_DIR"), "/models_index.rs"));
 }
 
+pub mod bench;
 pub mod dynamics_json;
 pub mod experiments;
 pub mod hand;

@@ -29,6 +29,8 @@ pub struct Dynamics {
     pub muscle_fields: Vec<Vec<Atom>>,
     /// declared stop conditions (stop when >= 0)
     pub stops: Vec<Atom>,
+    /// generalized forces of the loads and muscles, without gravity
+    pub applied: Vec<Atom>,
 }
 
 /// Order of a muscle's property values in [`Dynamics::muscle_fields`] (absent
@@ -121,6 +123,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         ]);
     }
 
+    let applied = q_loads.clone();
+
     // --- energies ------------------------------------------------------------------
     let kinetic = loads::kinetic_energy(model, &kin, &sy, &mut tape);
     let kinetic = tape.define("kinetic_energy", kinetic);
@@ -182,5 +186,6 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         excitations,
         muscle_fields,
         stops,
+        applied,
     }
 }

@@ -64,6 +64,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     let moment_arms = lower_mat(lw, &d.moment_arms);
     let muscle_fields = lower_mat(lw, &d.muscle_fields);
     let stops = d.stops.iter().map(|a| lw.lower(&map(a))).collect();
+    let applied = d.applied.iter().map(|a| lw.lower(&map(a))).collect();
     Roots {
         mass,
         forcing,
@@ -77,6 +78,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
         excitations,
         muscle_fields,
         stops,
+        applied,
     }
 }
 

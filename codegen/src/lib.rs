@@ -11,6 +11,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod loads;
 pub mod lower;
+pub mod recursive;
 pub mod symbols;
 pub mod tape;
 

@@ -25,6 +25,8 @@ pub struct Roots {
     pub excitations: Vec<NodeId>,
     pub muscle_fields: Vec<Vec<NodeId>>,
     pub stops: Vec<NodeId>,
+    /// generalized forces of loads and muscles (no gravity), for the recursive form
+    pub applied: Vec<NodeId>,
 }
 
 pub struct Stats {
@@ -57,6 +59,16 @@ fn leaf_source(l: &Leaf, model: &ir::Model) -> String {
         Leaf::Time => "__t".to_string(),
         Leaf::MuscleForce(i) => format!("__fm[{i}]"),
     }
+}
+
+/// [`body`] for the other emitters of this crate.
+pub(crate) fn body_for(
+    lw: &Lowerer,
+    model: &ir::Model,
+    roots: &[NodeId],
+    targets: &[String],
+) -> (String, Emitted) {
+    body(lw, model, roots, targets)
 }
 
 /// Body of a function computing `roots` into `targets` (e.g. `__m[(0, 1)]`).
@@ -377,8 +389,8 @@ pub fn generate(
     let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
     let _ = writeln!(
         w,
-        r#"/// Generalized accelerations `q''`, by Cholesky factorisation of `M` (no symbolic inverse).
-pub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NQ>, ModelError> {{
+        r#"/// Generalized accelerations `q''` by Cholesky factorisation of `M` (no symbolic inverse).
+pub fn accelerations_dense(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NQ>, ModelError> {{
     let (m, f) = mass_matrix_and_forcing(p, q, u, inputs{fm_c});
     match m.cholesky() {{
         Some(c) => Ok(c.solve(&f)),
@@ -397,6 +409,28 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
 "#,
         fm_a = if has_m { ", fm: &[f64; NM]" } else { "" },
         fm_c = if has_m { ", fm" } else { "" },
+    );
+    // --- the recursive form, and which one `accelerations` uses ---------------------------
+    let recursive = crate::recursive::emit(model, lw, roots, "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]");
+    let (_, applied) = body(lw, model, &roots.applied, &(0..n).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>());
+    let dense_cost = mf.ops + n * n * n / 3 + 2 * n * n;
+    let rec_cost = crate::recursive::predicted_ops(model, applied.ops);
+    let (chosen, why) = match (model.simulate.formulation.as_str(), recursive.is_some()) {
+        ("dense", _) => ("dense", "declared `formulation: dense`".to_string()),
+        ("recursive", true) => ("recursive", "declared `formulation: recursive`".to_string()),
+        ("recursive", false) => ("dense", "`formulation: recursive` declared, but the recursive form covers revolute and prismatic joints without muscles only".to_string()),
+        (_, true) if rec_cost < dense_cost => ("recursive", format!("predicted {rec_cost} operations against {dense_cost} for the dense form")),
+        (_, true) => ("dense", format!("predicted {dense_cost} operations against {rec_cost} for the recursive form")),
+        (_, false) => ("dense", "the recursive form covers revolute and prismatic joints without muscles only".to_string()),
+    };
+    if let Some(r) = &recursive {
+        w.push_str(r);
+    }
+    let _ = writeln!(
+        w,
+        "/// How [`accelerations`] computes `q''`: {chosen} ({why}).\npub const FORMULATION: &str = {chosen:?};\n\n/// Generalized accelerations `q''` (the {chosen} form: {why}).\npub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{}) -> Result<SVector<f64, NQ>, ModelError> {{\n    accelerations_{chosen}(p, q, u, inputs{})\n}}\n",
+        if has_m { ", fm: &[f64; NM]" } else { "" },
+        if has_m { ", fm" } else { "" },
     );
     if has_m {
         muscle_functions(w, model, lw, roots, &muscle_idx);
@@ -542,6 +576,7 @@ impl ::biomotion_runtime::Model for Model {{
         dx[..NS].copy_from_slice(&d);
         Ok(())
     }}
+    {acc_impl}
     fn jacobian(&self, _t: f64, x: &[f64], inputs: &[f64], jac: &mut ::nalgebra::DMatrix<f64>) -> Result<bool, ModelError> {{
         let x = state_of(x)?;
         let i = inputs_of(inputs)?;
@@ -595,6 +630,11 @@ impl ::biomotion_runtime::Model for Model {{
     }}
 }}"#,
         time_arg = if has_m { "_t, " } else { "" },
+        acc_impl = if has_m {
+            ""
+        } else {
+            "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NQ].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
+        },
         muscle_outputs = if has_m {
             "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, true)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
         } else {

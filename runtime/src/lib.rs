@@ -20,6 +20,7 @@ pub mod model;
 pub mod muscle;
 pub mod optimize;
 pub mod solver;
+pub mod spatial;
 pub mod step_halving;
 pub mod system;
 pub mod test_problems;

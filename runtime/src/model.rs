@@ -71,6 +71,16 @@ pub trait Model: Send + Sync {
         dx: &mut [f64],
     ) -> Result<(), ModelError>;
 
+    /// Generalized accelerations `q''` at state `x` (the `u'` part of the state
+    /// derivative, without the rest).
+    fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {
+        let mut dx = vec![0.0; self.n_states()];
+        self.state_derivative(0.0, x, inputs, &mut dx)?;
+        let n = self.n_coordinates();
+        qdd[..n].copy_from_slice(&dx[n..2 * n]);
+        Ok(())
+    }
+
     /// `jac[i][j] = d f_i / d x_j`.  Returns `Ok(false)` when the model has no
     /// analytic Jacobian (callers then fall back to finite differences).
     fn jacobian(

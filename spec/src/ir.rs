@@ -308,6 +308,8 @@ pub struct Simulate {
     pub solver: String,
     pub step: f64,
     pub t_end: f64,
+    /// how `accelerations` is computed: `auto`, `dense` or `recursive`
+    pub formulation: String,
 }
 
 /// Solver names accepted in `simulate { solver: .. }` (underscored) — the CLI

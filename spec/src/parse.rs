@@ -302,43 +302,26 @@ fn parse_segment(input: ParseStream) -> Result<Segment> {
 
 /// `NAME: KIND { FIELD: VALUE, ... }`
 fn parse_joint(input: ParseStream) -> Result<Joint> {
-    parse_docs(input)?;
-    let name: Ident = input.parse()?;
-    input.parse::<Token![:]>()?;
-    let kind: Ident = input.parse().map_err(|e| {
-        Error::new(
-            e.span(),
-            "expected a joint kind: revolute, prismatic or planar",
-        )
-    })?;
-    if !input.peek(token::Brace) {
-        return Err(input.error(format!(
-            "expected `{{` after `{kind}`: `{name}: {kind} {{ parent: .., child: .., .. }}`"
-        )));
-    }
-    let content;
-    braced!(content in input);
-    let mut fields = Vec::new();
-    while !content.is_empty() {
-        fields.push(parse_field(&content)?);
-    }
-    if input.peek(Token![,]) {
-        input.parse::<Token![,]>()?;
-    }
-    Ok(Joint { name, kind, fields })
+    kind_block(input, "a joint kind: revolute, prismatic or planar", "parent: .., child: .., ..")
 }
 
 /// `NAME: hill { FIELD: VALUE, ... }`
 fn parse_muscle(input: ParseStream) -> Result<Joint> {
+    kind_block(input, "a muscle kind: hill", "length: .., f_max: .., ..")
+}
+
+/// `NAME: KIND { FIELD: VALUE, ... }` (joints and muscles): `expected` names the
+/// kinds for the message, `fields` sketches the block.
+fn kind_block(input: ParseStream, expected: &str, fields: &str) -> Result<Joint> {
     parse_docs(input)?;
     let name: Ident = input.parse()?;
     input.parse::<Token![:]>()?;
     let kind: Ident = input
         .parse()
-        .map_err(|e| Error::new(e.span(), "expected a muscle kind: hill"))?;
+        .map_err(|e| Error::new(e.span(), format!("expected {expected}")))?;
     if !input.peek(token::Brace) {
         return Err(input.error(format!(
-            "expected `{{` after `{kind}`: `{name}: {kind} {{ length: .., f_max: .., .. }}`"
+            "expected `{{` after `{kind}`: `{name}: {kind} {{ {fields} }}`"
         )));
     }
     let content;

@@ -22,7 +22,7 @@ fn workspace_models_parse() {
         let model = linkage_spec::parse_model(tokens)
             .unwrap_or_else(|e| panic!("{}", linkage_spec::format_error(&rel, &e)));
         assert_eq!(model.name, stem, "{rel}");
-        assert_eq!(model.initial.len(), 2 * model.coordinates.len());
+        assert_eq!(model.initial.len(), model.state_names().len(), "{rel}");
         n += 1;
     }
     eprintln!("{n} models parsed");

@@ -1,5 +1,6 @@
 //! Argument parsing (clap derive) and dispatch: one file per command.
 
+mod bench;
 mod dynamics;
 mod equations;
 mod experiment;
@@ -31,6 +32,8 @@ enum Command {
     Dynamics(dynamics::Args),
     /// Plot the coordinates from a CSV file written by `simulate`.
     Plot(plot::Args),
+    /// Time the generated n-link dynamics on this machine (a table, or JSON with --json).
+    Bench(bench::Args),
     /// Run one of the chapter's experiments (omit the name to list them).
     Experiment(experiment::Args),
     /// Throw the javelin with release parameters; prints the distance in metres.
@@ -47,6 +50,7 @@ pub fn main() -> ExitCode {
         Command::Dynamics(a) => dynamics::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Experiment(a) => experiment::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Javelin(a) => javelin::run(a),
     };
     match result {

@@ -131,7 +131,7 @@ pub fn moment_arm_sweep(o: &ExperimentOptions) -> Result<Report, ExperimentError
         "optimum R_f = {r_opt:.4} m with {:.0} deg/s ({:.2} rad/s); real quadriceps moment arms are a few cm (about 0.03-0.05 m), the listing's 0.033 m gives {:.0} deg/s",
         w_opt * DEG,
         w_opt,
-        res.iter().find(|p| (p.0 - 0.0325).abs() < 1e-9).and_then(|p| p.1).map(|w| value(0.033).unwrap_or(w) * DEG).unwrap_or(f64::NAN)
+        value(0.033)? * DEG
     ));
     let pts: Vec<(f64, f64)> = res.iter().filter_map(|(r, w)| w.map(|w| (*r, w * DEG))).collect();
     r.files.push(write_figure(&o.out_dir, "knee-moment-arm-sweep.png", &Figure {
@@ -157,17 +157,15 @@ pub fn activation(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     };
     let mut angle = FigurePanel { y_label: "knee angle [deg]".into(), series: vec![] };
     let mut force = FigurePanel { y_label: "muscle force [N]".into(), series: vec![] };
-    let mut base = None;
     for (label, model, params) in &cases {
         let m = model_with(model, params)?;
         let out = run_default(m.as_ref())?;
         let t = out.t_final();
-        base.get_or_insert(t);
         r.rows.push(vec![label.to_string(), out.ending(), fmt(t, 4), fmt(out.x_final()[1] * DEG, 0)]);
         angle.series.push((label.to_string(), state_series(m.as_ref(), &out.trajectory, "phi", DEG)?));
         force.series.push((label.to_string(), output_series(m.as_ref(), &out.trajectory, "F")?));
     }
-    r.notes.push("activation delays the movement by about the activation time constant and lowers the final velocity a little; with eq. 22 activation follows T_act on the way up".into());
+    r.notes.push("the delay and the loss of final velocity grow with the activation time constant; with u = 1, eq. 22 rises with T_act alone, so it matches eq. 21 with T = T_act".into());
     r.files.push(write_figure(&o.out_dir, "knee-activation.png", &Figure {
         title: "Knee extension with activation dynamics (exercise 9)".into(),
         x_label: "time [s]".into(),

@@ -63,22 +63,36 @@ pub(super) fn simulate(d: &mut Diag, block: &Option<Block<Field>>, scope: &Scope
         solver: "rk4".to_string(),
         step: 0.001,
         t_end: 1.0,
+        formulation: "auto".to_string(),
     };
     let mut sim_unique = Unique::default();
     for Field { key, value } in entries(block) {
         let k = key.to_string();
-        if !["solver", "step", "t_end"].contains(&k.as_str()) {
+        const SETTINGS: [&str; 4] = ["solver", "step", "t_end", "formulation"];
+        if !SETTINGS.contains(&k.as_str()) {
             d.push(err(
                 key.span(),
                 format!(
-                    "unknown setting `{k}` in `simulate`; settings are: solver, step, t_end{}",
-                    suggestion(&k, ["solver", "step", "t_end"])
+                    "unknown setting `{k}` in `simulate`; settings are: {}{}",
+                    SETTINGS.join(", "),
+                    suggestion(&k, SETTINGS)
                 ),
             ));
             continue;
         }
         if !sim_unique.first(&k) {
             d.push(err(key.span(), format!("duplicate setting `{k}`")));
+            continue;
+        }
+        if k == "formulation" {
+            match single_ident(value).map(|i| i.to_string()).as_deref() {
+                Some(f @ ("auto" | "dense" | "recursive")) => simulate.formulation = f.to_string(),
+                _ => d.push(Error::new_spanned(
+                    value,
+                    "expected a formulation: `auto` (by predicted cost), `dense` (M q'' = f by \
+                     Cholesky) or `recursive` (articulated-body algorithm)",
+                )),
+            }
             continue;
         }
         if k == "solver" {

@@ -1,0 +1,207 @@
+//! The recursive O(n) alternative to `M q'' = f` solved by Cholesky: the
+//! articulated-body algorithm, unrolled for the declared tree and emitted as plain
+//! Rust over `biomotion_runtime::spatial` (planar Plücker vectors about the ground
+//! origin, so no frame transforms).  Three passes:
+//!
+//! 1. outward: each body's angle, joint axis `S` (motion subspace), velocity
+//!    `v = v_parent + S qd`, bias acceleration `c = v x (S qd)`, spatial inertia and
+//!    bias force `v x* I v`;
+//! 2. inward: articulated inertias `I_A` and bias forces `p_A` handed to the parent;
+//! 3. outward: accelerations from the base's `-g`.
+//!
+//! Applied loads enter as their generalized forces (the same symbolic virtual work
+//! the dense form uses); absolute joint angles are converted to and from the joint
+//! angles the recursion needs.  Revolute and prismatic joints; models with planar
+//! joints or muscles keep the dense form.
+
+use crate::dag::NodeId;
+use crate::lower::Lowerer;
+use crate::rust_model::Roots;
+use linkage_spec::ir::{self, Expr, Func, JointKind};
+use std::fmt::Write;
+
+/// Rust for a parameter expression (`p.NAME`, literals, functions).
+fn rust(e: &Expr, model: &ir::Model) -> String {
+    let r = |e: &Expr| rust(e, model);
+    match e {
+        Expr::Num(v) => format!("{v:?}"),
+        Expr::Pi => "::core::f64::consts::PI".into(),
+        Expr::Param(i) => format!("__p.{}", model.params[*i].name),
+        Expr::Input(i) => format!("__inputs[{i}]"),
+        Expr::Coord(i) => format!("__q[{i}]"),
+        Expr::Speed(i) => format!("__u[{i}]"),
+        Expr::Time => "0.0".into(),
+        Expr::Neg(a) => format!("(-{})", r(a)),
+        Expr::Add(a, b) => format!("({} + {})", r(a), r(b)),
+        Expr::Sub(a, b) => format!("({} - {})", r(a), r(b)),
+        Expr::Mul(a, b) => format!("({} * {})", r(a), r(b)),
+        Expr::Div(a, b) => format!("({} / {})", r(a), r(b)),
+        Expr::Call(f, a) => match f {
+            Func::Atan2 => format!("{}.atan2({})", r(&a[0]), r(&a[1])),
+            Func::Pow => format!("{}.powf({})", r(&a[0]), r(&a[1])),
+            Func::Min => format!("{}.min({})", r(&a[0]), r(&a[1])),
+            Func::Max => format!("{}.max({})", r(&a[0]), r(&a[1])),
+            other => format!("{}.{}()", r(&a[0]), other.name()),
+        },
+    }
+}
+
+/// Whether the recursive form applies to `model`.
+pub fn supported(model: &ir::Model) -> bool {
+    model.muscles.is_empty()
+        && !model.coordinates.is_empty()
+        && model
+            .joints
+            .iter()
+            .all(|j| matches!(j.kind, JointKind::Revolute { .. } | JointKind::Prismatic { .. }))
+}
+
+/// Predicted floating-point operations of the recursive form (about 110 per body,
+/// counted from the emitted code) plus the applied forces.
+pub fn predicted_ops(model: &ir::Model, applied_ops: usize) -> usize {
+    110 * model.joints.len() + applied_ops
+}
+
+/// The function `accelerations_recursive`; `None` when [`supported`] is false.
+pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Option<String> {
+    if !supported(model) {
+        return None;
+    }
+    let n = model.coordinates.len();
+    let seg_joint = model.segment_joint();
+    let order = model.topological_joints();
+    let mut w = String::new();
+    let _ = writeln!(w, "/// Generalized accelerations `q''` by the articulated-body algorithm (O(n),");
+    let _ = writeln!(w, "/// unrolled for this tree; see `biomotion_runtime::spatial`).  Equal to");
+    let _ = writeln!(w, "/// [`accelerations_dense`] up to rounding.");
+    let _ = writeln!(w, "{attrs}");
+    let _ = writeln!(w, "pub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> Result<SVector<f64, NQ>, ModelError> {{");
+    let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
+    // applied generalized forces (the loads' virtual work), declared coordinates
+    let targets: Vec<String> = (0..n).map(|k| format!("__tau[{k}]")).collect();
+    let ids: Vec<NodeId> = roots.applied.clone();
+    let (tb, _) = crate::rust_model::body_for(lw, model, &ids, &targets);
+    let _ = writeln!(w, "    // --- applied generalized forces of the loads (virtual work)");
+    let _ = writeln!(w, "    let mut __tau = [0.0f64; NQ];");
+    w.push_str(&tb);
+    let gx = rust(&model.gravity[0], model);
+    let gy = rust(&model.gravity[1], model);
+
+    // --- pass 1: outward kinematics and inertias
+    let _ = writeln!(w, "    // --- outward: angles, joint axes S, velocities v, bias accelerations c, inertias");
+    let _ = writeln!(w, "    let v_g = [0.0f64; 3];");
+    let _ = writeln!(w, "    let (th_g, c_g, s_g, ox_g, oy_g) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);");
+    let name = |j: usize| -> String { format!("{}", model.joints[j].child) };
+    let parent_name = |j: usize| -> String {
+        match model.joints[j].parent {
+            None => "g".into(),
+            Some(p) => format!("{p}"),
+        }
+    };
+    for &j in &order {
+        let jt = &model.joints[j];
+        let b = name(j);
+        let pn = parent_name(j);
+        let k = jt.coords[0];
+        let seg = &model.segments[jt.child];
+        let _ = writeln!(w, "    // body `{}` on joint `{}` (coordinate `{}`)", seg.name, jt.name, model.coordinates[k]);
+        let (ax, ay) = (rust(&jt.at[0], model), rust(&jt.at[1], model));
+        let _ = writeln!(w, "    let jx_{b} = ox_{pn} + c_{pn} * {ax} - s_{pn} * {ay};");
+        let _ = writeln!(w, "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};");
+        match &jt.kind {
+            JointKind::Revolute { absolute } => {
+                if *absolute {
+                    let _ = writeln!(w, "    let th_{b} = __q[{k}];");
+                    let _ = writeln!(w, "    let qd_{b} = __u[{k}] - v_{pn}[0];");
+                } else {
+                    let _ = writeln!(w, "    let th_{b} = th_{pn} + __q[{k}];");
+                    let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
+                }
+                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b}, jy_{b});");
+                let _ = writeln!(w, "    let S_{b} = [1.0, jy_{b}, -jx_{b}];");
+            }
+            JointKind::Prismatic { direction, angle } => {
+                let (dx, dy) = (rust(&direction[0], model), rust(&direction[1], model));
+                let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
+                let _ = writeln!(w, "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();");
+                let _ = writeln!(w, "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};");
+                let _ = writeln!(w, "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};");
+                let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(angle, model));
+                let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
+                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
+                let _ = writeln!(w, "    let S_{b} = [0.0, dx_{b}, dy_{b}];");
+            }
+            JointKind::Planar => unreachable!("checked by `supported`"),
+        }
+        let _ = writeln!(w, "    let (s_{b}, c_{b}) = th_{b}.sin_cos();");
+        let _ = writeln!(w, "    let vj_{b} = [S_{b}[0] * qd_{b}, S_{b}[1] * qd_{b}, S_{b}[2] * qd_{b}];");
+        let _ = writeln!(w, "    let v_{b} = add(&v_{pn}, &vj_{b});");
+        let _ = writeln!(w, "    let cb_{b} = cross_motion(&v_{b}, &vj_{b});");
+        let (cx, cy) = (rust(&seg.com[0], model), rust(&seg.com[1], model));
+        let _ = writeln!(w, "    let cx_{b} = ox_{b} + c_{b} * {cx} - s_{b} * {cy};");
+        let _ = writeln!(w, "    let cy_{b} = oy_{b} + s_{b} * {cx} + c_{b} * {cy};");
+        let _ = writeln!(w, "    let mut IA_{b} = body_inertia({}, {}, cx_{b}, cy_{b});", rust(&seg.mass, model), rust(&seg.inertia, model));
+        let _ = writeln!(w, "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));");
+    }
+
+    // joint-space forces: for absolute angles u_k = r_k' + omega_parent, so each
+    // revolute joint on the path to an absolute-angle joint also carries its force
+    let _ = writeln!(w, "    // --- joint-space generalized forces (absolute angles: tau_joint = A^T tau)");
+    let mut tau_j: Vec<Vec<usize>> = (0..model.joints.len()).map(|j| vec![model.joints[j].coords[0]]).collect();
+    for (jk, jt) in model.joints.iter().enumerate() {
+        if let JointKind::Revolute { absolute: true } = jt.kind {
+            let mut p = jt.parent;
+            while let Some(pb) = p {
+                let m = seg_joint[pb];
+                if matches!(model.joints[m].kind, JointKind::Revolute { .. }) {
+                    tau_j[m].push(model.joints[jk].coords[0]);
+                }
+                p = model.joints[m].parent;
+            }
+        }
+    }
+    for &j in &order {
+        let terms: Vec<String> = tau_j[j].iter().map(|k| format!("__tau[{k}]")).collect();
+        let _ = writeln!(w, "    let tauJ_{} = {};", name(j), terms.join(" + "));
+    }
+
+    // --- pass 2: inward
+    let _ = writeln!(w, "    // --- inward: articulated inertias and bias forces, handed to the parent");
+    for &j in order.iter().rev() {
+        let b = name(j);
+        let _ = writeln!(w, "    let U_{b} = mul(&IA_{b}, &S_{b});");
+        let _ = writeln!(w, "    let D_{b} = dot(&S_{b}, &U_{b});");
+        let _ = writeln!(w, "    if !(D_{b} > 0.0) {{ return Err(ModelError::SingularMassMatrix {{ q: __q.to_vec() }}); }}");
+        let _ = writeln!(w, "    let uu_{b} = tauJ_{b} - dot(&S_{b}, &pA_{b});");
+        if model.joints[j].parent.is_some() {
+            let pn = parent_name(j);
+            let _ = writeln!(w, "    let Ia_{b} = sub_outer(&IA_{b}, &U_{b}, D_{b});");
+            let _ = writeln!(w, "    let pa_{b} = add_scaled(&add(&pA_{b}, &mul(&Ia_{b}, &cb_{b})), uu_{b} / D_{b}, &U_{b});");
+            let _ = writeln!(w, "    IA_{pn} = add_sym(&IA_{pn}, &Ia_{b});");
+            let _ = writeln!(w, "    pA_{pn} = add(&pA_{pn}, &pa_{b});");
+        }
+    }
+
+    // --- pass 3: outward accelerations
+    let _ = writeln!(w, "    // --- outward: accelerations, the base accelerating at -g");
+    let _ = writeln!(w, "    let a_g = [0.0, -({gx}), -({gy})];");
+    let _ = writeln!(w, "    let mut __qdd = SVector::<f64, NQ>::zeros();");
+    for &j in &order {
+        let b = name(j);
+        let pn = parent_name(j);
+        let k = model.joints[j].coords[0];
+        let _ = writeln!(w, "    let ap_{b} = add(&a_{pn}, &cb_{b});");
+        let _ = writeln!(w, "    let r_{b} = (uu_{b} - dot(&U_{b}, &ap_{b})) / D_{b};");
+        let _ = writeln!(w, "    let a_{b} = add_scaled(&ap_{b}, r_{b}, &S_{b});");
+        match model.joints[j].kind {
+            JointKind::Revolute { absolute: true } => {
+                let _ = writeln!(w, "    __qdd[{k}] = r_{b} + a_{pn}[0];");
+            }
+            _ => {
+                let _ = writeln!(w, "    __qdd[{k}] = r_{b};");
+            }
+        }
+    }
+    let _ = writeln!(w, "    Ok(__qdd)\n}}\n");
+    Some(w)
+}

@@ -1,0 +1,43 @@
+//! `biomotion bench [--json]`: nanoseconds per call of the generated n-link dynamics.
+
+use anyhow::Result;
+use biomotion::bench::table;
+use std::time::Duration;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Print a JSON array of objects instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Repeats per figure (the median is reported).
+    #[arg(long, default_value_t = 11)]
+    pub repeats: usize,
+    /// Shortest batch of calls, in milliseconds.
+    #[arg(long, default_value_t = 20)]
+    pub batch_ms: u64,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let rows = table(a.repeats, Duration::from_millis(a.batch_ms));
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+        return Ok(());
+    }
+    println!(
+        "{:>3}  {:>8}  {:>9}  {:>18}  {:>21}  {:>13}",
+        "n", "ops", "derive s", "accelerations ns", "state derivative ns", "jacobian ns"
+    );
+    for r in &rows {
+        println!(
+            "{:>3}  {:>8}  {:>9.4}  {:>18.1}  {:>21.1}  {:>13}",
+            r.n,
+            r.ops,
+            r.derive_s,
+            r.accelerations_ns,
+            r.state_derivative_ns,
+            r.jacobian_ns.map(|j| format!("{j:.1}")).unwrap_or_else(|| "-".into())
+        );
+    }
+    println!("(wall-clock ns per call, median of {} repeats, one thread)", a.repeats);
+    Ok(())
+}
