@@ -37,7 +37,8 @@ fn recursive_equals_dense() {
 #[test]
 fn fifty_links_agree_and_the_choice_is_by_cost() {
     agree!(nlink50);
-    // small chains keep the dense form, long ones the recursive one
-    assert_eq!(models::nlink2::FORMULATION, "dense");
+    // a single pendulum keeps the dense form (measured faster), chains the recursive one
+    assert_eq!(models::nlink1::FORMULATION, "dense");
+    assert_eq!(models::nlink3::FORMULATION, "recursive");
     assert_eq!(models::nlink50::FORMULATION, "recursive");
 }

@@ -56,10 +56,18 @@ pub fn supported(model: &ir::Model) -> bool {
             .all(|j| matches!(j.kind, JointKind::Revolute { .. } | JointKind::Prismatic { .. }))
 }
 
-/// Predicted floating-point operations of the recursive form (about 110 per body,
-/// counted from the emitted code) plus the applied forces.
+/// Predicted cost of the recursive form in operation equivalents: about 60 per body
+/// (one `sin_cos` and the three passes, as measured by `cargo bench --bench
+/// dynamics` against the dense form) plus the applied forces.
 pub fn predicted_ops(model: &ir::Model, applied_ops: usize) -> usize {
-    110 * model.joints.len() + applied_ops
+    60 * model.joints.len() + applied_ops
+}
+
+/// Predicted cost of the dense form: its operations, a sine and a cosine per body
+/// (about 10 operations each), and the Cholesky factorisation and solves.
+pub fn predicted_dense_ops(model: &ir::Model, mass_forcing_ops: usize) -> usize {
+    let n = model.coordinates.len();
+    mass_forcing_ops + 20 * model.joints.len() + n * n * n / 3 + 10 * n * n
 }
 
 /// The function `accelerations_recursive`; `None` when [`supported`] is false.

@@ -413,7 +413,7 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
     // --- the recursive form, and which one `accelerations` uses ---------------------------
     let recursive = crate::recursive::emit(model, lw, roots, "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]");
     let (_, applied) = body(lw, model, &roots.applied, &(0..n).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>());
-    let dense_cost = mf.ops + n * n * n / 3 + 2 * n * n;
+    let dense_cost = crate::recursive::predicted_dense_ops(model, mf.ops);
     let rec_cost = crate::recursive::predicted_ops(model, applied.ops);
     let (chosen, why) = match (model.simulate.formulation.as_str(), recursive.is_some()) {
         ("dense", _) => ("dense", "declared `formulation: dense`".to_string()),
