@@ -85,7 +85,8 @@ pub fn measure(model: &dyn Model, n: usize, repeats: usize, min_batch: Duration)
     );
     let sd = time_per_call(
         || {
-            let _ = black_box(model.state_derivative(0.0, black_box(&x), black_box(&inputs), &mut dx));
+            let _ =
+                black_box(model.state_derivative(0.0, black_box(&x), black_box(&inputs), &mut dx));
         },
         repeats,
         min_batch,

@@ -142,7 +142,14 @@ pub fn plot_figure(figure: &Figure, path: &Path) -> Result<(), PlotError> {
     if xs.is_empty() {
         return Err(PlotError::Empty);
     }
-    render(path, &figure.title, &figure.x_label, &figure.legend_title, &xs, &panels)
+    render(
+        path,
+        &figure.title,
+        &figure.x_label,
+        &figure.legend_title,
+        &xs,
+        &panels,
+    )
 }
 
 fn render(
@@ -289,10 +296,16 @@ fn muscle_panels(
                 points: points.clone(),
             }
         };
-        forces.lines.push(line(format!("{prefix}F [N]"), &series[3 * k]));
-        lengths.lines.push(line(format!("{prefix}L_m [m]"), &series[3 * k + 1]));
+        forces
+            .lines
+            .push(line(format!("{prefix}F [N]"), &series[3 * k]));
+        lengths
+            .lines
+            .push(line(format!("{prefix}L_m [m]"), &series[3 * k + 1]));
         if !series[3 * k + 2].is_empty() {
-            lengths.lines.push(line(format!("{prefix}L_CE [m]"), &series[3 * k + 2]));
+            lengths
+                .lines
+                .push(line(format!("{prefix}L_CE [m]"), &series[3 * k + 2]));
         }
     }
     (forces, lengths)

@@ -650,7 +650,11 @@ fn library_plot_samples_keep_first_and_last() {
 #[test]
 fn javelin_command_prints_the_distance_of_the_throw() {
     let out = run(&["javelin", "--release", "0.5,0,0.1"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let d: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     let lib = biomotion::experiments::javelin::throw_distance(
         [0.5, 0.0, 0.1],
@@ -666,8 +670,17 @@ fn javelin_command_prints_the_distance_of_the_throw() {
 #[test]
 fn experiment_command_prints_a_table_and_writes_the_figure() {
     let dir = scratch("experiment");
-    let out = run(&["experiment", "cyclist-step-size", "--out-dir", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&[
+        "experiment",
+        "cyclist-step-size",
+        "--out-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("h [s]") && text.contains("20.00"), "{text}");
     let png = std::fs::read(dir.join("cyclist-step-size.png")).unwrap();
@@ -691,10 +704,25 @@ fn every_chapter_model_simulates_with_its_listing_defaults() {
     ] {
         let csv = dir.join(format!("{model}.csv"));
         let png = dir.join(format!("{model}.png"));
-        let out = run(&["simulate", model, "--out", csv.to_str().unwrap(), "--plot", png.to_str().unwrap()]);
-        assert!(out.status.success(), "{model}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = run(&[
+            "simulate",
+            model,
+            "--out",
+            csv.to_str().unwrap(),
+            "--plot",
+            png.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{model}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let text = std::fs::read_to_string(&csv).unwrap();
-        assert!(text.starts_with(first_columns), "{model}: {}", text.lines().next().unwrap());
+        assert!(
+            text.starts_with(first_columns),
+            "{model}: {}",
+            text.lines().next().unwrap()
+        );
         assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     }
     // muscle models also have the force column

@@ -31,7 +31,19 @@ macro_rules! agree {
 
 #[test]
 fn recursive_equals_dense() {
-    agree!(arm, arm_vertical, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20, cart_pole, cyclist);
+    agree!(
+        arm,
+        arm_vertical,
+        nlink1,
+        nlink2,
+        nlink3,
+        nlink5,
+        nlink8,
+        nlink10,
+        nlink20,
+        cart_pole,
+        cyclist
+    );
 }
 
 #[test]

@@ -161,7 +161,11 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
     }
 
-    let stops = model.stops.iter().map(|(_, e)| sy.expr(e, &mut tape)).collect();
+    let stops = model
+        .stops
+        .iter()
+        .map(|(_, e)| sy.expr(e, &mut tape))
+        .collect();
 
     let mut points = Vec::new();
     for (b, seg) in kin.segments.into_iter().enumerate() {

@@ -49,12 +49,19 @@ fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, Strin
     // muscle-tendon lengths and moment arms -dL/dq (their forces enter f through these)
     for (i, mu) in model.muscles.iter().enumerate() {
         ids.push(roots.muscle_lengths[i]);
-        labels.push((format!("L[{}]", mu.name), format!("L_{{\\mathrm{{{}}}}}", mu.name.replace('_', "\\_"))));
+        labels.push((
+            format!("L[{}]", mu.name),
+            format!("L_{{\\mathrm{{{}}}}}", mu.name.replace('_', "\\_")),
+        ));
         for (k, c) in model.coordinates.iter().enumerate() {
             ids.push(roots.moment_arms[i][k]);
             labels.push((
                 format!("moment_arm[{}, {c}] = -dL/d{c}", mu.name),
-                format!("r_{{\\mathrm{{{}}},{}}}", mu.name.replace('_', "\\_"), latex_name(c)),
+                format!(
+                    "r_{{\\mathrm{{{}}},{}}}",
+                    mu.name.replace('_', "\\_"),
+                    latex_name(c)
+                ),
             ));
         }
     }

@@ -50,10 +50,12 @@ fn rust(e: &Expr, model: &ir::Model) -> String {
 pub fn supported(model: &ir::Model) -> bool {
     model.muscles.is_empty()
         && !model.coordinates.is_empty()
-        && model
-            .joints
-            .iter()
-            .all(|j| matches!(j.kind, JointKind::Revolute { .. } | JointKind::Prismatic { .. }))
+        && model.joints.iter().all(|j| {
+            matches!(
+                j.kind,
+                JointKind::Revolute { .. } | JointKind::Prismatic { .. }
+            )
+        })
 }
 
 /// Predicted cost of the recursive form in operation equivalents: about 60 per body
@@ -79,8 +81,14 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     let seg_joint = model.segment_joint();
     let order = model.topological_joints();
     let mut w = String::new();
-    let _ = writeln!(w, "/// Generalized accelerations `q''` by the articulated-body algorithm (O(n),");
-    let _ = writeln!(w, "/// unrolled for this tree; see `biomotion_runtime::spatial`).  Equal to");
+    let _ = writeln!(
+        w,
+        "/// Generalized accelerations `q''` by the articulated-body algorithm (O(n),"
+    );
+    let _ = writeln!(
+        w,
+        "/// unrolled for this tree; see `biomotion_runtime::spatial`).  Equal to"
+    );
     let _ = writeln!(w, "/// [`accelerations_dense`] up to rounding.");
     let _ = writeln!(w, "{attrs}");
     let _ = writeln!(w, "pub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> Result<SVector<f64, NQ>, ModelError> {{");
@@ -89,16 +97,25 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     let targets: Vec<String> = (0..n).map(|k| format!("__tau[{k}]")).collect();
     let ids: Vec<NodeId> = roots.applied.clone();
     let (tb, _) = crate::rust_model::body_for(lw, model, &ids, &targets);
-    let _ = writeln!(w, "    // --- applied generalized forces of the loads (virtual work)");
+    let _ = writeln!(
+        w,
+        "    // --- applied generalized forces of the loads (virtual work)"
+    );
     let _ = writeln!(w, "    let mut __tau = [0.0f64; NQ];");
     w.push_str(&tb);
     let gx = rust(&model.gravity[0], model);
     let gy = rust(&model.gravity[1], model);
 
     // --- pass 1: outward kinematics and inertias
-    let _ = writeln!(w, "    // --- outward: angles, joint axes S, velocities v, bias accelerations c, inertias");
+    let _ = writeln!(
+        w,
+        "    // --- outward: angles, joint axes S, velocities v, bias accelerations c, inertias"
+    );
     let _ = writeln!(w, "    let v_g = [0.0f64; 3];");
-    let _ = writeln!(w, "    let (th_g, c_g, s_g, ox_g, oy_g) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);");
+    let _ = writeln!(
+        w,
+        "    let (th_g, c_g, s_g, ox_g, oy_g) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);"
+    );
     let name = |j: usize| -> String { format!("{}", model.joints[j].child) };
     let parent_name = |j: usize| -> String {
         match model.joints[j].parent {
@@ -112,10 +129,20 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         let pn = parent_name(j);
         let k = jt.coords[0];
         let seg = &model.segments[jt.child];
-        let _ = writeln!(w, "    // body `{}` on joint `{}` (coordinate `{}`)", seg.name, jt.name, model.coordinates[k]);
+        let _ = writeln!(
+            w,
+            "    // body `{}` on joint `{}` (coordinate `{}`)",
+            seg.name, jt.name, model.coordinates[k]
+        );
         let (ax, ay) = (rust(&jt.at[0], model), rust(&jt.at[1], model));
-        let _ = writeln!(w, "    let jx_{b} = ox_{pn} + c_{pn} * {ax} - s_{pn} * {ay};");
-        let _ = writeln!(w, "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};");
+        let _ = writeln!(
+            w,
+            "    let jx_{b} = ox_{pn} + c_{pn} * {ax} - s_{pn} * {ay};"
+        );
+        let _ = writeln!(
+            w,
+            "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};"
+        );
         match &jt.kind {
             JointKind::Revolute { absolute } => {
                 if *absolute {
@@ -131,9 +158,18 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
             JointKind::Prismatic { direction, angle } => {
                 let (dx, dy) = (rust(&direction[0], model), rust(&direction[1], model));
                 let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
-                let _ = writeln!(w, "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();");
-                let _ = writeln!(w, "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};");
-                let _ = writeln!(w, "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};");
+                let _ = writeln!(
+                    w,
+                    "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();"
+                );
+                let _ = writeln!(
+                    w,
+                    "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};"
+                );
+                let _ = writeln!(
+                    w,
+                    "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};"
+                );
                 let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(angle, model));
                 let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
                 let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
@@ -142,20 +178,36 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
             JointKind::Planar => unreachable!("checked by `supported`"),
         }
         let _ = writeln!(w, "    let (s_{b}, c_{b}) = th_{b}.sin_cos();");
-        let _ = writeln!(w, "    let vj_{b} = [S_{b}[0] * qd_{b}, S_{b}[1] * qd_{b}, S_{b}[2] * qd_{b}];");
+        let _ = writeln!(
+            w,
+            "    let vj_{b} = [S_{b}[0] * qd_{b}, S_{b}[1] * qd_{b}, S_{b}[2] * qd_{b}];"
+        );
         let _ = writeln!(w, "    let v_{b} = add(&v_{pn}, &vj_{b});");
         let _ = writeln!(w, "    let cb_{b} = cross_motion(&v_{b}, &vj_{b});");
         let (cx, cy) = (rust(&seg.com[0], model), rust(&seg.com[1], model));
         let _ = writeln!(w, "    let cx_{b} = ox_{b} + c_{b} * {cx} - s_{b} * {cy};");
         let _ = writeln!(w, "    let cy_{b} = oy_{b} + s_{b} * {cx} + c_{b} * {cy};");
-        let _ = writeln!(w, "    let mut IA_{b} = body_inertia({}, {}, cx_{b}, cy_{b});", rust(&seg.mass, model), rust(&seg.inertia, model));
-        let _ = writeln!(w, "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));");
+        let _ = writeln!(
+            w,
+            "    let mut IA_{b} = body_inertia({}, {}, cx_{b}, cy_{b});",
+            rust(&seg.mass, model),
+            rust(&seg.inertia, model)
+        );
+        let _ = writeln!(
+            w,
+            "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));"
+        );
     }
 
     // joint-space forces: for absolute angles u_k = r_k' + omega_parent, so each
     // revolute joint on the path to an absolute-angle joint also carries its force
-    let _ = writeln!(w, "    // --- joint-space generalized forces (absolute angles: tau_joint = A^T tau)");
-    let mut tau_j: Vec<Vec<usize>> = (0..model.joints.len()).map(|j| vec![model.joints[j].coords[0]]).collect();
+    let _ = writeln!(
+        w,
+        "    // --- joint-space generalized forces (absolute angles: tau_joint = A^T tau)"
+    );
+    let mut tau_j: Vec<Vec<usize>> = (0..model.joints.len())
+        .map(|j| vec![model.joints[j].coords[0]])
+        .collect();
     for (jk, jt) in model.joints.iter().enumerate() {
         if let JointKind::Revolute { absolute: true } = jt.kind {
             let mut p = jt.parent;
@@ -174,7 +226,10 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     }
 
     // --- pass 2: inward
-    let _ = writeln!(w, "    // --- inward: articulated inertias and bias forces, handed to the parent");
+    let _ = writeln!(
+        w,
+        "    // --- inward: articulated inertias and bias forces, handed to the parent"
+    );
     for &j in order.iter().rev() {
         let b = name(j);
         let _ = writeln!(w, "    let U_{b} = mul(&IA_{b}, &S_{b});");
@@ -191,7 +246,10 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     }
 
     // --- pass 3: outward accelerations
-    let _ = writeln!(w, "    // --- outward: accelerations, the base accelerating at -g");
+    let _ = writeln!(
+        w,
+        "    // --- outward: accelerations, the base accelerating at -g"
+    );
     let _ = writeln!(w, "    let a_g = [0.0, -({gx}), -({gy})];");
     let _ = writeln!(w, "    let mut __qdd = SVector::<f64, NQ>::zeros();");
     for &j in &order {
@@ -199,7 +257,10 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         let pn = parent_name(j);
         let k = model.joints[j].coords[0];
         let _ = writeln!(w, "    let ap_{b} = add(&a_{pn}, &cb_{b});");
-        let _ = writeln!(w, "    let r_{b} = (uu_{b} - dot(&U_{b}, &ap_{b})) / D_{b};");
+        let _ = writeln!(
+            w,
+            "    let r_{b} = (uu_{b} - dot(&U_{b}, &ap_{b})) / D_{b};"
+        );
         let _ = writeln!(w, "    let a_{b} = add_scaled(&ap_{b}, r_{b}, &S_{b});");
         match model.joints[j].kind {
             JointKind::Revolute { absolute: true } => {

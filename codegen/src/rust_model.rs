@@ -411,8 +411,18 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
         fm_c = if has_m { ", fm" } else { "" },
     );
     // --- the recursive form, and which one `accelerations` uses ---------------------------
-    let recursive = crate::recursive::emit(model, lw, roots, "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]");
-    let (_, applied) = body(lw, model, &roots.applied, &(0..n).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>());
+    let recursive = crate::recursive::emit(
+        model,
+        lw,
+        roots,
+        "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]",
+    );
+    let (_, applied) = body(
+        lw,
+        model,
+        &roots.applied,
+        &(0..n).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>(),
+    );
     let dense_cost = crate::recursive::predicted_dense_ops(model, mf.ops);
     let rec_cost = crate::recursive::predicted_ops(model, applied.ops);
     let (chosen, why) = match (model.simulate.formulation.as_str(), recursive.is_some()) {
@@ -526,7 +536,12 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
     // --- stop conditions -------------------------------------------------------------------
     let nstop = model.stops.len();
     let stop_names: Vec<String> = model.stops.iter().map(|(n, _)| n.clone()).collect();
-    let (sb, _) = body(lw, model, &roots.stops, &(0..nstop).map(|i| format!("__s[{i}]")).collect::<Vec<_>>());
+    let (sb, _) = body(
+        lw,
+        model,
+        &roots.stops,
+        &(0..nstop).map(|i| format!("__s[{i}]")).collect::<Vec<_>>(),
+    );
     let _ = writeln!(w, "/// Names of the declared stop conditions.\npub const STOP_NAMES: [&str; {nstop}] = [{}];\n", str_list(&stop_names));
     let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
 
@@ -667,7 +682,12 @@ fn muscle_functions(
     let attrs = "#[allow(non_snake_case, unused_variables, clippy::all)]";
     let nm = model.muscles.len();
     let n = model.coordinates.len();
-    let (lb, _) = body(lw, model, &roots.muscle_lengths, &(0..nm).map(|i| format!("__l[{i}]")).collect::<Vec<_>>());
+    let (lb, _) = body(
+        lw,
+        model,
+        &roots.muscle_lengths,
+        &(0..nm).map(|i| format!("__l[{i}]")).collect::<Vec<_>>(),
+    );
     let _ = writeln!(w, "/// Muscle-tendon lengths `L(q, t)` (eq. 23 or as declared).\n{attrs}\npub fn muscle_lengths(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __l = [0.0; NM];\n{lb}    __l\n}}\n");
     let mut ar = Vec::new();
     let mut at = Vec::new();
@@ -679,7 +699,12 @@ fn muscle_functions(
     }
     let (rb, _) = body(lw, model, &ar, &at);
     let _ = writeln!(w, "/// Moment arms `-dL/dq_k` of each muscle about each coordinate (eqs. 25-27, derived symbolically):\n/// metres for angles, dimensionless for lengths.\n{attrs}\npub fn moment_arms(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [[f64; NQ]; NM] {{\n    let mut __r = [[0.0; NQ]; NM];\n{rb}    __r\n}}\n");
-    let (eb, _) = body(lw, model, &roots.excitations, &(0..nm).map(|i| format!("__e[{i}]")).collect::<Vec<_>>());
+    let (eb, _) = body(
+        lw,
+        model,
+        &roots.excitations,
+        &(0..nm).map(|i| format!("__e[{i}]")).collect::<Vec<_>>(),
+    );
     let _ = writeln!(w, "/// Neural excitation of each muscle.\n{attrs}\npub fn excitations(__t: f64, __p: &Params, __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __e = [0.0; NM];\n{eb}    __e\n}}\n");
     let mut fr = Vec::new();
     let mut ft = Vec::new();
@@ -694,17 +719,28 @@ fn muscle_functions(
     for (i, mu) in model.muscles.iter().enumerate() {
         let v = |j: usize| format!("__v[{i}][{j}]");
         let pee = match mu.pee {
-            Some(_) => format!("Some(QuadraticSpring::from_strain_at_force({}, {}, {}))", v(7), v(8), v(0)),
+            Some(_) => format!(
+                "Some(QuadraticSpring::from_strain_at_force({}, {}, {}))",
+                v(7),
+                v(8),
+                v(0)
+            ),
             None => "None".to_string(),
         };
         let ecc = match mu.eccentric {
             ir::Eccentric::Abort => "Eccentric::Abort".to_string(),
-            ir::Eccentric::Hyperbola { .. } => format!("Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}", v(9), v(10)),
+            ir::Eccentric::Hyperbola { .. } => format!(
+                "Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}",
+                v(9),
+                v(10)
+            ),
         };
         let act = match mu.activation {
             ir::Activation::Fixed => "Activation::Fixed".to_string(),
             ir::Activation::Linear { .. } => format!("Activation::Linear {{ t: {} }}", v(11)),
-            ir::Activation::He { .. } => format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12)),
+            ir::Activation::He { .. } => {
+                format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12))
+            }
         };
         let _ = writeln!(
             elems,

@@ -58,7 +58,14 @@ pub fn add_scaled(a: &[f64; 3], s: f64, b: &[f64; 3]) -> [f64; 3] {
 
 #[inline(always)]
 pub fn add_sym(a: &Sym3, b: &Sym3) -> Sym3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5]]
+    [
+        a[0] + b[0],
+        a[1] + b[1],
+        a[2] + b[2],
+        a[3] + b[3],
+        a[4] + b[4],
+        a[5] + b[5],
+    ]
 }
 
 /// `I - U U^T / d` (the articulated inertia a one-degree-of-freedom joint passes to its parent).

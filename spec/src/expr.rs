@@ -229,7 +229,9 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
         (Allowed::Loads, Some((e, _))) => return Ok(e),
         (Allowed::Stop, Some((e, _))) if !matches!(e, ir::Expr::Input(_)) => return Ok(e),
         (Allowed::Stop, Some((_, what))) => {
-            format!("`{name}` is {what}, but {place} may use only parameters, coordinates and speeds")
+            format!(
+                "`{name}` is {what}, but {place} may use only parameters, coordinates and speeds"
+            )
         }
         (Allowed::Stop, None) => {
             let speeds = scope.speeds();
@@ -259,7 +261,12 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             }
         ),
         (Allowed::MuscleLength | Allowed::Excitation, None) => {
-            let mut known: Vec<&str> = scope.params.iter().chain(scope.inputs).map(String::as_str).collect();
+            let mut known: Vec<&str> = scope
+                .params
+                .iter()
+                .chain(scope.inputs)
+                .map(String::as_str)
+                .collect();
             if ctx.allowed == Allowed::MuscleLength {
                 known.extend(scope.coords.iter().map(String::as_str));
             }

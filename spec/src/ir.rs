@@ -243,7 +243,10 @@ pub enum Eccentric {
     Abort,
     /// Katz-type hyperbola towards `force_ratio` times the isometric force,
     /// with `slope_ratio` times the concentric slope at zero velocity (exercise 6)
-    Hyperbola { force_ratio: Expr, slope_ratio: Expr },
+    Hyperbola {
+        force_ratio: Expr,
+        slope_ratio: Expr,
+    },
 }
 
 /// Activation dynamics of a muscle.

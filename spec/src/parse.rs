@@ -302,7 +302,11 @@ fn parse_segment(input: ParseStream) -> Result<Segment> {
 
 /// `NAME: KIND { FIELD: VALUE, ... }`
 fn parse_joint(input: ParseStream) -> Result<Joint> {
-    kind_block(input, "a joint kind: revolute, prismatic or planar", "parent: .., child: .., ..")
+    kind_block(
+        input,
+        "a joint kind: revolute, prismatic or planar",
+        "parent: .., child: .., ..",
+    )
 }
 
 /// `NAME: hill { FIELD: VALUE, ... }`

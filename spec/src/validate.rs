@@ -71,7 +71,11 @@ impl Namespace {
         joint: Option<&str>,
     ) -> bool {
         if name == "pi" || name == "t" {
-            let what = if name == "pi" { "the constant π" } else { "time" };
+            let what = if name == "pi" {
+                "the constant π"
+            } else {
+                "time"
+            };
             d.push(err(
                 id.span(),
                 format!("`{name}` is reserved for {what}; choose another {kind} name"),
@@ -818,7 +822,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         for (j, _) in mu.state_names().iter().enumerate() {
             if k < initial.len() && initial[k].is_nan() {
                 initial[k] = if j == 0 {
-                    let lm = mu.length.eval_at(0.0, &pdef, &vec![0.0; inputs.len()], &initial[..n], &[]);
+                    let lm =
+                        mu.length
+                            .eval_at(0.0, &pdef, &vec![0.0; inputs.len()], &initial[..n], &[]);
                     lm - mu.l_slack.eval(&pdef, &[], &[], &[])
                 } else {
                     0.0
@@ -940,8 +946,7 @@ fn positive(
                 def,
                 format!(
                     "parameter `{}` is the {what} of segment `{seg}`, so its default {}; found {x}",
-                    params[*i].name,
-                    must
+                    params[*i].name, must
                 ),
             )),
             _ => Ok(()),
@@ -963,7 +968,9 @@ fn positive(
     } else if uses_params {
         Err(Error::new_spanned(
             e,
-            format!("the {what} of segment `{seg}` {must}, but this is {x} with the parameter defaults"),
+            format!(
+                "the {what} of segment `{seg}` {must}, but this is {x} with the parameter defaults"
+            ),
         ))
     } else {
         Err(Error::new_spanned(

@@ -187,7 +187,10 @@ fn segments() {
         "inertia",
     );
     one(
-        &edit("b { mass: m1, inertia: I }", "b { mass: m1, inertia: -0.5 }"),
+        &edit(
+            "b { mass: m1, inertia: I }",
+            "b { mass: m1, inertia: -0.5 }",
+        ),
         "the inertia of segment `b` must not be negative (0 for a point mass), found -0.5",
         "-0.5",
     );

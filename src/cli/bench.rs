@@ -35,9 +35,14 @@ pub fn run(a: Args) -> Result<()> {
             r.derive_s,
             r.accelerations_ns,
             r.state_derivative_ns,
-            r.jacobian_ns.map(|j| format!("{j:.1}")).unwrap_or_else(|| "-".into())
+            r.jacobian_ns
+                .map(|j| format!("{j:.1}"))
+                .unwrap_or_else(|| "-".into())
         );
     }
-    println!("(wall-clock ns per call, median of {} repeats, one thread)", a.repeats);
+    println!(
+        "(wall-clock ns per call, median of {} repeats, one thread)",
+        a.repeats
+    );
     Ok(())
 }

@@ -9,7 +9,12 @@ use biomotion::experiments::javelin::{throw_distance, Landing};
 pub struct Args {
     /// Release orientation theta0 [rad], angular velocity theta0' [rad/s] and angle
     /// of attack alpha0 [rad], comma separated (the chapter's first throw: 0.5,0,0.1).
-    #[arg(long, value_name = "THETA0,THETA0_DOT,ALPHA0", value_delimiter = ',', required = true)]
+    #[arg(
+        long,
+        value_name = "THETA0,THETA0_DOT,ALPHA0",
+        value_delimiter = ',',
+        required = true
+    )]
     pub release: Vec<f64>,
     /// Interpolate the landing point to y = 0 (default: x of the first step with
     /// y <= 0, as the listing does).

@@ -15,16 +15,28 @@ pub fn segment_energies(model: &dyn Model, x: &[f64]) -> Result<(f64, f64, f64),
     let names = model.output_names();
     let mut out = vec![0.0; names.len()];
     let inputs = vec![0.0; model.input_names().len()];
-    model.outputs(0.0, x, &inputs, &mut out).map_err(|cause| ExperimentError::Model {
-        model: model.name().into(),
-        cause,
-    })?;
-    let get = |n: &str| names.iter().position(|o| o == n).map(|i| out[i]).unwrap_or(f64::NAN);
+    model
+        .outputs(0.0, x, &inputs, &mut out)
+        .map_err(|cause| ExperimentError::Model {
+            model: model.name().into(),
+            cause,
+        })?;
+    let get = |n: &str| {
+        names
+            .iter()
+            .position(|o| o == n)
+            .map(|i| out[i])
+            .unwrap_or(f64::NAN)
+    };
     let p = |n: &str| model.param(n).unwrap_or(f64::NAN);
     let mut ke = [0.0; 2];
     let mut h = 0.0;
     for (i, seg) in ["upper_arm", "forearm"].iter().enumerate() {
-        let (m, inertia, w) = (p(&format!("m{}", i + 1)), p(&format!("I{}", i + 1)), x[2 + i]);
+        let (m, inertia, w) = (
+            p(&format!("m{}", i + 1)),
+            p(&format!("I{}", i + 1)),
+            x[2 + i],
+        );
         let (px, py) = (get(&format!("{seg}_com_x")), get(&format!("{seg}_com_y")));
         let (vx, vy) = (get(&format!("{seg}_com_vx")), get(&format!("{seg}_com_vy")));
         ke[i] = 0.5 * m * (vx * vx + vy * vy) + 0.5 * inertia * w * w;
@@ -39,12 +51,22 @@ pub fn torques(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let x = m.default_state();
     let mut f0 = vec![0.0; 2];
     let mut f1 = vec![0.0; 2];
-    let err = |cause| ExperimentError::Model { model: "arm".into(), cause };
+    let err = |cause| ExperimentError::Model {
+        model: "arm".into(),
+        cause,
+    };
     m.forcing(&x, &[0.0, 0.0], &mut f0).map_err(err)?;
     m.forcing(&x, &[ms, me], &mut f1).map_err(err)?;
     // a run with the torques: angular momentum about the shoulder grows at M_shoulder
     let s = m.default_settings();
-    let sys_out = super::run_model(m.as_ref(), crate::runtime::SolverKind::Rk4, s.step, s.t_end, &x, &[ms, me])?;
+    let sys_out = super::run_model(
+        m.as_ref(),
+        crate::runtime::SolverKind::Rk4,
+        s.step,
+        s.t_end,
+        &x,
+        &[ms, me],
+    )?;
     let (_, _, h0) = segment_energies(m.as_ref(), &sys_out.trajectory.states[0])?;
     let (_, _, h1) = segment_energies(m.as_ref(), sys_out.x_final())?;
     let rate = (h1 - h0) / sys_out.t_final();
@@ -79,11 +101,21 @@ pub fn torques(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     Ok(r)
 }
 
-fn energy_series(model: &dyn Model, t: &Trajectory) -> Result<[Vec<(f64, f64)>; 4], ExperimentError> {
+fn energy_series(
+    model: &dyn Model,
+    t: &Trajectory,
+) -> Result<[Vec<(f64, f64)>; 4], ExperimentError> {
     let mut out: [Vec<(f64, f64)>; 4] = Default::default();
     for (&ti, x) in t.times.iter().zip(&t.states) {
         let (k1, k2, h) = segment_energies(model, x)?;
-        let e = k1 + k2 + model.potential_energy(x).map_err(|cause| ExperimentError::Model { model: model.name().into(), cause })?;
+        let e = k1
+            + k2
+            + model
+                .potential_energy(x)
+                .map_err(|cause| ExperimentError::Model {
+                    model: model.name().into(),
+                    cause,
+                })?;
         out[0].push((ti, k1));
         out[1].push((ti, k2));
         out[2].push((ti, e));
@@ -99,19 +131,41 @@ pub fn vertical(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         ..Default::default()
     };
     let mut panels = vec![
-        FigurePanel { y_label: "kinetic energy [J]".into(), series: vec![] },
-        FigurePanel { y_label: "total energy [J]".into(), series: vec![] },
+        FigurePanel {
+            y_label: "kinetic energy [J]".into(),
+            series: vec![],
+        },
+        FigurePanel {
+            y_label: "total energy [J]".into(),
+            series: vec![],
+        },
     ];
     // the listing's scheme and step, then the converged answer (RK4 at h / 4)
-    for (name, converged) in [("arm", false), ("arm_vertical", false), ("arm", true), ("arm_vertical", true)] {
+    for (name, converged) in [
+        ("arm", false),
+        ("arm_vertical", false),
+        ("arm", true),
+        ("arm_vertical", true),
+    ] {
         let m = model_with(name, &[])?;
         let out = if converged {
             let s = m.default_settings();
-            super::run_model(m.as_ref(), crate::runtime::SolverKind::Rk4, s.step / 4.0, s.t_end, &m.default_state(), &[])?
+            super::run_model(
+                m.as_ref(),
+                crate::runtime::SolverKind::Rk4,
+                s.step / 4.0,
+                s.t_end,
+                &m.default_state(),
+                &[],
+            )?
         } else {
             run_default(m.as_ref())?
         };
-        let name = if converged { format!("{name} (RK4, h = 0.5 ms)") } else { name.to_string() };
+        let name = if converged {
+            format!("{name} (RK4, h = 0.5 ms)")
+        } else {
+            name.to_string()
+        };
         let name = name.as_str();
         let [k1, k2, e, h] = energy_series(m.as_ref(), &out.trajectory)?;
         let range = |s: &[(f64, f64)]| {
@@ -121,7 +175,14 @@ pub fn vertical(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         };
         let drift = |s: &[(f64, f64)]| s.iter().map(|p| (p.1 - s[0].1).abs()).fold(0.0, f64::max);
         let turns = (out.x_final()[0] - out.trajectory.states[0][0]) / (2.0 * std::f64::consts::PI);
-        r.rows.push(vec![name.into(), range(&k1), range(&k2), format!("{:.2e} J", drift(&e)), format!("{:.3}", drift(&h)), fmt(turns, 2)]);
+        r.rows.push(vec![
+            name.into(),
+            range(&k1),
+            range(&k2),
+            format!("{:.2e} J", drift(&e)),
+            format!("{:.3}", drift(&h)),
+            fmt(turns, 2),
+        ]);
         if converged {
             continue;
         }
@@ -130,11 +191,15 @@ pub fn vertical(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         panels[1].series.push((format!("{name}: KE + PE"), e));
     }
     r.notes.push("horizontal: no external moment about the shoulder, so angular momentum H is conserved and the segments trade it in a ~0.3 s cycle; vertical: gravity's moment changes H, and energy moves between kinetic and potential as well as between the segments".into());
-    r.files.push(write_figure(&o.out_dir, "arm-vertical.png", &Figure {
-        title: "Arm: horizontal (Listing 2) and vertical (double pendulum)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "energy".into(),
-        panels,
-    })?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "arm-vertical.png",
+        &Figure {
+            title: "Arm: horizontal (Listing 2) and vertical (double pendulum)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "energy".into(),
+            panels,
+        },
+    )?);
     Ok(r)
 }

@@ -32,8 +32,19 @@ pub fn euler_speeds(model: &dyn Model, h: f64) -> Result<Vec<(f64, f64)>, Experi
     euler_speeds_to(model, h, 120.0)
 }
 
-fn euler_speeds_to(model: &dyn Model, h: f64, t_end: f64) -> Result<Vec<(f64, f64)>, ExperimentError> {
-    let o = run_model(model, SolverKind::Euler, h, t_end, &model.default_state(), &[])?;
+fn euler_speeds_to(
+    model: &dyn Model,
+    h: f64,
+    t_end: f64,
+) -> Result<Vec<(f64, f64)>, ExperimentError> {
+    let o = run_model(
+        model,
+        SolverKind::Euler,
+        h,
+        t_end,
+        &model.default_state(),
+        &[],
+    )?;
     state_series(model, &o.trajectory, "x_dot", 1.0)
 }
 
@@ -45,7 +56,11 @@ pub fn max_error(model: &dyn Model, h: f64) -> Result<(f64, f64), ExperimentErro
     let mut rel: f64 = 0.0;
     for (t, v) in euler_speeds(model, h)? {
         let e = exact_speed(model, t)?;
-        let d = if v.is_finite() { (v - e).abs() } else { f64::INFINITY };
+        let d = if v.is_finite() {
+            (v - e).abs()
+        } else {
+            f64::INFINITY
+        };
         abs = abs.max(d);
         if t > 0.0 {
             rel = rel.max(d / e);
@@ -77,30 +92,58 @@ pub fn printed(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         ..Default::default()
     };
     for &(t, v) in &coarse {
-        let vf = fine.iter().find(|p| (p.0 - t).abs() < 1e-6).map(|p| p.1).unwrap_or(f64::NAN);
-        r.rows.push(vec![fmt(t, 0), fmt(v, 3), fmt(vf, 3), fmt(exact_speed(m.as_ref(), t)?, 3)]);
+        let vf = fine
+            .iter()
+            .find(|p| (p.0 - t).abs() < 1e-6)
+            .map(|p| p.1)
+            .unwrap_or(f64::NAN);
+        r.rows.push(vec![
+            fmt(t, 0),
+            fmt(v, 3),
+            fmt(vf, 3),
+            fmt(exact_speed(m.as_ref(), t)?, 3),
+        ]);
     }
     let vss = steady_speed(m.as_ref(), 0.0)?;
     r.notes.push(format!(
         "steady state v_ss = sqrt(m g sin(theta) / k) = {vss:.3} m/s (the chapter: \"just over 29 m/s\")"
     ));
-    let ex: Vec<(f64, f64)> = fine.iter().map(|&(t, _)| (t, exact_speed(m.as_ref(), t).unwrap_or(f64::NAN))).collect();
-    r.files.push(write_figure(&o.out_dir, "cyclist-printed.png", &Figure {
-        title: "Cyclist coasting downhill (Listing 1)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "speed".into(),
-        panels: vec![FigurePanel {
-            y_label: "speed [m/s]".into(),
-            series: vec![("Euler h = 20 s".into(), coarse.clone()), ("Euler h = 0.01 s".into(), fine), ("exact".into(), ex)],
-        }],
-    })?);
+    let ex: Vec<(f64, f64)> = fine
+        .iter()
+        .map(|&(t, _)| (t, exact_speed(m.as_ref(), t).unwrap_or(f64::NAN)))
+        .collect();
+    r.files.push(write_figure(
+        &o.out_dir,
+        "cyclist-printed.png",
+        &Figure {
+            title: "Cyclist coasting downhill (Listing 1)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "speed".into(),
+            panels: vec![FigurePanel {
+                y_label: "speed [m/s]".into(),
+                series: vec![
+                    ("Euler h = 20 s".into(), coarse.clone()),
+                    ("Euler h = 0.01 s".into(), fine),
+                    ("exact".into(), ex),
+                ],
+            }],
+        },
+    )?);
     Ok(r)
 }
 
 pub fn drag_at_altitude(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let mut r = Report {
-        title: "Cyclist: air drag at sea level (k = 0.15) and at 1000 m (k = 0.135), Euler h = 0.01 s".into(),
-        header: vec!["k [N s^2/m^2]".into(), "v_ss [m/s]".into(), "v(120 s)".into(), "within 1% after [s]".into(), "within 0.1% after [s]".into()],
+        title:
+            "Cyclist: air drag at sea level (k = 0.15) and at 1000 m (k = 0.135), Euler h = 0.01 s"
+                .into(),
+        header: vec![
+            "k [N s^2/m^2]".into(),
+            "v_ss [m/s]".into(),
+            "v(120 s)".into(),
+            "within 1% after [s]".into(),
+            "within 0.1% after [s]".into(),
+        ],
         ..Default::default()
     };
     let mut series = Vec::new();
@@ -111,21 +154,39 @@ pub fn drag_at_altitude(o: &ExperimentOptions) -> Result<Report, ExperimentError
         let vss = steady_speed(m.as_ref(), 0.0)?;
         let s1 = settling_time(&v, vss, 0.01).unwrap_or(f64::NAN);
         let s2 = settling_time(&v, vss, 0.001).unwrap_or(f64::NAN);
-        r.rows.push(vec![fmt(k, 3), fmt(vss, 3), fmt(v.last().map(|p| p.1).unwrap_or(f64::NAN), 3), fmt(s1, 1), fmt(s2, 1)]);
+        r.rows.push(vec![
+            fmt(k, 3),
+            fmt(vss, 3),
+            fmt(v.last().map(|p| p.1).unwrap_or(f64::NAN), 3),
+            fmt(s1, 1),
+            fmt(s2, 1),
+        ]);
         if cols.is_empty() {
             cols.push(("t", v.iter().map(|p| p.0).collect::<Vec<_>>()));
         }
-        cols.push((if k == 0.15 { "v_k0.15" } else { "v_k0.135" }, v.iter().map(|p| p.1).collect()));
+        cols.push((
+            if k == 0.15 { "v_k0.15" } else { "v_k0.135" },
+            v.iter().map(|p| p.1).collect(),
+        ));
         series.push((format!("k = {k}"), v));
     }
-    r.notes.push("10% less drag raises the steady speed by 1/sqrt(0.9) - 1 = 5.4%".into());
-    r.files.push(write_csv(&o.out_dir, "cyclist-altitude-k.csv", &cols)?);
-    r.files.push(write_figure(&o.out_dir, "cyclist-altitude-k.png", &Figure {
-        title: "Cyclist: speed with k = 0.15 and k = 0.135 (1000 m)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "drag".into(),
-        panels: vec![FigurePanel { y_label: "speed [m/s]".into(), series }],
-    })?);
+    r.notes
+        .push("10% less drag raises the steady speed by 1/sqrt(0.9) - 1 = 5.4%".into());
+    r.files
+        .push(write_csv(&o.out_dir, "cyclist-altitude-k.csv", &cols)?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "cyclist-altitude-k.png",
+        &Figure {
+            title: "Cyclist: speed with k = 0.15 and k = 0.135 (1000 m)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "drag".into(),
+            panels: vec![FigurePanel {
+                y_label: "speed [m/s]".into(),
+                series,
+            }],
+        },
+    )?);
     Ok(r)
 }
 
@@ -140,7 +201,12 @@ pub fn step_size(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     for h in [0.01, 2.0, 10.0, 20.0] {
         let (abs, rel) = max_error(m.as_ref(), h)?;
         let v = euler_speeds(m.as_ref(), h)?;
-        r.rows.push(vec![fmt(h, 2), fmt(abs, 4), format!("{:.2}%", 100.0 * rel), fmt(v.last().map(|p| p.1).unwrap_or(f64::NAN), 3)]);
+        r.rows.push(vec![
+            fmt(h, 2),
+            fmt(abs, 4),
+            format!("{:.2}%", 100.0 * rel),
+            fmt(v.last().map(|p| p.1).unwrap_or(f64::NAN), 3),
+        ]);
         series.push((format!("h = {h} s"), v));
     }
     let lin = linear_time_constant(m.as_ref())?;
@@ -148,14 +214,26 @@ pub fn step_size(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         "smallest time constant at v_ss: m / (2 k v_ss) = {lin:.2} s; forward Euler is unstable for h > 2 x {lin:.2} = {:.2} s (h = 20 s oscillates with growing amplitude: \"no longer converges\")",
         2.0 * lin
     ));
-    let ex: Vec<(f64, f64)> = (0..=1200).map(|i| { let t = i as f64 * 0.1; (t, exact_speed(m.as_ref(), t).unwrap_or(f64::NAN)) }).collect();
+    let ex: Vec<(f64, f64)> = (0..=1200)
+        .map(|i| {
+            let t = i as f64 * 0.1;
+            (t, exact_speed(m.as_ref(), t).unwrap_or(f64::NAN))
+        })
+        .collect();
     series.push(("exact".into(), ex));
-    r.files.push(write_figure(&o.out_dir, "cyclist-step-size.png", &Figure {
-        title: "Cyclist: forward Euler with h = 0.01, 2, 10, 20 s (Fig. 4.9.3)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "step".into(),
-        panels: vec![FigurePanel { y_label: "speed [m/s]".into(), series }],
-    })?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "cyclist-step-size.png",
+        &Figure {
+            title: "Cyclist: forward Euler with h = 0.01, 2, 10, 20 s (Fig. 4.9.3)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "step".into(),
+            panels: vec![FigurePanel {
+                y_label: "speed [m/s]".into(),
+                series,
+            }],
+        },
+    )?);
     Ok(r)
 }
 
@@ -172,7 +250,9 @@ pub fn largest_accurate_step(model: &dyn Model, tol: f64) -> Result<f64, Experim
     let ok = |h: f64| -> Result<bool, ExperimentError> { Ok(max_error(model, h)?.1 <= tol) };
     let mut lo = 0.01;
     if !ok(lo)? {
-        return Err(ExperimentError::Run(format!("even h = {lo} s exceeds {tol}")));
+        return Err(ExperimentError::Run(format!(
+            "even h = {lo} s exceeds {tol}"
+        )));
     }
     let mut hi = lo;
     while hi < 60.0 {
@@ -201,10 +281,24 @@ pub fn max_step(_o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let (abs, rel) = max_error(m.as_ref(), h)?;
     let (_, rel_above) = max_error(m.as_ref(), h * 1.01)?;
     Ok(Report {
-        title: "Exercise 1: the largest forward-Euler step with at most 5% speed error at every time".into(),
-        header: vec!["h [s]".into(), "max relative error".into(), "max |error| [m/s]".into(), "error at 1.01 h".into()],
-        rows: vec![vec![fmt(h, 4), format!("{:.3}%", 100.0 * rel), fmt(abs, 4), format!("{:.3}%", 100.0 * rel_above)]],
-        notes: vec!["relative to the exact speed at the same time, every step of the 120 s run".into()],
+        title:
+            "Exercise 1: the largest forward-Euler step with at most 5% speed error at every time"
+                .into(),
+        header: vec![
+            "h [s]".into(),
+            "max relative error".into(),
+            "max |error| [m/s]".into(),
+            "error at 1.01 h".into(),
+        ],
+        rows: vec![vec![
+            fmt(h, 4),
+            format!("{:.3}%", 100.0 * rel),
+            fmt(abs, 4),
+            format!("{:.3}%", 100.0 * rel_above),
+        ]],
+        notes: vec![
+            "relative to the exact speed at the same time, every step of the 120 s run".into(),
+        ],
         ..Default::default()
     })
 }
@@ -226,44 +320,93 @@ pub fn steady_speed_power(model: &dyn Model) -> Result<f64, ExperimentError> {
 pub fn pedalling(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let mut r = Report {
         title: "Exercise 2: pedalling downhill (RK4, h = 0.01 s)".into(),
-        header: vec!["case".into(), "v(120 s) [m/s]".into(), "v_ss analytic".into(), "within 1% after [s]".into()],
+        header: vec![
+            "case".into(),
+            "v(120 s) [m/s]".into(),
+            "v_ss analytic".into(),
+            "within 1% after [s]".into(),
+        ],
         ..Default::default()
     };
     let mut series = Vec::new();
     let coast = model_with("cyclist", &[])?;
     for f in [0.0, 50.0] {
-        let out = run_model(coast.as_ref(), SolverKind::Rk4, 0.01, 120.0, &coast.default_state(), &[f])?;
+        let out = run_model(
+            coast.as_ref(),
+            SolverKind::Rk4,
+            0.01,
+            120.0,
+            &coast.default_state(),
+            &[f],
+        )?;
         let v = state_series(coast.as_ref(), &out.trajectory, "x_dot", 1.0)?;
         let vss = steady_speed(coast.as_ref(), f)?;
-        r.rows.push(vec![format!("constant force {f} N"), fmt(v.last().unwrap().1, 3), fmt(vss, 3), fmt(settling_time(&v, vss, 0.01).unwrap_or(f64::NAN), 1)]);
+        r.rows.push(vec![
+            format!("constant force {f} N"),
+            fmt(v.last().unwrap().1, 3),
+            fmt(vss, 3),
+            fmt(settling_time(&v, vss, 0.01).unwrap_or(f64::NAN), 1),
+        ]);
         series.push((format!("force {f} N"), v));
     }
     let pm = model_with("cyclist_power", &[])?;
-    let out = run_model(pm.as_ref(), SolverKind::Rk4, 0.01, 120.0, &pm.default_state(), &[])?;
+    let out = run_model(
+        pm.as_ref(),
+        SolverKind::Rk4,
+        0.01,
+        120.0,
+        &pm.default_state(),
+        &[],
+    )?;
     let v = state_series(pm.as_ref(), &out.trajectory, "x_dot", 1.0)?;
     let vss = steady_speed_power(pm.as_ref())?;
     r.rows.push(vec![
-        format!("power {} W, cap {} N", pm.param("P").unwrap_or(f64::NAN), pm.param("F_cap").unwrap_or(f64::NAN)),
+        format!(
+            "power {} W, cap {} N",
+            pm.param("P").unwrap_or(f64::NAN),
+            pm.param("F_cap").unwrap_or(f64::NAN)
+        ),
         fmt(v.last().unwrap().1, 3),
         fmt(vss, 3),
         fmt(settling_time(&v, vss, 0.01).unwrap_or(f64::NAN), 1),
     ]);
     series.push(("power 200 W".into(), v));
     r.notes.push("constant force: v_ss = sqrt((m g sin(theta) + F) / k); constant power: k v^3 = m g sin(theta) v + P; the cap F_cap applies below v = P / F_cap".into());
-    r.files.push(write_figure(&o.out_dir, "cyclist-pedalling.png", &Figure {
-        title: "Cyclist pedalling (exercise 2)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "propulsion".into(),
-        panels: vec![FigurePanel { y_label: "speed [m/s]".into(), series }],
-    })?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "cyclist-pedalling.png",
+        &Figure {
+            title: "Cyclist pedalling (exercise 2)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "propulsion".into(),
+            panels: vec![FigurePanel {
+                y_label: "speed [m/s]".into(),
+                series,
+            }],
+        },
+    )?);
     Ok(r)
 }
 
 pub fn altitude(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let sea = model_with("cyclist", &[])?;
     let alt = model_with("cyclist_altitude", &[])?;
-    let a = run_model(alt.as_ref(), SolverKind::Rk4, 0.01, 120.0, &alt.default_state(), &[])?;
-    let b = run_model(sea.as_ref(), SolverKind::Rk4, 0.01, 120.0, &sea.default_state(), &[])?;
+    let a = run_model(
+        alt.as_ref(),
+        SolverKind::Rk4,
+        0.01,
+        120.0,
+        &alt.default_state(),
+        &[],
+    )?;
+    let b = run_model(
+        sea.as_ref(),
+        SolverKind::Rk4,
+        0.01,
+        120.0,
+        &sea.default_state(),
+        &[],
+    )?;
     let va = state_series(alt.as_ref(), &a.trajectory, "x_dot", 1.0)?;
     let vb = state_series(sea.as_ref(), &b.trajectory, "x_dot", 1.0)?;
     let xa = state_series(alt.as_ref(), &a.trajectory, "x", 1.0)?;

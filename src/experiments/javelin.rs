@@ -55,19 +55,37 @@ pub fn release_state(release: [f64; 3]) -> [f64; 6] {
 }
 
 /// Throw `model` (the `javelin` model, possibly with changed parameters) with step `h`.
-pub fn throw_with(model: &dyn Model, release: [f64; 3], h: f64, landing: Landing) -> Result<Throw, ExperimentError> {
+pub fn throw_with(
+    model: &dyn Model,
+    release: [f64; 3],
+    h: f64,
+    landing: Landing,
+) -> Result<Throw, ExperimentError> {
     if release.iter().any(|v| !v.is_finite()) {
-        return Err(ExperimentError::Option(format!("release parameters must be finite, got {release:?}")));
+        return Err(ExperimentError::Option(format!(
+            "release parameters must be finite, got {release:?}"
+        )));
     }
-    let out = run_model(model, SolverKind::SemiImplicitEuler, h, 60.0, &release_state(release), &[])?;
+    let out = run_model(
+        model,
+        SolverKind::SemiImplicitEuler,
+        h,
+        60.0,
+        &release_state(release),
+        &[],
+    )?;
     if let Err(e) = &out.result {
-        return Err(ExperimentError::Run(format!("the throw {release:?} failed: {e}")));
+        return Err(ExperimentError::Run(format!(
+            "the throw {release:?} failed: {e}"
+        )));
     }
     let tr = out.trajectory;
     let n = tr.len();
     let (t1, x1) = (tr.times[n - 1], &tr.states[n - 1]);
     if x1[1] > 0.0 {
-        return Err(ExperimentError::Run(format!("the javelin {release:?} did not land within 60 s")));
+        return Err(ExperimentError::Run(format!(
+            "the javelin {release:?} did not land within 60 s"
+        )));
     }
     let (distance, flight_time) = match landing {
         Landing::FirstStepBelowGround => (x1[0], t1),
@@ -78,7 +96,11 @@ pub fn throw_with(model: &dyn Model, release: [f64; 3], h: f64, landing: Landing
         }
         Landing::Interpolated => (x1[0], t1),
     };
-    Ok(Throw { distance, flight_time, trajectory: tr })
+    Ok(Throw {
+        distance,
+        flight_time,
+        trajectory: tr,
+    })
 }
 
 /// Throw the declared `javelin` with the listing's step (0.01 s).
@@ -90,7 +112,12 @@ pub fn throw_distance(release: [f64; 3], landing: Landing) -> Result<Throw, Expe
 
 pub fn throw(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let m = model_with("javelin", &[])?;
-    let t = throw_with(m.as_ref(), CHAPTER_RELEASE, 0.01, Landing::FirstStepBelowGround)?;
+    let t = throw_with(
+        m.as_ref(),
+        CHAPTER_RELEASE,
+        0.01,
+        Landing::FirstStepBelowGround,
+    )?;
     let ti = throw_with(m.as_ref(), CHAPTER_RELEASE, 0.01, Landing::Interpolated)?;
     let path: Vec<(f64, f64)> = t.trajectory.states.iter().map(|x| (x[0], x[1])).collect();
     let deg = 180.0 / std::f64::consts::PI;
@@ -132,15 +159,33 @@ pub fn vacuum(_o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let exact = vacuum_range(CHAPTER_RELEASE, m.param("g").unwrap_or(9.81));
     let mut r = Report {
         title: format!("Javelin without air, release [0.5 0 0.1]: projectile range {exact:.4} m"),
-        header: vec!["h [s]".into(), "listing rule [m]".into(), "error".into(), "interpolated [m]".into(), "error".into()],
+        header: vec![
+            "h [s]".into(),
+            "listing rule [m]".into(),
+            "error".into(),
+            "interpolated [m]".into(),
+            "error".into(),
+        ],
         ..Default::default()
     };
     for h in [0.01, 0.005, 0.0025, 0.00125] {
-        let a = throw_with(m.as_ref(), CHAPTER_RELEASE, h, Landing::FirstStepBelowGround)?;
+        let a = throw_with(
+            m.as_ref(),
+            CHAPTER_RELEASE,
+            h,
+            Landing::FirstStepBelowGround,
+        )?;
         let b = throw_with(m.as_ref(), CHAPTER_RELEASE, h, Landing::Interpolated)?;
-        r.rows.push(vec![fmt(h, 5), fmt(a.distance, 4), format!("{:.2e}", a.distance - exact), fmt(b.distance, 4), format!("{:.2e}", b.distance - exact)]);
+        r.rows.push(vec![
+            fmt(h, 5),
+            fmt(a.distance, 4),
+            format!("{:.2e}", a.distance - exact),
+            fmt(b.distance, 4),
+            format!("{:.2e}", b.distance - exact),
+        ]);
     }
-    r.notes.push("semi-implicit Euler is first order: the interpolated error halves with h".into());
+    r.notes
+        .push("semi-implicit Euler is first order: the interpolated error halves with h".into());
     Ok(r)
 }
 
@@ -169,7 +214,10 @@ pub fn optimize_simplex(start: [f64; 3], landing: Landing) -> Result<OptimResult
 
 /// Simulated annealing over a box of plausible releases, seeded, then a simplex
 /// polish from its best point.
-pub fn optimize_annealing(seed: u64, landing: Landing) -> Result<(OptimResult, OptimResult), ExperimentError> {
+pub fn optimize_annealing(
+    seed: u64,
+    landing: Landing,
+) -> Result<(OptimResult, OptimResult), ExperimentError> {
     let f = objective(landing);
     let opts = AnnealingOptions {
         seed,
@@ -179,7 +227,8 @@ pub fn optimize_annealing(seed: u64, landing: Landing) -> Result<(OptimResult, O
         bounds: Some(vec![(0.0, 1.4), (-2.0, 2.0), (-0.6, 0.6)]),
         ..AnnealingOptions::default()
     };
-    let sa = simulated_annealing(&f, &CHAPTER_RELEASE, &opts).map_err(|e| ExperimentError::Run(e.to_string()))?;
+    let sa = simulated_annealing(&f, &CHAPTER_RELEASE, &opts)
+        .map_err(|e| ExperimentError::Run(e.to_string()))?;
     let polish = optimize_simplex([sa.x[0], sa.x[1], sa.x[2]], landing)?;
     Ok((sa, polish))
 }
@@ -203,7 +252,8 @@ pub fn optimize(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         ..Default::default()
     };
     let start = throw_distance(CHAPTER_RELEASE, Landing::FirstStepBelowGround)?;
-    r.notes.push(format!("start [0.5 0 0.1]: {:.3} m", start.distance));
+    r.notes
+        .push(format!("start [0.5 0 0.1]: {:.3} m", start.distance));
     match o.method.as_str() {
         "simplex" => {
             let res = optimize_simplex(CHAPTER_RELEASE, Landing::FirstStepBelowGround)?;
@@ -212,7 +262,8 @@ pub fn optimize(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         }
         "annealing" => {
             let (sa, polish) = optimize_annealing(o.seed, Landing::FirstStepBelowGround)?;
-            r.rows.push(release_row(&format!("annealing, seed {}", o.seed), &sa));
+            r.rows
+                .push(release_row(&format!("annealing, seed {}", o.seed), &sa));
             r.rows.push(release_row("then simplex", &polish));
         }
         other => {

@@ -31,38 +31,70 @@ pub fn extension(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         header: vec!["R_f [m]".into(), "ending".into(), "t end [s]".into(), "phi end [deg]".into(), "phi' end [deg/s]".into(), "peak F [N]".into()],
         ..Default::default()
     };
-    let mut force = FigurePanel { y_label: "muscle force [N]".into(), series: vec![] };
-    let mut angle = FigurePanel { y_label: "knee angle [deg]".into(), series: vec![] };
+    let mut force = FigurePanel {
+        y_label: "muscle force [N]".into(),
+        series: vec![],
+    };
+    let mut angle = FigurePanel {
+        y_label: "knee angle [deg]".into(),
+        series: vec![],
+    };
     for (r_f, converged) in [(0.033, false), (0.066, false), (0.033, true), (0.066, true)] {
         let m = model_with("knee_extension", &[("R_f", r_f)])?;
         let out = if converged {
-            super::run_model(m.as_ref(), crate::runtime::SolverKind::Rk4, 0.0005 / 4.0, 3.0, &m.default_state(), &[])?
+            super::run_model(
+                m.as_ref(),
+                crate::runtime::SolverKind::Rk4,
+                0.0005 / 4.0,
+                3.0,
+                &m.default_state(),
+                &[],
+            )?
         } else {
             run_default(m.as_ref())?
         };
         let f = output_series(m.as_ref(), &out.trajectory, "F")?;
         let phi = state_series(m.as_ref(), &out.trajectory, "phi", DEG)?;
         let peak = f.iter().map(|p| p.1).fold(0.0, f64::max);
-        let label = if converged { format!("{r_f} (RK4, h/4)") } else { fmt(r_f, 3) };
-        r.rows.push(vec![label, out.ending(), fmt(out.t_final(), 4), fmt(out.x_final()[0] * DEG, 1), fmt(out.x_final()[1] * DEG, 0), fmt(peak, 0)]);
+        let label = if converged {
+            format!("{r_f} (RK4, h/4)")
+        } else {
+            fmt(r_f, 3)
+        };
+        r.rows.push(vec![
+            label,
+            out.ending(),
+            fmt(out.t_final(), 4),
+            fmt(out.x_final()[0] * DEG, 1),
+            fmt(out.x_final()[1] * DEG, 0),
+            fmt(peak, 0),
+        ]);
         if converged {
             continue;
         }
-        r.files.push(write_csv(&o.out_dir, &format!("knee-extension-{r_f}.csv"), &[
-            ("t", f.iter().map(|p| p.0).collect()),
-            ("F", f.iter().map(|p| p.1).collect()),
-            ("phi_deg", phi.iter().map(|p| p.1).collect()),
-        ])?);
+        r.files.push(write_csv(
+            &o.out_dir,
+            &format!("knee-extension-{r_f}.csv"),
+            &[
+                ("t", f.iter().map(|p| p.0).collect()),
+                ("F", f.iter().map(|p| p.1).collect()),
+                ("phi_deg", phi.iter().map(|p| p.1).collect()),
+            ],
+        )?);
         force.series.push((format!("F, R_f = {r_f} m"), f));
         angle.series.push((format!("phi, R_f = {r_f} m"), phi));
     }
     r.notes.push("the larger moment arm accelerates faster at first but its force falls off sooner (force-length and force-velocity), and the listing's abort ends the run before full extension".into());
-    r.files.push(write_figure(&o.out_dir, "knee-extension.png", &Figure {
-        title: "Ballistic knee extension (Listing 4, Fig. 4.9.6)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "moment arm".into(),
-        panels: vec![force, angle],
-    })?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "knee-extension.png",
+        &Figure {
+            title: "Ballistic knee extension (Listing 4, Fig. 4.9.6)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "moment arm".into(),
+            panels: vec![force, angle],
+        },
+    )?);
     Ok(r)
 }
 
@@ -75,7 +107,8 @@ pub fn states(_o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     for name in ["knee_extension", "knee_activation"] {
         let m = model_with(name, &[])?;
         let n = m.state_names();
-        r.rows.push(vec![name.into(), n.len().to_string(), n.join(", ")]);
+        r.rows
+            .push(vec![name.into(), n.len().to_string(), n.join(", ")]);
     }
     r.notes.push("Listing 4 has three: the angle and angular velocity of the segment and the contractile-element length; activation dynamics add a fourth".into());
     Ok(r)
@@ -105,7 +138,11 @@ pub fn moment_arm_sweep(o: &ExperimentOptions) -> Result<Report, ExperimentError
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let value = |r: f64| -> Result<f64, ExperimentError> {
         let (o, w) = extension_with("knee_extension", r)?;
-        Ok(if reached_extension(&o) { w } else { f64::NEG_INFINITY })
+        Ok(if reached_extension(&o) {
+            w
+        } else {
+            f64::NEG_INFINITY
+        })
     };
     for _ in 0..30 {
         let (c, d) = (b - g * (b - a), a + g * (b - a));
@@ -118,12 +155,19 @@ pub fn moment_arm_sweep(o: &ExperimentOptions) -> Result<Report, ExperimentError
     let r_opt = 0.5 * (a + b);
     let w_opt = value(r_opt)?;
     let mut r = Report {
-        title: "Exercise 8: knee angular velocity at full extension against the moment arm R_f".into(),
+        title: "Exercise 8: knee angular velocity at full extension against the moment arm R_f"
+            .into(),
         header: vec!["R_f [m]".into(), "phi' at full extension [deg/s]".into()],
         rows: res
             .iter()
             .step_by(4)
-            .map(|(r, w)| vec![fmt(*r, 4), w.map(|w| fmt(w * DEG, 0)).unwrap_or_else(|| "not reached".into())])
+            .map(|(r, w)| {
+                vec![
+                    fmt(*r, 4),
+                    w.map(|w| fmt(w * DEG, 0))
+                        .unwrap_or_else(|| "not reached".into()),
+                ]
+            })
             .collect(),
         ..Default::default()
     };
@@ -133,44 +177,87 @@ pub fn moment_arm_sweep(o: &ExperimentOptions) -> Result<Report, ExperimentError
         w_opt,
         value(0.033)? * DEG
     ));
-    let pts: Vec<(f64, f64)> = res.iter().filter_map(|(r, w)| w.map(|w| (*r, w * DEG))).collect();
-    r.files.push(write_figure(&o.out_dir, "knee-moment-arm-sweep.png", &Figure {
-        title: "Angular velocity at full extension against moment arm (exercise 8)".into(),
-        x_label: "moment arm R_f [m]".into(),
-        legend_title: "sweep".into(),
-        panels: vec![FigurePanel { y_label: "phi' at full extension [deg/s]".into(), series: vec![("knee_extension".into(), pts)] }],
-    })?);
+    let pts: Vec<(f64, f64)> = res
+        .iter()
+        .filter_map(|(r, w)| w.map(|w| (*r, w * DEG)))
+        .collect();
+    r.files.push(write_figure(
+        &o.out_dir,
+        "knee-moment-arm-sweep.png",
+        &Figure {
+            title: "Angular velocity at full extension against moment arm (exercise 8)".into(),
+            x_label: "moment arm R_f [m]".into(),
+            legend_title: "sweep".into(),
+            panels: vec![FigurePanel {
+                y_label: "phi' at full extension [deg/s]".into(),
+                series: vec![("knee_extension".into(), pts)],
+            }],
+        },
+    )?);
     Ok(r)
 }
 
 pub fn activation(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let cases: [(&str, &str, Vec<(&str, f64)>); 4] = [
         ("A = 1 (Listing 4)", "knee_extension", vec![]),
-        ("eq. 22, T_act 10 ms, T_deact 40 ms", "knee_activation", vec![]),
-        ("eq. 21, T = 10 ms", "knee_activation", vec![("T_act", 0.01), ("T_deact", 0.01)]),
-        ("eq. 21, T = 40 ms", "knee_activation", vec![("T_act", 0.04), ("T_deact", 0.04)]),
+        (
+            "eq. 22, T_act 10 ms, T_deact 40 ms",
+            "knee_activation",
+            vec![],
+        ),
+        (
+            "eq. 21, T = 10 ms",
+            "knee_activation",
+            vec![("T_act", 0.01), ("T_deact", 0.01)],
+        ),
+        (
+            "eq. 21, T = 40 ms",
+            "knee_activation",
+            vec![("T_act", 0.04), ("T_deact", 0.04)],
+        ),
     ];
     let mut r = Report {
         title: "Exercise 9: activation dynamics from A(0) = 0 with u = 1 (knee extension, R_f = 0.033 m)".into(),
         header: vec!["case".into(), "ending".into(), "t end [s]".into(), "phi' end [deg/s]".into()],
         ..Default::default()
     };
-    let mut angle = FigurePanel { y_label: "knee angle [deg]".into(), series: vec![] };
-    let mut force = FigurePanel { y_label: "muscle force [N]".into(), series: vec![] };
+    let mut angle = FigurePanel {
+        y_label: "knee angle [deg]".into(),
+        series: vec![],
+    };
+    let mut force = FigurePanel {
+        y_label: "muscle force [N]".into(),
+        series: vec![],
+    };
     for (label, model, params) in &cases {
         let m = model_with(model, params)?;
         let out = run_default(m.as_ref())?;
         let t = out.t_final();
-        r.rows.push(vec![label.to_string(), out.ending(), fmt(t, 4), fmt(out.x_final()[1] * DEG, 0)]);
-        angle.series.push((label.to_string(), state_series(m.as_ref(), &out.trajectory, "phi", DEG)?));
-        force.series.push((label.to_string(), output_series(m.as_ref(), &out.trajectory, "F")?));
+        r.rows.push(vec![
+            label.to_string(),
+            out.ending(),
+            fmt(t, 4),
+            fmt(out.x_final()[1] * DEG, 0),
+        ]);
+        angle.series.push((
+            label.to_string(),
+            state_series(m.as_ref(), &out.trajectory, "phi", DEG)?,
+        ));
+        force.series.push((
+            label.to_string(),
+            output_series(m.as_ref(), &out.trajectory, "F")?,
+        ));
     }
     r.notes.push("the delay and the loss of final velocity grow with the activation time constant; with u = 1, eq. 22 rises with T_act alone, so it matches eq. 21 with T = T_act".into());
-    r.files.push(write_figure(&o.out_dir, "knee-activation.png", &Figure {
-        title: "Knee extension with activation dynamics (exercise 9)".into(),
-        x_label: "time [s]".into(),
-        legend_title: "activation".into(),
-        panels: vec![force, angle],
-    })?);
+    r.files.push(write_figure(
+        &o.out_dir,
+        "knee-activation.png",
+        &Figure {
+            title: "Knee extension with activation dynamics (exercise 9)".into(),
+            x_label: "time [s]".into(),
+            legend_title: "activation".into(),
+            panels: vec![force, angle],
+        },
+    )?);
     Ok(r)
 }

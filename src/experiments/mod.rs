@@ -177,7 +177,11 @@ impl Outcome {
     }
     /// The last sample's state.
     pub fn x_final(&self) -> &[f64] {
-        self.trajectory.states.last().map(|x| x.as_slice()).unwrap_or(&[])
+        self.trajectory
+            .states
+            .last()
+            .map(|x| x.as_slice())
+            .unwrap_or(&[])
     }
     /// `end time` or the stop event, or the error, as a short text.
     pub fn ending(&self) -> String {
@@ -233,7 +237,8 @@ pub fn run_model(
 /// Run with the model's declared solver, step, end time and initial state.
 pub fn run_default(model: &dyn Model) -> Result<Outcome, ExperimentError> {
     let s = model.default_settings();
-    let solver = SolverKind::from_name(s.solver).map_err(|e| ExperimentError::Run(e.to_string()))?;
+    let solver =
+        SolverKind::from_name(s.solver).map_err(|e| ExperimentError::Run(e.to_string()))?;
     run_model(model, solver, s.step, s.t_end, &model.default_state(), &[])
 }
 
@@ -244,10 +249,9 @@ pub fn output_series(
     name: &str,
 ) -> Result<Vec<(f64, f64)>, ExperimentError> {
     let names = model.output_names();
-    let k = names
-        .iter()
-        .position(|n| n == name)
-        .ok_or_else(|| ExperimentError::Run(format!("model `{}` has no output `{name}`", model.name())))?;
+    let k = names.iter().position(|n| n == name).ok_or_else(|| {
+        ExperimentError::Run(format!("model `{}` has no output `{name}`", model.name()))
+    })?;
     let inputs = vec![0.0; model.input_names().len()];
     let mut out = vec![0.0; names.len()];
     let mut v = Vec::with_capacity(trajectory.len());
@@ -274,7 +278,9 @@ pub fn state_series(
         .state_names()
         .iter()
         .position(|n| n == name)
-        .ok_or_else(|| ExperimentError::Run(format!("model `{}` has no state `{name}`", model.name())))?;
+        .ok_or_else(|| {
+            ExperimentError::Run(format!("model `{}` has no state `{name}`", model.name()))
+        })?;
     Ok(trajectory
         .times
         .iter()

@@ -23,7 +23,11 @@ pub fn ramp(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let f0 = output_series(m.as_ref(), &out.trajectory, "F0")?;
     let lm = output_series(m.as_ref(), &out.trajectory, "L_m")?;
     let lce = state_series(m.as_ref(), &out.trajectory, "L_CE", 1.0)?;
-    let ramp_min = f.iter().filter(|p| p.0 > 1.0 && p.0 <= 2.0).map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let ramp_min = f
+        .iter()
+        .filter(|p| p.0 > 1.0 && p.0 <= 2.0)
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min);
     let r = Report {
         title: "Listing 3 (Fig. 4.9.5): vastus, A = 1, L_m = 0.31 m, shortening at 0.04 m/s from 1 s to 2 s, then 0.27 m (Euler, h = 1 ms)".into(),
         header: vec!["t [s]".into(), "F [N]".into(), "F0(L_CE) [N]".into(), "L_CE [m]".into(), "L_m [m]".into()],
@@ -65,13 +69,25 @@ pub fn eccentric(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let f0 = output_series(m.as_ref(), &out.trajectory, "F0")?;
     let v = output_series(m.as_ref(), &out.trajectory, "V_CE")?;
     let ratio: Vec<(f64, f64)> = f.iter().zip(&f0).map(|(a, b)| (a.0, a.1 / b.1)).collect();
-    let peak = ratio.iter().filter(|p| p.0 > 1.0 && p.0 <= 2.0).map(|p| p.1).fold(0.0, f64::max);
+    let peak = ratio
+        .iter()
+        .filter(|p| p.0 > 1.0 && p.0 <= 2.0)
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
     // the listing's rule on the same protocol: abort at the first lengthening
     let abort_model = model_with("muscle_ramp", &[("v_ramp", -0.04)])?;
     let aborted = run_default(abort_model.as_ref())?;
     let mut rows: Vec<Vec<String>> = [0.5, 1.0, 1.05, 1.2, 1.5, 2.0, 2.2, 2.99]
         .iter()
-        .map(|&t| vec![fmt(t, 2), fmt(at(&f, t), 1), fmt(at(&f0, t), 1), fmt(at(&ratio, t), 3), fmt(at(&v, t), 4)])
+        .map(|&t| {
+            vec![
+                fmt(t, 2),
+                fmt(at(&f, t), 1),
+                fmt(at(&f0, t), 1),
+                fmt(at(&ratio, t), 3),
+                fmt(at(&v, t), 4),
+            ]
+        })
         .collect();
     rows.truncate(8);
     Ok(Report {

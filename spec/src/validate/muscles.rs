@@ -22,9 +22,24 @@ const FIELDS: &[(&str, bool, Option<f64>, &str)] = &[
     ("a_rel", false, Some(0.25), "Hill's a / f_max"),
     ("b_rel", false, Some(2.5), "Hill's b / l_ce_opt"),
     ("pee_slack", false, None, "parallel elastic slack length"),
-    ("pee_strain", false, None, "parallel elastic strain at f_max"),
-    ("eccentric", false, None, "abort | hyperbola | hyperbola(FORCE_RATIO, SLOPE_RATIO)"),
-    ("activation", false, None, "fixed | linear(T) | he(T_ACT, T_DEACT)"),
+    (
+        "pee_strain",
+        false,
+        None,
+        "parallel elastic strain at f_max",
+    ),
+    (
+        "eccentric",
+        false,
+        None,
+        "abort | hyperbola | hyperbola(FORCE_RATIO, SLOPE_RATIO)",
+    ),
+    (
+        "activation",
+        false,
+        None,
+        "fixed | linear(T) | he(T_ACT, T_DEACT)",
+    ),
     ("excitation", false, Some(1.0), "neural excitation"),
     ("min_activation", false, Some(0.001), "activation floor"),
 ];
@@ -104,7 +119,11 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
                 },
             ),
             None => Ok(ir::Expr::Num(
-                FIELDS.iter().find(|s| s.0 == f).and_then(|s| s.2).unwrap_or(0.0),
+                FIELDS
+                    .iter()
+                    .find(|s| s.0 == f)
+                    .and_then(|s| s.2)
+                    .unwrap_or(0.0),
             )),
         }
     };
@@ -174,9 +193,7 @@ fn kind_call(e: &Expr) -> Option<(String, Vec<&Expr>)> {
         return Some((id.to_string(), Vec::new()));
     }
     match strip(e) {
-        Expr::Call(c) => {
-            single_ident(&c.func).map(|id| (id.to_string(), c.args.iter().collect()))
-        }
+        Expr::Call(c) => single_ident(&c.func).map(|id| (id.to_string(), c.args.iter().collect())),
         _ => None,
     }
 }
