@@ -32,8 +32,16 @@ pub fn stop_events(model: &dyn Model) -> Vec<StopEvent> {
             StopEvent {
                 name,
                 condition: std::sync::Arc::new(move |_t: f64, x: &[f64]| {
-                    let mut v = vec![0.0; count];
-                    m.stop_values(x, &mut v).is_ok() && v[i] >= 0.0
+                    // checked after every step: no allocation for the usual few conditions
+                    let mut small = [0.0f64; 8];
+                    let mut large = Vec::new();
+                    let v: &mut [f64] = if count <= small.len() {
+                        &mut small[..count]
+                    } else {
+                        large.resize(count, 0.0);
+                        &mut large
+                    };
+                    m.stop_values(x, v).is_ok() && v[i] >= 0.0
                 }),
             }
         })

@@ -29,19 +29,11 @@ pub fn exact_speed(model: &dyn Model, t: f64) -> Result<f64, ExperimentError> {
 
 /// Speeds `(t, v)` of a forward-Euler run with step `h` to 120 s (the listing).
 pub fn euler_speeds(model: &dyn Model, h: f64) -> Result<Vec<(f64, f64)>, ExperimentError> {
-    euler_speeds_to(model, h, 120.0)
-}
-
-fn euler_speeds_to(
-    model: &dyn Model,
-    h: f64,
-    t_end: f64,
-) -> Result<Vec<(f64, f64)>, ExperimentError> {
     let o = run_model(
         model,
         SolverKind::Euler,
         h,
-        t_end,
+        120.0,
         &model.default_state(),
         &[],
     )?;

@@ -77,7 +77,7 @@ pub fn eccentric(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     // the listing's rule on the same protocol: abort at the first lengthening
     let abort_model = model_with("muscle_ramp", &[("v_ramp", -0.04)])?;
     let aborted = run_default(abort_model.as_ref())?;
-    let mut rows: Vec<Vec<String>> = [0.5, 1.0, 1.05, 1.2, 1.5, 2.0, 2.2, 2.99]
+    let rows: Vec<Vec<String>> = [0.5, 1.0, 1.05, 1.2, 1.5, 2.0, 2.2, 2.99]
         .iter()
         .map(|&t| {
             vec![
@@ -89,7 +89,6 @@ pub fn eccentric(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
             ]
         })
         .collect();
-    rows.truncate(8);
     Ok(Report {
         title: "Exercise 6: eccentric branch (hyperbola to 1.5 F0, twice the concentric slope at 0), lengthening 0.04 m/s from 1 s to 2 s".into(),
         header: vec!["t [s]".into(), "F [N]".into(), "F0(L_CE) [N]".into(), "F / F0".into(), "V_CE [m/s]".into()],
