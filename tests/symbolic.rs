@@ -48,20 +48,21 @@ fn is_identically_zero(a: &Atom) -> Result<(), String> {
     }
 }
 
-fn derive(model: &Model, method: Method) -> Dynamics {
+fn derive(model: &Model, method: Method, frames: bool) -> Dynamics {
     dynamics::derive(
         model,
         &Options {
             method,
             jacobian: false,
+            frames,
         },
     )
 }
 
 /// Generated M and f of `arm` minus the listing's A..F, symbolically.
-fn arm_equals_hand() -> Result<(), String> {
+fn arm_equals_hand(frames: bool) -> Result<(), String> {
     let model = load("arm");
-    let d = derive(&model, Method::Kane);
+    let d = derive(&model, Method::Kane, frames);
     let p = |name: &str| {
         d.symbols.params[model.params.iter().position(|p| p.name == name).unwrap()].clone()
     };
@@ -110,11 +111,13 @@ fn arm_equals_hand() -> Result<(), String> {
     Ok(())
 }
 
-/// Kane and Lagrange give identical M and f after substitution and expansion.
-fn kane_equals_lagrange(name: &str) -> Result<(), String> {
+/// Kane and Lagrange give identical M and f after substitution and expansion, the
+/// one from vectors in ground components, the other from vectors kept in their
+/// frames (`frames_kane`) or the same way (`!frames_kane`).
+fn kane_equals_lagrange(name: &str, frames_kane: bool) -> Result<(), String> {
     let model = load(name);
-    let k = derive(&model, Method::Kane);
-    let l = derive(&model, Method::Lagrange);
+    let k = derive(&model, Method::Kane, frames_kane);
+    let l = derive(&model, Method::Lagrange, false);
     let n = model.coordinates.len();
     // the two tapes use the same leaf symbols (same names), so atoms compare directly
     for j in 0..n {
@@ -134,18 +137,37 @@ fn main() {
     let lock = std::fs::File::create(&lock_path).expect("lock file");
     lock.lock().expect("take the Symbolica lock");
     let cases: Vec<(&str, Box<dyn Fn() -> Result<(), String>>)> = vec![
-        ("arm_equals_hand_derivation", Box::new(arm_equals_hand)),
+        (
+            "arm_equals_hand_derivation",
+            Box::new(|| arm_equals_hand(false)),
+        ),
+        (
+            "arm_equals_hand_derivation_frames",
+            Box::new(|| arm_equals_hand(true)),
+        ),
         (
             "kane_equals_lagrange_arm",
-            Box::new(|| kane_equals_lagrange("arm")),
+            Box::new(|| kane_equals_lagrange("arm", false)),
         ),
         (
             "kane_equals_lagrange_nlink2",
-            Box::new(|| kane_equals_lagrange("nlink2")),
+            Box::new(|| kane_equals_lagrange("nlink2", false)),
         ),
         (
             "kane_equals_lagrange_nlink3",
-            Box::new(|| kane_equals_lagrange("nlink3")),
+            Box::new(|| kane_equals_lagrange("nlink3", false)),
+        ),
+        (
+            "kane_frames_equals_lagrange_nlink3",
+            Box::new(|| kane_equals_lagrange("nlink3", true)),
+        ),
+        (
+            "kane_frames_equals_lagrange_cart_pole",
+            Box::new(|| kane_equals_lagrange("cart_pole", true)),
+        ),
+        (
+            "kane_frames_equals_lagrange_free_body",
+            Box::new(|| kane_equals_lagrange("free_body", true)),
         ),
     ];
     let (mut passed, mut failed) = (0, 0);

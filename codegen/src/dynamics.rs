@@ -56,6 +56,9 @@ pub struct Options {
     pub method: Method,
     /// derive the Jacobian of the state derivative
     pub jacobian: bool,
+    /// form mass matrix, forcing and kinetic energy from vectors kept in their
+    /// frames ([`crate::frames`]) instead of ground components
+    pub frames: bool,
 }
 
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
@@ -64,7 +67,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let n = model.coordinates.len();
 
     // --- kinematics outward along the tree ----------------------------------------
-    let kin = kinematics::build(model, &sy, &mut tape);
+    let mut kin = kinematics::build(model, &sy, &mut tape, opts.frames);
 
     // --- generalized active forces of the loads -------------------------------------
     let mut q_loads = loads::generalized_forces(model, &kin, &sy, &mut tape);
@@ -126,7 +129,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let applied = q_loads.clone();
 
     // --- energies ------------------------------------------------------------------
-    let kinetic = loads::kinetic_energy(model, &kin, &sy, &mut tape);
+    let kinetic = loads::kinetic_energy(model, &mut kin, &sy, &mut tape);
     let kinetic = tape.define("kinetic_energy", kinetic);
     let potential = loads::potential_energy(model, &kin, &sy, &mut tape);
     let potential = tape.define("potential_energy", potential);
@@ -134,13 +137,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- equations of motion ---------------------------------------------------------
     let (mass, forcing) = match opts.method {
         Method::Kane => {
-            let g = loads::gravity_forces(model, &kin, &sy, &mut tape);
+            let g = loads::gravity_forces(model, &mut kin, &sy, &mut tape);
             let q: Vec<Atom> = q_loads
                 .iter()
                 .zip(&g)
                 .map(|(a, b)| a.clone() + b.clone())
                 .collect();
-            kane::equations(model, &kin, &sy, &mut tape, &q)
+            kane::equations(model, &mut kin, &sy, &mut tape, &q)
         }
         Method::Lagrange => {
             lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)

@@ -25,6 +25,12 @@ pub const EXPANDED_MAX_COORDS: usize = 3;
 /// Above this many coordinates the symbolic Jacobian is not derived (the runtime
 /// then uses finite differences); its cost grows with the cube of the chain length.
 pub const JACOBIAN_MAX_COORDS: usize = 20;
+/// Up to this many coordinates the model is derived both with vectors kept in their
+/// frames ([`crate::frames`], which folds `cos^2 + sin^2` and angle differences) and
+/// with ground components, and the form with fewer operations is kept.  Frame parts
+/// pair up as n^2 per dot product, so for long chains ground components (whose
+/// velocities are shared quantities) are smaller; by 5 links they already are.
+pub const FRAME_ALGEBRA_MAX_COORDS: usize = 6;
 /// Models up to this many coordinates are also derived by the other method.
 pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
@@ -116,10 +122,28 @@ fn ops_mass_forcing(lw: &Lowerer, roots: &Roots) -> usize {
     .ops
 }
 
+/// Operations of mass matrix + forcing derived one way or the other.
+fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
+    let d = dynamics::derive(
+        model,
+        &Options {
+            method: model.method,
+            jacobian: false,
+            frames,
+        },
+    );
+    let mut lw = Lowerer::new(&d.tape);
+    let roots = lower_roots(&mut lw, &d, &|a| a.clone());
+    ops_mass_forcing(&lw, &roots)
+}
+
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let t0 = Instant::now();
     let n = model.coordinates.len();
+    let frames = n <= FRAME_ALGEBRA_MAX_COORDS
+        && mass_forcing_ops(model, true) < mass_forcing_ops(model, false);
     let opts = Options {
+        frames,
         method: model.method,
         // with muscles the state derivative also goes through the runtime's muscle
         // elements, whose partials are not symbolic: the runtime differences instead
@@ -152,6 +176,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
             &Options {
                 method: other,
                 jacobian: false,
+                frames,
             },
         );
         let mut l2 = Lowerer::new(&d2.tape);

@@ -13,7 +13,7 @@ use symbolica::atom::Atom;
 
 pub fn equations(
     model: &ir::Model,
-    kin: &Kinematics,
+    kin: &mut Kinematics,
     sy: &Symbols,
     tape: &mut Tape,
     q_loads: &[Atom],
@@ -28,6 +28,11 @@ pub fn equations(
     // velocity-product accelerations of each centre of mass and angular remainder
     let mut gamma = Vec::new();
     for (b, k) in kin.segments.iter().enumerate() {
+        if k.fcom.is_some() {
+            // the frame-fixed parts carry their own (kinematics::FPointKin::gamma)
+            gamma.push(([Atom::num(0), Atom::num(0)], tape.derive(&k.omega, &dt)));
+            continue;
+        }
         let name = &model.segments[b].name;
         let gx = tape.derive(&k.com.vel[0], &dt);
         let gy = tape.derive(&k.com.vel[1], &dt);
@@ -42,9 +47,16 @@ pub fn equations(
             let mut acc = Atom::num(0);
             for (b, seg) in kin.segments.iter().enumerate() {
                 let (m, i) = &masses[b];
-                let (vj, vk) = (&seg.com.partial[j], &seg.com.partial[k]);
-                if !kinematics::is_zero_v(vj) && !kinematics::is_zero_v(vk) {
-                    acc = acc + m.clone() * kinematics::dot(vj, vk);
+                if let Some(fc) = &seg.fcom {
+                    let (vj, vk) = (&fc.partial[j], &fc.partial[k]);
+                    if !vj.is_zero() && !vk.is_zero() {
+                        acc = acc + m.clone() * kin.frames.dot(vj, vk, tape);
+                    }
+                } else {
+                    let (vj, vk) = (&seg.com.partial[j], &seg.com.partial[k]);
+                    if !kinematics::is_zero_v(vj) && !kinematics::is_zero_v(vk) {
+                        acc = acc + m.clone() * kinematics::dot(vj, vk);
+                    }
                 }
                 let (wj, wk) = (&seg.partial_omega[j], &seg.partial_omega[k]);
                 if !wj.is_zero() && !wk.is_zero() {
@@ -61,10 +73,16 @@ pub fn equations(
         let mut acc = q_loads[j].clone();
         for (b, seg) in kin.segments.iter().enumerate() {
             let (m, i) = &masses[b];
-            let vj = &seg.com.partial[j];
             let (gam, alpha) = &gamma[b];
-            if !kinematics::is_zero_v(vj) {
-                acc = acc - m.clone() * kinematics::dot(vj, gam);
+            if let Some(fc) = &seg.fcom {
+                if !fc.partial[j].is_zero() && !fc.gamma.is_zero() {
+                    acc = acc - m.clone() * kin.frames.dot(&fc.partial[j], &fc.gamma, tape);
+                }
+            } else {
+                let vj = &seg.com.partial[j];
+                if !kinematics::is_zero_v(vj) {
+                    acc = acc - m.clone() * kinematics::dot(vj, gam);
+                }
             }
             let wj = &seg.partial_omega[j];
             if !wj.is_zero() && !alpha.is_zero() {

@@ -3,6 +3,7 @@
 //! velocities (time derivatives through the tape), and the partial velocities and
 //! partial angular velocities with respect to each generalized speed.
 
+use crate::frames::{FVec, Frames};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use linkage_spec::ir::{self, JointKind};
@@ -15,6 +16,9 @@ pub struct Frame {
     pub cos: Atom,
     pub sin: Atom,
     pub origin: V2,
+    /// index in [`Frames`] and the origin as frame-fixed parts
+    pub fidx: usize,
+    pub origin_f: FVec,
 }
 
 impl Frame {
@@ -24,6 +28,8 @@ impl Frame {
             cos: Atom::num(1),
             sin: Atom::num(0),
             origin: [Atom::num(0), Atom::num(0)],
+            fidx: 0,
+            origin_f: FVec::default(),
         }
     }
     /// rotate a frame-fixed vector into the ground frame
@@ -58,15 +64,31 @@ pub struct SegmentKin {
     pub partial_omega: Vec<Atom>,
     pub com: PointKin,
     pub points: Vec<PointKin>,
+    /// the centre of mass with vectors kept in their frames (when asked for)
+    pub fcom: Option<FPointKin>,
+}
+
+/// A centre of mass in frame-fixed parts: position, velocity, partial velocities and
+/// the velocity-product acceleration (d/dt of the velocity at u' = 0).
+pub struct FPointKin {
+    pub pos: FVec,
+    pub vel: FVec,
+    pub partial: Vec<FVec>,
+    pub gamma: FVec,
 }
 
 pub struct Kinematics {
     pub segments: Vec<SegmentKin>,
+    pub frames: Frames,
 }
 
-pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
+/// `with_frames`: also build the centres of mass in frame-fixed parts, from which
+/// the mass matrix, forcing and kinetic energy are then formed.
+pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool) -> Kinematics {
     let n = model.coordinates.len();
     let mut frames: Vec<Option<Frame>> = (0..model.segments.len()).map(|_| None).collect();
+    let mut fr = Frames::new();
+    let dt = sy.dt();
     // --- frames, parent before child ---------------------------------------------
     for j in model.topological_joints() {
         let joint = &model.joints[j];
@@ -79,6 +101,8 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
         let at = sy.vec2(&joint.at, tape);
         let at_g = parent.point(&at);
         let q: Vec<Atom> = joint.coords.iter().map(|&c| sy.q[c].clone()).collect();
+        let mut origin_f = parent.origin_f.clone();
+        origin_f.add_part(parent.fidx, at.clone());
         let (angle, origin) = match &joint.kind {
             JointKind::Revolute { absolute } => {
                 let angle = if *absolute {
@@ -94,6 +118,13 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
                     .pow(crate::symbols::number(0.5));
                 let unit = [d[0].clone() / norm.clone(), d[1].clone() / norm];
                 let dir_g = parent.rotate(&unit);
+                origin_f.add_part(
+                    parent.fidx,
+                    [
+                        unit[0].clone() * q[0].clone(),
+                        unit[1].clone() * q[0].clone(),
+                    ],
+                );
                 let fixed = sy.expr(angle, tape);
                 (
                     parent.angle.clone() + fixed,
@@ -105,6 +136,7 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
             }
             JointKind::Planar => {
                 let off = parent.rotate(&[q[0].clone(), q[1].clone()]);
+                origin_f.add_part(parent.fidx, [q[0].clone(), q[1].clone()]);
                 (
                     parent.angle.clone() + q[2].clone(),
                     [
@@ -115,6 +147,8 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
             }
         };
         let (cos, sin) = tape.trig(seg, &angle);
+        let omega = tape.derive(&angle, &dt);
+        let fidx = fr.frame(seg, &angle, &cos, &sin, &omega);
         let origin = [
             tape.define(&format!("x_{seg}"), origin[0].clone()),
             tape.define(&format!("y_{seg}"), origin[1].clone()),
@@ -124,11 +158,12 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
             cos,
             sin,
             origin,
+            fidx,
+            origin_f,
         });
     }
 
     // --- velocities and partial velocities ---------------------------------------
-    let dt = sy.dt();
     let mut segments = Vec::new();
     for (s, seg) in model.segments.iter().enumerate() {
         let frame = frames[s].take().expect("every segment has a joint");
@@ -150,15 +185,37 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Kinematics {
                 )
             })
             .collect();
+        let fcom = with_frames.then(|| {
+            let mut pos = frame.origin_f.clone();
+            pos.add_part(frame.fidx, com_local.clone());
+            let vel = fr.dt(&pos, sy, tape);
+            let partial = (0..n)
+                .map(|j| {
+                    let d = sy.d_u(j);
+                    vel.map(|c| tape.derive(c, &d))
+                })
+                .collect();
+            let gamma = fr.dt(&vel, sy, tape);
+            FPointKin {
+                pos,
+                vel,
+                partial,
+                gamma,
+            }
+        });
         segments.push(SegmentKin {
             frame,
             omega,
             partial_omega,
             com,
             points,
+            fcom,
         });
     }
-    Kinematics { segments }
+    Kinematics {
+        segments,
+        frames: fr,
+    }
 }
 
 /// Kinematics of a point fixed in `frame` at `local` (frame coordinates).

@@ -6,6 +6,7 @@
 pub mod dag;
 pub mod dynamics;
 pub mod emit;
+pub mod frames;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;

@@ -3,6 +3,7 @@
 //! `Omega_j T`, an action-reaction pair at a joint the difference of the two.
 //! Gravity is kept apart because Lagrange's method takes it from the potential.
 
+use crate::frames::FVec;
 use crate::kinematics::{self, Kinematics};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
@@ -85,18 +86,24 @@ pub fn generalized_forces(
 /// Gravity's generalized forces `sum_b m_b V_bj . g`.
 pub fn gravity_forces(
     model: &ir::Model,
-    kin: &Kinematics,
+    kin: &mut Kinematics,
     sy: &Symbols,
     tape: &mut Tape,
 ) -> Vec<Atom> {
     let g = sy.vec2(&model.gravity, tape);
+    let gf = FVec::ground(g.clone());
     let n = model.coordinates.len();
     (0..n)
         .map(|j| {
             let mut acc = Atom::num(0);
             for (b, seg) in model.segments.iter().enumerate() {
                 let m = sy.expr(&seg.mass, tape);
-                acc = acc + m * kinematics::dot(&kin.segments[b].com.partial[j], &g);
+                let k = &kin.segments[b];
+                let vg = match &k.fcom {
+                    Some(fc) => kin.frames.dot(&fc.partial[j], &gf, tape),
+                    None => kinematics::dot(&k.com.partial[j], &g),
+                };
+                acc = acc + m * vg;
             }
             acc
         })
@@ -120,15 +127,22 @@ pub fn potential_energy(
 }
 
 /// Kinetic energy `sum_b 1/2 m_b v_b.v_b + 1/2 I_b omega_b^2`.
-pub fn kinetic_energy(model: &ir::Model, kin: &Kinematics, sy: &Symbols, tape: &mut Tape) -> Atom {
+pub fn kinetic_energy(
+    model: &ir::Model,
+    kin: &mut Kinematics,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Atom {
     let mut t = Atom::num(0);
     for (b, seg) in model.segments.iter().enumerate() {
         let m = sy.expr(&seg.mass, tape);
         let i = sy.expr(&seg.inertia, tape);
         let k = &kin.segments[b];
-        t = t
-            + m * kinematics::dot(&k.com.vel, &k.com.vel) / Atom::num(2)
-            + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
+        let vv = match &k.fcom {
+            Some(fc) => kin.frames.dot(&fc.vel, &fc.vel, tape),
+            None => kinematics::dot(&k.com.vel, &k.com.vel),
+        };
+        t = t + m * vv / Atom::num(2) + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
     }
     t
 }

@@ -389,10 +389,10 @@ pub fn generate(
     let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
     let _ = writeln!(
         w,
-        r#"/// Generalized accelerations `q''` by Cholesky factorisation of `M` (no symbolic inverse).
+        r#"/// Generalized accelerations `q''` by `L D L^T` factorisation of `M` (no symbolic inverse).
 pub fn accelerations_dense(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NQ>, ModelError> {{
     let (m, f) = mass_matrix_and_forcing(p, q, u, inputs{fm_c});
-    match m.cholesky() {{
+    match ::biomotion_runtime::ldlt::Ldlt::factor(&m) {{
         Some(c) => Ok(c.solve(&f)),
         None => Err(ModelError::SingularMassMatrix {{ q: q.to_vec() }}),
     }}
@@ -499,9 +499,9 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
     let mut a_arr = [0.0; NQ];
     a_arr.copy_from_slice(a.as_slice());
     let (m, dq, du) = inverse_dynamics_partials(p, &q, &u, &a_arr, inputs);
-    let chol = m.cholesky().ok_or_else(|| ModelError::SingularMassMatrix {{ q: q.to_vec() }})?;
-    let jq = -chol.solve(&dq);
-    let ju = -chol.solve(&du);
+    let chol = ::biomotion_runtime::ldlt::Ldlt::factor(&m).ok_or_else(|| ModelError::SingularMassMatrix {{ q: q.to_vec() }})?;
+    let jq = -chol.solve_matrix(&dq);
+    let ju = -chol.solve_matrix(&du);
     let mut jac = SMatrix::<f64, NX, NX>::zeros();
     for i in 0..NQ {{
         jac[(i, NQ + i)] = 1.0;

@@ -6,6 +6,7 @@
 //!   model to its [`Inputs`]; finite-difference Jacobians.
 //! - [`solver`]: one file per method, [`SolverKind`], [`SolverOptions`].
 //! - [`integrate`]: the driver [`simulate`], sample sinks, stop events.
+//! - [`ldlt`]: `M x = f` for the mass matrix by `L D L^T` (no square roots).
 //! - [`mod@step_halving`]: the chapter's accuracy check (rerun with `h/2`).
 //! - [`csv_sink`]: CSV output flushed row by row.
 //! - [`optimize`]: Nelder–Mead (Matlab's `fmins`) and simulated annealing over argmin.
@@ -16,6 +17,7 @@
 pub mod csv_sink;
 pub mod error;
 pub mod integrate;
+pub mod ldlt;
 pub mod model;
 pub mod muscle;
 pub mod optimize;

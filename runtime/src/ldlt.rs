@@ -1,0 +1,138 @@
+//! `M x = f` for a symmetric positive-definite mass matrix by its `L D L^T`
+//! factorisation.  Cholesky needs a square root per row (tens of cycles each, on the
+//! critical path); `L D L^T` needs none, and with the size fixed at compile time the
+//! loops unroll into straight-line code for the small matrices of generated models.
+//! A pivot that is not positive means `M` is not positive definite: no factor.
+
+use nalgebra::{SMatrix, SVector};
+
+/// Unit lower-triangular `L` (strictly lower part) and `1 / D`.
+pub struct Ldlt<const N: usize> {
+    l: [[f64; N]; N],
+    inv_d: [f64; N],
+}
+
+impl<const N: usize> Ldlt<N> {
+    /// Factor `m` (only its lower triangle is read); `None` unless every pivot is
+    /// positive and finite.
+    #[inline]
+    pub fn factor(m: &SMatrix<f64, N, N>) -> Option<Self> {
+        let mut l = [[0.0; N]; N];
+        let mut inv_d = [0.0; N];
+        for i in 0..N {
+            // w_j = L_ij D_j, built left to right
+            let mut w = [0.0; N];
+            for j in 0..i {
+                let mut s = m[(i, j)];
+                for k in 0..j {
+                    s -= w[k] * l[j][k];
+                }
+                w[j] = s;
+                l[i][j] = s * inv_d[j];
+            }
+            let mut d = m[(i, i)];
+            for k in 0..i {
+                d -= w[k] * l[i][k];
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                return None;
+            }
+            inv_d[i] = 1.0 / d;
+        }
+        Some(Ldlt { l, inv_d })
+    }
+
+    /// `x` with `M x = b`.
+    #[inline]
+    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut x = [0.0; N];
+        for i in 0..N {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= self.l[i][k] * x[k];
+            }
+            x[i] = s;
+        }
+        for i in 0..N {
+            x[i] *= self.inv_d[i];
+        }
+        for i in (0..N).rev() {
+            let mut s = x[i];
+            for k in i + 1..N {
+                s -= self.l[k][i] * x[k];
+            }
+            x[i] = s;
+        }
+        SVector::from(x)
+    }
+
+    /// `X` with `M X = B`, column by column.
+    pub fn solve_matrix<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+        let mut out = SMatrix::<f64, N, C>::zeros();
+        for c in 0..C {
+            let x = self.solve(&b.fixed_view::<N, 1>(0, c).into_owned());
+            out.fixed_view_mut::<N, 1>(0, c).copy_from(&x);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A random symmetric positive-definite matrix `A A^T + n I` (xorshift).
+    fn spd<const N: usize>(seed: &mut u64) -> SMatrix<f64, N, N> {
+        let mut next = || {
+            *seed ^= *seed << 13;
+            *seed ^= *seed >> 7;
+            *seed ^= *seed << 17;
+            (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let a = SMatrix::<f64, N, N>::from_fn(|_, _| next());
+        a * a.transpose() + SMatrix::<f64, N, N>::identity() * (0.01 * N as f64)
+    }
+
+    fn agrees_with_cholesky<const N: usize>() {
+        let mut seed = 0x9e3779b97f4a7c15u64 ^ N as u64;
+        for _ in 0..200 {
+            let m = spd::<N>(&mut seed);
+            let b = SVector::<f64, N>::from_fn(|i, _| (i as f64 + 1.0).sin());
+            let x = Ldlt::factor(&m).expect("positive definite").solve(&b);
+            // the residual is the independent check; Cholesky the second opinion
+            let r = (m * x - b).norm() / b.norm();
+            assert!(r < 1e-10, "N = {N}: residual {r}");
+            let xc = m.cholesky().unwrap().solve(&b);
+            assert!((x - xc).norm() <= 1e-9 * xc.norm().max(1.0));
+        }
+    }
+
+    #[test]
+    fn solves_like_cholesky_for_every_small_size() {
+        agrees_with_cholesky::<1>();
+        agrees_with_cholesky::<2>();
+        agrees_with_cholesky::<3>();
+        agrees_with_cholesky::<5>();
+        agrees_with_cholesky::<8>();
+        agrees_with_cholesky::<20>();
+    }
+
+    #[test]
+    fn refuses_matrices_that_are_not_positive_definite() {
+        let indefinite = SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 1.0);
+        assert!(Ldlt::factor(&indefinite).is_none());
+        let singular = SMatrix::<f64, 2, 2>::new(1.0, 1.0, 1.0, 1.0);
+        assert!(Ldlt::factor(&singular).is_none());
+        let nan = SMatrix::<f64, 2, 2>::new(f64::NAN, 0.0, 0.0, 1.0);
+        assert!(Ldlt::factor(&nan).is_none());
+    }
+
+    #[test]
+    fn solves_several_right_hand_sides() {
+        let mut seed = 7u64;
+        let m = spd::<4>(&mut seed);
+        let b = SMatrix::<f64, 4, 3>::from_fn(|i, j| (i * 3 + j) as f64 - 4.0);
+        let x = Ldlt::factor(&m).unwrap().solve_matrix(&b);
+        assert!((m * x - b).norm() < 1e-10 * b.norm());
+    }
+}
