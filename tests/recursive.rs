@@ -49,8 +49,10 @@ fn recursive_equals_dense() {
 #[test]
 fn fifty_links_agree_and_the_choice_is_by_cost() {
     agree!(nlink50);
-    // a single pendulum keeps the dense form (measured faster), chains the recursive one
+    // short chains keep the dense form (measured faster up to 8 links), long ones
+    // the recursive one
     assert_eq!(models::nlink1::FORMULATION, "dense");
-    assert_eq!(models::nlink3::FORMULATION, "recursive");
+    assert_eq!(models::nlink5::FORMULATION, "dense");
+    assert_eq!(models::nlink10::FORMULATION, "recursive");
     assert_eq!(models::nlink50::FORMULATION, "recursive");
 }

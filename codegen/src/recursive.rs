@@ -58,18 +58,22 @@ pub fn supported(model: &ir::Model) -> bool {
         })
 }
 
-/// Predicted cost of the recursive form in operation equivalents: about 60 per body
-/// (one `sin_cos` and the three passes, as measured by `cargo bench --bench
-/// dynamics` against the dense form) plus the applied forces.
+/// Predicted cost of the recursive form, in the units of [`predicted_dense_ops`]
+/// (one straight-line operation of the dense code, about 0.16 ns on the project
+/// machine): about 250 per body (one `sin_cos`, the three passes and their serial
+/// dependence), fitted to `cargo bench --bench dynamics` over the n-link chains
+/// (45 ns per body at n = 10 and 20), plus the applied forces.
 pub fn predicted_ops(model: &ir::Model, applied_ops: usize) -> usize {
-    60 * model.joints.len() + applied_ops
+    250 * model.joints.len() + applied_ops
 }
 
 /// Predicted cost of the dense form: its operations, a sine and a cosine per body
-/// (about 10 operations each), and the Cholesky factorisation and solves.
+/// (about 10 operations each), and the `L D L^T` factorisation (n^3/6 multiply-adds)
+/// and solve (2 n^2).  Measured: 30 / 118 / 306 / 465 ns at n = 2 / 5 / 8 / 10
+/// against 51 / 180 / 324 / 421 ns recursive.
 pub fn predicted_dense_ops(model: &ir::Model, mass_forcing_ops: usize) -> usize {
     let n = model.coordinates.len();
-    mass_forcing_ops + 20 * model.joints.len() + n * n * n / 3 + 10 * n * n
+    mass_forcing_ops + 20 * model.joints.len() + n * n * n / 3 + 2 * n * n
 }
 
 /// The function `accelerations_recursive`; `None` when [`supported`] is false.
