@@ -1,4 +1,4 @@
-//! The recursive O(n) alternative to `M q'' = f` solved by Cholesky: the
+//! The recursive O(n) alternative to `M q'' = f` solved by `L D L^T`: the
 //! articulated-body algorithm, unrolled for the declared tree and emitted as plain
 //! Rust over `biomotion_runtime::spatial` (planar Plücker vectors about the ground
 //! origin, so no frame transforms).  Three passes:

@@ -1,5 +1,5 @@
 //! The generated Rust module of one model: parameter struct, mass matrix, forcing,
-//! accelerations (numeric Cholesky solve), state derivative, its Jacobian,
+//! accelerations (numeric `L D L^T` solve), state derivative, its Jacobian,
 //! energies, point kinematics, and the runtime `Model` implementation.
 
 use crate::dag::{Leaf, NodeId};

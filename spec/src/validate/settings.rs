@@ -90,7 +90,7 @@ pub(super) fn simulate(d: &mut Diag, block: &Option<Block<Field>>, scope: &Scope
                 _ => d.push(Error::new_spanned(
                     value,
                     "expected a formulation: `auto` (by predicted cost), `dense` (M q'' = f by \
-                     Cholesky) or `recursive` (articulated-body algorithm)",
+                     L D L^T) or `recursive` (articulated-body algorithm)",
                 )),
             }
             continue;
