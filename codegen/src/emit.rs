@@ -21,6 +21,8 @@ pub enum Syntax {
 pub struct Stmt {
     pub name: String,
     pub expr: String,
+    /// indices (into [`Emitted::locals`]) of the locals this statement reads
+    pub uses: Vec<usize>,
 }
 
 pub struct Emitted {
@@ -28,6 +30,8 @@ pub struct Emitted {
     pub locals: Vec<Stmt>,
     /// expression text of each root, in the order given
     pub roots: Vec<String>,
+    /// indices of the locals each root reads
+    pub root_uses: Vec<Vec<usize>>,
     /// leaves read by the code
     pub leaves: Vec<Leaf>,
     /// arithmetic operations (+ - * / and calls) in locals and roots
@@ -140,6 +144,12 @@ fn emit_with(
         is_local: &is_local,
         ops: 0,
     };
+    let local_index: HashMap<NodeId, usize> = order
+        .iter()
+        .filter(|id| is_local.contains(id))
+        .enumerate()
+        .map(|(i, &id)| (id, i))
+        .collect();
     let mut locals = Vec::new();
     for &id in &order {
         if is_local.contains(&id) {
@@ -151,6 +161,7 @@ fn emit_with(
             locals.push(Stmt {
                 name: display,
                 expr,
+                uses: local_refs(dag, id, &local_index),
             });
         }
     }
@@ -158,12 +169,40 @@ fn emit_with(
         .iter()
         .map(|&r| p.expr(r, Prec::Top, !is_local.contains(&r)))
         .collect();
+    let root_uses = roots
+        .iter()
+        .map(|&r| match local_index.get(&r) {
+            Some(&i) => vec![i],
+            None => local_refs(dag, r, &local_index),
+        })
+        .collect();
     Emitted {
         locals,
         roots: roots_txt,
+        root_uses,
         leaves,
         ops: p.ops,
     }
+}
+
+/// The locals the printed expression of `id` reads: its children, through the
+/// compound nodes that are written inline, down to locals.
+fn local_refs(dag: &Dag, id: NodeId, local_index: &HashMap<NodeId, usize>) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut seen = HashSet::new();
+    let mut stack = children(dag.node(id));
+    while let Some(c) = stack.pop() {
+        if !seen.insert(c) {
+            continue;
+        }
+        if let Some(&i) = local_index.get(&c) {
+            out.push(i);
+        } else {
+            stack.extend(children(dag.node(c)));
+        }
+    }
+    out.sort_unstable();
+    out
 }
 
 pub fn children(node: &Node) -> Vec<NodeId> {

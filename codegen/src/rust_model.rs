@@ -71,6 +71,11 @@ pub(crate) fn body_for(
     body(lw, model, roots, targets)
 }
 
+/// Bodies with more locals than this are split into parts (nested functions) of this
+/// many statements each.  One straight-line function of 10^5 statements costs LLVM
+/// far more than the same code in parts (measured in docs/performance.md).
+pub const SPLIT_LOCALS: usize = 2000;
+
 /// Body of a function computing `roots` into `targets` (e.g. `__m[(0, 1)]`).
 fn body(
     lw: &Lowerer,
@@ -84,13 +89,89 @@ fn body(
     for l in &e.leaves {
         let _ = writeln!(s, "    let {} = {};", names(l), leaf_source(l, model));
     }
-    for st in &e.locals {
-        let _ = writeln!(s, "    let {} = {};", st.name, st.expr);
+    if e.locals.len() <= SPLIT_LOCALS {
+        for st in &e.locals {
+            let _ = writeln!(s, "    let {} = {};", st.name, st.expr);
+        }
+    } else {
+        split_locals(&mut s, &e, &names);
     }
     for (t, r) in targets.iter().zip(&e.roots) {
         let _ = writeln!(s, "    {t} = {r};");
     }
     (s, e)
+}
+
+/// The locals of a large body as parts `__part0, __part1, ...` run in order: each
+/// reads the leaves from `__l` and the earlier parts' results it needs from the
+/// workspace `__w`, and leaves there what later parts and the outputs read.
+fn split_locals(s: &mut String, e: &Emitted, names: &dyn Fn(&Leaf) -> String) {
+    let n = e.locals.len();
+    let part_of = |i: usize| i / SPLIT_LOCALS;
+    let parts = n.div_ceil(SPLIT_LOCALS);
+    // a local goes to the workspace when a later part or an output reads it
+    let mut slot: Vec<Option<usize>> = vec![None; n];
+    let mut slots = 0;
+    let mut export = |i: usize, slot: &mut Vec<Option<usize>>| {
+        if slot[i].is_none() {
+            slot[i] = Some(slots);
+            slots += 1;
+        }
+    };
+    for (j, st) in e.locals.iter().enumerate() {
+        for &i in &st.uses {
+            if part_of(i) != part_of(j) {
+                export(i, &mut slot);
+            }
+        }
+    }
+    for u in &e.root_uses {
+        for &i in u {
+            export(i, &mut slot);
+        }
+    }
+    let leaf_names: Vec<String> = e.leaves.iter().map(names).collect();
+    let _ = writeln!(
+        s,
+        "    // {n} locals in {parts} parts of up to {SPLIT_LOCALS}: one function this large would dominate the build"
+    );
+    let _ = writeln!(s, "    let __l: [f64; {}] = [{}];", leaf_names.len(), leaf_names.join(", "));
+    let _ = writeln!(s, "    let mut __w = vec![0.0f64; {slots}];");
+    for p in 0..parts {
+        let range = p * SPLIT_LOCALS..((p + 1) * SPLIT_LOCALS).min(n);
+        let _ = writeln!(s, "    #[inline(never)]");
+        let _ = writeln!(s, "    fn __part{p}(__l: &[f64], __w: &mut [f64]) {{");
+        for (k, name) in leaf_names.iter().enumerate() {
+            let _ = writeln!(s, "        let {name} = __l[{k}];");
+        }
+        let mut imports: Vec<usize> = e.locals[range.clone()]
+            .iter()
+            .flat_map(|st| st.uses.iter().copied())
+            .filter(|&i| i < range.start)
+            .collect();
+        imports.sort_unstable();
+        imports.dedup();
+        for i in imports {
+            let slot = slot[i].expect("read across parts, so in the workspace");
+            let _ = writeln!(s, "        let {} = __w[{slot}];", e.locals[i].name);
+        }
+        for i in range {
+            let st = &e.locals[i];
+            let _ = writeln!(s, "        let {} = {};", st.name, st.expr);
+            if let Some(k) = slot[i] {
+                let _ = writeln!(s, "        __w[{k}] = {};", st.name);
+            }
+        }
+        let _ = writeln!(s, "    }}");
+        let _ = writeln!(s, "    __part{p}(&__l, &mut __w);");
+    }
+    let mut outs: Vec<usize> = e.root_uses.iter().flatten().copied().collect();
+    outs.sort_unstable();
+    outs.dedup();
+    for i in outs {
+        let slot = slot[i].expect("read by an output, so in the workspace");
+        let _ = writeln!(s, "    let {} = __w[{slot}];", e.locals[i].name);
+    }
 }
 
 fn str_list(items: &[String]) -> String {
