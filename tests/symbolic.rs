@@ -132,6 +132,36 @@ fn kane_equals_lagrange(name: &str, frames_kane: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// The recursive inverse dynamics the Jacobian differentiates equals `M a - f`
+/// identically (relative and absolute angles, a slider, a planar joint).
+fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
+    let model = load(name);
+    let d = dynamics::derive(
+        &model,
+        &Options {
+            method: Method::Kane,
+            jacobian: true,
+            frames: false,
+        },
+    );
+    let n = model.coordinates.len();
+    if d.tau.len() != n {
+        return Err(format!(
+            "{name}: {} tau entries for {n} coordinates",
+            d.tau.len()
+        ));
+    }
+    for j in 0..n {
+        let mut dense = -d.forcing[j].clone();
+        for k in 0..n {
+            dense = dense + d.mass[j][k].clone() * d.symbols.a[k].clone();
+        }
+        let diff = expanded(&d.tape, &d.tau[j]) - expanded(&d.tape, &dense);
+        is_identically_zero(&diff).map_err(|e| format!("{name} tau[{}]: {e}", j + 1))?;
+    }
+    Ok(())
+}
+
 fn main() {
     let lock_path = symbolica_lock_path();
     let lock = std::fs::File::create(&lock_path).expect("lock file");
@@ -164,6 +194,26 @@ fn main() {
         (
             "kane_frames_equals_lagrange_cart_pole",
             Box::new(|| kane_equals_lagrange("cart_pole", true)),
+        ),
+        (
+            "inverse_dynamics_equals_mass_matrix_form_arm",
+            Box::new(|| inverse_dynamics_equals_mass_matrix_form("arm")),
+        ),
+        (
+            "inverse_dynamics_equals_mass_matrix_form_arm_vertical",
+            Box::new(|| inverse_dynamics_equals_mass_matrix_form("arm_vertical")),
+        ),
+        (
+            "inverse_dynamics_equals_mass_matrix_form_nlink3",
+            Box::new(|| inverse_dynamics_equals_mass_matrix_form("nlink3")),
+        ),
+        (
+            "inverse_dynamics_equals_mass_matrix_form_cart_pole",
+            Box::new(|| inverse_dynamics_equals_mass_matrix_form("cart_pole")),
+        ),
+        (
+            "inverse_dynamics_equals_mass_matrix_form_free_body",
+            Box::new(|| inverse_dynamics_equals_mass_matrix_form("free_body")),
         ),
         (
             "kane_frames_equals_lagrange_free_body",

@@ -5,7 +5,7 @@
 use crate::kinematics::{self, PointKin};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use crate::{kane, lagrange, loads};
+use crate::{inverse_dynamics, kane, lagrange, loads};
 use linkage_spec::ir::{self, Method};
 use symbolica::atom::Atom;
 
@@ -21,6 +21,12 @@ pub struct Dynamics {
     /// d tau_j / d q_l and d tau_j / d u_l, tau = M a - f, `a` the acceleration symbols
     pub dtau_dq: Vec<Vec<Atom>>,
     pub dtau_du: Vec<Vec<Atom>>,
+    /// the same partials from `tau = M a - f` (models up to [`JACOBIAN_BOTH_MAX_COORDS`]
+    /// coordinates, where that can be the smaller form; the generator keeps the one
+    /// with fewer operations)
+    pub dtau_dense: Option<(Vec<Vec<Atom>>, Vec<Vec<Atom>>)>,
+    /// `tau = M a - f` from the recursion the partials differentiate (with the Jacobian)
+    pub tau: Vec<Atom>,
     /// per muscle: muscle-tendon length, moment arms `-dL/dq_k`, excitation
     pub muscle_lengths: Vec<Atom>,
     pub moment_arms: Vec<Vec<Atom>>,
@@ -51,6 +57,12 @@ pub const MUSCLE_FIELDS: [&str; 14] = [
     "t_deact",
     "min_activation",
 ];
+
+/// Up to this many coordinates the Jacobian's partials are also derived from
+/// `M a - f`: for short chains its few dense entries beat the recursion's
+/// bookkeeping (nlink2: 100 operations against 244); beyond, the recursion wins
+/// (nlink10: 5499 operations) and deriving the dense form would only cost time.
+pub const JACOBIAN_BOTH_MAX_COORDS: usize = 6;
 
 pub struct Options {
     pub method: Method,
@@ -151,17 +163,32 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     };
 
     // --- inverse-dynamics derivatives for the Jacobian ---------------------------------
-    let (mut dtau_dq, mut dtau_du) = (Vec::new(), Vec::new());
+    // tau = M a - f, built recursively (inverse_dynamics.rs) so that its 2n
+    // derivatives cost O(n^2) rather than the O(n^3) of differentiating M a - f
+    let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
     if opts.jacobian {
+        let inertial = inverse_dynamics::inertial_forces(model, &kin, &sy, &mut tape);
+        for (j, t) in inertial.into_iter().enumerate() {
+            let tau = t - applied[j].clone();
+            let tau = tape.define(&format!("tau_{}", j + 1), tau);
+            taus.push(tau.clone());
+            dtau_dq.push((0..n).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
+            dtau_du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
+        }
+    }
+    let mut dtau_dense = None;
+    if opts.jacobian && n <= JACOBIAN_BOTH_MAX_COORDS {
+        let (mut dq, mut du) = (Vec::new(), Vec::new());
         for j in 0..n {
             let mut tau = -forcing[j].clone();
             for k in 0..n {
                 tau = tau + mass[j][k].clone() * sy.a[k].clone();
             }
-            let tau = tape.define(&format!("tau_{}", j + 1), tau);
-            dtau_dq.push((0..n).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
-            dtau_du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
+            let tau = tape.define(&format!("tau_dense_{}", j + 1), tau);
+            dq.push((0..n).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
+            du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
         }
+        dtau_dense = Some((dq, du));
     }
 
     let stops = model
@@ -188,6 +215,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         points,
         dtau_dq,
         dtau_du,
+        dtau_dense,
+        tau: taus,
         muscle_lengths,
         moment_arms,
         excitations,

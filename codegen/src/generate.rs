@@ -63,8 +63,19 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             .map(|r| r.iter().map(|a| lw.lower(&map(a))).collect())
             .collect()
     };
-    let dtau_dq = lower_mat(lw, &d.dtau_dq);
-    let dtau_du = lower_mat(lw, &d.dtau_du);
+    let mut dtau_dq = lower_mat(lw, &d.dtau_dq);
+    let mut dtau_du = lower_mat(lw, &d.dtau_du);
+    if let Some((dq, du)) = &d.dtau_dense {
+        // keep whichever form of the partials the emitted Jacobian computes faster
+        let (dq2, du2) = (lower_mat(lw, dq), lower_mat(lw, du));
+        let ops = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
+            let ids: Vec<u32> = mass.iter().chain(dq).chain(du).flatten().copied().collect();
+            crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
+        };
+        if ops(&dq2, &du2) < ops(&dtau_dq, &dtau_du) {
+            (dtau_dq, dtau_du) = (dq2, du2);
+        }
+    }
     let muscle_lengths = d.muscle_lengths.iter().map(|a| lw.lower(&map(a))).collect();
     let excitations = d.excitations.iter().map(|a| lw.lower(&map(a))).collect();
     let moment_arms = lower_mat(lw, &d.moment_arms);

@@ -7,6 +7,7 @@ pub mod dag;
 pub mod dynamics;
 pub mod emit;
 pub mod frames;
+pub mod inverse_dynamics;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;

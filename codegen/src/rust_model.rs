@@ -135,7 +135,12 @@ fn split_locals(s: &mut String, e: &Emitted, names: &dyn Fn(&Leaf) -> String) {
         s,
         "    // {n} locals in {parts} parts of up to {SPLIT_LOCALS}: one function this large would dominate the build"
     );
-    let _ = writeln!(s, "    let __l: [f64; {}] = [{}];", leaf_names.len(), leaf_names.join(", "));
+    let _ = writeln!(
+        s,
+        "    let __l: [f64; {}] = [{}];",
+        leaf_names.len(),
+        leaf_names.join(", ")
+    );
     let _ = writeln!(s, "    let mut __w = vec![0.0f64; {slots}];");
     for p in 0..parts {
         let range = p * SPLIT_LOCALS..((p + 1) * SPLIT_LOCALS).min(n);

@@ -54,6 +54,23 @@ impl Symbols {
             .expect("leaf atom is a symbol")
     }
 
+    /// The full time derivative: q' = u, u' = a (the acceleration symbols).
+    pub fn dt_full(&self) -> Dir {
+        let mut seeds: HashMap<Symbol, Atom> = self
+            .q
+            .iter()
+            .zip(&self.u)
+            .map(|(q, u)| (Self::sym(q), u.clone()))
+            .collect();
+        for (u, a) in self.u.iter().zip(&self.a) {
+            seeds.insert(Self::sym(u), a.clone());
+        }
+        Dir {
+            key: "T".into(),
+            seeds,
+        }
+    }
+
     /// d/dt at the velocity level: q' = u, u' = 0 (what is left is the
     /// velocity-product part of an acceleration).
     pub fn dt(&self) -> Dir {
