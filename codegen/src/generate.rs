@@ -23,7 +23,8 @@ pub struct Generated {
 /// Models up to this many coordinates also get their fully substituted equations.
 pub const EXPANDED_MAX_COORDS: usize = 3;
 /// Above this many coordinates the symbolic Jacobian is not derived (the runtime
-/// then uses finite differences); its cost grows with the cube of the chain length.
+/// then uses finite differences): its partials grow as n^2 (inverse_dynamics.rs), the
+/// solve with the mass matrix as n^3, and the generated code's compile time with both.
 pub const JACOBIAN_MAX_COORDS: usize = 20;
 /// Up to this many coordinates the model is derived both with vectors kept in their
 /// frames ([`crate::frames`], which folds `cos^2 + sin^2` and angle differences) and
@@ -143,9 +144,23 @@ fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
             frames,
         },
     );
-    let mut lw = Lowerer::new(&d.tape);
-    let roots = lower_roots(&mut lw, &d, &|a| a.clone());
+    let (lw, roots) = lower_best(&d, &|a| a.clone());
     ops_mass_forcing(&lw, &roots)
+}
+
+/// The roots lowered with and without common factors taken out of sums
+/// ([`Lowerer::factoring`]), whichever gives mass matrix + forcing fewer operations
+/// (factoring can split products that were shared across entries).
+fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lowerer<'t>, Roots) {
+    let mut plain = Lowerer::new(&d.tape);
+    let rp = lower_roots(&mut plain, d, map);
+    let mut fact = Lowerer::factoring(&d.tape);
+    let rf = lower_roots(&mut fact, d, map);
+    if ops_mass_forcing(&fact, &rf) < ops_mass_forcing(&plain, &rp) {
+        (fact, rf)
+    } else {
+        (plain, rp)
+    }
 }
 
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
@@ -161,19 +176,22 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         jacobian: n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
     };
     let d = dynamics::derive(model, &opts);
-    let mut lw = Lowerer::new(&d.tape);
-    let roots = lower_roots(&mut lw, &d, &|a| a.clone());
+    let (lw, roots) = lower_best(&d, &|a| a.clone());
     // small models: also the fully substituted, trig-reduced form; the generated
     // code uses whichever form needs fewer operations
-    let mut lx = Lowerer::new(&d.tape);
-    let rx =
-        (n <= EXPANDED_MAX_COORDS).then(|| lower_roots(&mut lx, &d, &|a| expanded(&d.tape, a)));
-    let (text, latex) = equations::render(model, &lw, &roots, rx.as_ref().map(|r| (&lx, r)));
-    let use_expanded = rx
+    let expanded_form =
+        (n <= EXPANDED_MAX_COORDS).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
+    let (text, latex) = equations::render(
+        model,
+        &lw,
+        &roots,
+        expanded_form.as_ref().map(|(l, r)| (l, r)),
+    );
+    let use_expanded = expanded_form
         .as_ref()
-        .is_some_and(|r| ops_mass_forcing(&lx, r) < ops_mass_forcing(&lw, &roots));
-    let (mut rust, stats) = match (&rx, use_expanded) {
-        (Some(r), true) => rust_model::generate(model, &lx, r, source, "__DERIVE_SECONDS__"),
+        .is_some_and(|(lx, r)| ops_mass_forcing(lx, r) < ops_mass_forcing(&lw, &roots));
+    let (mut rust, stats) = match (&expanded_form, use_expanded) {
+        (Some((lx, r)), true) => rust_model::generate(model, lx, r, source, "__DERIVE_SECONDS__"),
         _ => rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__"),
     };
     let seconds_main = t0.elapsed().as_secs_f64();

@@ -11,6 +11,8 @@ pub struct Lowerer<'t> {
     pub tape: &'t Tape,
     pub dag: Dag,
     memo: HashMap<usize, NodeId>,
+    /// take common factors out of sums ([`Lowerer::sum`])
+    pub factor: bool,
 }
 
 impl<'t> Lowerer<'t> {
@@ -19,7 +21,81 @@ impl<'t> Lowerer<'t> {
             tape,
             dag: Dag::default(),
             memo: HashMap::new(),
+            factor: false,
         }
+    }
+
+    /// A lowerer that factors sums (see [`Lowerer::sum`]).
+    pub fn factoring(tape: &'t Tape) -> Self {
+        Lowerer {
+            factor: true,
+            ..Lowerer::new(tape)
+        }
+    }
+
+    /// A sum, with common factors taken out greedily when factoring (a multivariate
+    /// Horner scheme): `a b + a c + d` becomes `a (b + c) + d`, saving one
+    /// multiplication per extra term of each group.  Symbolica keeps sums expanded,
+    /// and expanded sums repeat factors such as `g`, `l1 d2` or a sine across terms.
+    fn sum(&mut self, terms: Vec<NodeId>) -> NodeId {
+        if !self.factor || terms.len() < 2 {
+            return self.dag.intern(Node::Add(terms));
+        }
+        let factors: Vec<Vec<NodeId>> = terms
+            .iter()
+            .map(|&t| match self.dag.node(t) {
+                Node::Mul(f) => f.clone(),
+                _ => vec![t],
+            })
+            .collect();
+        // in how many terms each non-numeric factor occurs
+        let mut count: HashMap<NodeId, usize> = HashMap::new();
+        for f in &factors {
+            let mut seen: Vec<NodeId> = f
+                .iter()
+                .copied()
+                .filter(|&x| self.dag.as_num(x).is_none())
+                .collect();
+            seen.sort_unstable();
+            seen.dedup();
+            for x in seen {
+                *count.entry(x).or_default() += 1;
+            }
+        }
+        // the most frequent factor; ties to the lowest id, so builds are reproducible
+        let best = count
+            .iter()
+            .filter(|(_, &c)| c >= 2)
+            .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+            .map(|(&x, _)| x);
+        let Some(best) = best else {
+            return self.dag.intern(Node::Add(terms));
+        };
+        let mut quotients = Vec::new();
+        let mut rest = Vec::new();
+        for (t, f) in terms.iter().zip(&factors) {
+            match f.iter().position(|&x| x == best) {
+                Some(i) => {
+                    let mut q = f.clone();
+                    q.remove(i);
+                    quotients.push(match q.len() {
+                        0 => self.dag.num(1.0),
+                        1 => q[0],
+                        _ => self.dag.intern(Node::Mul(q)),
+                    });
+                }
+                None => rest.push(*t),
+            }
+        }
+        let inner = self.sum(quotients);
+        let mut pair = vec![best, inner];
+        pair.sort_unstable();
+        let grouped = self.dag.intern(Node::Mul(pair));
+        if rest.is_empty() {
+            return grouped;
+        }
+        rest.push(grouped);
+        self.sum(rest)
     }
 
     pub fn lower(&mut self, a: &Atom) -> NodeId {
@@ -146,7 +222,7 @@ impl<'t> Lowerer<'t> {
             }
             AtomView::Add(a) => {
                 let t: Vec<NodeId> = a.iter().map(|x| self.view(x)).collect();
-                self.dag.intern(Node::Add(t))
+                self.sum(t)
             }
         }
     }
