@@ -586,14 +586,20 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
     a_arr.copy_from_slice(a.as_slice());
     let (m, dq, du) = inverse_dynamics_partials(p, &q, &u, &a_arr, inputs);
     let chol = ::biomotion_runtime::ldlt::Ldlt::factor(&m).ok_or_else(|| ModelError::SingularMassMatrix {{ q: q.to_vec() }})?;
-    let jq = -chol.solve_matrix(&dq);
-    let ju = -chol.solve_matrix(&du);
     let mut jac = SMatrix::<f64, NX, NX>::zeros();
     for i in 0..NQ {{
         jac[(i, NQ + i)] = 1.0;
     }}
-    jac.fixed_view_mut::<NQ, NQ>(NQ, 0).copy_from(&jq);
-    jac.fixed_view_mut::<NQ, NQ>(NQ, NQ).copy_from(&ju);
+    jac.fixed_view_mut::<NQ, NQ>(NQ, 0).copy_from(&dq);
+    jac.fixed_view_mut::<NQ, NQ>(NQ, NQ).copy_from(&du);
+    // the lower half of each (column-major, so contiguous) column becomes -M^-1 of itself
+    for col in jac.as_mut_slice().chunks_exact_mut(NX) {{
+        let lower = &mut col[NQ..];
+        chol.solve_in_place(lower);
+        for v in lower.iter_mut() {{
+            *v = -*v;
+        }}
+    }}
     Ok(jac)
 }}
 "#

@@ -45,9 +45,24 @@ impl<const N: usize> Ldlt<N> {
     /// `x` with `M x = b`.
     #[inline]
     pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x = [0.0; N];
+        let mut x = *b;
+        self.solve_in_place(x.as_mut_slice());
+        x
+    }
+
+    /// Overwrite `x` (length `N`) with `M^-1 x`.  Both substitutions run along rows
+    /// of `L` (contiguous), the backward one by subtracting each solved entry from
+    /// those above it.
+    #[inline]
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        assert_eq!(
+            x.len(),
+            N,
+            "right-hand side of length {} for a {N}x{N} matrix",
+            x.len()
+        );
         for i in 0..N {
-            let mut s = b[i];
+            let mut s = x[i];
             for k in 0..i {
                 s -= self.l[i][k] * x[k];
             }
@@ -57,23 +72,20 @@ impl<const N: usize> Ldlt<N> {
             x[i] *= self.inv_d[i];
         }
         for i in (0..N).rev() {
-            let mut s = x[i];
-            for k in i + 1..N {
-                s -= self.l[k][i] * x[k];
+            let xi = x[i];
+            for k in 0..i {
+                x[k] -= self.l[i][k] * xi;
             }
-            x[i] = s;
         }
-        SVector::from(x)
     }
 
-    /// `X` with `M X = B`, column by column.
+    /// `X` with `M X = B`, column by column in place (columns are contiguous).
     pub fn solve_matrix<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
-        let mut out = SMatrix::<f64, N, C>::zeros();
-        for c in 0..C {
-            let x = self.solve(&b.fixed_view::<N, 1>(0, c).into_owned());
-            out.fixed_view_mut::<N, 1>(0, c).copy_from(&x);
+        let mut x = *b;
+        for col in x.as_mut_slice().chunks_exact_mut(N) {
+            self.solve_in_place(col);
         }
-        out
+        x
     }
 }
 
