@@ -107,7 +107,7 @@ pub fn inertial_forces(
                 None => kin.segments[b].frame.angle.clone(),
             };
             for (k, t) in tau.iter_mut().enumerate() {
-                let a = rel.derivative(symbol_of(&sy.q[k]));
+                let a = rel.derivative(Symbols::sym(&sy.q[k]));
                 if !a.is_zero() {
                     *t = t.clone() + a * sub_n[b].clone();
                 }
@@ -128,11 +128,4 @@ pub fn inertial_forces(
         }
     }
     tau
-}
-
-fn symbol_of(a: &Atom) -> symbolica::atom::Symbol {
-    *a.get_all_symbols(false)
-        .iter()
-        .next()
-        .expect("a coordinate is a symbol")
 }

@@ -47,7 +47,8 @@ impl Symbols {
         }
     }
 
-    fn sym(a: &Atom) -> Symbol {
+    /// The symbol of a leaf atom (a coordinate, speed, ...).
+    pub(crate) fn sym(a: &Atom) -> Symbol {
         *a.get_all_symbols(false)
             .iter()
             .next()
