@@ -158,14 +158,6 @@ impl FVec {
         }
     }
 
-    pub fn plus(&self, other: &FVec) -> FVec {
-        let mut v = self.clone();
-        for (f, c) in &other.parts {
-            v.add_part(*f, c.clone());
-        }
-        v
-    }
-
     /// Apply `op` to every component (a derivative, a naming).
     pub fn map(&self, mut op: impl FnMut(&Atom) -> Atom) -> FVec {
         let mut v = FVec::default();
