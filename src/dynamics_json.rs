@@ -80,6 +80,19 @@ pub enum DynamicsError {
     NoStates,
     #[error("states[{index}]: {cause}")]
     Model { index: usize, cause: ModelError },
+    #[error("states[{index}]: {what} is not finite ({value}) at {state}; the state is out of the model's range")]
+    NonFinite {
+        index: usize,
+        what: String,
+        value: f64,
+        state: String,
+    },
+    #[error("states[{index}]: {field} has a non-finite entry ({names})")]
+    NonFiniteInput {
+        index: usize,
+        field: &'static str,
+        names: String,
+    },
 }
 
 /// Parse a request from JSON text.
@@ -163,6 +176,26 @@ pub fn evaluate(
             Some(e) => x.extend_from_slice(e),
             None => x.extend_from_slice(&default_state[2 * n..]),
         }
+        for (field, values, names) in [
+            ("q", &x[..n], &state_names[..n]),
+            ("u", &x[n..2 * n], &state_names[n..2 * n]),
+            ("extra", &x[2 * n..], &state_names[2 * n..]),
+            ("inputs", &inputs[..], &input_names[..]),
+        ] {
+            let bad: Vec<&str> = values
+                .iter()
+                .zip(names)
+                .filter(|(v, _)| !v.is_finite())
+                .map(|(_, n)| n.as_str())
+                .collect();
+            if !bad.is_empty() {
+                return Err(DynamicsError::NonFiniteInput {
+                    index,
+                    field,
+                    names: bad.join(", "),
+                });
+            }
+        }
         let model_err = |cause| DynamicsError::Model { index, cause };
         model.mass_matrix(&x, &mut mass).map_err(model_err)?;
         let mut forcing = vec![0.0; n];
@@ -172,7 +205,7 @@ pub fn evaluate(
         model
             .state_derivative(0.0, &x, &inputs, &mut dx)
             .map_err(model_err)?;
-        results.push(DynamicsResult {
+        let result = DynamicsResult {
             mass_matrix: (0..n)
                 .map(|r| (0..n).map(|c| mass[(r, c)]).collect())
                 .collect(),
@@ -180,7 +213,37 @@ pub fn evaluate(
             accelerations: dx[n..2 * n].to_vec(),
             kinetic_energy: model.kinetic_energy(&x).map_err(model_err)?,
             potential_energy: model.potential_energy(&x).map_err(model_err)?,
-        });
+        };
+        // JSON has no NaN or infinity: a non-finite result is an error, not a null
+        let named = |prefix: &str, v: &[f64]| -> Vec<(String, f64)> {
+            v.iter()
+                .enumerate()
+                .map(|(i, x)| (format!("{prefix}[{i}]"), *x))
+                .collect()
+        };
+        let mut values: Vec<(String, f64)> = Vec::new();
+        for (r, row) in result.mass_matrix.iter().enumerate() {
+            values.extend(named(&format!("mass_matrix[{r}]"), row));
+        }
+        values.extend(named("forcing", &result.forcing));
+        values.extend(named("accelerations", &result.accelerations));
+        values.push(("kinetic_energy".into(), result.kinetic_energy));
+        values.push(("potential_energy".into(), result.potential_energy));
+        if let Some((what, value)) = values.into_iter().find(|(_, v)| !v.is_finite()) {
+            let state = state_names
+                .iter()
+                .zip(&x)
+                .map(|(n, v)| format!("{n} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(DynamicsError::NonFinite {
+                index,
+                what,
+                value,
+                state,
+            });
+        }
+        results.push(result);
     }
     Ok(DynamicsResponse {
         model: model.name().to_string(),

@@ -88,7 +88,11 @@ pub fn apply_params<'a>(
                 cause,
             })?;
     }
-    Ok(())
+    // the declaration's rules (masses positive, ...) hold for the values as set
+    model.check_params().map_err(|cause| SetupError::Model {
+        model: model.name().to_string(),
+        cause,
+    })
 }
 
 /// The model's declared initial state with some entries replaced by name

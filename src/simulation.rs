@@ -1,19 +1,26 @@
 //! A simulation run as the command line describes it: a model by name, optional
-//! solver, step, end time, parameters, initial values and constant inputs; the
-//! samples go to a CSV file (flushed row by row) and optionally to a plot.
+//! solver, step, end time, output interval, parameters, initial values, and inputs
+//! (constants or a table over time); the samples go to a CSV file (whole rows,
+//! flushed as written) and optionally to a plot.
 
 use crate::plot::{image_format, plot_trajectory, PlotError, PlotSamples};
 use crate::runtime::{
-    simulate, CsvSink, Inputs, Model, ModelSystem, ProgressHook, RunSummary, SimulationError,
-    SinkError, SolverKind, SolverOptions, StopEvent, Tee, UnknownSolver,
+    simulate, validate_options, BindOptions, CsvSink, InputTable, Inputs, Interpolation, Model,
+    ModelSystem, ProgressHook, RunSummary, SimulationError, SinkError, SolverKind,
+    SolverOptions, StopEvent, Tee, UnknownSolver,
 };
 use crate::setup::{apply_params, constant_inputs, initial_state, model_by_name, SetupError};
 use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 /// At most this many samples are kept in memory for a plot.
 pub const MAX_PLOT_POINTS: usize = 5000;
+
+/// Default limit on the CSV a run may write, in megabytes (`--max-output-mb`).
+pub const DEFAULT_MAX_OUTPUT_MB: f64 = 1024.0;
+
+/// Characters a CSV value takes at most (shortest round-trip `f64`, sign, comma).
+const BYTES_PER_VALUE: f64 = 25.0;
 
 /// The stop events of a model's declared stop conditions (`stop { .. }`): each
 /// ends a run at the first sample where its value is `>= 0`.
@@ -60,6 +67,15 @@ pub struct RunRequest {
     pub inputs: Vec<(String, f64)>,
     pub atol: Option<f64>,
     pub rtol: Option<f64>,
+    /// write every k-th step of a fixed-step run (`--every`)
+    pub every: Option<usize>,
+    /// write samples this far apart in time (`--dt-out`; dense output for dopri5)
+    pub dt_out: Option<f64>,
+    /// refuse a run whose CSV would be larger (`--max-output-mb`)
+    pub max_output_mb: Option<f64>,
+    /// an input table over time (CSV, `.sto`, `.mot`), and how to interpolate it
+    pub input_table: Option<PathBuf>,
+    pub interpolation: Option<String>,
 }
 
 /// Why a run could not start, or failed outside the integration itself.
@@ -89,6 +105,10 @@ pub struct PreparedRun {
     pub options: SolverOptions,
     pub x0: Vec<f64>,
     pub inputs: Vec<f64>,
+    /// the bound input table, when the inputs come from one
+    pub table: Option<crate::runtime::BoundTable>,
+    /// rows the CSV will have (an estimate for dopri5 without `--dt-out`: `None`)
+    pub expected_rows: Option<usize>,
 }
 
 impl std::fmt::Debug for PreparedRun {
@@ -158,50 +178,155 @@ impl PreparedRun {
             options.atol = check("--atol", request.atol.unwrap_or(options.atol))?;
             options.rtol = check("--rtol", request.rtol.unwrap_or(options.rtol))?;
         }
-        let fixed_steps = (t_end / step).round();
-        if !solver.is_adaptive() && fixed_steps > 1e10 {
+        let fixed_steps = fixed_step_count(t_end, step);
+        if !solver.is_adaptive() && fixed_steps as f64 > 1e10 {
             return Err(RunError::Option(format!(
                 "t_end / h = {fixed_steps:e} steps is too many; use a larger --h"
             )));
         }
+        // --- what is written: every step, every k-th, or on a time grid
+        let expected_rows = match (request.every, request.dt_out) {
+            (Some(_), Some(_)) => {
+                return Err(RunError::Option(
+                    "give --every or --dt-out, not both".into(),
+                ))
+            }
+            (Some(0), _) => return Err(RunError::Option("--every must be at least 1".into())),
+            (Some(k), None) => {
+                if solver.is_adaptive() {
+                    return Err(RunError::Option(format!(
+                        "--every counts fixed steps; {solver} chooses its own: use --dt-out"
+                    )));
+                }
+                options.output_interval = Some(k as f64 * step);
+                Some(fixed_steps.div_ceil(k) + 1)
+            }
+            (None, Some(dt)) => {
+                let dt = positive("--dt-out", dt)?;
+                if !solver.is_adaptive() && ((dt / step).round() * step - dt).abs() > 1e-9 * dt {
+                    return Err(RunError::Option(format!(
+                        "--dt-out {dt} is not a multiple of the step {step} of the fixed-step solver {solver}; use a multiple, or --every"
+                    )));
+                }
+                options.output_interval = Some(dt);
+                Some((t_end / dt).floor() as usize + 2)
+            }
+            (None, None) => (!solver.is_adaptive()).then_some(fixed_steps + 1),
+        };
+        // --- inputs from a table over time
+        let table = match &request.input_table {
+            None => {
+                if request.interpolation.is_some() {
+                    return Err(RunError::Option(
+                        "--interpolation applies to an input table (--inputs FILE)".into(),
+                    ));
+                }
+                None
+            }
+            Some(path) => {
+                if !request.inputs.is_empty() {
+                    return Err(RunError::Option(
+                        "give inputs either as --input NAME=VALUE or as a table (--inputs FILE), not both".into(),
+                    ));
+                }
+                let interpolation = match request.interpolation.as_deref() {
+                    None => Interpolation::Linear,
+                    Some(name) => Interpolation::from_name(name).ok_or_else(|| {
+                        RunError::Option(format!(
+                            "unknown interpolation `{name}`; use linear or cubic"
+                        ))
+                    })?,
+                };
+                let t = InputTable::from_path(path)
+                    .map_err(|e| RunError::Option(e.to_string()))?;
+                let (first, last) = t.range();
+                if first > 0.0 || last < t_end {
+                    return Err(RunError::Option(format!(
+                        "the input table `{}` covers t = {first} to {last} s, the run 0 to {t_end} s: extend the table or shorten the run with --t-end",
+                        path.display()
+                    )));
+                }
+                let bound = t
+                    .bind(&model.input_names(), BindOptions::new(interpolation))
+                    .map_err(|e| RunError::Option(e.to_string()))?;
+                Some(bound)
+            }
+        };
         // the model's declared stop conditions (full extension, landing, ...)
         options.stop_events = stop_events(model.as_ref());
-        Ok(PreparedRun {
+        let prepared = PreparedRun {
             model,
             solver,
             options,
             x0,
             inputs,
+            table,
+            expected_rows,
+        };
+        // every option the solver checks, before any file is created
+        let system = prepared.system()?;
+        validate_options(&system, solver, &prepared.x0, 0.0, &prepared.options)
+            .map_err(|e| RunError::Option(e.to_string()))?;
+        drop(system);
+        let limit = request.max_output_mb.unwrap_or(DEFAULT_MAX_OUTPUT_MB);
+        if !(limit > 0.0) {
+            return Err(RunError::Option(format!(
+                "--max-output-mb must be positive, got {limit}"
+            )));
+        }
+        if let Some(rows) = prepared.expected_rows {
+            let columns = 1 + prepared.model.n_states() + prepared.model.output_names().len();
+            let mb = rows as f64 * columns as f64 * BYTES_PER_VALUE / 1e6;
+            if mb > limit {
+                return Err(RunError::Option(format!(
+                    "the CSV would have {rows} rows of {columns} columns (up to {mb:.0} MB), more than --max-output-mb {limit}: write fewer samples with --every K or --dt-out DT, or raise the limit"
+                )));
+            }
+        }
+        Ok(prepared)
+    }
+
+    /// The model bound to its inputs.
+    fn system(&self) -> Result<ModelSystem<'_>, RunError> {
+        let inputs = match &self.table {
+            Some(t) => Inputs::Table(t.clone()),
+            None => Inputs::Constant(self.inputs.clone()),
+        };
+        ModelSystem::new(self.model.as_ref(), inputs).map_err(|cause| {
+            RunError::Setup(SetupError::Model {
+                model: self.model.name().to_string(),
+                cause,
+            })
         })
     }
 
     /// Number of steps of a fixed-step run (`None` for dopri5, which chooses its steps).
     pub fn fixed_steps(&self) -> Option<usize> {
         (!self.solver.is_adaptive())
-            .then(|| (self.options.t_end / self.options.step).round() as usize)
+            .then(|| fixed_step_count(self.options.t_end, self.options.step))
     }
 
-    /// Run, writing every sample to the CSV file at `csv` (and keeping samples for a
-    /// plot at `plot`).  Returns an error only when the run could not start; a failing
-    /// integration is reported in [`RunOutcome::result`] after the CSV holds every
-    /// sample computed before the failure (and the plot, if asked for, shows them).
+    /// Run, writing every sample to the CSV file at `csv` (when given) and keeping
+    /// samples for a plot at `plot`.  Returns an error only when the run could not
+    /// start; a failing integration is reported in [`RunOutcome::result`] after the CSV
+    /// holds every sample computed before the failure (and the plot, if asked for,
+    /// shows them).
     pub fn run(
         mut self,
-        csv: &Path,
+        csv: Option<&Path>,
         plot: Option<&Path>,
         progress: Option<ProgressHook>,
     ) -> Result<RunOutcome, RunError> {
+        if csv.is_none() && plot.is_none() {
+            return Err(RunError::Option(
+                "nothing to write: give --out FILE.csv, --plot FILE.png, or both".into(),
+            ));
+        }
         if let Some(path) = plot {
             image_format(path)?;
         }
         self.options.progress = progress;
-        let system = ModelSystem::new(self.model.as_ref(), Inputs::Constant(self.inputs.clone()))
-            .map_err(|cause| {
-            RunError::Setup(SetupError::Model {
-                model: self.model.name().to_string(),
-                cause,
-            })
-        })?;
+        let system = self.system()?;
         let create = |path: &Path| {
             File::create(path).map_err(|cause| RunError::Create {
                 path: path.to_path_buf(),
@@ -212,32 +337,33 @@ impl PreparedRun {
             // Fail before the run, not after it, when the plot cannot be written.
             create(path)?;
         }
-        let file = create(csv)?;
-        let mut sink =
-            CsvSink::for_model(BufWriter::new(file), &system).map_err(|cause| RunError::Sink {
-                path: csv.to_path_buf(),
-                cause,
-            })?;
-        // Fixed-step runs sample every step: thin long ones out for the plot.  dopri5
+        let mut sink = match csv {
+            Some(path) => Some(
+                CsvSink::for_model_whole_rows(create(path)?, &system).map_err(|cause| {
+                    RunError::Sink {
+                        path: path.to_path_buf(),
+                        cause,
+                    }
+                })?,
+            ),
+            None => None,
+        };
+        // Long runs are thinned out for the plot; dopri5 without an output grid
         // samples only its accepted steps, which are few: keep them all.
-        let mut plot_samples = match self.fixed_steps() {
-            Some(n) => PlotSamples::for_expected(n + 1, MAX_PLOT_POINTS),
+        let mut plot_samples = match self.expected_rows {
+            Some(n) => PlotSamples::for_expected(n, MAX_PLOT_POINTS),
             None => PlotSamples::every(1),
         };
-        let result = if plot.is_some() {
-            let mut tee = Tee(&mut sink, &mut plot_samples);
-            simulate(&system, self.solver, &self.x0, 0.0, &self.options, &mut tee)
-        } else {
-            simulate(
-                &system,
-                self.solver,
-                &self.x0,
-                0.0,
-                &self.options,
-                &mut sink,
-            )
+        let (x0, solver) = (self.x0.clone(), self.solver);
+        let result = match (&mut sink, plot.is_some()) {
+            (Some(sink), true) => {
+                let mut tee = Tee(sink, &mut plot_samples);
+                simulate(&system, solver, &x0, 0.0, &self.options, &mut tee)
+            }
+            (Some(sink), false) => simulate(&system, solver, &x0, 0.0, &self.options, sink),
+            (None, _) => simulate(&system, solver, &x0, 0.0, &self.options, &mut plot_samples),
         };
-        let rows = sink.rows();
+        let rows = sink.as_ref().map_or(0, |s| s.rows());
         drop(sink);
         let plot = plot.map(|path| {
             let trajectory = plot_samples.finish();
@@ -250,6 +376,13 @@ impl PreparedRun {
             plot,
         })
     }
+}
+
+/// Steps of a fixed-step run to `t_end` with step `h`: full steps, and a shortened
+/// last one when `h` does not divide the span (the runtime's rule).
+pub fn fixed_step_count(t_end: f64, h: f64) -> usize {
+    let (full, shortened) = crate::runtime::fixed_grid(0.0, t_end, h);
+    full + usize::from(shortened.is_some())
 }
 
 /// What a run produced.

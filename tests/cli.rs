@@ -324,20 +324,20 @@ fn failing_run_keeps_rows_and_names_the_step() {
         "--plot",
         s(&png),
     ]));
-    assert!(err.contains("failed in step"), "{err}");
-    assert!(err.contains("non-finite") && err.contains("q1 ="), "{err}");
-    let step: usize = err
-        .split("failed in step ")
+    // It stops at the first sample whose outputs overflow (the kinetic energy goes
+    // first, while the state is still finite), naming the time and the state.
+    assert!(err.contains("is not finite") && err.contains("q1 ="), "{err}");
+    let t_fail: f64 = err[err.find("is not finite").unwrap()..]
+        .split("at t = ")
         .nth(1)
-        .and_then(|r| r.split_whitespace().next())
-        .and_then(|n| n.parse().ok())
-        .expect("step number in the message");
+        .and_then(|r| r.split(';').next())
+        .and_then(|n| n.trim().parse().ok())
+        .expect("the time in the message");
     let (_, rows) = read_csv(&csv);
-    // The initial state plus every good step before the failing one.
-    assert_eq!(rows.len(), step);
-    // The states stay finite up to the failure (outputs such as the kinetic energy
-    // may already overflow).
-    assert!(rows.iter().all(|r| r[..5].iter().all(|v| v.is_finite())));
+    // every sample before the failing one, at t = k h, and none with a non-finite value
+    assert_eq!(rows.len(), (t_fail / 0.05).round() as usize, "{err}");
+    assert!(rows.iter().all(|r| r.iter().all(|v| v.is_finite())));
+    assert!(rows.last().unwrap()[0] < t_fail);
     decode_png(&png);
 }
 

@@ -1,236 +1,123 @@
-//! Symbolic checks (Symbolica): the generated arm equations equal the listing's
-//! hand derivation, and Kane's and Lagrange's derivations are identical.
+//! Symbolic checks and the build's Symbolica lock, with no test harness.
 //!
-//! Symbolica (unlicensed) allows one thread per user, so this binary has no test
-//! harness: `main` runs every case in turn on the main thread, under the same
-//! global lock the build script takes.
+//! Symbolica (unlicensed) allows one instance per user, and it is compiled once, into
+//! the build script: this binary links no Symbolica.  It starts the build-script binary
+//! (`BIOMOTION_BUILD_SCRIPT`, recorded by the build) as a worker that runs the symbolic
+//! checks (`biomotion_codegen::checks`) on its main thread under the per-user lock, and
+//! then runs two real builds of temporary projects at once, with different `TMPDIR`s,
+//! which must both succeed (the lock is per user, not per temporary directory).
 
-use biomotion_codegen::build_script::symbolica_lock_path;
-use biomotion_codegen::dynamics::{self, Dynamics, Options};
-use biomotion_codegen::generate::expanded;
-use linkage_spec::ir::{Method, Model};
-use symbolica::atom::{Atom, AtomCore, Symbol};
-use symbolica::{function, parse};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
-fn load(name: &str) -> Model {
-    let path = format!("{}/models/{name}.rs", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("model file");
-    let tokens = linkage_spec::find_linkage(&text).expect("one linkage! in the file");
-    linkage_spec::parse_model(tokens)
-        .unwrap_or_else(|e| panic!("{}", linkage_spec::format_error(&path, &e)))
-}
+const BUILD_SCRIPT: &str = env!("BIOMOTION_BUILD_SCRIPT");
+const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
 
-/// sin(x)^2 -> 1 - cos(x)^2, then expand: a normal form for polynomials in the
-/// sines and cosines of the coordinates.
-fn trig_normal(a: &Atom) -> Atom {
-    let lhs = parse!("sin(x_)^2");
-    let rhs = parse!("1 - cos(x_)^2");
-    let mut cur = a.expand();
-    for _ in 0..4 {
-        let next = cur
-            .replace(lhs.to_pattern())
-            .with(rhs.to_pattern())
-            .expand();
-        if next == cur {
-            break;
+/// The symbolic checks, in the worker; returns (passed, failed).
+fn symbolic_checks() -> (usize, usize) {
+    let out = Command::new(BUILD_SCRIPT)
+        .env("BIOMOTION_WORKER", "symbolic-checks")
+        .env("BIOMOTION_PROJECT_DIR", MANIFEST)
+        .stderr(Stdio::inherit())
+        .output()
+        .expect("start the build script as the symbolic-checks worker");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut counts = None;
+    for line in text.lines() {
+        // the worker's own summary is folded into this binary's one closing line
+        if let Some(rest) = line.strip_prefix("symbolic: ") {
+            let n: Vec<usize> = rest
+                .split(|c: char| !c.is_ascii_digit())
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            counts = Some((n[0], n[1]));
+        } else {
+            println!("{line}");
         }
-        cur = next;
     }
-    cur
+    match counts {
+        Some(c) if out.status.success() == (c.1 == 0) => c,
+        _ => {
+            println!(
+                "test symbolic_checks_worker ... FAILED\n  worker ended with {} and no summary",
+                out.status
+            );
+            (0, 1)
+        }
+    }
 }
 
-fn is_identically_zero(a: &Atom) -> Result<(), String> {
-    let z = trig_normal(a);
-    if z.is_zero() {
-        Ok(())
-    } else {
-        Err(format!("difference does not simplify to zero: {z}"))
-    }
-}
-
-fn derive(model: &Model, method: Method, frames: bool) -> Dynamics {
-    dynamics::derive(
-        model,
-        &Options {
-            method,
-            jacobian: false,
-            frames,
-        },
+/// A throw-away project with one model (a copy of `models/<model>.rs`), laid out as
+/// cargo lays out a build: `<root>/target/release/build/biomotion-x/out`.
+fn temp_project(root: &Path, model: &str) -> (PathBuf, PathBuf) {
+    let _ = std::fs::remove_dir_all(root);
+    let models = root.join("models");
+    std::fs::create_dir_all(&models).unwrap();
+    std::fs::copy(
+        Path::new(MANIFEST).join(format!("models/{model}.rs")),
+        models.join(format!("{model}.rs")),
     )
+    .unwrap();
+    let out = root.join("target/release/build/biomotion-x/out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::create_dir_all(root.join("tmp")).unwrap();
+    (root.to_path_buf(), out)
 }
 
-/// Generated M and f of `arm` minus the listing's A..F, symbolically.
-fn arm_equals_hand(frames: bool) -> Result<(), String> {
-    let model = load("arm");
-    let d = derive(&model, Method::Kane, frames);
-    let p = |name: &str| {
-        d.symbols.params[model.params.iter().position(|p| p.name == name).unwrap()].clone()
-    };
-    let (m1, m2, i1, i2, d1, cm1, cm2) = (
-        p("m1"),
-        p("m2"),
-        p("I1"),
-        p("I2"),
-        p("d1"),
-        p("cm1"),
-        p("cm2"),
-    );
-    let (phi1, phi2) = (d.symbols.q[0].clone(), d.symbols.q[1].clone());
-    let (w1, w2) = (d.symbols.u[0].clone(), d.symbols.u[1].clone());
-    let (msh, mel) = (d.symbols.inputs[0].clone(), d.symbols.inputs[1].clone());
-    let cos = |x: Atom| function!(Symbol::COS, x);
-    let sin = |x: Atom| function!(Symbol::SIN, x);
-    // the angle-difference identities, written out (Symbolica keeps cos(phi1 - phi2) as is)
-    let cos_diff = cos(phi1.clone()) * cos(phi2.clone()) + sin(phi1.clone()) * sin(phi2.clone());
-    let sin_diff = sin(phi1.clone()) * cos(phi2.clone()) - cos(phi1.clone()) * sin(phi2.clone());
-    let k = m2.clone() * d1.clone() * cm2.clone();
-    let a = i1 + m1 * cm1.clone() * cm1 + m2.clone() * d1.clone() * d1;
-    let b = k.clone() * cos_diff.clone();
-    let c = b.clone();
-    let dd = i2 + m2 * cm2.clone() * cm2;
-    let e = -(k.clone() * sin_diff.clone());
-    let f = k * sin_diff; // -K sin(phi2 - phi1) = K sin(phi1 - phi2)
-    let hand_m = [[a, b], [c, dd]];
-    let hand_f = [
-        e * w2.clone() * w2 + msh - mel.clone(),
-        f * w1.clone() * w1 + mel,
-    ];
-    for j in 0..2 {
-        for l in 0..2 {
-            let diff = expanded(&d.tape, &d.mass[j][l]) - hand_m[j][l].clone();
-            is_identically_zero(&diff).map_err(|e| format!("M[{}][{}]: {e}", j + 1, l + 1))?;
+/// Two builds that both must derive, started together with different `TMPDIR`s: both
+/// succeed (one waits for the other) and derive the same bytes.
+fn concurrent_builds() -> Result<(), String> {
+    let base = std::env::temp_dir().join(format!("biomotion-lock-test-{}", std::process::id()));
+    let model = "nlink20";
+    let projects: Vec<(PathBuf, PathBuf)> = ["a", "b"]
+        .iter()
+        .map(|k| temp_project(&base.join(k), model))
+        .collect();
+    let children: Vec<_> = projects
+        .iter()
+        .map(|(root, out)| {
+            Command::new(BUILD_SCRIPT)
+                .env_remove("BIOMOTION_WORKER")
+                .env("CARGO_MANIFEST_DIR", root)
+                .env("OUT_DIR", out)
+                .env("TMPDIR", root.join("tmp"))
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .map_err(|e| format!("cannot start a build: {e}"))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut outputs = Vec::new();
+    for (child, (_, out)) in children.into_iter().zip(&projects) {
+        let o = child.wait_with_output().map_err(|e| e.to_string())?;
+        if !o.status.success() {
+            return Err(format!(
+                "a build ended with {}: {}",
+                o.status,
+                String::from_utf8_lossy(&o.stderr)
+            ));
         }
-        let diff = expanded(&d.tape, &d.forcing[j]) - hand_f[j].clone();
-        is_identically_zero(&diff).map_err(|e| format!("f[{}]: {e}", j + 1))?;
+        let rs = std::fs::read(out.join(format!("models/{model}.rs")))
+            .map_err(|e| format!("no generated model in {}: {e}", out.display()))?;
+        outputs.push(rs);
     }
-    // and the check can fail: a wrong hand entry (A without the m2 d1^2 term) must not cancel
-    let wrong = expanded(&d.tape, &d.mass[0][0]) - hand_m[1][1].clone();
-    if is_identically_zero(&wrong).is_ok() {
-        return Err("a deliberately wrong entry simplified to zero".into());
+    if outputs[0] != outputs[1] {
+        return Err("the two builds generated different bytes for the same model".into());
     }
-    Ok(())
-}
-
-/// Kane and Lagrange give identical M and f after substitution and expansion, the
-/// one from vectors in ground components, the other from vectors kept in their
-/// frames (`frames_kane`) or the same way (`!frames_kane`).
-fn kane_equals_lagrange(name: &str, frames_kane: bool) -> Result<(), String> {
-    let model = load(name);
-    let k = derive(&model, Method::Kane, frames_kane);
-    let l = derive(&model, Method::Lagrange, false);
-    let n = model.coordinates.len();
-    // the two tapes use the same leaf symbols (same names), so atoms compare directly
-    for j in 0..n {
-        for c in 0..n {
-            let diff = expanded(&k.tape, &k.mass[j][c]) - expanded(&l.tape, &l.mass[j][c]);
-            is_identically_zero(&diff)
-                .map_err(|e| format!("{name} M[{}][{}]: {e}", j + 1, c + 1))?;
-        }
-        let diff = expanded(&k.tape, &k.forcing[j]) - expanded(&l.tape, &l.forcing[j]);
-        is_identically_zero(&diff).map_err(|e| format!("{name} f[{}]: {e}", j + 1))?;
-    }
-    Ok(())
-}
-
-/// The recursive inverse dynamics the Jacobian differentiates equals `M a - f`
-/// identically (relative and absolute angles, a slider, a planar joint).
-fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
-    let model = load(name);
-    let d = dynamics::derive(
-        &model,
-        &Options {
-            method: Method::Kane,
-            jacobian: true,
-            frames: false,
-        },
-    );
-    let n = model.coordinates.len();
-    if d.tau.len() != n {
-        return Err(format!(
-            "{name}: {} tau entries for {n} coordinates",
-            d.tau.len()
-        ));
-    }
-    for j in 0..n {
-        let mut dense = -d.forcing[j].clone();
-        for k in 0..n {
-            dense = dense + d.mass[j][k].clone() * d.symbols.a[k].clone();
-        }
-        let diff = expanded(&d.tape, &d.tau[j]) - expanded(&d.tape, &dense);
-        is_identically_zero(&diff).map_err(|e| format!("{name} tau[{}]: {e}", j + 1))?;
-    }
+    let _ = std::fs::remove_dir_all(&base);
     Ok(())
 }
 
 fn main() {
-    let lock_path = symbolica_lock_path();
-    let lock = std::fs::File::create(&lock_path).expect("lock file");
-    lock.lock().expect("take the Symbolica lock");
-    let cases: Vec<(&str, Box<dyn Fn() -> Result<(), String>>)> = vec![
-        (
-            "arm_equals_hand_derivation",
-            Box::new(|| arm_equals_hand(false)),
-        ),
-        (
-            "arm_equals_hand_derivation_frames",
-            Box::new(|| arm_equals_hand(true)),
-        ),
-        (
-            "kane_equals_lagrange_arm",
-            Box::new(|| kane_equals_lagrange("arm", false)),
-        ),
-        (
-            "kane_equals_lagrange_nlink2",
-            Box::new(|| kane_equals_lagrange("nlink2", false)),
-        ),
-        (
-            "kane_equals_lagrange_nlink3",
-            Box::new(|| kane_equals_lagrange("nlink3", false)),
-        ),
-        (
-            "kane_frames_equals_lagrange_nlink3",
-            Box::new(|| kane_equals_lagrange("nlink3", true)),
-        ),
-        (
-            "kane_frames_equals_lagrange_cart_pole",
-            Box::new(|| kane_equals_lagrange("cart_pole", true)),
-        ),
-        (
-            "inverse_dynamics_equals_mass_matrix_form_arm",
-            Box::new(|| inverse_dynamics_equals_mass_matrix_form("arm")),
-        ),
-        (
-            "inverse_dynamics_equals_mass_matrix_form_arm_vertical",
-            Box::new(|| inverse_dynamics_equals_mass_matrix_form("arm_vertical")),
-        ),
-        (
-            "inverse_dynamics_equals_mass_matrix_form_nlink3",
-            Box::new(|| inverse_dynamics_equals_mass_matrix_form("nlink3")),
-        ),
-        (
-            "inverse_dynamics_equals_mass_matrix_form_cart_pole",
-            Box::new(|| inverse_dynamics_equals_mass_matrix_form("cart_pole")),
-        ),
-        (
-            "inverse_dynamics_equals_mass_matrix_form_free_body",
-            Box::new(|| inverse_dynamics_equals_mass_matrix_form("free_body")),
-        ),
-        (
-            "kane_frames_equals_lagrange_free_body",
-            Box::new(|| kane_equals_lagrange("free_body", true)),
-        ),
-    ];
-    let (mut passed, mut failed) = (0, 0);
-    for (name, case) in &cases {
-        match case() {
-            Ok(()) => {
-                println!("test {name} ... ok");
-                passed += 1;
-            }
-            Err(e) => {
-                println!("test {name} ... FAILED\n  {e}");
-                failed += 1;
-            }
+    let (mut passed, mut failed) = symbolic_checks();
+    match concurrent_builds() {
+        Ok(()) => {
+            println!("test concurrent_builds_with_different_tmpdirs ... ok");
+            passed += 1;
+        }
+        Err(e) => {
+            println!("test concurrent_builds_with_different_tmpdirs ... FAILED\n  {e}");
+            failed += 1;
         }
     }
     println!("\nsymbolic: {passed} passed, {failed} failed");

@@ -1,7 +1,19 @@
-//! What the root `build.rs` does: derive every model under `models/` into
-//! `OUT_DIR`, with a cache so that an unchanged model is never derived again, and
-//! a file lock around all Symbolica work so that parallel builds wait for each
-//! other instead of aborting (restricted Symbolica allows one thread per user).
+//! What the root `build.rs` does: derive every model under `models/` (and the test
+//! declarations under `tests/models/`) into `OUT_DIR`, with a cache so that an
+//! unchanged model is never derived again.
+//!
+//! Symbolica work never runs in the build script's own process: when a model must be
+//! derived, the build script starts itself again as a *worker* (same binary,
+//! `BIOMOTION_WORKER=derive`), which takes the per-user lock
+//! ([`crate::symbolica_lock`]), fills the cache on its main thread and exits.  The
+//! supervising process only copies cache entries out.  So when Symbolica refuses to
+//! start (an unlicensed instance that is not a biomotion build is running, which the
+//! lock cannot see), the worker dies and the build waits and retries, then fails with a
+//! message that says what to do, instead of aborting.
+//!
+//! The same binary serves the symbolic checks (`BIOMOTION_WORKER=symbolic-checks`,
+//! [`crate::checks`]) and the derivation benchmark (`BIOMOTION_WORKER=bench-derive`), so
+//! Symbolica is compiled once, as a build dependency, and never linked into a test.
 
 use crate::rust_model::GENERATOR;
 use std::fmt::Write as _;
@@ -40,108 +52,152 @@ fn cache_dir(out: &Path) -> PathBuf {
     target.join("biomotion-cache")
 }
 
-/// One lock for every build and test process of this user, whatever its target
-/// directory: the restricted licence counts Symbolica threads per user.
-pub fn symbolica_lock_path() -> PathBuf {
-    std::env::temp_dir().join("biomotion-symbolica.lock")
+const OUTPUTS: [&str; 5] = ["rs", "equations.txt", "equations.tex", "stats.json", "seconds"];
+
+/// The build script's entry point: the build itself, or one of the worker modes the
+/// build (or a test) starts this same binary in.
+pub fn run() {
+    match std::env::var("BIOMOTION_WORKER").as_deref() {
+        Err(_) => build(),
+        Ok("derive") => worker_derive(),
+        Ok("symbolic-checks") => crate::checks::main(),
+        Ok("bench-derive") => crate::checks::bench_derive(),
+        Ok(other) => {
+            eprintln!("biomotion build script: unknown BIOMOTION_WORKER `{other}` (derive, symbolic-checks, bench-derive)");
+            std::process::exit(2);
+        }
+    }
 }
 
-const OUTPUTS: [&str; 4] = ["rs", "equations.txt", "equations.tex", "stats.json"];
+/// The model files of a directory, sorted (none when it does not exist).
+fn model_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .collect();
+    files.sort();
+    files
+}
 
-pub fn run() {
+/// Reads and checks one declaration (no algebra).  `None`, with the errors printed as
+/// warnings, when it has errors: the `linkage!` macro reports them at their spans.
+fn read_entry(path: &Path, rel_dir: &str) -> Entry {
+    println!("cargo:rerun-if-changed={}", path.display());
+    let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+    let text = fs::read_to_string(path).expect("read model file");
+    let rel = format!("{rel_dir}/{stem}.rs");
+    let model = match linkage_spec::find_linkage(&text).and_then(|t| {
+        linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e))
+    }) {
+        Ok(m) if m.name == stem => Some(m),
+        Ok(m) => {
+            // the macro reports this at the `name` token
+            println!(
+                "cargo:warning={rel} declares `name: {}`; a model's name must equal its file stem",
+                m.name
+            );
+            None
+        }
+        Err(msg) => {
+            for line in msg.lines() {
+                println!("cargo:warning={line}");
+            }
+            None
+        }
+    };
+    Entry {
+        stem,
+        path: path.to_path_buf(),
+        model,
+    }
+}
+
+/// The module name of a model file in `models_index.rs`: the stem when it is an
+/// identifier (raw for a keyword that allows it), else a placeholder, so that the
+/// file is still compiled and its `linkage!` reports the bad name at its token.
+fn module_ident(stem: &str, k: usize) -> String {
+    let ident = !stem.is_empty()
+        && stem.chars().all(|c| c == '_' || c.is_ascii_alphanumeric())
+        && !stem.starts_with(|c: char| c.is_ascii_digit())
+        && stem != "_";
+    if !ident {
+        return format!("invalid_model_file_{k}");
+    }
+    if linkage_spec::is_rust_keyword(stem) {
+        return if ["crate", "self", "super", "Self"].contains(&stem) {
+            format!("invalid_model_file_{k}")
+        } else {
+            format!("r#{stem}")
+        };
+    }
+    stem.to_string()
+}
+
+fn build() {
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
     let models_dir = manifest.join("models");
+    let test_models_dir = manifest.join("tests").join("models");
     println!("cargo:rerun-if-changed={}", models_dir.display());
+    println!("cargo:rerun-if-changed={}", test_models_dir.display());
+    // the symbolic test binary and the derivation bench start this binary as a worker
+    if let Ok(exe) = std::env::current_exe() {
+        println!("cargo:rustc-env=BIOMOTION_BUILD_SCRIPT={}", exe.display());
+    }
     let out_models = out.join("models");
     fs::create_dir_all(&out_models).expect("create OUT_DIR/models");
     let cache = cache_dir(&out);
     fs::create_dir_all(&cache).expect("create target/biomotion-cache");
 
     // --- read and check every declaration (no algebra yet) ----------------------------
-    let mut files: Vec<PathBuf> = fs::read_dir(&models_dir)
-        .expect("models/ directory")
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+    let entries: Vec<Entry> = model_files(&models_dir)
+        .iter()
+        .map(|p| read_entry(p, "models"))
         .collect();
-    files.sort();
-    let mut entries = Vec::new();
-    for path in files {
-        println!("cargo:rerun-if-changed={}", path.display());
-        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
-        let text = fs::read_to_string(&path).expect("read model file");
-        let rel = format!("models/{stem}.rs");
-        let model = match linkage_spec::find_linkage(&text).and_then(|t| {
-            linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e))
-        }) {
-            Ok(m) => Some(m),
-            Err(msg) => {
-                // the linkage! macro reports the same error at its span; skip the model
-                for line in msg.lines() {
-                    println!("cargo:warning={line}");
-                }
-                None
-            }
-        };
-        if let Some(m) = &model {
-            if m.name != stem {
-                panic!(
-                    "{rel} declares `name: {}`; a model's name must equal its file stem (`{stem}`)",
-                    m.name
-                );
-            }
+    let mut test_entries: Vec<Entry> = model_files(&test_models_dir)
+        .iter()
+        .map(|p| read_entry(p, "tests/models"))
+        .collect();
+    for t in &mut test_entries {
+        if entries.iter().any(|e| e.stem == t.stem) {
+            println!(
+                "cargo:warning=tests/models/{}.rs has the name of a model under models/; rename it",
+                t.stem
+            );
+            t.model = None;
         }
-        entries.push(Entry { stem, path, model });
     }
 
-    // --- cache hits are copied; misses are derived under the lock ------------------------
+    // --- cache hits are copied; misses are derived by a worker -------------------------
     let mut misses = Vec::new();
-    for e in &entries {
+    for e in entries.iter().chain(&test_entries) {
         let Some(m) = &e.model else { continue };
         let dir = cache.join(format!("{}-{}", m.name, cache_key(m)));
-        if OUTPUTS
+        if !OUTPUTS
             .iter()
             .all(|x| dir.join(format!("model.{x}")).exists())
         {
-            copy_out(&dir, &out_models, &m.name);
-        } else {
-            misses.push((m, dir));
+            misses.push((e.path.clone(), dir));
         }
     }
     if !misses.is_empty() {
-        let lock_path = symbolica_lock_path();
-        let lock = fs::File::create(&lock_path).expect("create lock file");
-        // blocks until no other build holds it: Symbolica allows one thread per user
-        lock.lock()
-            .unwrap_or_else(|e| panic!("cannot lock {}: {e}", lock_path.display()));
-        for (m, dir) in misses {
-            let source = format!("models/{}.rs", m.name);
-            let g = crate::generate(m, &source);
-            let tmp = cache.join(format!(".{}-tmp", m.name));
-            let _ = fs::remove_dir_all(&tmp);
-            fs::create_dir_all(&tmp).expect("cache temp dir");
-            let stats = format!(
-                "{{\"model\": {:?}, \"coordinates\": {}, \"derive_seconds\": {:.6}, \"ops_mass_forcing\": {}, \"ops_jacobian\": {}, \"quantities\": {}, \"rust_bytes\": {}}}\n",
-                m.name,
-                m.coordinates.len(),
-                g.seconds,
-                g.ops_mass_forcing,
-                g.ops_jacobian,
-                g.quantities,
-                g.rust.len()
-            );
-            fs::write(tmp.join("model.rs"), &g.rust).unwrap();
-            fs::write(tmp.join("model.equations.txt"), &g.text).unwrap();
-            fs::write(tmp.join("model.equations.tex"), &g.latex).unwrap();
-            fs::write(tmp.join("model.stats.json"), &stats).unwrap();
-            let _ = fs::remove_dir_all(&dir);
-            fs::rename(&tmp, &dir).expect("publish cache entry");
+        let job = out.join("derive-job.txt");
+        let mut text = String::new();
+        for (path, dir) in &misses {
+            let _ = writeln!(text, "{}\t{}", path.display(), dir.display());
+        }
+        fs::write(&job, text).expect("write the derivation job");
+        derive_in_worker(&job);
+    }
+    for e in entries.iter().chain(&test_entries) {
+        if let Some(m) = &e.model {
+            let dir = cache.join(format!("{}-{}", m.name, cache_key(m)));
             prune_stale(&cache, &m.name, &dir);
             copy_out(&dir, &out_models, &m.name);
-            eprint!("derived {stats}");
         }
-        lock.unlock().ok();
     }
 
     // --- the module index ----------------------------------------------------------------
@@ -150,12 +206,12 @@ pub fn run() {
         idx,
         "// @generated by {GENERATOR}: one module per file under models/."
     );
-    for e in &entries {
+    for (k, e) in entries.iter().enumerate() {
         let _ = writeln!(
             idx,
             "#[path = {:?}]\npub mod {};",
             e.path.display().to_string(),
-            e.stem
+            module_ident(&e.stem, k)
         );
     }
     let valid: Vec<&str> = entries
@@ -168,14 +224,131 @@ pub fn run() {
         "\n/// Names of all models, sorted.\npub const NAMES: &[&str] = &{valid:?};\n"
     );
     let _ = writeln!(idx, "/// A model by name, with its default parameters.\npub fn by_name(name: &str) -> Option<Box<dyn ::biomotion_runtime::Model>> {{\n    match name {{");
-    for v in &valid {
-        let _ = writeln!(
-            idx,
-            "        {v:?} => Some(Box::new({v}::Model::default())),"
-        );
+    for (k, e) in entries.iter().enumerate() {
+        if e.model.is_some() {
+            let _ = writeln!(
+                idx,
+                "        {:?} => Some(Box::new({}::Model::default())),",
+                e.stem,
+                module_ident(&e.stem, k)
+            );
+        }
     }
     let _ = writeln!(idx, "        _ => None,\n    }}\n}}");
-    fs::write(out.join("models_index.rs"), idx).expect("write models_index.rs");
+    write_if_changed(&out.join("models_index.rs"), idx.as_bytes());
+}
+
+/// Seconds a build waits for Symbolica when it refuses to start (another unlicensed
+/// instance of this user that is not a biomotion build); `BIOMOTION_SYMBOLICA_WAIT`.
+const DEFAULT_WAIT_SECONDS: u64 = 300;
+
+/// Runs this binary as the derivation worker on `job`; waits and retries while
+/// Symbolica refuses to start, then fails with what to do.
+fn derive_in_worker(job: &Path) {
+    use std::time::{Duration, Instant};
+    let exe = std::env::current_exe().expect("the build script's own path");
+    let wait = std::env::var("BIOMOTION_SYMBOLICA_WAIT")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+        .unwrap_or(DEFAULT_WAIT_SECONDS);
+    let start = Instant::now();
+    loop {
+        let status = std::process::Command::new(&exe)
+            .env("BIOMOTION_WORKER", "derive")
+            .env("BIOMOTION_JOB", job)
+            .status()
+            .unwrap_or_else(|e| panic!("cannot start the derivation worker {}: {e}", exe.display()));
+        if status.success() {
+            return;
+        }
+        if !refused(&status) {
+            panic!("deriving the models failed ({status}); the messages above say why");
+        }
+        if start.elapsed() >= Duration::from_secs(wait) {
+            panic!(
+                "Symbolica refused to start for {wait} s: another unlicensed Symbolica instance of this \
+                 user is running that is not a biomotion build (a Python session, another project). \
+                 Close it, or set SYMBOLICA_LICENSE to your licence key, then run the build again \
+                 (BIOMOTION_SYMBOLICA_WAIT sets how long a build waits, in seconds)."
+            );
+        }
+        eprintln!(
+            "biomotion: Symbolica refused to start (another unlicensed instance of this user is running); retrying in 5 s, for up to {wait} s"
+        );
+        std::thread::sleep(Duration::from_secs(5));
+    }
+}
+
+/// Symbolica refuses a second unlicensed instance by aborting the process.
+fn refused(status: &std::process::ExitStatus) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        status.signal() == Some(6)
+    }
+    #[cfg(not(unix))]
+    {
+        status.code() == Some(3) || status.code().is_none()
+    }
+}
+
+/// The worker: derives every model of the job into its cache entry, on this process's
+/// main thread, under the per-user lock held until the process exits.
+fn worker_derive() {
+    let job = std::env::var("BIOMOTION_JOB").expect("BIOMOTION_JOB");
+    let text = fs::read_to_string(&job).expect("read the derivation job");
+    if let Err(e) = crate::symbolica_lock::hold() {
+        eprintln!("biomotion: {e}");
+        std::process::exit(1);
+    }
+    for line in text.lines().filter(|l| !l.is_empty()) {
+        let (path, dir) = line.split_once('\t').expect("job line: path TAB cache dir");
+        let (path, dir) = (PathBuf::from(path), PathBuf::from(dir));
+        let src = fs::read_to_string(&path).expect("read model file");
+        let rel = path
+            .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|_| path.display().to_string());
+        let m = linkage_spec::find_linkage(&src)
+            .and_then(|t| linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e)))
+            .unwrap_or_else(|e| panic!("{e}"));
+        derive_entry(&m, &rel, &dir);
+    }
+}
+
+/// Derives one model and publishes its cache entry atomically (written to a temporary
+/// directory, then renamed).
+fn derive_entry(m: &linkage_spec::ir::Model, source: &str, dir: &Path) {
+    let cache = dir.parent().expect("cache entry in the cache directory");
+    let g = crate::generate(m, source);
+    let tmp = cache.join(format!(".{}-tmp-{}", m.name, std::process::id()));
+    let _ = fs::remove_dir_all(&tmp);
+    fs::create_dir_all(&tmp).expect("cache temp dir");
+    let stats = format!(
+        "{{\"model\": {:?}, \"coordinates\": {}, \"derive_seconds\": {:.6}, \"ops_mass_forcing\": {}, \"ops_jacobian\": {}, \"quantities\": {}, \"rust_bytes\": {}}}\n",
+        m.name,
+        m.coordinates.len(),
+        g.seconds,
+        g.ops_mass_forcing,
+        g.ops_jacobian,
+        g.quantities,
+        g.rust.len()
+    );
+    fs::write(tmp.join("model.rs"), &g.rust).unwrap();
+    fs::write(tmp.join("model.equations.txt"), &g.text).unwrap();
+    fs::write(tmp.join("model.equations.tex"), &g.latex).unwrap();
+    fs::write(tmp.join("model.stats.json"), &stats).unwrap();
+    fs::write(tmp.join("model.seconds"), format!("{:.6}\n", g.seconds)).unwrap();
+    let _ = fs::remove_dir_all(dir);
+    fs::rename(&tmp, dir).expect("publish cache entry");
+    eprint!("derived {stats}");
+}
+
+/// Leaves an identical file untouched, so that rustc sees no change.
+fn write_if_changed(dst: &Path, new: &[u8]) {
+    if fs::read(dst).ok().as_deref() != Some(new) {
+        fs::write(dst, new).unwrap_or_else(|e| panic!("write {}: {e}", dst.display()));
+    }
 }
 
 fn copy_out(dir: &Path, out_models: &Path, name: &str) {
@@ -183,10 +356,7 @@ fn copy_out(dir: &Path, out_models: &Path, name: &str) {
         let dst = out_models.join(format!("{name}.{x}"));
         let src = dir.join(format!("model.{x}"));
         let new = fs::read(&src).expect("read cache entry");
-        // leave an identical file untouched so rustc sees no change
-        if fs::read(&dst).ok().as_deref() != Some(&new[..]) {
-            fs::write(&dst, new).expect("write OUT_DIR model");
-        }
+        write_if_changed(&dst, &new);
     }
 }
 

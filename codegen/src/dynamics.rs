@@ -71,6 +71,9 @@ pub struct Options {
     /// form mass matrix, forcing and kinetic energy from vectors kept in their
     /// frames ([`crate::frames`]) instead of ground components
     pub frames: bool,
+    /// derive the symbolic mass matrix and forcing (false for models too large for
+    /// them: the generated code then uses the recursions of `recursive.rs`)
+    pub mass_forcing: bool,
 }
 
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
@@ -148,6 +151,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
 
     // --- equations of motion ---------------------------------------------------------
     let (mass, forcing) = match opts.method {
+        _ if !opts.mass_forcing => (Vec::new(), Vec::new()),
         Method::Kane => {
             let g = loads::gravity_forces(model, &mut kin, &sy, &mut tape);
             let q: Vec<Atom> = q_loads

@@ -33,7 +33,9 @@ fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, Strin
     let n = model.coordinates.len();
     let mut ids = Vec::new();
     let mut labels = Vec::new();
-    for j in 0..n {
+    // large models have no symbolic M and f (the recursions compute them)
+    let n_mf = if roots.recursive_only() { 0 } else { n };
+    for j in 0..n_mf {
         for k in j..n {
             ids.push(roots.mass[j][k]);
             labels.push((
@@ -42,7 +44,7 @@ fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, Strin
             ));
         }
     }
-    for j in 0..n {
+    for j in 0..n_mf {
         ids.push(roots.forcing[j]);
         labels.push((format!("f[{}]", j + 1), format!("f_{{{}}}", j + 1)));
     }
@@ -89,6 +91,13 @@ pub fn render(
         model.coordinates.join(", ")
     );
     let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
+    if roots.recursive_only() {
+        let _ = writeln!(
+            text,
+            "M and f are computed by the composite-rigid-body and recursive Newton-Euler algorithms\n({} coordinates: too many to expand symbolically); see the generated module.\n",
+            model.coordinates.len()
+        );
+    }
     let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
     let (ids, labels) = entries(model, roots);
     for (syntax, out) in [(Syntax::Text, &mut text), (Syntax::Latex, &mut tex)] {

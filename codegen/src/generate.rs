@@ -142,6 +142,7 @@ fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
             method: model.method,
             jacobian: false,
             frames,
+            mass_forcing: true,
         },
     );
     let (lw, roots) = lower_best(&d, &|a| a.clone());
@@ -166,7 +167,11 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let t0 = Instant::now();
     let n = model.coordinates.len();
-    let frames = n <= FRAME_ALGEBRA_MAX_COORDS
+    // above the Jacobian's limit the dense forms cost more than they are worth: the
+    // mass matrix and forcing come from the recursions (code size n^2, not n^3 or more)
+    let large = n > JACOBIAN_MAX_COORDS && crate::recursive::supported(model);
+    let frames = !large
+        && n <= FRAME_ALGEBRA_MAX_COORDS
         && mass_forcing_ops(model, true) < mass_forcing_ops(model, false);
     let opts = Options {
         frames,
@@ -174,6 +179,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         // with muscles the state derivative also goes through the runtime's muscle
         // elements, whose partials are not symbolic: the runtime differences instead
         jacobian: n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
+        mass_forcing: !large,
     };
     let d = dynamics::derive(model, &opts);
     let (lw, roots) = lower_best(&d, &|a| a.clone());
@@ -191,8 +197,8 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         .as_ref()
         .is_some_and(|(lx, r)| ops_mass_forcing(lx, r) < ops_mass_forcing(&lw, &roots));
     let (mut rust, stats) = match (&expanded_form, use_expanded) {
-        (Some((lx, r)), true) => rust_model::generate(model, lx, r, source, "__DERIVE_SECONDS__"),
-        _ => rust_model::generate(model, &lw, &roots, source, "__DERIVE_SECONDS__"),
+        (Some((lx, r)), true) => rust_model::generate(model, lx, r, source),
+        _ => rust_model::generate(model, &lw, &roots, source),
     };
     let seconds_main = t0.elapsed().as_secs_f64();
     if n <= CROSS_CHECK_MAX_COORDS {
@@ -206,6 +212,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
                 method: other,
                 jacobian: false,
                 frames,
+                mass_forcing: true,
             },
         );
         let mut l2 = Lowerer::new(&d2.tape);
@@ -214,7 +221,6 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     }
     // the reported time is that of the model's own method, as a user would run it
     let seconds = seconds_main;
-    let rust = rust.replace("__DERIVE_SECONDS__", &format!("{seconds:.6}"));
     Generated {
         rust,
         text,

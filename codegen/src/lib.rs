@@ -24,3 +24,5 @@ pub mod rust_model;
 
 pub use generate::{generate, Generated};
 pub mod build_script;
+pub mod checks;
+pub mod symbolica_lock;

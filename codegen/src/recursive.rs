@@ -46,6 +46,23 @@ fn rust(e: &Expr, model: &ir::Model) -> String {
     }
 }
 
+/// Rust for a parameter expression (`__p.NAME`), for the other emitters.
+pub fn rust_expr(e: &Expr, model: &ir::Model) -> String {
+    rust_top(e, model)
+}
+
+/// [`rust`] without the parentheses around the whole expression, for positions where
+/// they would be redundant (function arguments, `let` values).
+fn rust_top(e: &Expr, model: &ir::Model) -> String {
+    let s = rust(e, model);
+    match e {
+        Expr::Add(..) | Expr::Sub(..) | Expr::Mul(..) | Expr::Div(..) | Expr::Neg(..) => {
+            s[1..s.len() - 1].to_string()
+        }
+        _ => s,
+    }
+}
+
 /// Whether the recursive form applies to `model`.
 pub fn supported(model: &ir::Model) -> bool {
     model.muscles.is_empty()
@@ -109,98 +126,15 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     w.push_str(&tb);
     let gx = rust(&model.gravity[0], model);
     let gy = rust(&model.gravity[1], model);
+    let name = |j: usize| body_name(model, j);
+    let parent_name = |j: usize| parent_body_name(model, j);
 
     // --- pass 1: outward kinematics and inertias
-    let _ = writeln!(
-        w,
-        "    // --- outward: angles, joint axes S, velocities v, bias accelerations c, inertias"
-    );
-    let _ = writeln!(w, "    let v_g = [0.0f64; 3];");
-    let _ = writeln!(
-        w,
-        "    let (th_g, c_g, s_g, ox_g, oy_g) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);"
-    );
-    let name = |j: usize| -> String { format!("{}", model.joints[j].child) };
-    let parent_name = |j: usize| -> String {
-        match model.joints[j].parent {
-            None => "g".into(),
-            Some(p) => format!("{p}"),
-        }
-    };
+    outward(&mut w, model, &order, true);
     for &j in &order {
-        let jt = &model.joints[j];
         let b = name(j);
-        let pn = parent_name(j);
-        let k = jt.coords[0];
-        let seg = &model.segments[jt.child];
-        let _ = writeln!(
-            w,
-            "    // body `{}` on joint `{}` (coordinate `{}`)",
-            seg.name, jt.name, model.coordinates[k]
-        );
-        let (ax, ay) = (rust(&jt.at[0], model), rust(&jt.at[1], model));
-        let _ = writeln!(
-            w,
-            "    let jx_{b} = ox_{pn} + c_{pn} * {ax} - s_{pn} * {ay};"
-        );
-        let _ = writeln!(
-            w,
-            "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};"
-        );
-        match &jt.kind {
-            JointKind::Revolute { absolute } => {
-                if *absolute {
-                    let _ = writeln!(w, "    let th_{b} = __q[{k}];");
-                    let _ = writeln!(w, "    let qd_{b} = __u[{k}] - v_{pn}[0];");
-                } else {
-                    let _ = writeln!(w, "    let th_{b} = th_{pn} + __q[{k}];");
-                    let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
-                }
-                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b}, jy_{b});");
-                let _ = writeln!(w, "    let S_{b} = [1.0, jy_{b}, -jx_{b}];");
-            }
-            JointKind::Prismatic { direction, angle } => {
-                let (dx, dy) = (rust(&direction[0], model), rust(&direction[1], model));
-                let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
-                let _ = writeln!(
-                    w,
-                    "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();"
-                );
-                let _ = writeln!(
-                    w,
-                    "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};"
-                );
-                let _ = writeln!(
-                    w,
-                    "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};"
-                );
-                let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(angle, model));
-                let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
-                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
-                let _ = writeln!(w, "    let S_{b} = [0.0, dx_{b}, dy_{b}];");
-            }
-            JointKind::Planar => unreachable!("checked by `supported`"),
-        }
-        let _ = writeln!(w, "    let (s_{b}, c_{b}) = th_{b}.sin_cos();");
-        let _ = writeln!(
-            w,
-            "    let vj_{b} = [S_{b}[0] * qd_{b}, S_{b}[1] * qd_{b}, S_{b}[2] * qd_{b}];"
-        );
-        let _ = writeln!(w, "    let v_{b} = add(&v_{pn}, &vj_{b});");
-        let _ = writeln!(w, "    let cb_{b} = cross_motion(&v_{b}, &vj_{b});");
-        let (cx, cy) = (rust(&seg.com[0], model), rust(&seg.com[1], model));
-        let _ = writeln!(w, "    let cx_{b} = ox_{b} + c_{b} * {cx} - s_{b} * {cy};");
-        let _ = writeln!(w, "    let cy_{b} = oy_{b} + s_{b} * {cx} + c_{b} * {cy};");
-        let _ = writeln!(
-            w,
-            "    let mut IA_{b} = body_inertia({}, {}, cx_{b}, cy_{b});",
-            rust(&seg.mass, model),
-            rust(&seg.inertia, model)
-        );
-        let _ = writeln!(
-            w,
-            "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));"
-        );
+        let _ = writeln!(w, "    let mut IA_{b} = I_{b};");
+        let _ = writeln!(w, "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));");
     }
 
     // joint-space forces: for absolute angles u_k = r_k' + omega_parent, so each
@@ -276,5 +210,302 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         }
     }
     let _ = writeln!(w, "    Ok(__qdd)\n}}\n");
+    Some(w)
+}
+
+/// Local-name suffix of joint `j`'s child body.
+fn body_name(model: &ir::Model, j: usize) -> String {
+    format!("{}", model.joints[j].child)
+}
+
+/// Local-name suffix of joint `j`'s parent body (`g` for the ground).
+fn parent_body_name(model: &ir::Model, j: usize) -> String {
+    match model.joints[j].parent {
+        None => "g".into(),
+        Some(p) => format!("{p}"),
+    }
+}
+
+/// Pass 1, shared by the recursive functions: each body's angle `th_b`, joint axis
+/// `S_b`, origin, spatial inertia `I_b` about the ground origin, and with `velocity`
+/// its joint rate `qd_b`, velocity `v_b` and bias acceleration `cb_b`.
+fn outward(w: &mut String, model: &ir::Model, order: &[usize], velocity: bool) {
+    let name = |j: usize| body_name(model, j);
+    let parent_name = |j: usize| parent_body_name(model, j);
+    // --- pass 1: outward kinematics and inertias
+    let _ = writeln!(
+        w,
+        "    // --- outward: angles, joint axes S, velocities v, bias accelerations c, inertias"
+    );
+    if velocity {
+        let _ = writeln!(w, "    let v_g = [0.0f64; 3];");
+    }
+    let _ = writeln!(
+        w,
+        "    let (th_g, c_g, s_g, ox_g, oy_g) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);"
+    );
+    for &j in order {
+        let jt = &model.joints[j];
+        let b = name(j);
+        let pn = parent_name(j);
+        let k = jt.coords[0];
+        let seg = &model.segments[jt.child];
+        let _ = writeln!(
+            w,
+            "    // body `{}` on joint `{}` (coordinate `{}`)",
+            seg.name, jt.name, model.coordinates[k]
+        );
+        let (ax, ay) = (rust(&jt.at[0], model), rust(&jt.at[1], model));
+        let _ = writeln!(
+            w,
+            "    let jx_{b} = ox_{pn} + c_{pn} * {ax} - s_{pn} * {ay};"
+        );
+        let _ = writeln!(
+            w,
+            "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};"
+        );
+        match &jt.kind {
+            JointKind::Revolute { absolute } => {
+                if *absolute {
+                    let _ = writeln!(w, "    let th_{b} = __q[{k}];");
+                    if velocity {
+                        let _ = writeln!(w, "    let qd_{b} = __u[{k}] - v_{pn}[0];");
+                    }
+                } else {
+                    let _ = writeln!(w, "    let th_{b} = th_{pn} + __q[{k}];");
+                    if velocity {
+                        let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
+                    }
+                }
+                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b}, jy_{b});");
+                let _ = writeln!(w, "    let S_{b} = [1.0, jy_{b}, -jx_{b}];");
+            }
+            JointKind::Prismatic { direction, angle } => {
+                let (dx, dy) = (rust(&direction[0], model), rust(&direction[1], model));
+                let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
+                let _ = writeln!(
+                    w,
+                    "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();"
+                );
+                let _ = writeln!(
+                    w,
+                    "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};"
+                );
+                let _ = writeln!(
+                    w,
+                    "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};"
+                );
+                let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(angle, model));
+                if velocity {
+                    let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
+                }
+                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
+                let _ = writeln!(w, "    let S_{b} = [0.0, dx_{b}, dy_{b}];");
+            }
+            JointKind::Planar => unreachable!("checked by `supported`"),
+        }
+        let _ = writeln!(w, "    let (s_{b}, c_{b}) = th_{b}.sin_cos();");
+        if velocity {
+            let _ = writeln!(
+                w,
+                "    let vj_{b} = [S_{b}[0] * qd_{b}, S_{b}[1] * qd_{b}, S_{b}[2] * qd_{b}];"
+            );
+            let _ = writeln!(w, "    let v_{b} = add(&v_{pn}, &vj_{b});");
+            let _ = writeln!(w, "    let cb_{b} = cross_motion(&v_{b}, &vj_{b});");
+        }
+        let (cx, cy) = (rust(&seg.com[0], model), rust(&seg.com[1], model));
+        let _ = writeln!(w, "    let cx_{b} = ox_{b} + c_{b} * {cx} - s_{b} * {cy};");
+        let _ = writeln!(w, "    let cy_{b} = oy_{b} + s_{b} * {cx} + c_{b} * {cy};");
+        let _ = writeln!(
+            w,
+            "    let I_{b} = body_inertia({}, {}, cx_{b}, cy_{b});",
+            rust_top(&seg.mass, model),
+            rust_top(&seg.inertia, model)
+        );
+    }
+
+}
+
+/// Joint rates in declared speeds, `r = T u`: row `j` of `T` for joint `j` (entries
+/// -1, 0, 1).  A relative angle or a slider is its own rate; an absolute angle's rate
+/// is its speed less the parent's angular velocity (itself a sum of speeds).
+fn joint_rates(model: &ir::Model) -> Vec<Vec<i32>> {
+    let n = model.coordinates.len();
+    let mut omega: Vec<Option<Vec<i32>>> = vec![None; model.segments.len()];
+    let mut rows = vec![vec![0; n]; model.joints.len()];
+    for j in model.topological_joints() {
+        let jt = &model.joints[j];
+        let k = jt.coords[0];
+        let parent = match jt.parent {
+            None => vec![0; n],
+            Some(p) => omega[p].clone().expect("parents come first"),
+        };
+        let mut e = vec![0; n];
+        e[k] = 1;
+        let (rate, own) = match jt.kind {
+            JointKind::Revolute { absolute: true } => {
+                let rate = e.iter().zip(&parent).map(|(a, b)| a - b).collect();
+                (rate, e)
+            }
+            JointKind::Revolute { absolute: false } => {
+                let own = e.iter().zip(&parent).map(|(a, b)| a + b).collect();
+                (e, own)
+            }
+            _ => (e, parent),
+        };
+        rows[j] = rate;
+        omega[jt.child] = Some(own);
+    }
+    rows
+}
+
+/// `sum_j T[j][k] x_j` as Rust (`x_j` named by `term(j)`), `0.0` when empty.
+fn transpose_apply(t: &[Vec<i32>], k: usize, term: &dyn Fn(usize) -> String) -> String {
+    let mut s = String::new();
+    for (j, row) in t.iter().enumerate() {
+        match row[k] {
+            0 => {}
+            1 => s.push_str(&format!("{}{}", if s.is_empty() { "" } else { " + " }, term(j))),
+            -1 => s.push_str(&format!("{}{}", if s.is_empty() { "-" } else { " - " }, term(j))),
+            c => s.push_str(&format!(" + ({c}.0) * {}", term(j))),
+        }
+    }
+    if s.is_empty() {
+        "0.0".into()
+    } else {
+        s
+    }
+}
+
+/// For models too large for the symbolic mass matrix and forcing: the functions
+/// `mass_matrix_recursive` (the composite-rigid-body algorithm, `M = T^T M_J T` from
+/// the joint-space matrix) and `bias_forces_recursive` (recursive Newton-Euler at zero
+/// acceleration: gravity and velocity-product terms), unrolled for the declared tree.
+/// Code size grows as the number of ancestor pairs (n^2 for a chain), not as the
+/// expanded symbolic entries.  `None` when [`supported`] is false.
+pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
+    if !supported(model) {
+        return None;
+    }
+    let order = model.topological_joints();
+    let seg_joint = model.segment_joint();
+    let t = joint_rates(model);
+    let nj = model.joints.len();
+    let name = |j: usize| body_name(model, j);
+    let mut w = String::new();
+
+    // --- composite-rigid-body algorithm
+    let _ = writeln!(w, "/// Mass matrix `M(q)` by the composite-rigid-body algorithm, unrolled for this");
+    let _ = writeln!(w, "/// tree: composite inertias inward, then `M_J[i][j] = S_j . (I_c,i S_i)` for each");
+    let _ = writeln!(w, "/// joint `j` on the path from joint `i` to the ground, and `M = T^T M_J T` with the");
+    let _ = writeln!(w, "/// joint rates `r = T u` (absolute angles).  Spatial vectors about the ground");
+    let _ = writeln!(w, "/// origin need no transforms between bodies.");
+    let _ = writeln!(w, "{attrs}");
+    let _ = writeln!(w, "pub fn mass_matrix_recursive(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{");
+    let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
+    outward(&mut w, model, &order, false);
+    let _ = writeln!(w, "    // --- inward: composite inertias");
+    for &j in &order {
+        let b = name(j);
+        let _ = writeln!(w, "    let mut Ic_{b} = I_{b};");
+    }
+    for &j in order.iter().rev() {
+        if let Some(p) = model.joints[j].parent {
+            let _ = writeln!(w, "    Ic_{p} = add_sym(&Ic_{p}, &Ic_{});", name(j));
+        }
+    }
+    let _ = writeln!(w, "    // --- joint-space entries: each joint with the joints on its path to the ground");
+    let mut nonzero = vec![vec![false; nj]; nj];
+    for &i in order.iter().rev() {
+        let b = name(i);
+        let _ = writeln!(w, "    let F_{b} = mul(&Ic_{b}, &S_{b});");
+        let _ = writeln!(w, "    let MJ_{i}_{i} = dot(&S_{b}, &F_{b});");
+        nonzero[i][i] = true;
+        let mut p = model.joints[i].parent;
+        while let Some(pb) = p {
+            let a = seg_joint[pb];
+            let _ = writeln!(w, "    let MJ_{i}_{a} = dot(&S_{}, &F_{b});", name(a));
+            nonzero[i][a] = true;
+            p = model.joints[a].parent;
+        }
+    }
+    let mj = |i: usize, j: usize| -> Option<String> {
+        if nonzero[i][j] {
+            Some(format!("MJ_{i}_{j}"))
+        } else if nonzero[j][i] {
+            Some(format!("MJ_{j}_{i}"))
+        } else {
+            None
+        }
+    };
+    let _ = writeln!(w, "    // --- declared coordinates: M = T^T M_J T");
+    let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();");
+    let n = model.coordinates.len();
+    for k in 0..n {
+        for l in k..n {
+            let mut terms = Vec::new();
+            for (i, ti) in t.iter().enumerate() {
+                if ti[k] == 0 {
+                    continue;
+                }
+                for (j, tj) in t.iter().enumerate() {
+                    if tj[l] == 0 {
+                        continue;
+                    }
+                    if let Some(e) = mj(i, j) {
+                        let c = ti[k] * tj[l];
+                        terms.push(if c == 1 { format!("+ {e}") } else { format!("- {e}") });
+                    }
+                }
+            }
+            if terms.is_empty() {
+                continue;
+            }
+            let mut sum = terms.join(" ");
+            sum = match sum.strip_prefix("+ ") {
+                Some(rest) => rest.to_string(),
+                None => format!("-{}", &sum[2..]),
+            };
+            let _ = writeln!(w, "    __m[({k}, {l})] = {sum};");
+            if k != l {
+                let _ = writeln!(w, "    __m[({l}, {k})] = __m[({k}, {l})];");
+            }
+        }
+    }
+    let _ = writeln!(w, "    __m\n}}\n");
+
+    // --- recursive Newton-Euler at zero acceleration
+    let gx = rust(&model.gravity[0], model);
+    let gy = rust(&model.gravity[1], model);
+    let _ = writeln!(w, "/// Gravity and velocity-product generalized forces `b(q, u)` (so that");
+    let _ = writeln!(w, "/// `M q'' + b = applied`), by recursive Newton-Euler at zero acceleration: body");
+    let _ = writeln!(w, "/// forces `I a + v x* I v` with the base accelerating at `-g`, summed inward and");
+    let _ = writeln!(w, "/// projected on the joint axes, then `T^T` to the declared coordinates.");
+    let _ = writeln!(w, "{attrs}");
+    let _ = writeln!(w, "pub fn bias_forces_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> SVector<f64, NQ> {{");
+    let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
+    outward(&mut w, model, &order, true);
+    let _ = writeln!(w, "    // --- outward: accelerations at zero joint acceleration, body forces");
+    let _ = writeln!(w, "    let a_g = [0.0, -({gx}), -({gy})];");
+    for &j in &order {
+        let b = name(j);
+        let pn = parent_body_name(model, j);
+        let _ = writeln!(w, "    let a_{b} = add(&a_{pn}, &cb_{b});");
+        let _ = writeln!(w, "    let mut f_{b} = add(&mul(&I_{b}, &a_{b}), &cross_force(&v_{b}, &mul(&I_{b}, &v_{b})));");
+    }
+    let _ = writeln!(w, "    // --- inward: forces handed to the parent, joint torques");
+    for &j in order.iter().rev() {
+        let b = name(j);
+        if let Some(p) = model.joints[j].parent {
+            let _ = writeln!(w, "    f_{p} = add(&f_{p}, &f_{b});");
+        }
+        let _ = writeln!(w, "    let tauJ_{j} = dot(&S_{b}, &f_{b});");
+    }
+    let _ = writeln!(w, "    let mut __b = SVector::<f64, NQ>::zeros();");
+    for k in 0..n {
+        let sum = transpose_apply(&t, k, &|j| format!("tauJ_{j}"));
+        let _ = writeln!(w, "    __b[{k}] = {sum};");
+    }
+    let _ = writeln!(w, "    __b\n}}\n");
     Some(w)
 }

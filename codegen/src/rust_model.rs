@@ -29,22 +29,61 @@ pub struct Roots {
     pub applied: Vec<NodeId>,
 }
 
+impl Roots {
+    /// A model too large for the symbolic mass matrix and forcing, which the
+    /// recursions of `recursive.rs` compute instead.
+    pub fn recursive_only(&self) -> bool {
+        self.mass.is_empty() && !self.applied.is_empty()
+    }
+}
+
 pub struct Stats {
     /// operations of mass matrix + forcing (shared subexpressions counted once)
     pub ops_mass_forcing: usize,
     pub ops_jacobian: usize,
 }
 
+/// Local names of the leaves: the declared names of parameters, inputs, coordinates
+/// and speeds (distinct by the declaration's rules), and for the names the generator
+/// makes up (accelerations `q_ddot`, muscle forces `F_m`) the first of `x`, `x_`,
+/// `x__`, ... that no declared name takes, so no leaf ever shadows another.
 fn leaf_rust(model: &ir::Model) -> impl Fn(&Leaf) -> String + '_ {
+    let mut declared: std::collections::HashSet<String> = model
+        .params
+        .iter()
+        .map(|p| p.name.clone())
+        .chain(model.inputs.iter().map(|i| i.name.clone()))
+        .chain(model.coordinates.iter().cloned())
+        .chain(model.coordinates.iter().map(|c| format!("{c}_dot")))
+        .chain(["pi".to_string(), "t".to_string()])
+        .collect();
+    let mut fresh = move |base: String| {
+        let mut name = base;
+        while declared.contains(&name) {
+            name.push('_');
+        }
+        declared.insert(name.clone());
+        name
+    };
+    let accel: Vec<String> = model
+        .coordinates
+        .iter()
+        .map(|c| fresh(format!("{c}_ddot")))
+        .collect();
+    let force: Vec<String> = model
+        .muscles
+        .iter()
+        .map(|m| fresh(format!("F_{}", m.name)))
+        .collect();
     move |l| match l {
         Leaf::Param(i) => model.params[*i].name.clone(),
         Leaf::Input(i) => model.inputs[*i].name.clone(),
         Leaf::Coord(i) => model.coordinates[*i].clone(),
         Leaf::Speed(i) => format!("{}_dot", model.coordinates[*i]),
-        Leaf::Accel(i) => format!("{}_ddot", model.coordinates[*i]),
+        Leaf::Accel(i) => accel[*i].clone(),
         Leaf::Pi => "pi".to_string(),
         Leaf::Time => "t".to_string(),
-        Leaf::MuscleForce(i) => format!("F_{}", model.muscles[*i].name),
+        Leaf::MuscleForce(i) => force[*i].clone(),
     }
 }
 
@@ -187,6 +226,58 @@ fn str_list(items: &[String]) -> String {
         .join(", ")
 }
 
+/// `mass_matrix`, `forcing` and `mass_matrix_and_forcing` of a model too large for
+/// the symbolic forms: the composite-rigid-body algorithm and recursive Newton-Euler
+/// ([`crate::recursive::emit_mass_forcing`]), with the loads' generalized forces.
+fn large_mass_forcing(w: &mut String, model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) {
+    let n = model.coordinates.len();
+    let recursions = crate::recursive::emit_mass_forcing(
+        model,
+        "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]",
+    )
+    .expect("large models are derived this way only when the recursions cover them");
+    w.push_str(&recursions);
+    let targets: Vec<String> = (0..n).map(|k| format!("__f[{k}]")).collect();
+    let (applied, _) = body(lw, model, &roots.applied, &targets);
+    let _ = writeln!(w, "/// Generalized forces of the loads (virtual work), without gravity.\n{attrs}\npub fn applied_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> SVector<f64, NQ> {{\n    let mut __f = SVector::<f64, NQ>::zeros();\n{applied}    __f\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f` ({n} coordinates: by the composite-rigid-body algorithm).\npub fn mass_matrix(p: &Params, q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{\n    mass_matrix_recursive(p, q)\n}}\n");
+    let _ = writeln!(w, "/// Forcing vector `f(q, u, inputs)` of `M q'' = f`: the loads' generalized forces less\n/// the gravity and velocity-product terms (recursive Newton-Euler).\npub fn forcing(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]) -> SVector<f64, NQ> {{\n    applied_forces(p, q, u, inputs) - bias_forces_recursive(p, q, u)\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix and forcing together.\npub fn mass_matrix_and_forcing(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n    (mass_matrix(p, q), forcing(p, q, u, inputs))\n}}\n");
+}
+
+/// `check_params`: the declaration's rules on masses and inertias, and each muscle's
+/// properties, evaluated with the current parameter values.
+fn check_params_fn(w: &mut String, model: &ir::Model) {
+    let _ = writeln!(w, "/// The declaration's rules on parameter values, with the current values: each\n/// segment's mass positive and inertia not negative (0 is a point mass), each\n/// muscle's properties valid.\n#[allow(unused_variables, clippy::all)]\npub fn check_params(__p: &Params) -> Result<(), ModelError> {{");
+    for seg in &model.segments {
+        for (what, e, positive) in [("mass", &seg.mass, true), ("inertia", &seg.inertia, false)] {
+            let mut used = Vec::new();
+            e.visit_params(&mut |i| used.push(model.params[i].name.clone()));
+            used.sort();
+            used.dedup();
+            if used.is_empty() {
+                continue; // a literal, checked at compile time
+            }
+            let (test, req) = if positive {
+                ("v > 0.0", "must be positive")
+            } else {
+                ("v >= 0.0", "must not be negative (0 for a point mass)")
+            };
+            let _ = writeln!(
+                w,
+                "    let v: f64 = {};\n    if !(v.is_finite() && {test}) {{\n        return Err(ModelError::InvalidParameter {{ what: {:?}.to_string(), value: v, requirement: {req:?}, params: {:?}.to_string() }});\n    }}",
+                crate::recursive::rust_expr(e, model),
+                format!("the {what} of segment `{}`", seg.name),
+                used.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ")
+            );
+        }
+    }
+    if !model.muscles.is_empty() {
+        let _ = writeln!(w, "    for (m, a) in muscle_elements(__p).iter() {{\n        m.validate()?;\n        a.validate()?;\n    }}");
+    }
+    let _ = writeln!(w, "    Ok(())\n}}\n");
+}
+
 /// The extra parameter of the rigid-body functions of a model with muscles: the
 /// muscle forces, which the runtime's muscle elements compute from the state.
 fn fm_param(model: &ir::Model) -> &'static str {
@@ -234,7 +325,6 @@ pub fn generate(
     lw: &Lowerer,
     roots: &Roots,
     source: &str,
-    derive_seconds: &str,
 ) -> (String, Stats) {
     let n = model.coordinates.len();
     let nx = 2 * n;
@@ -251,13 +341,13 @@ pub fn generate(
     // --- mass matrix / forcing roots ---------------------------------------------------
     let mut m_roots = Vec::new();
     let mut m_targets = Vec::new();
-    for j in 0..n {
-        for k in 0..n {
-            m_roots.push(roots.mass[j][k]);
+    for (j, row) in roots.mass.iter().enumerate() {
+        for (k, &id) in row.iter().enumerate() {
+            m_roots.push(id);
             m_targets.push(format!("__m[({j}, {k})]"));
         }
     }
-    let f_targets: Vec<String> = (0..n).map(|j| format!("__f[{j}]")).collect();
+    let f_targets: Vec<String> = (0..roots.forcing.len()).map(|j| format!("__f[{j}]")).collect();
     let (m_body, _) = body(lw, model, &m_roots, &m_targets);
     let (f_body, _) = body(lw, model, &roots.forcing, &f_targets);
     let mf_roots: Vec<NodeId> = m_roots.iter().chain(&roots.forcing).copied().collect();
@@ -311,11 +401,18 @@ pub fn generate(
         "// Derived with {method}; coordinates: {}.",
         coords.join(", ")
     );
-    let _ = writeln!(
-        w,
-        "// Mass matrix + forcing: {} operations after common-subexpression sharing.",
-        mf.ops
-    );
+    if roots.recursive_only() {
+        let _ = writeln!(
+            w,
+            "// Mass matrix and forcing by the composite-rigid-body and recursive Newton-Euler algorithms ({n} coordinates)."
+        );
+    } else {
+        let _ = writeln!(
+            w,
+            "// Mass matrix + forcing: {} operations after common-subexpression sharing.",
+            mf.ops
+        );
+    }
     let _ = writeln!(w);
     let _ = writeln!(
         w,
@@ -323,7 +420,7 @@ pub fn generate(
     );
     let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::{{ModelError, ParamInfo, SimSettings}};\n");
     if has_m {
-        let _ = writeln!(w, "use ::biomotion_runtime::muscle::{{Activation, Eccentric, HillMuscle, MuscleEval, QuadraticSpring}};\n");
+        let _ = writeln!(w, "use ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleEval, QuadraticSpring}};\n");
     }
     let _ = writeln!(
         w,
@@ -377,7 +474,8 @@ pub fn generate(
     );
     let _ = writeln!(w, "/// Output names (point x, y, vx, vy; energies).\npub const OUTPUT_NAMES: [&str; {}] = [{}];", outputs.len(), str_list(&outputs));
     let _ = writeln!(w, "/// Operations of mass matrix + forcing in the generated code.\npub const OP_COUNT: usize = {};", mf.ops);
-    let _ = writeln!(w, "/// Seconds the build script spent deriving and emitting this model.\npub const DERIVE_SECONDS: f64 = {derive_seconds};");
+    // the time lives in its own file, so that regenerating gives the same source bytes
+    let _ = writeln!(w, "/// Seconds the build script spent deriving and emitting this model.\npub const DERIVE_SECONDS: f64 = include!(concat!(env!(\"OUT_DIR\"), \"/models/{}.seconds\"));", model.name);
     let _ = writeln!(w, "/// The equations of motion as text.\npub const EQUATIONS_TEXT: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/models/{}.equations.txt\"));", model.name);
     let _ = writeln!(w, "/// The equations of motion in LaTeX.\npub const EQUATIONS_LATEX: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/models/{}.equations.tex\"));", model.name);
     let init: Vec<String> = model.initial.iter().map(|v| format!("{v:?}")).collect();
@@ -441,38 +539,50 @@ pub fn generate(
         "    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ModelError> {{"
     );
     let _ = writeln!(w, "        if !value.is_finite() {{\n            return Err(ModelError::NonFiniteParameter {{ name: name.to_string(), value }});\n        }}");
-    let _ = writeln!(w, "        let slot = match name {{");
-    for p in &model.params {
-        let _ = writeln!(w, "            {:?} => &mut self.{},", p.name, p.name);
-    }
     let known: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
-    let _ = writeln!(
-        w,
-        "            _ => return Err(ModelError::UnknownParameter {{ name: name.to_string(), known: {:?}.to_string() }}),\n        }};\n        *slot = value;\n        Ok(())\n    }}\n}}\n",
+    let unknown = format!(
+        "ModelError::UnknownParameter {{ name: name.to_string(), known: {:?}.to_string() }}",
         known.join(", ")
     );
+    if model.params.is_empty() {
+        let _ = writeln!(w, "        Err({unknown})\n    }}\n}}\n");
+    } else {
+        let _ = writeln!(w, "        let slot: &mut f64 = match name {{");
+        for p in &model.params {
+            let _ = writeln!(w, "            {:?} => &mut self.{},", p.name, p.name);
+        }
+        let _ = writeln!(
+            w,
+            "            _ => return Err({unknown}),\n        }};\n        *slot = value;\n        Ok(())\n    }}\n}}\n"
+        );
+    }
 
     // --- dynamics ----------------------------------------------------------------------
     let attrs = "#[allow(non_snake_case, unused_variables, clippy::all)]";
-    let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f`.\n{attrs}\npub fn mass_matrix(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{");
-    let _ = writeln!(
-        w,
-        "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n{m_body}    __m\n}}\n"
-    );
-    let _ = writeln!(
-        w,
-        "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity, velocity-product{} terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> SVector<f64, NQ> {{",
-        if has_m { " and muscle" } else { "" }
-    );
-    let _ = writeln!(
-        w,
-        "    let mut __f = SVector::<f64, NQ>::zeros();\n{f_body}    __f\n}}\n"
-    );
-    let _ = writeln!(
-        w,
-        "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{"
-    );
-    let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
+    if roots.recursive_only() {
+        // too large for the symbolic forms: the recursions, unrolled for the tree
+        large_mass_forcing(w, model, lw, roots, attrs);
+    } else {
+        let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f`.\n{attrs}\npub fn mass_matrix(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{");
+        let _ = writeln!(
+            w,
+            "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n{m_body}    __m\n}}\n"
+        );
+        let _ = writeln!(
+            w,
+            "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity, velocity-product{} terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> SVector<f64, NQ> {{",
+            if has_m { " and muscle" } else { "" }
+        );
+        let _ = writeln!(
+            w,
+            "    let mut __f = SVector::<f64, NQ>::zeros();\n{f_body}    __f\n}}\n"
+        );
+        let _ = writeln!(
+            w,
+            "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{"
+        );
+        let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
+    }
     let _ = writeln!(
         w,
         r#"/// Generalized accelerations `q''` by `L D L^T` factorisation of `M` (no symbolic inverse).
@@ -512,6 +622,7 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
     let dense_cost = crate::recursive::predicted_dense_ops(model, mf.ops);
     let rec_cost = crate::recursive::predicted_ops(model, applied.ops);
     let (chosen, why) = match (model.simulate.formulation.as_str(), recursive.is_some()) {
+        (_, true) if roots.recursive_only() => ("recursive", format!("{n} coordinates: too many for the symbolic mass matrix, which would cost more to build and run than the recursion")),
         ("dense", _) => ("dense", "declared `formulation: dense`".to_string()),
         ("recursive", true) => ("recursive", "declared `formulation: recursive`".to_string()),
         ("recursive", false) => ("dense", "`formulation: recursive` declared, but the recursive form covers revolute and prismatic joints without muscles only".to_string()),
@@ -635,6 +746,7 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
         &(0..nstop).map(|i| format!("__s[{i}]")).collect::<Vec<_>>(),
     );
     let _ = writeln!(w, "/// Names of the declared stop conditions.\npub const STOP_NAMES: [&str; {nstop}] = [{}];\n", str_list(&stop_names));
+    check_params_fn(w, model);
     let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
 
     // --- runtime interface -----------------------------------------------------------------
@@ -735,7 +847,15 @@ impl ::biomotion_runtime::Model for Model {{
         out[..s.len()].copy_from_slice(&s);
         Ok(())
     }}
+    fn check_params(&self) -> Result<(), ModelError> {{
+        check_params(&self.params)
+    }}{check_state}
 }}"#,
+        check_state = if has_m {
+            "\n    fn check_state(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<(), ModelError> {\n        muscle_states(&self.params, t, &state_of(x)?, &inputs_of(inputs)?, EvalMode::Strict).map(|_| ())\n    }"
+        } else {
+            ""
+        },
         time_arg = if has_m { "_t, " } else { "" },
         acc_impl = if has_m {
             ""
@@ -743,12 +863,12 @@ impl ::biomotion_runtime::Model for Model {{
             "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NQ].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
         },
         muscle_outputs = if has_m {
-            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, true)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
         } else {
             ""
         },
         forcing_fm = if has_m {
-            "// muscle forces at t = 0 (the trait's forcing has no time)\n        let ms = muscle_states(&self.params, 0.0, &x, &inputs, true)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
+            "// muscle forces at t = 0 (the trait's forcing has no time)\n        let ms = muscle_states(&self.params, 0.0, &x, &inputs, EvalMode::Output)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
         } else {
             ""
         },
@@ -849,7 +969,7 @@ fn muscle_functions(
             Some(a) => format!("x[{a}]"),
             None => format!("e[{i}]"),
         };
-        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            if for_output {{ el[{i}].0.eval_for_output(l[{i}], x[{l_idx}], {act})? }} else {{ el[{i}].0.eval(l[{i}], x[{l_idx}], {act})? }}\n        }},");
+        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            el[{i}].0.eval_mode(l[{i}], x[{l_idx}], {act}, mode)?\n        }},");
         forces.push(format!("ms[{i}].force"));
         let _ = writeln!(rates, "    dx[{l_idx}] = ms[{i}].v_ce;");
         if let Some(a) = a_idx {
@@ -860,10 +980,11 @@ fn muscle_functions(
         w,
         r#"/// Each muscle's force elements evaluated at state `x` and time `t`: the force of the
 /// series elastic element `F_SEE(L - L_CE)`, and the contractile-element velocity from
-/// the muscle equilibrium (eqs. 19-20).  `for_output`: report forces where the
-/// listing's eccentric abort would stop (V_CE is then NaN).
+/// the muscle equilibrium (eqs. 19-20).  `mode`: whether the listing's eccentric
+/// abort is an error (`Strict`, at accepted states), continued (`Trial`, at a
+/// solver's trial states) or reported with V_CE NaN (`Output`).
 #[allow(unused_variables)]
-pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], for_output: bool) -> Result<[MuscleEval; NM], ModelError> {{
+pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], mode: EvalMode) -> Result<[MuscleEval; NM], ModelError> {{
     let (q, _) = split_state(x);
     let l = muscle_lengths(t, p, &q, inputs);
     let e = excitations(t, p, inputs);
@@ -876,7 +997,7 @@ pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], for_
 #[allow(unused_variables)]
 pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[f64; NS], ModelError> {{
     let (q, u) = split_state(x);
-    let ms = muscle_states(p, t, x, inputs, false)?;
+    let ms = muscle_states(p, t, x, inputs, EvalMode::Trial)?;
     let fm: [f64; NM] = [{}];
     let a = accelerations(p, &q, &u, inputs, &fm)?;
     let e = excitations(t, p, inputs);

@@ -6,4 +6,6 @@
 fn ui() {
     let t = trybuild::TestCases::new();
     t.compile_fail("tests/ui/*.rs");
+    // files under a `models/` directory must be named after their declaration
+    t.compile_fail("tests/ui/models/*.rs");
 }

@@ -1,34 +1,85 @@
 //! A [`SampleSink`] that writes CSV: a header, then one row per sample.
 //!
-//! Every row is flushed to the underlying writer as soon as it is written, so if
-//! the simulation fails (or the process dies) every sample computed so far is
-//! already in the file.  Numbers use Rust's shortest round-trip formatting (`{:?}`): the
-//! file reads back to exactly the simulated values.
+//! Every row is formatted into one buffer and handed to the writer with a single
+//! `write_all`, then flushed, so if the simulation fails (or the process dies)
+//! every sample computed so far is already in the file.  Numbers use Rust's
+//! shortest round-trip formatting (`{:?}`): the file reads back to exactly the
+//! simulated values.
+//!
+//! Whole rows or none: a sink over a writer that can be cut back ([`Truncate`]:
+//! [`File`], `Vec<u8>`), made with [`CsvSink::create`], [`CsvSink::for_model_file`]
+//! or the `*_whole_rows` constructors, remembers where the last complete row
+//! ends and, when a write fails (a full disk), truncates the output there, so
+//! the file never ends in a partial row.  Give these sinks an unbuffered
+//! destination (a plain [`File`]): a `BufWriter` would keep the failed bytes in
+//! its buffer and write them later.
+//!
+//! Output columns must be finite: a NaN or infinite output (a diverged run whose
+//! state is still finite) is a [`SinkError::NonFiniteOutput`] naming the column,
+//! the time and the state, and the row is not written.
 
-use crate::error::{ModelError, SinkError};
+use crate::error::{ModelError, NamedState, Rollback, SinkError};
 use crate::integrate::SampleSink;
 use crate::system::ModelSystem;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{Seek, SeekFrom, Write};
 use std::path::Path;
 
 /// Computes extra per-sample columns (model outputs) into a slice.
 pub type OutputFn<'a> = Box<dyn FnMut(f64, &[f64], &mut [f64]) -> Result<(), ModelError> + 'a>;
 
+/// A destination that can be cut back to a given length, so that a failed row
+/// write leaves only complete rows.
+pub trait Truncate {
+    /// Make the destination exactly `len` bytes long (the first `len` bytes
+    /// written), with the next write going right after them.
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()>;
+}
+
+impl Truncate for File {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        self.set_len(len)?;
+        self.seek(SeekFrom::Start(len))?;
+        Ok(())
+    }
+}
+
+impl Truncate for Vec<u8> {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        let len = usize::try_from(len).map_err(std::io::Error::other)?;
+        self.truncate(len);
+        Ok(())
+    }
+}
+
+impl<T: Truncate + ?Sized> Truncate for &mut T {
+    fn truncate_to(&mut self, len: u64) -> std::io::Result<()> {
+        (**self).truncate_to(len)
+    }
+}
+
+/// How a sink cuts its writer back after a failed write.
+type TruncateFn<W> = fn(&mut W, u64) -> std::io::Result<()>;
+
 /// CSV writer: columns `t`, the state columns, then any output columns.
 pub struct CsvSink<'a, W: Write> {
-    writer: csv::Writer<W>,
-    n_states: usize,
+    writer: W,
+    state_columns: Vec<String>,
+    output_columns: Vec<String>,
     outputs: Option<OutputFn<'a>>,
     out_buf: Vec<f64>,
-    record: csv::ByteRecord,
+    /// The row being written.
+    line: Vec<u8>,
     rows: usize,
+    /// Bytes of the header and the complete rows written so far.
+    complete_bytes: u64,
+    truncate: Option<TruncateFn<W>>,
 }
 
 impl<'a, W: Write> CsvSink<'a, W> {
     /// Header `t, state_columns...`; written (and flushed) immediately.
     pub fn new(writer: W, state_columns: &[String]) -> Result<Self, SinkError> {
-        Self::build(writer, state_columns, &[], None)
+        Self::build(writer, state_columns, &[], None, None)
     }
 
     /// Header `t, state_columns..., output_columns...`; `outputs(t, x, out)` fills
@@ -44,17 +95,27 @@ impl<'a, W: Write> CsvSink<'a, W> {
             state_columns,
             output_columns,
             Some(Box::new(outputs)),
+            None,
         )
     }
 
     /// States and model outputs of a [`ModelSystem`] (with its bound inputs).
     pub fn for_model(writer: W, system: &'a ModelSystem<'a>) -> Result<Self, SinkError> {
+        Self::build_for_model(writer, system, None)
+    }
+
+    fn build_for_model(
+        writer: W,
+        system: &'a ModelSystem<'a>,
+        truncate: Option<TruncateFn<W>>,
+    ) -> Result<Self, SinkError> {
         use crate::system::OdeSystem;
-        Self::with_outputs(
+        Self::build(
             writer,
             &system.state_names(),
             &system.output_names(),
-            move |t, x, out| system.outputs(t, x, out),
+            Some(Box::new(move |t, x, out| system.outputs(t, x, out))),
+            truncate,
         )
     }
 
@@ -63,21 +124,31 @@ impl<'a, W: Write> CsvSink<'a, W> {
         state_columns: &[String],
         output_columns: &[String],
         outputs: Option<OutputFn<'a>>,
+        truncate: Option<TruncateFn<W>>,
     ) -> Result<Self, SinkError> {
-        let mut writer = csv::WriterBuilder::new().from_writer(writer);
-        let header = std::iter::once("t")
-            .chain(state_columns.iter().map(String::as_str))
-            .chain(output_columns.iter().map(String::as_str));
-        writer.write_record(header)?;
-        writer.flush()?;
-        Ok(CsvSink {
+        // The csv crate formats the header, quoting names where needed.
+        let mut header = csv::WriterBuilder::new().from_writer(Vec::new());
+        header.write_record(
+            std::iter::once("t")
+                .chain(state_columns.iter().map(String::as_str))
+                .chain(output_columns.iter().map(String::as_str)),
+        )?;
+        let line = header
+            .into_inner()
+            .map_err(|e| SinkError::Other(format!("formatting the CSV header: {e}")))?;
+        let mut sink = CsvSink {
             writer,
-            n_states: state_columns.len(),
+            state_columns: state_columns.to_vec(),
+            output_columns: output_columns.to_vec(),
             outputs,
             out_buf: vec![0.0; output_columns.len()],
-            record: csv::ByteRecord::new(),
+            line,
             rows: 0,
-        })
+            complete_bytes: 0,
+            truncate,
+        };
+        sink.write_line(0)?;
+        Ok(sink)
     }
 
     /// Data rows written so far.
@@ -85,45 +156,160 @@ impl<'a, W: Write> CsvSink<'a, W> {
         self.rows
     }
 
+    /// Bytes of the header and the complete rows written so far (what the output
+    /// is cut back to when a write fails).
+    pub fn complete_bytes(&self) -> u64 {
+        self.complete_bytes
+    }
+
     /// Flush and return the underlying writer.
-    pub fn into_inner(self) -> Result<W, SinkError> {
-        self.writer
-            .into_inner()
-            .map_err(|e| SinkError::Io(std::io::Error::other(e.to_string())))
+    pub fn into_inner(mut self) -> Result<W, SinkError> {
+        self.writer.flush()?;
+        Ok(self.writer)
+    }
+
+    /// Write `self.line` (row `row`, 0 = the header) with one `write_all` and
+    /// flush it; on failure cut the output back to the last complete row.
+    fn write_line(&mut self, row: usize) -> Result<(), SinkError> {
+        let written = self
+            .writer
+            .write_all(&self.line)
+            .and_then(|()| self.writer.flush());
+        let source = match written {
+            Ok(()) => {
+                self.complete_bytes += self.line.len() as u64;
+                return Ok(());
+            }
+            Err(e) => e,
+        };
+        let bytes = self.complete_bytes;
+        let rollback = match self.truncate {
+            None => Rollback::Unsupported,
+            Some(cut) => match cut(&mut self.writer, bytes) {
+                Ok(()) => Rollback::Done {
+                    rows: self.rows,
+                    bytes,
+                },
+                Err(error) => Rollback::Failed { bytes, error },
+            },
+        };
+        Err(SinkError::Write {
+            row,
+            source,
+            rollback,
+        })
+    }
+
+    fn non_finite_output(&self, i: usize, t: f64, x: &[f64]) -> SinkError {
+        SinkError::NonFiniteOutput {
+            column: self.output_columns[i].clone(),
+            value: self.out_buf[i],
+            t,
+            state: NamedState::new(&self.state_columns, x),
+        }
     }
 }
 
-impl<'a> CsvSink<'a, BufWriter<File>> {
-    /// Create (truncate) the file at `path` and write the header.
+impl<'a, W: Write + Truncate> CsvSink<'a, W> {
+    /// Like [`CsvSink::new`], and a failed write leaves only whole rows: the
+    /// writer is cut back to the end of the last complete row (or to empty if the
+    /// header fails).
+    pub fn new_whole_rows(writer: W, state_columns: &[String]) -> Result<Self, SinkError> {
+        Self::build(
+            writer,
+            state_columns,
+            &[],
+            None,
+            Some(<W as Truncate>::truncate_to),
+        )
+    }
+
+    /// Like [`CsvSink::with_outputs`], keeping whole rows on a failed write.
+    pub fn with_outputs_whole_rows(
+        writer: W,
+        state_columns: &[String],
+        output_columns: &[String],
+        outputs: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), ModelError> + 'a,
+    ) -> Result<Self, SinkError> {
+        Self::build(
+            writer,
+            state_columns,
+            output_columns,
+            Some(Box::new(outputs)),
+            Some(<W as Truncate>::truncate_to),
+        )
+    }
+
+    /// Like [`CsvSink::for_model`], keeping whole rows on a failed write (e.g.
+    /// over a [`File`] the caller created).
+    pub fn for_model_whole_rows(writer: W, system: &'a ModelSystem<'a>) -> Result<Self, SinkError> {
+        Self::build_for_model(writer, system, Some(<W as Truncate>::truncate_to))
+    }
+}
+
+impl<'a> CsvSink<'a, File> {
+    /// Create (truncate) the file at `path` and write the header.  Unbuffered,
+    /// whole rows only (see the module documentation).
     pub fn create(path: impl AsRef<Path>, state_columns: &[String]) -> Result<Self, SinkError> {
-        Self::new(BufWriter::new(File::create(path)?), state_columns)
+        Self::new_whole_rows(File::create(path)?, state_columns)
+    }
+
+    /// Create (truncate) the file at `path` for the states and outputs of
+    /// `system`.  Unbuffered, whole rows only.
+    pub fn for_model_file(
+        path: impl AsRef<Path>,
+        system: &'a ModelSystem<'a>,
+    ) -> Result<Self, SinkError> {
+        Self::for_model_whole_rows(File::create(path)?, system)
     }
 }
 
 impl<W: Write> SampleSink for CsvSink<'_, W> {
     fn sample(&mut self, t: f64, x: &[f64]) -> Result<(), SinkError> {
-        if x.len() != self.n_states {
+        if x.len() != self.state_columns.len() {
             return Err(SinkError::Other(format!(
                 "sample has {} states, the CSV header has {} state columns",
                 x.len(),
-                self.n_states
+                self.state_columns.len()
             )));
         }
         if let Some(f) = self.outputs.as_mut() {
-            f(t, x, &mut self.out_buf)?;
+            f(t, x, &mut self.out_buf).map_err(|e| match e {
+                // ModelSystem::outputs checks its outputs itself.
+                ModelError::NonFiniteOutput {
+                    output,
+                    value,
+                    t,
+                    state,
+                } => SinkError::NonFiniteOutput {
+                    column: output,
+                    value,
+                    t,
+                    state,
+                },
+                e => SinkError::Output(e),
+            })?;
+            if let Some(i) = self.out_buf.iter().position(|v| !v.is_finite()) {
+                return Err(self.non_finite_output(i, t, x));
+            }
         }
-        self.record.clear();
-        let mut field = String::new();
-        for v in std::iter::once(&t).chain(x).chain(&self.out_buf) {
-            use std::fmt::Write as _;
-            field.clear();
-            // Debug is shortest round-trip and switches to exponents for tiny/huge values.
-            write!(field, "{v:?}").expect("formatting into a String cannot fail");
-            self.record.push_field(field.as_bytes());
+        self.line.clear();
+        for (i, v) in std::iter::once(&t)
+            .chain(x)
+            .chain(&self.out_buf)
+            .enumerate()
+        {
+            if i > 0 {
+                self.line.push(b',');
+            }
+            // Debug is shortest round-trip and switches to exponents for tiny/huge
+            // values; its output never needs CSV quoting.
+            write!(self.line, "{v:?}").expect("formatting into a Vec cannot fail");
         }
-        self.writer.write_byte_record(&self.record)?;
-        // Flush every row: a later failure must not lose what was computed.
-        self.writer.flush()?;
+        self.line.push(b'\n');
+        // One write and a flush per row: a later failure must not lose what was
+        // computed, and a failed write is cut back to the rows before it.
+        self.write_line(self.rows + 1)?;
         self.rows += 1;
         Ok(())
     }

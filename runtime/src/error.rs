@@ -38,6 +38,24 @@ pub enum ModelError {
         value: f64,
         requirement: &'static str,
     },
+    /// A parameter value breaks one of the declaration's rules (a segment's mass must
+    /// be positive, ...): `what` names the quantity and the parameters it is made of.
+    #[error("{what} = {value} {requirement} (check the parameters {params})")]
+    InvalidParameter {
+        what: String,
+        value: f64,
+        requirement: &'static str,
+        params: String,
+    },
+    /// [`crate::system::ModelSystem::outputs`] computed a NaN or infinite output
+    /// (typically a diverged run: a finite state whose kinetic energy overflows).
+    #[error("output `{output}` is not finite ({value:?}) at t = {t}; state: {state}")]
+    NonFiniteOutput {
+        output: String,
+        value: f64,
+        t: f64,
+        state: NamedState,
+    },
     #[error("{0}")]
     Other(String),
 }
@@ -97,16 +115,107 @@ pub enum StepFailure {
     NewtonNoConvergence { iterations: usize, last_update: f64 },
     #[error("Newton matrix I - h J is singular")]
     SingularNewtonMatrix,
-    #[error("step size underflow: h = {h:e} below minimum {h_min:e} (the solution may be singular here)")]
+    /// The right-hand side returned NaN or infinite derivatives at a finite state
+    /// (no step size can help: the derivative at the state itself is not finite).
+    /// `t` and `state` are where it was evaluated; `derivative` is what it returned.
+    #[error("right-hand side is not finite at t = {t} (d/dt of {}): derivative {derivative} at state {state}", .derivative.non_finite().join(", "))]
+    NonFiniteDerivative {
+        t: f64,
+        state: NamedState,
+        derivative: NamedState,
+    },
+    /// Backward Euler: the Jacobian (analytic or finite-difference) has NaN or
+    /// infinite entries at a finite state whose derivative is finite, and the
+    /// Newton update came out non-finite.
+    #[error("Jacobian is not finite at t = {t} (columns {}): state {state}", .columns.join(", "))]
+    NonFiniteJacobian {
+        t: f64,
+        state: NamedState,
+        /// Names of the state components whose Jacobian column is not finite.
+        columns: Vec<String>,
+    },
+    #[error("step size underflow: h = {h:e} below minimum {h_min:e}: {}", underflow_cause(*.error_estimate, *.max_abs_state))]
     StepSizeUnderflow {
         h: f64,
         h_min: f64,
-        /// Scaled error of the last rejected attempt (NaN if the proposed step
-        /// was already too small to try).
+        /// Scaled error of the last rejected attempt: NaN if the proposed step
+        /// was already too small to try, infinite if the attempt produced NaN or
+        /// infinite stages (overflow inside the step).
         error_estimate: f64,
+        /// Largest `|x_i|` of the state the step started from.
+        max_abs_state: f64,
     },
     #[error("more than {max_steps} steps")]
     TooManySteps { max_steps: usize },
+}
+
+/// States larger than this in magnitude are reported as a blow-up, not as a
+/// singularity, when dopri5's step size underflows.
+pub const BLOW_UP_MAGNITUDE: f64 = 1e100;
+
+/// Why dopri5's step size underflowed, from the last error estimate and the size
+/// of the state: a state beyond [`BLOW_UP_MAGNITUDE`] means the solution blew up
+/// (typically an unstable run, e.g. with loose tolerances) and the steps shrink
+/// because the trial stages overflow, not because of a singularity.
+fn underflow_cause(error_estimate: f64, max_abs_state: f64) -> String {
+    if !max_abs_state.is_finite() || max_abs_state > BLOW_UP_MAGNITUDE {
+        let overflow = if error_estimate == f64::INFINITY {
+            " and the trial steps overflow"
+        } else {
+            ""
+        };
+        format!(
+            "the solution blew up (largest |state| = {max_abs_state:e}){overflow}; \
+             check the model, the initial state and the tolerances"
+        )
+    } else if error_estimate == f64::INFINITY {
+        format!(
+            "every trial step gives NaN or infinite values (largest |state| = {max_abs_state:e}): \
+             the right-hand side overflows near this state"
+        )
+    } else if error_estimate.is_nan() {
+        format!(
+            "the proposed step is already below the minimum (largest |state| = {max_abs_state:e}): \
+             the solution may be singular here"
+        )
+    } else {
+        format!(
+            "the error estimate {error_estimate:e} stays above the tolerance \
+             (largest |state| = {max_abs_state:e}): the solution may be singular here"
+        )
+    }
+}
+
+/// How a failed CSV row write was cleaned up.
+#[derive(Debug)]
+pub enum Rollback {
+    /// The destination was cut back to `bytes` bytes: the header and the `rows`
+    /// complete data rows written before the failure, nothing of the failed row.
+    Done { rows: usize, bytes: u64 },
+    /// Cutting the destination back to `bytes` bytes failed too: the file may end
+    /// in a partial row.
+    Failed { bytes: u64, error: std::io::Error },
+    /// The writer cannot be truncated (see [`crate::csv_sink::Truncate`]): the
+    /// failed row may be partly written.
+    Unsupported,
+}
+
+impl std::fmt::Display for Rollback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Rollback::Done { rows, bytes } => write!(
+                f,
+                "the output was cut back to the header and {rows} complete rows ({bytes} bytes)"
+            ),
+            Rollback::Failed { bytes, error } => write!(
+                f,
+                "cutting the output back to {bytes} bytes failed too ({error}): it may end in a partial row"
+            ),
+            Rollback::Unsupported => {
+                write!(f, "the writer cannot be truncated: the row may be partly written")
+            }
+        }
+    }
 }
 
 /// A sample sink could not store a sample.
@@ -118,6 +227,24 @@ pub enum SinkError {
     Csv(#[from] csv::Error),
     #[error("computing outputs failed: {0}")]
     Output(#[from] ModelError),
+    /// An output column would be NaN or infinite; the row is not written (the
+    /// rows before it are).
+    #[error("output `{column}` is not finite ({value:?}) at t = {t}; state: {state}")]
+    NonFiniteOutput {
+        column: String,
+        value: f64,
+        t: f64,
+        state: NamedState,
+    },
+    /// Writing a row (row 0: the header) failed; `rollback` says what the output
+    /// holds now.
+    #[error("writing {} failed: {source}; {rollback}", if *.row == 0 { "the CSV header".to_string() } else { format!("CSV row {}", .row) })]
+    Write {
+        row: usize,
+        #[source]
+        source: std::io::Error,
+        rollback: Rollback,
+    },
     #[error("{0}")]
     Other(String),
 }

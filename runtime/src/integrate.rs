@@ -3,8 +3,13 @@
 //! happened.
 //!
 //! Guarantees:
-//! - Fixed-step runs take exactly `round((t_end - t0) / h)` steps and label step
-//!   `k` with `t0 + k h` (no drift from accumulating `t += h`).
+//! - Fixed-step runs end at `t_end`.  Full steps of size `h` are labelled
+//!   `t0 + k h` (no drift from accumulating `t += h`).  When `h` divides the span
+//!   (to within `1e-9 h` plus round-off) the run is `n = round((t_end - t0) / h)`
+//!   full steps, the last one labelled `t0 + n h`.  Otherwise the full steps
+//!   that end before `t_end` are followed by one shortened step of size
+//!   `t_end - t` labelled exactly `t_end` (a single step of the whole span when
+//!   `h` exceeds it); [`RunSummary::shortened_last_step`] reports its size.
 //! - The sink receives the initial state, then samples in increasing time, and
 //!   always the final state.  When a run fails, every sample computed before the
 //!   failure is already in the sink.
@@ -125,9 +130,16 @@ pub struct RunSummary {
     pub newton_iterations: usize,
     /// Samples handed to the sink.
     pub samples: usize,
-    /// Smallest and largest accepted step.
+    /// Smallest and largest accepted step (a shortened last step counts).
     pub min_step: f64,
     pub max_step: f64,
+    /// Size of the last step taken (0 if no step was taken).
+    pub last_step: f64,
+    /// Fixed-step runs whose span is not a multiple of the step: the size of the
+    /// final, shortened step that ended the run exactly at `t_end` (`None` when
+    /// the step divides the span, when a stop event ended the run before that
+    /// step, and for dopri5, which always lands its last step on `t_end`).
+    pub shortened_last_step: Option<f64>,
     pub stop: StopReason,
 }
 
@@ -231,7 +243,23 @@ impl Run<'_> {
         }
     }
 
-    fn record_step(&mut self, h: f64) {
+    /// The rules that hold only at accepted states ([`OdeSystem::check_accepted`]),
+    /// at the state `x` that step `next_step` would start from: a failure is reported
+    /// as that step's, as if its first evaluation had found it.
+    fn check_accepted(
+        &self,
+        system: &dyn OdeSystem,
+        next_step: usize,
+        t: f64,
+        h: f64,
+        x: &[f64],
+    ) -> Result<(), SimulationError> {
+        system
+            .check_accepted(t, x)
+            .map_err(|e| self.fail(next_step, t, h, x, StepFailure::Model(e)))
+    }
+
+        fn record_step(&mut self, h: f64) {
         self.min_step = self.min_step.min(h);
         self.max_step = self.max_step.max(h);
     }
@@ -243,6 +271,10 @@ struct LoopEnd {
     x: Vec<f64>,
     steps: usize,
     rejected: usize,
+    /// Size of the last step taken (0 if none).
+    last_step: f64,
+    /// The shortened final step of a fixed-step run, if it was taken.
+    shortened: Option<f64>,
     stop: StopReason,
 }
 
@@ -255,7 +287,7 @@ pub fn simulate(
     opts: &SolverOptions,
     sink: &mut dyn SampleSink,
 ) -> Result<RunSummary, SimulationError> {
-    validate(system, solver, x0, t0, opts)?;
+    validate_options(system, solver, x0, t0, opts)?;
     let counted = Counted::new(system);
     let mut run = Run {
         solver,
@@ -278,9 +310,12 @@ pub fn simulate(
             x: x0.to_vec(),
             steps: 0,
             rejected: 0,
+            last_step: 0.0,
+            shortened: None,
             stop,
         }
     } else {
+        run.check_accepted(&counted, 1, t0, opts.step, x0)?;
         match solver {
             SolverKind::Euler => run_fixed(
                 &mut Euler::new(dim),
@@ -331,12 +366,16 @@ pub fn simulate(
         samples: run.samples,
         min_step: if end.steps > 0 { run.min_step } else { 0.0 },
         max_step: run.max_step,
+        last_step: end.last_step,
+        shortened_last_step: end.shortened,
         stop: end.stop,
     })
 }
 
-/// Reject options that would make a run meaningless before taking any step.
-fn validate(
+/// Reject options that would make a run meaningless before taking any step:
+/// the checks [`simulate`] makes first, for callers that want to fail before
+/// they create output files.
+pub fn validate_options(
     system: &dyn OdeSystem,
     solver: SolverKind,
     x0: &[f64],
@@ -414,7 +453,35 @@ fn validate(
     Ok(())
 }
 
-/// Fixed-step loop: step `k` goes from `t0 + (k-1) h` to `t0 + k h`.
+/// The fixed-step grid from `t0` to `t_end`: the number of full steps of size
+/// `h`, and the size of a final shortened step if `h` does not divide the span.
+///
+/// `h` divides the span when `t0 + n h` is within `1e-9 h` (plus the round-off
+/// of computing it) of `t_end` for `n = round(span / h)`: then there is no
+/// shortened step, so round-off never adds a sliver step.
+pub fn fixed_grid(t0: f64, t_end: f64, h: f64) -> (usize, Option<f64>) {
+    let span = t_end - t0;
+    if span <= 0.0 {
+        return (0, None);
+    }
+    let tol = 1e-9 * h + 4.0 * f64::EPSILON * (t0.abs() + t_end.abs());
+    let n = (span / h).round();
+    if n >= 1.0 && (t0 + n * h - t_end).abs() <= tol {
+        return (n as usize, None);
+    }
+    // The full steps are those that end before t_end by more than `tol`; the
+    // quotient's round-off can put the floor one off either way.
+    let mut n = (span / h).floor();
+    if n > 0.0 && t0 + n * h > t_end - tol {
+        n -= 1.0;
+    } else if t0 + (n + 1.0) * h <= t_end - tol {
+        n += 1.0;
+    }
+    (n as usize, Some(t_end - (t0 + n * h)))
+}
+
+/// Fixed-step loop: full step `k` goes from `t0 + (k-1) h` to `t0 + k h`; a
+/// shortened last step (see [`fixed_grid`]) ends exactly at `t_end`.
 fn run_fixed(
     stepper: &mut dyn FixedStepper,
     system: &dyn OdeSystem,
@@ -424,7 +491,9 @@ fn run_fixed(
     progress: &mut Progress<'_>,
 ) -> Result<LoopEnd, SimulationError> {
     let h = run.opts.step;
-    let n_steps = ((run.opts.t_end - t0) / h).round() as usize;
+    let t_end = run.opts.t_end;
+    let (n_full, shortened) = fixed_grid(t0, t_end, h);
+    let n_steps = n_full + usize::from(shortened.is_some());
     let every = run
         .opts
         .output_interval
@@ -432,20 +501,25 @@ fn run_fixed(
     let mut x = x0.to_vec();
     let mut x_new = x.clone();
     let mut t_now = t0;
+    let mut last_step = 0.0;
     for k in 1..=n_steps {
         let t = t0 + (k - 1) as f64 * h;
+        let (h_k, t_new) = match shortened {
+            Some(h_last) if k > n_full => (h_last, t_end),
+            _ => (h, t0 + k as f64 * h),
+        };
         x_new.copy_from_slice(&x);
-        if let Err(cause) = stepper.step(system, t, h, &mut x_new) {
-            return Err(run.fail(k, t, h, &x, cause));
+        if let Err(cause) = stepper.step(system, t, h_k, &mut x_new) {
+            return Err(run.fail(k, t, h_k, &x, cause));
         }
-        let t_new = t0 + k as f64 * h;
         if !all_finite(&x_new) {
             let cause = run.non_finite(t_new, &x_new);
-            return Err(run.fail(k, t, h, &x, cause));
+            return Err(run.fail(k, t, h_k, &x, cause));
         }
         std::mem::swap(&mut x, &mut x_new);
         t_now = t_new;
-        run.record_step(h);
+        last_step = h_k;
+        run.record_step(h_k);
         let stop = run.event(t_new, &x);
         if k % every == 0 || k == n_steps || stop.is_some() {
             run.emit(t_new, &x)?;
@@ -457,8 +531,13 @@ fn run_fixed(
                 x,
                 steps: k,
                 rejected: 0,
+                last_step,
+                shortened: shortened.filter(|_| k > n_full),
                 stop,
             });
+        }
+        if k < n_steps {
+            run.check_accepted(system, k + 1, t_new, h, &x)?;
         }
     }
     Ok(LoopEnd {
@@ -466,6 +545,8 @@ fn run_fixed(
         x,
         steps: n_steps,
         rejected: 0,
+        last_step,
+        shortened,
         stop: StopReason::EndTime,
     })
 }
@@ -487,12 +568,15 @@ fn run_adaptive(
     let mut dense = vec![0.0; x.len()];
     let mut dp = Dopri5::new(x.len(), opts);
     let (mut steps, mut rejected) = (0usize, 0usize);
+    let mut last_step = 0.0;
     if span == 0.0 {
         return Ok(LoopEnd {
             t: t0,
             x,
             steps,
             rejected,
+            last_step,
+            shortened: None,
             stop: StopReason::EndTime,
         });
     }
@@ -536,6 +620,7 @@ fn run_adaptive(
             return Err(run.fail(steps, t, acc.h, &x_prev, cause));
         }
         run.record_step(acc.h);
+        last_step = acc.h;
         h = acc.h_next;
         let stop = run.event(t_new, &x);
         match grid {
@@ -568,8 +653,13 @@ fn run_adaptive(
                 x,
                 steps,
                 rejected,
+                last_step,
+                shortened: None,
                 stop,
             });
+        }
+        if t < t_end {
+            run.check_accepted(system, steps + 1, t, h, &x)?;
         }
     }
     Ok(LoopEnd {
@@ -577,6 +667,8 @@ fn run_adaptive(
         x,
         steps,
         rejected,
+        last_step,
+        shortened: None,
         stop: StopReason::EndTime,
     })
 }

@@ -16,6 +16,7 @@
 
 pub mod csv_sink;
 pub mod error;
+pub mod input_table;
 pub mod integrate;
 pub mod ldlt;
 pub mod model;
@@ -27,12 +28,18 @@ pub mod step_halving;
 pub mod system;
 pub mod test_problems;
 
-pub use csv_sink::CsvSink;
+pub use csv_sink::{CsvSink, Truncate};
 pub use error::{
-    ModelError, NamedState, SimulationError, SinkError, StepError, StepFailure, UnknownSolver,
+    ModelError, NamedState, Rollback, SimulationError, SinkError, StepError, StepFailure,
+    UnknownSolver,
+};
+pub use input_table::{
+    BindOptions, BoundTable, InputTable, InputTableError, Interpolant, Interpolation, MissingInputs,
 };
 pub use integrate::{
-    simulate, FnSink, LastSample, RunSummary, SampleSink, StopReason, Tee, Trajectory,
+    fixed_grid,
+    simulate, validate_options, FnSink, LastSample, RunSummary, SampleSink, StopReason, Tee,
+    Trajectory,
 };
 pub use model::{Model, ParamInfo, SimSettings};
 pub use solver::{ProgressHook, SolverKind, SolverOptions, StopCondition, StopEvent};

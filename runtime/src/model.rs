@@ -115,6 +115,20 @@ pub trait Model: Send + Sync {
     /// A fresh boxed copy (models are small: their parameter values).
     fn boxed_clone(&self) -> Box<dyn Model>;
 
+    /// The declaration's rules on parameter values (masses positive, inertias not
+    /// negative, muscle properties), checked with the current values: after
+    /// `set_param`, before a run ([`crate::ModelSystem::new`] calls it).
+    fn check_params(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// Rules checked at accepted states only (see [`crate::OdeSystem::check_accepted`]):
+    /// the listing's eccentric abort of a Hill muscle, whose state derivative
+    /// continues smoothly past it at trial states.
+    fn check_state(&self, _t: f64, _x: &[f64], _inputs: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     /// Names of the declared stop conditions (`stop { .. }` in `linkage!`).
     fn stop_names(&self) -> Vec<String> {
         Vec::new()

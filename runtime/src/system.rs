@@ -7,6 +7,7 @@
 //! against ([`jacobian_mismatch`]).
 
 use crate::error::ModelError;
+use crate::input_table::BoundTable;
 use crate::model::Model;
 use nalgebra::DMatrix;
 use std::cell::Cell;
@@ -33,6 +34,13 @@ pub trait OdeSystem {
     /// Names of the state components (used in error messages and CSV headers).
     fn state_names(&self) -> Vec<String> {
         (0..self.dim()).map(|i| format!("x{i}")).collect()
+    }
+    /// Rules that hold at the states a solver accepts but not at its trial states
+    /// (Runge-Kutta stages, Newton iterates), such as a muscle model that cannot
+    /// lengthen: checked by the driver at the initial state and after every accepted
+    /// step.  [`OdeSystem::rhs`] continues smoothly past such a rule.
+    fn check_accepted(&self, _t: f64, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
     }
 }
 
@@ -115,6 +123,11 @@ pub enum Inputs<'a> {
     Feedback(FeedbackInputFn<'a>),
     /// `u(t, x)` returned as a vector; treated like [`Inputs::Feedback`].
     VecFn(VecInputFn<'a>),
+    /// `u(t)` interpolated from a measured table ([`crate::input_table`]).  Time
+    /// only, so the model's analytic Jacobian stays valid; a time outside the
+    /// table's range makes `rhs` fail with [`ModelError::Other`] naming the time
+    /// and the range.
+    Table(BoundTable),
 }
 
 impl<'a> Inputs<'a> {
@@ -135,6 +148,10 @@ impl<'a> Inputs<'a> {
     pub fn from_vec_fn(f: impl Fn(f64, &[f64]) -> Vec<f64> + Send + Sync + 'a) -> Self {
         Inputs::VecFn(Box::new(f))
     }
+    /// Inputs from a table bound to the model's inputs ([`crate::InputTable::bind`]).
+    pub fn table(table: BoundTable) -> Self {
+        Inputs::Table(table)
+    }
 }
 
 impl std::fmt::Debug for Inputs<'_> {
@@ -144,6 +161,12 @@ impl std::fmt::Debug for Inputs<'_> {
             Inputs::Time(_) => f.write_str("Time(<fn>)"),
             Inputs::Feedback(_) => f.write_str("Feedback(<fn>)"),
             Inputs::VecFn(_) => f.write_str("VecFn(<fn>)"),
+            Inputs::Table(b) => f
+                .debug_struct("Table")
+                .field("inputs", &b.input_names())
+                .field("range", &b.range())
+                .field("interpolation", &b.interpolation())
+                .finish(),
         }
     }
 }
@@ -163,6 +186,7 @@ impl<'a> ModelSystem<'a> {
     /// Bind `inputs` to `model`.  A constant input vector of the wrong length is an
     /// error here rather than at the first step.
     pub fn new(model: &'a dyn Model, inputs: Inputs<'a>) -> Result<Self, ModelError> {
+        model.check_params()?;
         let n_inputs = model.input_names().len();
         if let Inputs::Constant(v) = &inputs {
             if v.len() != n_inputs {
@@ -171,6 +195,23 @@ impl<'a> ModelSystem<'a> {
                     expected: n_inputs,
                     got: v.len(),
                 });
+            }
+        }
+        if let Inputs::Table(b) = &inputs {
+            if b.n_inputs() != n_inputs {
+                return Err(ModelError::InputLength {
+                    model: model.name(),
+                    expected: n_inputs,
+                    got: b.n_inputs(),
+                });
+            }
+            if b.input_names() != model.input_names().as_slice() {
+                return Err(ModelError::Other(format!(
+                    "input table was bound to inputs {:?}, model `{}` has {:?}",
+                    b.input_names(),
+                    model.name(),
+                    model.input_names()
+                )));
             }
         }
         Ok(ModelSystem {
@@ -192,10 +233,14 @@ impl<'a> ModelSystem<'a> {
         x: &[f64],
         f: impl FnOnce(&[f64]) -> Result<R, ModelError>,
     ) -> Result<R, ModelError> {
-        let fill = |buf: &mut [f64]| match &self.inputs {
-            Inputs::Time(g) => g(t, buf),
-            Inputs::Feedback(g) => g(t, x, buf),
-            Inputs::Constant(_) | Inputs::VecFn(_) => unreachable!("handled without a buffer"),
+        let fill = |buf: &mut [f64]| -> Result<(), ModelError> {
+            match &self.inputs {
+                Inputs::Time(g) => g(t, buf),
+                Inputs::Feedback(g) => g(t, x, buf),
+                Inputs::Table(b) => b.write(t, buf)?,
+                Inputs::Constant(_) | Inputs::VecFn(_) => unreachable!("handled without a buffer"),
+            }
+            Ok(())
         };
         match &self.inputs {
             Inputs::Constant(v) => f(v),
@@ -212,20 +257,31 @@ impl<'a> ModelSystem<'a> {
             }
             _ if self.n_inputs <= STACK_INPUTS => {
                 let mut buf = [0.0; STACK_INPUTS];
-                fill(&mut buf[..self.n_inputs]);
+                fill(&mut buf[..self.n_inputs])?;
                 f(&buf[..self.n_inputs])
             }
             _ => {
                 let mut buf = vec![0.0; self.n_inputs];
-                fill(&mut buf);
+                fill(&mut buf)?;
                 f(&buf)
             }
         }
     }
 
-    /// The model's outputs at `(t, x)` with the bound inputs.
+    /// The model's outputs at `(t, x)` with the bound inputs.  A NaN or infinite
+    /// output is a [`ModelError::NonFiniteOutput`] naming it (the first one).
     pub fn outputs(&self, t: f64, x: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
-        self.with_inputs(t, x, |u| self.model.outputs(t, x, u, out))
+        self.with_inputs(t, x, |u| self.model.outputs(t, x, u, out))?;
+        match out.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(i) => Err(ModelError::NonFiniteOutput {
+                output: (self.model.output_names().get(i).cloned())
+                    .unwrap_or_else(|| format!("output {i}")),
+                value: out[i],
+                t,
+                state: crate::error::NamedState::new(&self.model.state_names(), x),
+            }),
+        }
     }
 
     /// The model's output names (extra CSV columns).
@@ -252,6 +308,9 @@ impl OdeSystem for ModelSystem<'_> {
     }
     fn state_names(&self) -> Vec<String> {
         self.model.state_names()
+    }
+    fn check_accepted(&self, t: f64, x: &[f64]) -> Result<(), ModelError> {
+        self.with_inputs(t, x, |u| self.model.check_state(t, x, u))
     }
 }
 
@@ -301,5 +360,8 @@ impl OdeSystem for Counted<'_> {
     }
     fn state_names(&self) -> Vec<String> {
         self.inner.state_names()
+    }
+    fn check_accepted(&self, t: f64, x: &[f64]) -> Result<(), ModelError> {
+        self.inner.check_accepted(t, x)
     }
 }

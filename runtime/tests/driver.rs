@@ -12,7 +12,7 @@ use common::run;
 use std::sync::{Arc, Mutex};
 
 #[test]
-fn fixed_step_runs_take_round_t_end_over_h_steps_without_time_drift() {
+fn fixed_step_runs_take_t_end_over_h_steps_without_time_drift() {
     let p = ExponentialDecay { k: 1.0, x0: 1.0 };
     let h = 0.001;
     let opts = SolverOptions::new(h, 1.5);
@@ -35,10 +35,11 @@ fn fixed_step_runs_take_round_t_end_over_h_steps_without_time_drift() {
     // Accumulating t += h would have drifted by many ulps by now.
     let accumulated = (0..1000).fold(0.5, |t, _| t + h);
     assert!((accumulated - 1.5).abs() > 1e-14);
-    // A span that is not a multiple of h is rounded to the nearest number of steps.
+    // A span that is not a multiple of h ends with a shortened step at t_end
+    // (tests/end_time.rs checks the states).
     let (traj, s) = run(&p, SolverKind::Euler, &[1.0], &SolverOptions::new(0.3, 1.0));
-    assert_eq!((s.steps, traj.len()), (3, 4));
-    assert!((s.t_final - 0.9).abs() < 1e-15);
+    assert_eq!((s.steps, traj.len()), (4, 5));
+    assert_eq!(s.t_final, 1.0);
 }
 
 #[test]

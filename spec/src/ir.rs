@@ -121,6 +121,20 @@ impl Expr {
         self.eval_at(0.0, params, inputs, q, u)
     }
 
+    /// Calls `f` with the index of every parameter the expression uses.
+    pub fn visit_params(&self, f: &mut impl FnMut(usize)) {
+        match self {
+            Expr::Param(i) => f(*i),
+            Expr::Num(_) | Expr::Pi | Expr::Input(_) | Expr::Coord(_) | Expr::Speed(_) | Expr::Time => {}
+            Expr::Neg(a) => a.visit_params(f),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.visit_params(f);
+                b.visit_params(f);
+            }
+            Expr::Call(_, args) => args.iter().for_each(|a| a.visit_params(f)),
+        }
+    }
+
     /// [`Expr::eval`] at time `t`.
     pub fn eval_at(&self, t: f64, params: &[f64], inputs: &[f64], q: &[f64], u: &[f64]) -> f64 {
         let ev = |e: &Expr| e.eval_at(t, params, inputs, q, u);
@@ -324,6 +338,13 @@ pub const SOLVERS: &[&str] = &[
     "dopri5",
     "backward_euler",
 ];
+
+/// Most coordinates a model may have: beyond, even the recursions' code (n^2 lines
+/// for a chain) takes longer to compile than a user should wait.
+pub const MAX_COORDINATES: usize = 300;
+/// Most coordinates of a model the recursions do not cover (planar joints, muscles),
+/// whose mass matrix and forcing are symbolic.
+pub const MAX_DENSE_COORDINATES: usize = 60;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {

@@ -18,6 +18,7 @@ mod parse;
 mod validate;
 
 pub use find::{find_linkage, format_error};
+pub use names::{is_generated_name, is_rust_keyword};
 
 /// Parses the body of `linkage! { ... }` and checks it.
 ///

@@ -35,6 +35,25 @@ pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>)
     }
 }
 
+/// Rust's keywords (strict and reserved, edition 2021): a model name is a module
+/// name, so it may not be one.
+pub fn is_rust_keyword(s: &str) -> bool {
+    const KEYWORDS: [&str; 51] = [
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn",
+        "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
+        "return", "self", "Self", "static", "struct", "super", "trait", "true", "type",
+        "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract", "become",
+        "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual",
+        "yield", "try",
+    ];
+    KEYWORDS.contains(&s)
+}
+
+/// Names starting with `__` are the generated code's own (`__p`, `__q`, ...).
+pub fn is_generated_name(s: &str) -> bool {
+    s.starts_with("__")
+}
+
 /// Levenshtein distance.
 fn distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();

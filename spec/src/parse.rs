@@ -4,6 +4,7 @@
 //! fields are checked there.
 
 use proc_macro2::{Delimiter, TokenStream, TokenTree};
+use syn::ext::IdentExt;
 use syn::parse::{Parse, ParseStream};
 use syn::{braced, token, Attribute, Error, Expr, Ident, Lit, Meta, Result, Token};
 
@@ -94,7 +95,18 @@ impl Parse for Model {
             match key_name.as_str() {
                 "name" | "method" | "gravity" => {
                     input.parse::<Token![:]>()?;
-                    let value: Expr = input.parse()?;
+                    // a keyword (`name: type`) is read as a name, so that the check
+                    // can say why it cannot name a model
+                    let value: Expr = if key_name == "name" && input.peek(Ident::peek_any) {
+                        let id = input.call(Ident::parse_any)?;
+                        Expr::Path(syn::ExprPath {
+                            attrs: Vec::new(),
+                            qself: None,
+                            path: syn::Path::from(id),
+                        })
+                    } else {
+                        input.parse()?
+                    };
                     end_entry(input)?;
                     let field = Field { key, value };
                     match key_name.as_str() {

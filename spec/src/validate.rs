@@ -70,6 +70,16 @@ impl Namespace {
         kind: &'static str,
         joint: Option<&str>,
     ) -> bool {
+        if crate::names::is_generated_name(name) {
+            d.push(err(
+                id.span(),
+                format!("`{name}`: names starting with `__` are reserved for the generated code; choose another {kind} name"),
+            ));
+            // still declared, so that its uses are not reported as unknown as well
+            self.seen
+                .insert(name.to_string(), (kind, joint.map(str::to_string)));
+            return true;
+        }
         if name == "pi" || name == "t" {
             let what = if name == "pi" {
                 "the constant π"
@@ -218,7 +228,17 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     // ---- name, title
     let name = match &m.name {
         Some(f) => d
-            .ok(ident(&f.value, "the model name, an identifier: `name: arm,`"))
+            .ok(ident(&f.value, "the model name, an identifier: `name: arm,`").and_then(|i| {
+                let s = i.to_string();
+                if crate::names::is_rust_keyword(&s) || crate::names::is_generated_name(&s) {
+                    Err(err(
+                        i.span(),
+                        format!("`{s}` cannot name a model: the name becomes a Rust module name, so it may not be a keyword or start with `__`; choose another name (and file name)"),
+                    ))
+                } else {
+                    Ok(i)
+                }
+            }))
             .map(|i| i.to_string()),
         None => {
             d.push(err(
@@ -835,6 +855,30 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     }
     let simulate = settings::simulate(&mut d, &m.simulate, &scope);
 
+    // ---- size: what the generator can build (docs/linkage-dsl.md, "Size")
+    if let Some(b) = &m.joints {
+        let recursive = muscles.is_empty()
+            && joints
+                .iter()
+                .all(|j| !matches!(j.kind, ir::JointKind::Planar));
+        let limit = if recursive {
+            ir::MAX_COORDINATES
+        } else {
+            ir::MAX_DENSE_COORDINATES
+        };
+        if n > limit {
+            let why = if recursive {
+                "the generated recursions (code growing as n^2) are built up to this size"
+            } else {
+                "models with planar joints or muscles get a symbolic mass matrix, whose code grows as n^3 and more"
+            };
+            d.push(err(
+                b.key.span(),
+                format!("{n} coordinates are more than the {limit} this generator builds: {why}; split the model or join segments"),
+            ));
+        }
+    }
+
     if let Some(e) = d.err {
         return Err(e);
     }
@@ -954,7 +998,7 @@ fn positive(
     }
     let mut uses_params = false;
     let mut all_known = true;
-    visit_params(v, &mut |i| {
+    v.visit_params(&mut |i| {
         uses_params = true;
         all_known &= defaults[i].0.is_some();
     });
@@ -980,16 +1024,3 @@ fn positive(
     }
 }
 
-fn visit_params(e: &ir::Expr, f: &mut impl FnMut(usize)) {
-    use ir::Expr::*;
-    match e {
-        Param(i) => f(*i),
-        Num(_) | Pi | Input(_) | Coord(_) | Speed(_) | Time => {}
-        Neg(a) => visit_params(a, f),
-        Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) => {
-            visit_params(a, f);
-            visit_params(b, f)
-        }
-        Call(_, args) => args.iter().for_each(|a| visit_params(a, f)),
-    }
-}

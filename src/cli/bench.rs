@@ -9,16 +9,16 @@ pub struct Args {
     /// Print a JSON array of objects instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Repeats per figure (the median is reported).
-    #[arg(long, default_value_t = 11)]
-    pub repeats: usize,
-    /// Shortest batch of calls, in milliseconds.
-    #[arg(long, default_value_t = 20)]
+    /// Repeats per figure (the median is reported); at least 1.
+    #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(1..))]
+    pub repeats: u64,
+    /// Shortest batch of calls, in milliseconds; at least 1.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
     pub batch_ms: u64,
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let rows = table(a.repeats, Duration::from_millis(a.batch_ms));
+    let rows = table(a.repeats as usize, Duration::from_millis(a.batch_ms));
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
         return Ok(());

@@ -1,6 +1,6 @@
 //! `biomotion experiment NAME [--out-dir DIR] [--method simplex|annealing] [--seed N]`
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use biomotion::experiments::{self, ExperimentOptions, EXPERIMENTS};
 use std::path::PathBuf;
 
@@ -11,19 +11,35 @@ pub struct Args {
     /// Directory for the figures and CSV files.
     #[arg(long, default_value = "experiments")]
     pub out_dir: PathBuf,
-    /// Optimizer for `javelin-optimize`: simplex or annealing.
-    #[arg(long, default_value = "simplex")]
-    pub method: String,
-    /// Random seed for simulated annealing.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Optimizer for `javelin-optimize`: simplex (default) or annealing.
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Random seed for simulated annealing (default 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
 }
 
+/// The experiments that take `--method` and `--seed`.
+const OPTIMIZING: [&str; 1] = ["javelin-optimize"];
+
 pub fn run(a: Args) -> Result<()> {
+    if a.method.is_some() || a.seed.is_some() {
+        let name = a.name.as_deref().unwrap_or("");
+        if !OPTIMIZING.contains(&name) {
+            bail!(
+                "--method and --seed apply to {} only, not to `{name}`",
+                OPTIMIZING.join(", ")
+            );
+        }
+    }
+    if a.seed.is_some() && a.method.as_deref() != Some("annealing") {
+        bail!("--seed applies to --method annealing only");
+    }
+    let defaults = ExperimentOptions::default();
     let options = ExperimentOptions {
         out_dir: a.out_dir,
-        method: a.method,
-        seed: a.seed,
+        method: a.method.unwrap_or(defaults.method),
+        seed: a.seed.unwrap_or(defaults.seed),
     };
     match a.name.as_deref() {
         None => {

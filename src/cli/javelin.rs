@@ -13,6 +13,7 @@ pub struct Args {
         long,
         value_name = "THETA0,THETA0_DOT,ALPHA0",
         value_delimiter = ',',
+        allow_hyphen_values = true,
         required = true
     )]
     pub release: Vec<f64>,

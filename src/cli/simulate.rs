@@ -1,4 +1,4 @@
-//! `biomotion simulate MODEL --out FILE.csv [--plot FILE.png] ...`
+//! `biomotion simulate MODEL [--out FILE.csv] [--plot FILE.png] ...`
 
 use anyhow::{bail, Context, Result};
 use biomotion::runtime::{ProgressHook, StopReason};
@@ -37,9 +37,25 @@ pub struct Args {
     /// Set a constant input, e.g. `--input M_elbow=1.5` (repeatable; others are 0).
     #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
     pub input: Vec<(String, f64)>,
+    /// Inputs over time from a table: CSV with a `t` or `time` column, or OpenSim
+    /// `.sto`/`.mot`; columns named after the model's inputs (others are 0).
+    #[arg(long = "inputs", value_name = "FILE")]
+    pub inputs: Option<PathBuf>,
+    /// Interpolation of the input table: linear (default) or cubic (natural spline).
+    #[arg(long, value_name = "KIND")]
+    pub interpolation: Option<String>,
     /// CSV output file: t, coordinates, speeds (NAME_dot), outputs; SI units.
-    #[arg(long, value_name = "FILE.csv")]
-    pub out: PathBuf,
+    #[arg(long, value_name = "FILE.csv", required_unless_present = "plot")]
+    pub out: Option<PathBuf>,
+    /// Write every K-th step of a fixed-step run.
+    #[arg(long, value_name = "K")]
+    pub every: Option<usize>,
+    /// Write samples DT seconds apart (dopri5: interpolated by its dense output).
+    #[arg(long, value_name = "DT")]
+    pub dt_out: Option<f64>,
+    /// Refuse a run whose CSV would be larger than this many megabytes.
+    #[arg(long, value_name = "MB")]
+    pub max_output_mb: Option<f64>,
     /// Also plot the coordinates against time (PNG, or SVG for a `.svg` name).
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
@@ -97,15 +113,23 @@ pub fn run(a: Args) -> Result<()> {
         inputs: a.input,
         atol: a.atol,
         rtol: a.rtol,
+        every: a.every,
+        dt_out: a.dt_out,
+        max_output_mb: a.max_output_mb,
+        input_table: a.inputs.clone(),
+        interpolation: a.interpolation.clone(),
     };
     let prepared = PreparedRun::new(&request).context("cannot set up the simulation")?;
     let (bar, hook) = progress_bar(prepared.fixed_steps());
     let outcome = prepared
-        .run(&a.out, a.plot.as_deref(), Some(hook))
+        .run(a.out.as_deref(), a.plot.as_deref(), Some(hook))
         .with_context(|| format!("cannot simulate `{}`", a.model))?;
     bar.finish_and_clear();
 
-    let csv = a.out.display();
+    let written = match &a.out {
+        Some(path) => format!("{} written to {}", rows(outcome.rows), path.display()),
+        None => "no CSV asked for".to_string(),
+    };
     if let (Some(path), Some(Err(e))) = (&a.plot, &outcome.plot) {
         eprintln!("error: plotting to `{}` failed: {e}", path.display());
     }
@@ -115,14 +139,17 @@ pub fn run(a: Args) -> Result<()> {
                 StopReason::EndTime => String::new(),
                 StopReason::Event { name, t } => format!(", stopped by `{name}` at t = {t}"),
             };
+            let last = match summary.shortened_last_step {
+                Some(h) => format!(" (the last shortened to {h:.6} s to end at t_end)"),
+                None => String::new(),
+            };
             println!(
-                "{}: {} from t = {} to {} s in {} steps{stop}; {} written to {csv}",
+                "{}: {} from t = {} to {} s in {} steps{last}{stop}; {written}",
                 a.model,
                 outcome.solver,
                 summary.t_start,
                 summary.t_final,
                 summary.steps,
-                rows(outcome.rows)
             );
             if let Some(path) = &a.plot {
                 if let Some(Ok(())) = outcome.plot {
@@ -135,11 +162,18 @@ pub fn run(a: Args) -> Result<()> {
                 (Some(p), Some(Ok(()))) => format!(", plotted to {}", p.display()),
                 _ => String::new(),
             };
+            let kept = match &a.out {
+                Some(path) => format!(
+                    "{} up to the failure {} in {}",
+                    rows(outcome.rows),
+                    if outcome.rows == 1 { "is" } else { "are" },
+                    path.display()
+                ),
+                None => "no CSV asked for".to_string(),
+            };
             bail!(
-                "simulation of `{}` failed: {e}\n({} up to the failure {} in {csv}{plotted})",
+                "simulation of `{}` failed: {e}\n({kept}{plotted})",
                 a.model,
-                rows(outcome.rows),
-                if outcome.rows == 1 { "is" } else { "are" }
             );
         }
     }

@@ -39,6 +39,22 @@ pub struct HillMuscle {
     pub min_activation: f64,
 }
 
+/// How [`HillMuscle::eval_mode`] treats a CE loaded beyond its isometric force under
+/// [`Eccentric::Abort`] (the listings' "cannot do eccentric work").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EvalMode {
+    /// An error ([`ModelError::Eccentric`]): at the states a solver accepts.
+    Strict,
+    /// Continue on the default eccentric hyperbola (continuous with eq. 20 at the
+    /// isometric force): at a solver's trial states (Runge-Kutta stages, Newton
+    /// iterates), which may overshoot by round-off or by the stage itself while the
+    /// accepted states stay concentric.  The abort is then decided at the accepted
+    /// state ([`crate::OdeSystem::check_accepted`]).
+    Trial,
+    /// Forces reported for the output, `v_ce` NaN where the abort applies.
+    Output,
+}
+
 /// One evaluation of the muscle: forces, and the CE velocity (the state
 /// derivative `dL_CE/dt`, positive = lengthening).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,8 +151,28 @@ impl HillMuscle {
         Ok(())
     }
 
-    /// Forces and CE velocity at muscle-tendon length `l_m`, CE length `l_ce`
-    /// and `activation` (clamped to `[min_activation, 1]`).
+    /// [`HillMuscle::eval`] as `mode` asks (see [`EvalMode`]).
+    pub fn eval_mode(
+        &self,
+        l_m: f64,
+        l_ce: f64,
+        activation: f64,
+        mode: EvalMode,
+    ) -> Result<MuscleEval, ModelError> {
+        match mode {
+            EvalMode::Strict => self.eval(l_m, l_ce, activation),
+            EvalMode::Output => self.eval_for_output(l_m, l_ce, activation),
+            EvalMode::Trial => match self.eval(l_m, l_ce, activation) {
+                Err(ModelError::Eccentric { .. }) => {
+                    let mut m = *self;
+                    m.eccentric = Eccentric::DEFAULT_HYPERBOLA;
+                    m.eval(l_m, l_ce, activation)
+                }
+                r => r,
+            },
+        }
+    }
+
     /// [`HillMuscle::eval`] for reporting: where `Eccentric::Abort` stops a run the
     /// forces are still reported (so the last sample of an aborted run has its
     /// force in the output), with `v_ce` NaN since the listing's model has none.
@@ -158,6 +194,8 @@ impl HillMuscle {
         }
     }
 
+    /// Forces and CE velocity at muscle-tendon length `l_m`, CE length `l_ce`
+    /// and `activation` (clamped to `[min_activation, 1]`).
     pub fn eval(&self, l_m: f64, l_ce: f64, activation: f64) -> Result<MuscleEval, ModelError> {
         self.check_finite(&[("l_m", l_m), ("l_ce", l_ce), ("activation", activation)])?;
         let act = self.clamped_activation(activation);

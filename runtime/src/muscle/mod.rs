@@ -22,4 +22,4 @@ pub use activation::Activation;
 pub use elastic::QuadraticSpring;
 pub use force_length::{force_length, force_length_derivative};
 pub use force_velocity::{Eccentric, ForceVelocity, ABORT_TOLERANCE, ECCENTRIC_CAP_FRACTION};
-pub use hill::{HillMuscle, MuscleEval};
+pub use hill::{EvalMode, HillMuscle, MuscleEval};

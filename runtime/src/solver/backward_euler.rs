@@ -7,8 +7,8 @@
 //! otherwise central finite differences.  A-stable: stable for any `h` on decaying
 //! linear problems, which is why it suits stiff systems; first order.
 
-use super::{all_finite, FixedStepper};
-use crate::error::StepFailure;
+use super::{all_finite, check_derivative, FixedStepper};
+use crate::error::{NamedState, StepFailure};
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::{DMatrix, DVector};
 
@@ -62,6 +62,9 @@ impl FixedStepper for BackwardEuler {
             self.newton_iterations += 1;
             // Residual G(x1) = x1 - x0 - h f(t1, x1).
             system.rhs(t1, &self.x1, &mut self.f)?;
+            // A non-finite f would make the Newton update NaN and pass for
+            // non-convergence; report it where it happened instead.
+            check_derivative(system, t1, &self.x1, &self.f)?;
             for i in 0..n {
                 self.residual[i] = -(self.x1[i] - x[i] - h * self.f[i]);
             }
@@ -74,10 +77,23 @@ impl FixedStepper for BackwardEuler {
             for i in 0..n {
                 a[(i, i)] += 1.0;
             }
-            let dx = a
-                .lu()
-                .solve(&self.residual)
-                .ok_or(StepFailure::SingularNewtonMatrix)?;
+            let dx = a.lu().solve(&self.residual);
+            // f is finite here: a failed or non-finite update from a non-finite
+            // Jacobian is reported as that, not as non-convergence.
+            let dx_finite = dx.as_ref().is_some_and(|d| d.iter().all(|v| v.is_finite()));
+            if !dx_finite && !self.jac.iter().all(|v| v.is_finite()) {
+                let names = system.state_names();
+                let columns = (0..n)
+                    .filter(|&j| !self.jac.column(j).iter().all(|v| v.is_finite()))
+                    .map(|j| names.get(j).cloned().unwrap_or_else(|| format!("x{j}")))
+                    .collect();
+                return Err(StepFailure::NonFiniteJacobian {
+                    t: t1,
+                    state: NamedState::new(&names, &self.x1),
+                    columns,
+                });
+            }
+            let dx = dx.ok_or(StepFailure::SingularNewtonMatrix)?;
             // Convergence test on the update, scaled by the size of the state.
             last_update = 0.0;
             for i in 0..n {

@@ -14,9 +14,12 @@
 //!
 //! A non-finite error estimate (the solution blew up inside the step) is a
 //! rejection; an error returned by the right-hand side is a hard error (models
-//! signal invalid states that way, and shrinking the step would hide it).
+//! signal invalid states that way, and shrinking the step would hide it), and so
+//! is a non-finite derivative at the current state itself.  A step-size underflow
+//! reports the size of the state, so that a blown-up solution (|x| beyond
+//! [`crate::error::BLOW_UP_MAGNITUDE`]) is not mistaken for a singularity.
 
-use super::SolverOptions;
+use super::{check_derivative, max_abs, SolverOptions};
 use crate::error::StepFailure;
 use crate::system::OdeSystem;
 
@@ -131,6 +134,7 @@ impl Dopri5 {
     ) -> Result<f64, StepFailure> {
         let n = x.len();
         system.rhs(t, x, &mut self.k[0])?;
+        check_derivative(system, t, x, &self.k[0])?;
         self.k1_valid = true;
         let rms = |v: &mut dyn Iterator<Item = f64>| -> f64 {
             let (s, c) = v.fold((0.0, 0usize), |(s, c), e| (s + e * e, c + 1));
@@ -172,6 +176,10 @@ impl Dopri5 {
     ) -> Result<AcceptedStep, StepFailure> {
         if !self.k1_valid {
             system.rhs(t, x, &mut self.k[0])?;
+            // A non-finite derivative at the state itself is a hard error: no
+            // smaller step can avoid it (the accepted steps' FSAL stages are finite,
+            // or their error estimate would not have been).
+            check_derivative(system, t, x, &self.k[0])?;
             self.k1_valid = true;
         }
         let mut h = h.min(self.h_max);
@@ -183,6 +191,7 @@ impl Dopri5 {
                     h,
                     h_min: self.h_min,
                     error_estimate: f64::NAN,
+                    max_abs_state: max_abs(x),
                 });
             }
             let err = self.attempt(system, t, x, h)?;
@@ -215,6 +224,7 @@ impl Dopri5 {
                     h: h_new,
                     h_min: self.h_min,
                     error_estimate: err,
+                    max_abs_state: max_abs(x),
                 });
             }
             h = h_new;

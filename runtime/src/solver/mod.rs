@@ -19,7 +19,7 @@ pub use euler::Euler;
 pub use rk4::Rk4;
 pub use semi_implicit_euler::SemiImplicitEuler;
 
-use crate::error::{StepFailure, UnknownSolver};
+use crate::error::{NamedState, StepFailure, UnknownSolver};
 use crate::model::SimSettings;
 use crate::system::OdeSystem;
 use std::sync::Arc;
@@ -141,7 +141,9 @@ pub type ProgressHook = Arc<dyn Fn(f64) + Send + Sync>;
 /// Settings shared by all solvers.  Fields a solver does not use are ignored.
 #[derive(Clone)]
 pub struct SolverOptions {
-    /// Fixed step for fixed-step solvers; initial step for `dopri5` (`<= 0`: automatic).
+    /// Fixed step for fixed-step solvers (when it does not divide the span, the
+    /// last step is shortened to end at `t_end`); initial step for `dopri5`
+    /// (`<= 0`: automatic).
     pub step: f64,
     /// End time (absolute, not a duration).
     pub t_end: f64,
@@ -272,4 +274,28 @@ impl SolverOptions {
 /// `true` if every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
     x.iter().all(|v| v.is_finite())
+}
+
+/// A [`StepFailure::NonFiniteDerivative`] if `dx = f(t, x)` has a NaN or infinite
+/// entry (the names are looked up only then).
+pub(crate) fn check_derivative(
+    system: &dyn OdeSystem,
+    t: f64,
+    x: &[f64],
+    dx: &[f64],
+) -> Result<(), StepFailure> {
+    if all_finite(dx) {
+        return Ok(());
+    }
+    let names = system.state_names();
+    Err(StepFailure::NonFiniteDerivative {
+        t,
+        state: NamedState::new(&names, x),
+        derivative: NamedState::new(&names, dx),
+    })
+}
+
+/// Largest `|x_i|` (for reporting how large a state has grown).
+pub(crate) fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m, v| f64::max(m, v.abs()))
 }

@@ -66,6 +66,7 @@ pub(super) fn simulate(d: &mut Diag, block: &Option<Block<Field>>, scope: &Scope
         formulation: "auto".to_string(),
     };
     let mut sim_unique = Unique::default();
+    let mut step_at = None;
     for Field { key, value } in entries(block) {
         let k = key.to_string();
         const SETTINGS: [&str; 4] = ["solver", "step", "t_end", "formulation"];
@@ -128,9 +129,22 @@ pub(super) fn simulate(d: &mut Diag, block: &Option<Block<Field>>, scope: &Scope
                 ));
             } else if k == "step" {
                 simulate.step = v;
+                step_at = Some(value);
             } else {
                 simulate.t_end = v;
             }
+        }
+    }
+    // a fixed step longer than the run would be shortened to the whole run
+    if let Some(value) = step_at {
+        if simulate.step > simulate.t_end {
+            d.push(Error::new_spanned(
+                value,
+                format!(
+                    "`step` {} is longer than `t_end` {}; a step at most as long as the run is needed",
+                    simulate.step, simulate.t_end
+                ),
+            ));
         }
     }
     simulate
