@@ -15,6 +15,8 @@ mod expression_inertia;
 mod name_collisions;
 #[path = "models/no_parameters.rs"]
 mod no_parameters;
+#[path = "models/point_kinematics.rs"]
+mod point_kinematics;
 
 /// The generated Jacobian against central differences of the state derivative.
 fn jacobian_holds(model: &dyn Model, x: &[f64]) {
@@ -50,4 +52,23 @@ fn names_that_mimic_generated_ones_do_not_shadow() {
 fn expression_inertias_compile_cleanly_and_hold() {
     let m = expression_inertia::Model::default();
     jacobian_holds(&m, &[0.1, -1.2, 0.3, 0.2, 0.5, -0.4]);
+}
+
+#[test]
+fn loads_and_stops_use_point_kinematics() {
+    let m = point_kinematics::Model::default();
+    let (g, mass, i, l, c, h) = (9.81, 1.2, 0.03, 0.8, 0.7, 0.5);
+    for &(th, w) in &[(0.3, 1.1), (-1.2, -0.4), (2.5, 3.0)] {
+        let x = [th, w];
+        // tip at (l cos th, l sin th): the stop value is -h - l sin th
+        let mut s = [0.0];
+        m.stop_values(&x, &mut s).unwrap();
+        assert!((s[0] - (-h - l * f64::sin(th))).abs() < 1e-12, "{s:?}");
+        // drag -c v_tip has the generalized force -c l^2 th' (hand derivation)
+        let mut dx = [0.0; 2];
+        m.state_derivative(0.0, &x, &[], &mut dx).unwrap();
+        let expected = (-mass * g * l / 2.0 * th.cos() - c * l * l * w) / (i + mass * l * l / 4.0);
+        assert!((dx[1] - expected).abs() < 1e-12, "{} vs {expected}", dx[1]);
+        jacobian_holds(&m, &x);
+    }
 }

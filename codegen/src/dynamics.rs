@@ -78,11 +78,29 @@ pub struct Options {
 
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut tape = Tape::new("bm");
-    let sy = Symbols::new(model, &mut tape);
+    let mut sy = Symbols::new(model, &mut tape);
     let n = model.coordinates.len();
 
     // --- kinematics outward along the tree ----------------------------------------
     let mut kin = kinematics::build(model, &sy, &mut tape, opts.frames);
+    // point positions and velocities, which loads and stop conditions may use
+    sy.points = kin
+        .segments
+        .iter()
+        .map(|s| {
+            std::iter::once(&s.com)
+                .chain(&s.points)
+                .map(|p| {
+                    [
+                        p.pos[0].clone(),
+                        p.pos[1].clone(),
+                        p.vel[0].clone(),
+                        p.vel[1].clone(),
+                    ]
+                })
+                .collect()
+        })
+        .collect();
 
     // --- generalized active forces of the loads -------------------------------------
     let mut q_loads = loads::generalized_forces(model, &kin, &sy, &mut tape);

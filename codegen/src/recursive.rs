@@ -36,6 +36,7 @@ fn rust(e: &Expr, model: &ir::Model) -> String {
         Expr::Sub(a, b) => format!("({} - {})", r(a), r(b)),
         Expr::Mul(a, b) => format!("({} * {})", r(a), r(b)),
         Expr::Div(a, b) => format!("({} / {})", r(a), r(b)),
+        Expr::Point { .. } => unreachable!("point kinematics appear in loads and stops only"),
         Expr::Call(f, a) => match f {
             Func::Atan2 => format!("{}.atan2({})", r(&a[0]), r(&a[1])),
             Func::Pow => format!("{}.powf({})", r(&a[0]), r(&a[1])),

@@ -18,6 +18,9 @@ pub struct Symbols {
     pub time: Atom,
     /// muscle forces, inputs of the rigid-body equations
     pub muscle_force: Vec<Atom>,
+    /// per segment: `[x, y, vx, vy]` of its centre of mass, then of each named point
+    /// (set once the kinematics are built; loads and stops may use them)
+    pub points: Vec<Vec<[Atom; 4]>>,
 }
 
 impl Symbols {
@@ -44,6 +47,7 @@ impl Symbols {
             muscle_force: (0..model.muscles.len())
                 .map(|i| tape.leaf(&format!("fm{i}"), Leaf::MuscleForce(i)))
                 .collect(),
+            points: Vec::new(),
         }
     }
 
@@ -118,6 +122,17 @@ impl Symbols {
             Expr::Sub(a, b) => self.expr(a, tape) - self.expr(b, tape),
             Expr::Mul(a, b) => self.expr(a, tape) * self.expr(b, tape),
             Expr::Div(a, b) => self.expr(a, tape) / self.expr(b, tape),
+            Expr::Point {
+                segment,
+                point,
+                component,
+            } => {
+                let k = point.map_or(0, |p| p + 1);
+                let pk = &self.points.get(*segment).unwrap_or_else(|| {
+                    panic!("point kinematics used before the kinematics were built")
+                })[k];
+                pk[*component as usize].clone()
+            }
             Expr::Call(f, args) => {
                 let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();
                 match f {

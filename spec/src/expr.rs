@@ -27,6 +27,8 @@ pub struct Scope<'a> {
     pub params: &'a [String],
     pub inputs: &'a [String],
     pub coords: &'a [String],
+    /// segments with their named points (for `SEGMENT.POINT.x` in loads and stops)
+    pub segments: &'a [(String, Vec<String>)],
 }
 
 impl Scope<'_> {
@@ -34,6 +36,7 @@ impl Scope<'_> {
         params: &[],
         inputs: &[],
         coords: &[],
+        segments: &[],
     };
 
     fn speeds(&self) -> Vec<String> {
@@ -132,6 +135,7 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
                 .collect::<Result<Vec<_>>>()?;
             Ok(ir::Expr::Call(f, args))
         }
+        Expr::Field(f) => point(f, scope, ctx),
         Expr::MethodCall(m) => Err(Error::new_spanned(
             e,
             format!(
@@ -143,6 +147,79 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             e,
             format!("unsupported expression; expected {CONSTANT_FORMS}, and names"),
         )),
+    }
+}
+
+/// `SEGMENT.POINT.C` (or `SEGMENT.com.C`) with `C` one of `x y vx vy`: a named
+/// point's position or velocity in ground components, in loads and stop conditions.
+fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
+    let usage = "write `SEGMENT.POINT.x` (or `.y`, `.vx`, `.vy`; `SEGMENT.com.x` for the centre of mass)";
+    if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
+        return Err(Error::new_spanned(
+            f,
+            format!("point kinematics may be used in loads and stop conditions, not in {}", ctx.place),
+        ));
+    }
+    let comp_name = match &f.member {
+        syn::Member::Named(id) => id.to_string(),
+        syn::Member::Unnamed(_) => String::new(),
+    };
+    let Some(&(_, component)) = ir::PointComponent::ALL.iter().find(|(n, _)| *n == comp_name) else {
+        return Err(Error::new_spanned(
+            &f.member,
+            format!("unknown point quantity `{comp_name}`; {usage}"),
+        ));
+    };
+    let syn::Expr::Field(inner) = strip_parens(&f.base) else {
+        return Err(Error::new_spanned(&f.base, format!("expected `SEGMENT.POINT`; {usage}")));
+    };
+    let (Some(seg_id), syn::Member::Named(pt_id)) = (single_ident(&inner.base), &inner.member) else {
+        return Err(Error::new_spanned(inner, format!("expected `SEGMENT.POINT`; {usage}")));
+    };
+    let seg_name = seg_id.to_string();
+    let Some(segment) = scope.segments.iter().position(|(n, _)| *n == seg_name) else {
+        let names: Vec<&str> = scope.segments.iter().map(|(n, _)| n.as_str()).collect();
+        return Err(Error::new(
+            seg_id.span(),
+            format!(
+                "unknown segment `{seg_name}`; segments are: {}{}",
+                list(&names),
+                suggestion(&seg_name, names.iter().copied())
+            ),
+        ));
+    };
+    let pt_name = pt_id.to_string();
+    let points = &scope.segments[segment].1;
+    let point = if pt_name == "com" {
+        None
+    } else {
+        match points.iter().position(|p| *p == pt_name) {
+            Some(i) => Some(i),
+            None => {
+                let names: Vec<&str> = points.iter().map(String::as_str).chain(["com"]).collect();
+                return Err(Error::new(
+                    pt_id.span(),
+                    format!(
+                        "segment `{seg_name}` has no point `{pt_name}`; its points are: {}{}",
+                        list(&names),
+                        suggestion(&pt_name, names.iter().copied())
+                    ),
+                ));
+            }
+        }
+    };
+    Ok(ir::Expr::Point {
+        segment,
+        point,
+        component,
+    })
+}
+
+fn strip_parens(e: &Expr) -> &Expr {
+    match e {
+        Expr::Paren(p) => strip_parens(&p.expr),
+        Expr::Group(g) => strip_parens(&g.expr),
+        _ => e,
     }
 }
 
@@ -343,10 +420,12 @@ mod tests {
         let params = ["m".to_string(), "l".to_string()];
         let inputs = ["F".to_string()];
         let coords = ["x".to_string(), "phi".to_string()];
+        let segments = [("arm".to_string(), vec!["hand".to_string()])];
         let scope = Scope {
             params: &params,
             inputs: &inputs,
             coords: &coords,
+            segments: &segments,
         };
         convert(
             &e,

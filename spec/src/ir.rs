@@ -23,6 +23,32 @@ pub enum Expr {
     Mul(Box<Expr>, Box<Expr>),
     Div(Box<Expr>, Box<Expr>),
     Call(Func, Vec<Expr>),
+    /// a kinematic quantity of a named point (`SEGMENT.POINT.x`, `SEGMENT.com.vy`):
+    /// position or velocity in ground components (loads and stop conditions only)
+    Point {
+        segment: usize,
+        /// `None`: the centre of mass
+        point: Option<usize>,
+        component: PointComponent,
+    },
+}
+
+/// Which kinematic quantity of a point an expression uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PointComponent {
+    X,
+    Y,
+    Vx,
+    Vy,
+}
+
+impl PointComponent {
+    pub const ALL: [(&'static str, PointComponent); 4] = [
+        ("x", PointComponent::X),
+        ("y", PointComponent::Y),
+        ("vx", PointComponent::Vx),
+        ("vy", PointComponent::Vy),
+    ];
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -132,6 +158,7 @@ impl Expr {
                 b.visit_params(f);
             }
             Expr::Call(_, args) => args.iter().for_each(|a| a.visit_params(f)),
+            Expr::Point { .. } => {}
         }
     }
 
@@ -155,6 +182,8 @@ impl Expr {
                 let vals: Vec<f64> = args.iter().map(ev).collect();
                 f.apply(&vals)
             }
+            // needs the model's kinematics: not a value of parameters and states alone
+            Expr::Point { .. } => f64::NAN,
         }
     }
 }

@@ -589,10 +589,15 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         jnts.push(jnt);
     }
 
+    let seg_point_names: Vec<(String, Vec<String>)> = segs
+        .iter()
+        .map(|s| (s.name.clone(), s.points.iter().map(|p| p.1.clone()).collect()))
+        .collect();
     let scope = Scope {
         params: &param_names,
         inputs: &input_names,
         coords: &coords,
+        segments: &seg_point_names,
     };
 
     // ---- segment expressions

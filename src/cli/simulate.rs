@@ -144,12 +144,13 @@ pub fn run(a: Args) -> Result<()> {
                 None => String::new(),
             };
             println!(
-                "{}: {} from t = {} to {} s in {} steps{last}{stop}; {written}",
+                "{}: {} from t = {} to {} s in {} step{}{last}{stop}; {written}",
                 a.model,
                 outcome.solver,
                 summary.t_start,
                 summary.t_final,
                 summary.steps,
+                if summary.steps == 1 { "" } else { "s" },
             );
             if let Some(path) = &a.plot {
                 if let Some(Ok(())) = outcome.plot {
