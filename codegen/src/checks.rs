@@ -11,7 +11,7 @@ use crate::dynamics::{self, Dynamics, Options};
 use crate::generate::expanded;
 use linkage_spec::ir::{Method, Model};
 use symbolica::atom::{Atom, AtomCore, Symbol};
-use symbolica::{function, parse};
+use symbolica::function;
 
 /// The project directory whose `models/` the checks read (`CARGO_MANIFEST_DIR` of the
 /// test that started the worker).
@@ -29,27 +29,8 @@ fn load(name: &str) -> Model {
         .unwrap_or_else(|e| panic!("{}", linkage_spec::format_error(&path, &e)))
 }
 
-/// sin(x)^2 -> 1 - cos(x)^2, then expand: a normal form for polynomials in the
-/// sines and cosines of the coordinates.
-fn trig_normal(a: &Atom) -> Atom {
-    let lhs = parse!("sin(x_)^2");
-    let rhs = parse!("1 - cos(x_)^2");
-    let mut cur = a.expand();
-    for _ in 0..4 {
-        let next = cur
-            .replace(lhs.to_pattern())
-            .with(rhs.to_pattern())
-            .expand();
-        if next == cur {
-            break;
-        }
-        cur = next;
-    }
-    cur
-}
-
 fn is_identically_zero(a: &Atom) -> Result<(), String> {
-    let z = trig_normal(a);
+    let z = crate::generate::trig_normal(a, 8);
     if z.is_zero() {
         Ok(())
     } else {

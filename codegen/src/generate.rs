@@ -100,13 +100,14 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     }
 }
 
-/// Fully substituted and expanded form of an expression of the tape, with
-/// `sin(x)^2 = 1 - cos(x)^2` applied until it no longer changes anything.
-pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
+/// `a` expanded, with `sin(x)^2 = 1 - cos(x)^2` applied (and expanded again) until it
+/// no longer changes anything, at most `rounds` times: a normal form for polynomials in
+/// the sines and cosines of the coordinates.
+pub fn trig_normal(a: &Atom, rounds: usize) -> Atom {
     let lhs = symbolica::parse!("sin(x_)^2");
     let rhs = symbolica::parse!("1 - cos(x_)^2");
-    let mut cur = tape.inline(a).expand();
-    for _ in 0..8 {
+    let mut cur = a.expand();
+    for _ in 0..rounds {
         let next = cur
             .replace(lhs.to_pattern())
             .with(rhs.to_pattern())
@@ -117,6 +118,12 @@ pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
         cur = next;
     }
     cur
+}
+
+/// Fully substituted and expanded form of an expression of the tape, in
+/// [`trig_normal`] form.
+pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
+    trig_normal(&tape.inline(a), 8)
 }
 
 /// Operations of mass matrix + forcing as the emitter would write them.

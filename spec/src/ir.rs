@@ -370,7 +370,7 @@ pub const SOLVERS: &[&str] = &[
 
 /// Most coordinates a model may have: beyond, even the recursions' code (n^2 lines
 /// for a chain) takes longer to compile than a user should wait.
-pub const MAX_COORDINATES: usize = 300;
+pub const MAX_COORDINATES: usize = 200;
 /// Most coordinates of a model the recursions do not cover (planar joints, muscles),
 /// whose mass matrix and forcing are symbolic.
 pub const MAX_DENSE_COORDINATES: usize = 60;

@@ -450,3 +450,38 @@ fn build_script_rendering() {
          models/x.rs:4:26: unknown parameter `m`; the model declares no parameters (declare it in `parameters { m: VALUE, }`)\n"
     );
 }
+
+/// An n-link chain of revolute joints (relative angles), optionally with a planar base.
+fn chain(n: usize, planar_base: bool) -> String {
+    let mut segs = String::new();
+    let mut joints = String::new();
+    for i in 1..=n {
+        segs.push_str(&format!(
+            "l{i} {{ mass: 1.0, inertia: 0.01, com: [0.25, 0.0], points {{ tip: [0.5, 0.0] }} }}\n"
+        ));
+        let (parent, at) = if i == 1 {
+            ("ground".to_string(), "[0.0, 0.0]".to_string())
+        } else {
+            (format!("l{}", i - 1), "tip".to_string())
+        };
+        if i == 1 && planar_base {
+            joints.push_str("j1: planar { parent: ground, child: l1, coordinates: [x, y, q1] }\n");
+        } else {
+            joints.push_str(&format!(
+                "j{i}: revolute {{ parent: {parent}, child: l{i}, at: {at}, coordinate: q{i} }}\n"
+            ));
+        }
+    }
+    format!("name: chain, segments {{ {segs} }} joints {{ {joints} }}")
+}
+
+#[test]
+fn models_beyond_the_size_the_generator_builds_are_refused_at_joints() {
+    let limit = linkage_spec::ir::MAX_COORDINATES;
+    assert!(parse_model(chain(limit, false).parse().unwrap()).is_ok());
+    one(&chain(limit + 1, false), &format!("{} coordinates are more than the {limit}", limit + 1), "joints");
+    // a planar base keeps the mass matrix symbolic: a lower limit
+    let dense = linkage_spec::ir::MAX_DENSE_COORDINATES;
+    assert!(parse_model(chain(dense - 2, true).parse().unwrap()).is_ok());
+    one(&chain(dense - 1, true), &format!("more than the {dense} this generator builds"), "joints");
+}
