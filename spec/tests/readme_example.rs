@@ -15,5 +15,9 @@ fn readme_example_parses() {
         .unwrap_or_else(|e| panic!("{}", linkage_spec::format_error("README.md", &e)));
     assert_eq!(model.name, "pendulum");
     assert_eq!(model.coordinates, vec!["theta".to_string()]);
-    assert_eq!(model.initial[0], -0.5);
+    // angles are from +x, so hanging is -pi/2: the example starts near it, as the
+    // README says (33 degrees from hanging), not 61 degrees away
+    let from_hanging = (model.initial[0] + std::f64::consts::FRAC_PI_2).to_degrees();
+    assert!((from_hanging - 33.0).abs() < 0.5, "{from_hanging} degrees");
+    assert!(readme.contains("33 degrees from hanging"));
 }
