@@ -11,7 +11,7 @@ for model in "$@"; do
   # the build script's newest output of this model
   out=$(dirname "$(dirname "$(ls -t "$root"/target/release/build/biomotion-*/out/models/"$model".rs | head -1)")")
   rm -rf "$scratch" && mkdir -p "$scratch/src/models"
-  cp "$out/models/$model.rs" "$out/models/$model.equations.txt" "$out/models/$model.equations.tex" "$scratch/src/models/"
+  cp "$out/models/$model.rs" "$out/models/$model.equations.txt" "$out/models/$model.equations.tex" "$out/models/$model.seconds" "$scratch/src/models/"
   sed -i 's|concat!(env!("OUT_DIR"), "/models/|concat!(env!("CARGO_MANIFEST_DIR"), "/src/models/|g' "$scratch/src/models/$model.rs"
   cat > "$scratch/Cargo.toml" <<TOML
 [package]
