@@ -262,15 +262,17 @@ fn derive_in_worker(job: &Path) {
             return;
         }
         if !refused(&status) {
-            panic!("deriving the models failed ({status}); the messages above say why");
+            eprintln!("biomotion: deriving the models failed ({status}); the messages above say why");
+            std::process::exit(1);
         }
         if start.elapsed() >= Duration::from_secs(wait) {
-            panic!(
-                "Symbolica refused to start for {wait} s: another unlicensed Symbolica instance of this \
+            eprintln!(
+                "biomotion: Symbolica refused to start for {wait} s: another unlicensed Symbolica instance of this \
                  user is running that is not a biomotion build (a Python session, another project). \
                  Close it, or set SYMBOLICA_LICENSE to your licence key, then run the build again \
                  (BIOMOTION_SYMBOLICA_WAIT sets how long a build waits, in seconds)."
             );
+            std::process::exit(1);
         }
         eprintln!(
             "biomotion: Symbolica refused to start (another unlicensed instance of this user is running); retrying in 5 s, for up to {wait} s"
