@@ -10,7 +10,7 @@
 use crate::dynamics::{self, Dynamics, Options};
 use crate::generate::expanded;
 use linkage_spec::ir::{Method, Model};
-use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::atom::{Atom, Symbol};
 use symbolica::function;
 
 /// The project directory whose `models/` the checks read (`CARGO_MANIFEST_DIR` of the

@@ -20,7 +20,8 @@
 use crate::kinematics::{Kinematics, V2};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir::{self, JointKind};
+use crate::joints::DofForces;
+use linkage_spec::ir;
 use symbolica::atom::{Atom, AtomCore};
 
 fn cross(a: &V2, b: &V2) -> Atom {
@@ -90,42 +91,53 @@ pub fn inertial_forces(
     let mut tau = vec![Atom::num(0); n];
     for jt in &model.joints {
         let b = jt.child;
-        let origin = &kin.segments[b].frame.origin;
-        let slide = |k: usize, tape: &mut Tape| -> Atom {
-            let e = [
-                tape.derive(&origin[0], &sy.d_q(k)),
-                tape.derive(&origin[1], &sy.d_q(k)),
-            ];
-            e[0].clone() * sub_f[b][0].clone() + e[1].clone() * sub_f[b][1].clone()
+        // relative joint angle = own angle - parent's; its gradient over q is A's row
+        let rel = match jt.parent {
+            Some(p) => kin.segments[b].frame.angle.clone() - kin.segments[p].frame.angle.clone(),
+            None => kin.segments[b].frame.angle.clone(),
         };
-        let rotation = |tau: &mut Vec<Atom>| {
-            // relative joint angle = own angle - parent's; its gradient over q is A's row
-            let rel = match jt.parent {
-                Some(p) => {
-                    kin.segments[b].frame.angle.clone() - kin.segments[p].frame.angle.clone()
-                }
-                None => kin.segments[b].frame.angle.clone(),
-            };
-            for (k, t) in tau.iter_mut().enumerate() {
-                let a = rel.derivative(Symbols::sym(&sy.q[k]));
-                if !a.is_zero() {
-                    *t = t.clone() + a * sub_n[b].clone();
-                }
-            }
+        let mut dof = Dof {
+            tau: &mut tau,
+            tape: &mut *tape,
+            sy,
+            origin: &kin.segments[b].frame.origin,
+            force: &sub_f[b],
+            moment: &sub_n[b],
+            rel,
         };
-        match jt.kind {
-            JointKind::Revolute { .. } => rotation(&mut tau),
-            JointKind::Prismatic { .. } => {
-                let k = jt.coords[0];
-                tau[k] = tau[k].clone() + slide(k, tape);
-            }
-            JointKind::Planar => {
-                for &k in &jt.coords[..2] {
-                    tau[k] = tau[k].clone() + slide(k, tape);
-                }
-                rotation(&mut tau);
+        crate::joints::model(jt).project(&jt.coords, &mut dof);
+    }
+    tau
+}
+
+/// The subtree force and moment of one joint's child, handed to its degrees of freedom.
+struct Dof<'a> {
+    tau: &'a mut Vec<Atom>,
+    tape: &'a mut Tape,
+    sy: &'a Symbols,
+    origin: &'a V2,
+    force: &'a V2,
+    moment: &'a Atom,
+    /// the relative joint angle (own angle less the parent's)
+    rel: Atom,
+}
+
+impl DofForces for Dof<'_> {
+    fn slide(&mut self, k: usize) {
+        let e = [
+            self.tape.derive(&self.origin[0], &self.sy.d_q(k)),
+            self.tape.derive(&self.origin[1], &self.sy.d_q(k)),
+        ];
+        let f = e[0].clone() * self.force[0].clone() + e[1].clone() * self.force[1].clone();
+        self.tau[k] = self.tau[k].clone() + f;
+    }
+
+    fn turn(&mut self) {
+        for (k, t) in self.tau.iter_mut().enumerate() {
+            let a = self.rel.derivative(Symbols::sym(&self.sy.q[k]));
+            if !a.is_zero() {
+                *t = t.clone() + a * self.moment.clone();
             }
         }
     }
-    tau
 }

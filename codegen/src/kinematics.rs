@@ -6,8 +6,8 @@
 use crate::frames::{FVec, Frames};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir::{self, JointKind};
-use symbolica::atom::{Atom, AtomCore};
+use linkage_spec::ir;
+use symbolica::atom::Atom;
 
 pub type V2 = [Atom; 2];
 
@@ -103,49 +103,8 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
         let q: Vec<Atom> = joint.coords.iter().map(|&c| sy.q[c].clone()).collect();
         let mut origin_f = parent.origin_f.clone();
         origin_f.add_part(parent.fidx, at.clone());
-        let (angle, origin) = match &joint.kind {
-            JointKind::Revolute { absolute } => {
-                let angle = if *absolute {
-                    q[0].clone()
-                } else {
-                    parent.angle.clone() + q[0].clone()
-                };
-                (angle, at_g)
-            }
-            JointKind::Prismatic { direction, angle } => {
-                let d = sy.vec2(direction, tape);
-                let norm = (d[0].clone() * d[0].clone() + d[1].clone() * d[1].clone())
-                    .pow(crate::symbols::number(0.5));
-                let unit = [d[0].clone() / norm.clone(), d[1].clone() / norm];
-                let dir_g = parent.rotate(&unit);
-                origin_f.add_part(
-                    parent.fidx,
-                    [
-                        unit[0].clone() * q[0].clone(),
-                        unit[1].clone() * q[0].clone(),
-                    ],
-                );
-                let fixed = sy.expr(angle, tape);
-                (
-                    parent.angle.clone() + fixed,
-                    [
-                        at_g[0].clone() + dir_g[0].clone() * q[0].clone(),
-                        at_g[1].clone() + dir_g[1].clone() * q[0].clone(),
-                    ],
-                )
-            }
-            JointKind::Planar => {
-                let off = parent.rotate(&[q[0].clone(), q[1].clone()]);
-                origin_f.add_part(parent.fidx, [q[0].clone(), q[1].clone()]);
-                (
-                    parent.angle.clone() + q[2].clone(),
-                    [
-                        at_g[0].clone() + off[0].clone(),
-                        at_g[1].clone() + off[1].clone(),
-                    ],
-                )
-            }
-        };
+        let (angle, origin) =
+            crate::joints::model(joint).place(parent, &at_g, &q, &mut origin_f, sy, tape);
         let (cos, sin) = tape.trig(seg, &angle);
         let omega = tape.derive(&angle, &dt);
         let fidx = fr.frame(seg, &angle, &cos, &sin, &omega);

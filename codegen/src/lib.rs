@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod emit;
 pub mod frames;
 pub mod inverse_dynamics;
+pub mod joints;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;

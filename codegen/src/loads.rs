@@ -7,7 +7,7 @@ use crate::frames::FVec;
 use crate::kinematics::{self, Kinematics};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir::{self, JointKind, LoadKind};
+use linkage_spec::ir::{self, LoadKind};
 use symbolica::atom::Atom;
 
 /// `Q_j` of the declared loads (without gravity).
@@ -43,8 +43,8 @@ pub fn generalized_forces(
             }
             LoadKind::JointForce { joint, force } => {
                 // the pair does work F * (relative displacement along the slider) = F dq_k
+                // (the declaration checks that the joint slides)
                 let jt = &model.joints[*joint];
-                debug_assert!(matches!(jt.kind, JointKind::Prismatic { .. }));
                 let f = sy.expr(force, tape);
                 let f = tape.define(&load.name, f);
                 let k = jt.coords[0];

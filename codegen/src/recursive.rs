@@ -17,8 +17,14 @@
 use crate::dag::NodeId;
 use crate::lower::Lowerer;
 use crate::rust_model::Roots;
-use linkage_spec::ir::{self, Expr, Func, JointKind};
+use crate::joints::{self, Rotation};
+use linkage_spec::ir::{self, Expr, Func};
 use std::fmt::Write;
+
+/// Rust for a parameter expression, fully parenthesised, for the joint models.
+pub(crate) fn rust_code(e: &Expr, model: &ir::Model) -> String {
+    rust(e, model)
+}
 
 /// Rust for a parameter expression (`p.NAME`, literals, functions).
 fn rust(e: &Expr, model: &ir::Model) -> String {
@@ -68,12 +74,7 @@ fn rust_top(e: &Expr, model: &ir::Model) -> String {
 pub fn supported(model: &ir::Model) -> bool {
     model.muscles.is_empty()
         && !model.coordinates.is_empty()
-        && model.joints.iter().all(|j| {
-            matches!(
-                j.kind,
-                JointKind::Revolute { .. } | JointKind::Prismatic { .. }
-            )
-        })
+        && model.joints.iter().all(|j| joints::model(j).recursive())
 }
 
 /// Predicted cost of the recursive form, in the units of [`predicted_dense_ops`]
@@ -148,11 +149,11 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         .map(|j| vec![model.joints[j].coords[0]])
         .collect();
     for (jk, jt) in model.joints.iter().enumerate() {
-        if let JointKind::Revolute { absolute: true } = jt.kind {
+        if joints::model(jt).rotation() == Rotation::Absolute {
             let mut p = jt.parent;
             while let Some(pb) = p {
                 let m = seg_joint[pb];
-                if matches!(model.joints[m].kind, JointKind::Revolute { .. }) {
+                if joints::model(&model.joints[m]).rotation() != Rotation::Fixed {
                     tau_j[m].push(model.joints[jk].coords[0]);
                 }
                 p = model.joints[m].parent;
@@ -201,13 +202,10 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
             "    let r_{b} = (uu_{b} - dot(&U_{b}, &ap_{b})) / D_{b};"
         );
         let _ = writeln!(w, "    let a_{b} = add_scaled(&ap_{b}, r_{b}, &S_{b});");
-        match model.joints[j].kind {
-            JointKind::Revolute { absolute: true } => {
-                let _ = writeln!(w, "    __qdd[{k}] = r_{b} + a_{pn}[0];");
-            }
-            _ => {
-                let _ = writeln!(w, "    __qdd[{k}] = r_{b};");
-            }
+        if joints::model(&model.joints[j]).rotation() == Rotation::Absolute {
+            let _ = writeln!(w, "    __qdd[{k}] = r_{b} + a_{pn}[0];");
+        } else {
+            let _ = writeln!(w, "    __qdd[{k}] = r_{b};");
         }
     }
     let _ = writeln!(w, "    Ok(__qdd)\n}}\n");
@@ -265,46 +263,13 @@ fn outward(w: &mut String, model: &ir::Model, order: &[usize], velocity: bool) {
             w,
             "    let jy_{b} = oy_{pn} + s_{pn} * {ax} + c_{pn} * {ay};"
         );
-        match &jt.kind {
-            JointKind::Revolute { absolute } => {
-                if *absolute {
-                    let _ = writeln!(w, "    let th_{b} = __q[{k}];");
-                    if velocity {
-                        let _ = writeln!(w, "    let qd_{b} = __u[{k}] - v_{pn}[0];");
-                    }
-                } else {
-                    let _ = writeln!(w, "    let th_{b} = th_{pn} + __q[{k}];");
-                    if velocity {
-                        let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
-                    }
-                }
-                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b}, jy_{b});");
-                let _ = writeln!(w, "    let S_{b} = [1.0, jy_{b}, -jx_{b}];");
-            }
-            JointKind::Prismatic { direction, angle } => {
-                let (dx, dy) = (rust(&direction[0], model), rust(&direction[1], model));
-                let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
-                let _ = writeln!(
-                    w,
-                    "    let dn_{b} = (dlx_{b} * dlx_{b} + dly_{b} * dly_{b}).sqrt();"
-                );
-                let _ = writeln!(
-                    w,
-                    "    let dx_{b} = (c_{pn} * dlx_{b} - s_{pn} * dly_{b}) / dn_{b};"
-                );
-                let _ = writeln!(
-                    w,
-                    "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};"
-                );
-                let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(angle, model));
-                if velocity {
-                    let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
-                }
-                let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
-                let _ = writeln!(w, "    let S_{b} = [0.0, dx_{b}, dy_{b}];");
-            }
-            JointKind::Planar => unreachable!("checked by `supported`"),
-        }
+        let names = joints::OutwardNames {
+            b: &b,
+            pn: &pn,
+            k,
+            velocity,
+        };
+        joints::model(jt).emit_outward(w, &names, model);
         let _ = writeln!(w, "    let (s_{b}, c_{b}) = th_{b}.sin_cos();");
         if velocity {
             let _ = writeln!(
@@ -343,16 +308,16 @@ fn joint_rates(model: &ir::Model) -> Vec<Vec<i32>> {
         };
         let mut e = vec![0; n];
         e[k] = 1;
-        let (rate, own) = match jt.kind {
-            JointKind::Revolute { absolute: true } => {
+        let (rate, own) = match joints::model(jt).rotation() {
+            Rotation::Absolute => {
                 let rate = e.iter().zip(&parent).map(|(a, b)| a - b).collect();
                 (rate, e)
             }
-            JointKind::Revolute { absolute: false } => {
+            Rotation::Relative => {
                 let own = e.iter().zip(&parent).map(|(a, b)| a + b).collect();
                 (e, own)
             }
-            _ => (e, parent),
+            Rotation::Fixed => (e, parent),
         };
         rows[j] = rate;
         omega[jt.child] = Some(own);

@@ -453,10 +453,8 @@ pub fn generate(
     );
     let mut is_angle = vec![false; n];
     for j in &model.joints {
-        match j.kind {
-            ir::JointKind::Revolute { .. } => is_angle[j.coords[0]] = true,
-            ir::JointKind::Planar => is_angle[j.coords[2]] = true,
-            ir::JointKind::Prismatic { .. } => {}
+        for (&c, angle) in j.coords.iter().zip(crate::joints::model(j).angle_coordinates()) {
+            is_angle[c] = angle;
         }
     }
     let _ = writeln!(w, "/// Which coordinates are angles (radians); the others are lengths (metres).\npub const COORDINATE_IS_ANGLE: [bool; NQ] = {is_angle:?};");

@@ -1,0 +1,89 @@
+//! Joint kinds as models (as Pinocchio's joint models and SymPy's `Joint` classes):
+//! one file per kind behind [`JointModel`], so that the kinematics, the inverse
+//! dynamics, the recursive algorithms and the emitter iterate over joints and never
+//! match on the kind.  A new kind is one file here plus its grammar in `linkage-spec`.
+
+mod planar;
+mod prismatic;
+mod revolute;
+
+use crate::frames::FVec;
+use crate::kinematics::{Frame, V2};
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use linkage_spec::ir;
+use symbolica::atom::Atom;
+
+/// How the child's angle follows from the joint's coordinates (planar models).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rotation {
+    /// the child's angle is the parent's plus a coordinate (a relative angle)
+    Relative,
+    /// the child's angle is a coordinate, measured from the ground's x axis
+    Absolute,
+    /// the child keeps the parent's angle plus a constant (a slider)
+    Fixed,
+}
+
+/// The generalized forces a joint's degrees of freedom take from the force and moment
+/// its subtree needs (inverse dynamics): sliding along a coordinate, or turning.
+pub trait DofForces {
+    /// the subtree force along `d origin / d q_k`, added to coordinate `k`
+    fn slide(&mut self, k: usize);
+    /// the subtree moment about the joint, added to the coordinates the relative
+    /// joint angle depends on
+    fn turn(&mut self);
+}
+
+/// What the recursive algorithms' outward pass needs of a body on its joint, as
+/// emitted Rust: `th_b` (angle), `ox_b, oy_b` (origin), `S_b` (motion subspace, a
+/// Plücker vector about the ground origin) and, with `velocity`, `qd_b` (joint rate),
+/// given the joint location `jx_b, jy_b` and the parent's `th, c, s, v` (suffix `pn`).
+pub struct OutwardNames<'a> {
+    pub b: &'a str,
+    pub pn: &'a str,
+    /// the declared coordinate of the joint's degree of freedom
+    pub k: usize,
+    pub velocity: bool,
+}
+
+/// A joint kind as the generator sees it.
+pub trait JointModel {
+    /// The child's frame: its angle and origin in the ground frame, from the parent's
+    /// frame, the joint location `at` (parent frame) and `at_g` (ground), and the joint's
+    /// coordinates `q`; adds the origin's frame-fixed parts to `origin_f`.
+    fn place(
+        &self,
+        parent: &Frame,
+        at_g: &V2,
+        q: &[Atom],
+        origin_f: &mut FVec,
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> (Atom, V2);
+    /// Which of the joint's coordinates (in declaration order) are angles.
+    fn angle_coordinates(&self) -> Vec<bool>;
+    /// How the child's angle follows from the coordinates.
+    fn rotation(&self) -> Rotation;
+    /// Hands the subtree's force and moment to the joint's degrees of freedom
+    /// (`coords`: the joint's declared coordinates).
+    fn project(&self, coords: &[usize], dof: &mut dyn DofForces);
+    /// Whether the recursive algorithms (one degree of freedom per joint) cover it.
+    fn recursive(&self) -> bool;
+    /// The outward pass of the recursive algorithms for this body (only when
+    /// [`JointModel::recursive`]).
+    fn emit_outward(&self, w: &mut String, names: &OutwardNames, model: &ir::Model);
+}
+
+/// The model of a declared joint.
+pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
+    match &joint.kind {
+        ir::JointKind::Revolute { absolute } => Box::new(revolute::Revolute {
+            absolute: *absolute,
+        }),
+        ir::JointKind::Prismatic { direction, angle } => {
+            Box::new(prismatic::Prismatic { direction, angle })
+        }
+        ir::JointKind::Planar => Box::new(planar::Planar),
+    }
+}

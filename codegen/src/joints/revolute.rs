@@ -1,0 +1,71 @@
+//! Revolute joint: one angle, relative to the parent or absolute (from the ground's
+//! x axis); the child's origin is the joint.
+
+use super::{DofForces, JointModel, OutwardNames, Rotation};
+use crate::frames::FVec;
+use crate::kinematics::{Frame, V2};
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use linkage_spec::ir;
+use std::fmt::Write;
+use symbolica::atom::Atom;
+
+pub struct Revolute {
+    pub absolute: bool,
+}
+
+impl JointModel for Revolute {
+    fn place(
+        &self,
+        parent: &Frame,
+        at_g: &V2,
+        q: &[Atom],
+        _origin_f: &mut FVec,
+        _sy: &Symbols,
+        _tape: &mut Tape,
+    ) -> (Atom, V2) {
+        let angle = if self.absolute {
+            q[0].clone()
+        } else {
+            parent.angle.clone() + q[0].clone()
+        };
+        (angle, at_g.clone())
+    }
+
+    fn angle_coordinates(&self) -> Vec<bool> {
+        vec![true]
+    }
+
+    fn rotation(&self) -> Rotation {
+        if self.absolute {
+            Rotation::Absolute
+        } else {
+            Rotation::Relative
+        }
+    }
+
+    fn project(&self, _coords: &[usize], dof: &mut dyn DofForces) {
+        dof.turn();
+    }
+
+    fn recursive(&self) -> bool {
+        true
+    }
+
+    fn emit_outward(&self, w: &mut String, n: &OutwardNames, _model: &ir::Model) {
+        let (b, pn, k) = (n.b, n.pn, n.k);
+        if self.absolute {
+            let _ = writeln!(w, "    let th_{b} = __q[{k}];");
+            if n.velocity {
+                let _ = writeln!(w, "    let qd_{b} = __u[{k}] - v_{pn}[0];");
+            }
+        } else {
+            let _ = writeln!(w, "    let th_{b} = th_{pn} + __q[{k}];");
+            if n.velocity {
+                let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
+            }
+        }
+        let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b}, jy_{b});");
+        let _ = writeln!(w, "    let S_{b} = [1.0, jy_{b}, -jx_{b}];");
+    }
+}
