@@ -6,8 +6,8 @@
 use crate::plot::{image_format, plot_trajectory, PlotError, PlotSamples};
 use crate::runtime::{
     simulate, validate_options, BindOptions, CsvSink, InputTable, Inputs, Interpolation, Model,
-    ModelSystem, ProgressHook, RunSummary, SimulationError, SinkError, SolverKind,
-    SolverOptions, StopEvent, Tee, UnknownSolver,
+    ModelSystem, ProgressHook, RunSummary, SimulationError, SinkError, SolverKind, SolverOptions,
+    StopEvent, Tee, UnknownSolver,
 };
 use crate::setup::{apply_params, constant_inputs, initial_state, model_by_name, SetupError};
 use std::fs::File;
@@ -237,8 +237,7 @@ impl PreparedRun {
                         ))
                     })?,
                 };
-                let t = InputTable::from_path(path)
-                    .map_err(|e| RunError::Option(e.to_string()))?;
+                let t = InputTable::from_path(path).map_err(|e| RunError::Option(e.to_string()))?;
                 let (first, last) = t.range();
                 if first > 0.0 || last < t_end {
                     return Err(RunError::Option(format!(

@@ -326,7 +326,10 @@ fn failing_run_keeps_rows_and_names_the_step() {
     ]));
     // It stops at the first sample whose outputs overflow (the kinetic energy goes
     // first, while the state is still finite), naming the time and the state.
-    assert!(err.contains("is not finite") && err.contains("q1 ="), "{err}");
+    assert!(
+        err.contains("is not finite") && err.contains("q1 ="),
+        "{err}"
+    );
     let t_fail: f64 = err[err.find("is not finite").unwrap()..]
         .split("at t = ")
         .nth(1)

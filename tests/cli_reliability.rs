@@ -17,7 +17,10 @@ fn scratch(test: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run biomotion")
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("run biomotion")
 }
 
 fn text(b: &[u8]) -> String {
@@ -25,14 +28,28 @@ fn text(b: &[u8]) -> String {
 }
 
 fn success(o: &Output) -> String {
-    assert!(o.status.success(), "failed ({}):\n{}", o.status, text(&o.stderr));
+    assert!(
+        o.status.success(),
+        "failed ({}):\n{}",
+        o.status,
+        text(&o.stderr)
+    );
     text(&o.stdout)
 }
 
 /// A clean error: exit 1 (ours) or 2 (usage), no panic.
 fn failure(o: &Output) -> String {
-    assert!(!o.status.success(), "should have failed:\n{}", text(&o.stdout));
-    assert!(matches!(o.status.code(), Some(1 | 2)), "{}: {}", o.status, text(&o.stderr));
+    assert!(
+        !o.status.success(),
+        "should have failed:\n{}",
+        text(&o.stdout)
+    );
+    assert!(
+        matches!(o.status.code(), Some(1 | 2)),
+        "{}: {}",
+        o.status,
+        text(&o.stderr)
+    );
     let e = text(&o.stderr);
     assert!(!e.contains("panicked"), "{e}");
     e
@@ -58,9 +75,19 @@ fn a_diverging_run_fails_naming_time_and_state() {
     let dir = scratch("diverge");
     let csv = dir.join("d.csv");
     let e = failure(&run(&[
-        "simulate", "nlink5", "--h", "0.5", "--solver", "euler", "--out", s(&csv),
+        "simulate",
+        "nlink5",
+        "--h",
+        "0.5",
+        "--solver",
+        "euler",
+        "--out",
+        s(&csv),
     ]));
-    assert!(e.contains("not finite") && e.contains("t = ") && e.contains("q1 ="), "{e}");
+    assert!(
+        e.contains("not finite") && e.contains("t = ") && e.contains("q1 ="),
+        "{e}"
+    );
     let (_, rows) = read_csv(&csv);
     assert!(rows.iter().all(|r| r.iter().all(|v| v.is_finite())));
 }
@@ -70,18 +97,35 @@ fn a_step_longer_than_the_run_ends_exactly_at_t_end() {
     let dir = scratch("long-step");
     let csv = dir.join("a.csv");
     let out = success(&run(&["simulate", "arm", "--h", "5", "--out", s(&csv)]));
-    assert!(out.contains("in 1 step ") && out.contains("shortened"), "{out}");
+    assert!(
+        out.contains("in 1 step ") && out.contains("shortened"),
+        "{out}"
+    );
     let (_, rows) = read_csv(&csv);
     assert_eq!(rows.len(), 2);
     assert_eq!(rows[1][0], 2.0, "the arm's t_end");
     // a step that does not divide the run: the last is shortened, never past t_end
     let csv = dir.join("c.csv");
-    success(&run(&["simulate", "cyclist", "--h", "200", "--out", s(&csv)]));
+    success(&run(&[
+        "simulate",
+        "cyclist",
+        "--h",
+        "200",
+        "--out",
+        s(&csv),
+    ]));
     let (_, rows) = read_csv(&csv);
     assert_eq!(rows.last().unwrap()[0], 120.0);
     let csv = dir.join("n.csv");
     let out = success(&run(&[
-        "simulate", "arm", "--h", "0.3", "--t-end", "1", "--out", s(&csv),
+        "simulate",
+        "arm",
+        "--h",
+        "0.3",
+        "--t-end",
+        "1",
+        "--out",
+        s(&csv),
     ]));
     assert!(out.contains("in 4 steps"), "{out}");
     let (_, rows) = read_csv(&csv);
@@ -95,30 +139,57 @@ fn output_intervals_and_the_size_limit() {
     let dir = scratch("output");
     let csv = dir.join("e.csv");
     // every 10th of 1000 steps: 101 rows at t = 0.02 k
-    success(&run(&["simulate", "arm", "--every", "10", "--out", s(&csv)]));
+    success(&run(&[
+        "simulate",
+        "arm",
+        "--every",
+        "10",
+        "--out",
+        s(&csv),
+    ]));
     let (_, rows) = read_csv(&csv);
     assert_eq!(rows.len(), 101);
     assert!((rows[1][0] - 0.02).abs() < 1e-12);
     // dopri5 samples on a grid from its dense output
     let csv = dir.join("g.csv");
     success(&run(&[
-        "simulate", "arm", "--solver", "dopri5", "--dt-out", "0.25", "--out", s(&csv),
+        "simulate",
+        "arm",
+        "--solver",
+        "dopri5",
+        "--dt-out",
+        "0.25",
+        "--out",
+        s(&csv),
     ]));
     let (_, rows) = read_csv(&csv);
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     assert_eq!(t, (0..=8).map(|k| 0.25 * k as f64).collect::<Vec<_>>());
     // 1e7 s of the arm at 2 ms steps is about 5e9 rows: refused before any file exists
     let big = dir.join("big.csv");
-    let e = failure(&run(&["simulate", "arm", "--t-end", "1e7", "--out", s(&big)]));
-    assert!(e.contains("--max-output-mb") && e.contains("--every"), "{e}");
-    assert!(!big.exists());
     let e = failure(&run(&[
-        "simulate", "arm", "--every", "0", "--out", s(&big),
+        "simulate",
+        "arm",
+        "--t-end",
+        "1e7",
+        "--out",
+        s(&big),
     ]));
+    assert!(
+        e.contains("--max-output-mb") && e.contains("--every"),
+        "{e}"
+    );
+    assert!(!big.exists());
+    let e = failure(&run(&["simulate", "arm", "--every", "0", "--out", s(&big)]));
     assert!(e.contains("--every must be at least 1"), "{e}");
     // --dt-out that is not a multiple of a fixed step
     let e = failure(&run(&[
-        "simulate", "arm", "--dt-out", "0.003", "--out", s(&big),
+        "simulate",
+        "arm",
+        "--dt-out",
+        "0.003",
+        "--out",
+        s(&big),
     ]));
     assert!(e.contains("not a multiple"), "{e}");
 }
@@ -137,8 +208,18 @@ fn a_plot_needs_no_csv() {
 fn parameters_keep_the_declarations_rules() {
     let dir = scratch("params");
     let csv = dir.join("p.csv");
-    let e = failure(&run(&["simulate", "arm", "--set", "m1=-0.5", "--out", s(&csv)]));
-    assert!(e.contains("mass of segment `upper_arm`") && e.contains("m1"), "{e}");
+    let e = failure(&run(&[
+        "simulate",
+        "arm",
+        "--set",
+        "m1=-0.5",
+        "--out",
+        s(&csv),
+    ]));
+    assert!(
+        e.contains("mass of segment `upper_arm`") && e.contains("m1"),
+        "{e}"
+    );
     assert!(!csv.exists());
     let json = dir.join("s.json");
     std::fs::write(
@@ -149,8 +230,22 @@ fn parameters_keep_the_declarations_rules() {
     let e = failure(&run(&["dynamics", "arm", "--input", s(&json)]));
     assert!(e.contains("must be positive"), "{e}");
     // an inertia of 0 is a point mass; a negative one is not
-    success(&run(&["simulate", "arm", "--set", "I1=0", "--out", s(&csv)]));
-    let e = failure(&run(&["simulate", "arm", "--set", "I1=-0.01", "--out", s(&csv)]));
+    success(&run(&[
+        "simulate",
+        "arm",
+        "--set",
+        "I1=0",
+        "--out",
+        s(&csv),
+    ]));
+    let e = failure(&run(&[
+        "simulate",
+        "arm",
+        "--set",
+        "I1=-0.01",
+        "--out",
+        s(&csv),
+    ]));
     assert!(e.contains("inertia of segment `upper_arm`"), "{e}");
 }
 
@@ -170,7 +265,16 @@ fn solver_options_are_checked_before_any_file_is_created() {
     let dir = scratch("solver-options");
     let csv = dir.join("z.csv");
     let e = failure(&run(&[
-        "simulate", "arm", "--solver", "dopri5", "--atol", "0", "--rtol", "0", "--out", s(&csv),
+        "simulate",
+        "arm",
+        "--solver",
+        "dopri5",
+        "--atol",
+        "0",
+        "--rtol",
+        "0",
+        "--out",
+        s(&csv),
     ]));
     assert!(e.contains("tolerances"), "{e}");
     assert!(!csv.exists(), "no empty CSV is left behind");
@@ -204,7 +308,12 @@ fn command_line_values_are_checked() {
     assert!(out.trim().parse::<f64>().is_ok(), "{out}");
     let e = failure(&run(&["bench", "--repeats", "0"]));
     assert!(e.contains("repeats"), "{e}");
-    let e = failure(&run(&["experiment", "cyclist-printed", "--method", "annealing"]));
+    let e = failure(&run(&[
+        "experiment",
+        "cyclist-printed",
+        "--method",
+        "annealing",
+    ]));
     assert!(e.contains("javelin-optimize"), "{e}");
 }
 
@@ -218,14 +327,25 @@ fn inputs_over_time_from_a_table() {
     for interp in ["linear", "cubic"] {
         let csv = dir.join(format!("{interp}.csv"));
         success(&run(&[
-            "simulate", "arm", "--inputs", s(&table), "--interpolation", interp, "--out", s(&csv),
+            "simulate",
+            "arm",
+            "--inputs",
+            s(&table),
+            "--interpolation",
+            interp,
+            "--out",
+            s(&csv),
         ]));
         let (_, rows) = read_csv(&csv);
         assert_eq!(rows.last().unwrap()[0], 2.0);
     }
     let (_, lin) = read_csv(&dir.join("linear.csv"));
     let (_, cub) = read_csv(&dir.join("cubic.csv"));
-    assert_ne!(lin.last(), cub.last(), "the interpolation changes the torque between knots");
+    assert_ne!(
+        lin.last(),
+        cub.last(),
+        "the interpolation changes the torque between knots"
+    );
     // a zero table equals no input at all
     let zero = dir.join("zero.sto");
     std::fs::write(
@@ -234,16 +354,37 @@ fn inputs_over_time_from_a_table() {
     )
     .unwrap();
     let (a, b) = (dir.join("zero.csv"), dir.join("none.csv"));
-    success(&run(&["simulate", "arm", "--inputs", s(&zero), "--out", s(&a)]));
+    success(&run(&[
+        "simulate",
+        "arm",
+        "--inputs",
+        s(&zero),
+        "--out",
+        s(&a),
+    ]));
     success(&run(&["simulate", "arm", "--out", s(&b)]));
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     // a table shorter than the run, and an unknown column, are errors before running
     let e = failure(&run(&[
-        "simulate", "arm", "--inputs", s(&table), "--t-end", "3", "--out", s(&a),
+        "simulate",
+        "arm",
+        "--inputs",
+        s(&table),
+        "--t-end",
+        "3",
+        "--out",
+        s(&a),
     ]));
     assert!(e.contains("covers t = 0 to 2"), "{e}");
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, "t,M_elbo\n0,0\n2,1\n").unwrap();
-    let e = failure(&run(&["simulate", "arm", "--inputs", s(&bad), "--out", s(&a)]));
+    let e = failure(&run(&[
+        "simulate",
+        "arm",
+        "--inputs",
+        s(&bad),
+        "--out",
+        s(&a),
+    ]));
     assert!(e.contains("M_elbo") && e.contains("M_elbow"), "{e}");
 }

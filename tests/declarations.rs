@@ -25,7 +25,11 @@ fn jacobian_holds(model: &dyn Model, x: &[f64]) {
     let worst = jacobian_mismatch(&system, 0.0, x)
         .unwrap()
         .expect("a generated Jacobian");
-    assert!(worst < 1e-6, "{}: Jacobian mismatch {worst:e}", model.name());
+    assert!(
+        worst < 1e-6,
+        "{}: Jacobian mismatch {worst:e}",
+        model.name()
+    );
 }
 
 #[test]

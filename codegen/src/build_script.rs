@@ -52,7 +52,13 @@ fn cache_dir(out: &Path) -> PathBuf {
     target.join("biomotion-cache")
 }
 
-const OUTPUTS: [&str; 5] = ["rs", "equations.txt", "equations.tex", "stats.json", "seconds"];
+const OUTPUTS: [&str; 5] = [
+    "rs",
+    "equations.txt",
+    "equations.tex",
+    "stats.json",
+    "seconds",
+];
 
 /// The build script's entry point: the build itself, or one of the worker modes the
 /// build (or a test) starts this same binary in.
@@ -257,12 +263,16 @@ fn derive_in_worker(job: &Path) {
             .env("BIOMOTION_WORKER", "derive")
             .env("BIOMOTION_JOB", job)
             .status()
-            .unwrap_or_else(|e| panic!("cannot start the derivation worker {}: {e}", exe.display()));
+            .unwrap_or_else(|e| {
+                panic!("cannot start the derivation worker {}: {e}", exe.display())
+            });
         if status.success() {
             return;
         }
         if !refused(&status) {
-            eprintln!("biomotion: deriving the models failed ({status}); the messages above say why");
+            eprintln!(
+                "biomotion: deriving the models failed ({status}); the messages above say why"
+            );
             std::process::exit(1);
         }
         if start.elapsed() >= Duration::from_secs(wait) {
@@ -312,7 +322,9 @@ fn worker_derive() {
             .map(|p| p.display().to_string())
             .unwrap_or_else(|_| path.display().to_string());
         let m = linkage_spec::find_linkage(&src)
-            .and_then(|t| linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e)))
+            .and_then(|t| {
+                linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e))
+            })
             .unwrap_or_else(|e| panic!("{e}"));
         derive_entry(&m, &rel, &dir);
     }

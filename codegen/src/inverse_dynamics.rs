@@ -17,10 +17,10 @@
 //! A derivative of `tau` in one direction then touches only the quantities that depend
 //! on it: O(n) per direction, O(n^2) for the Jacobian.
 
+use crate::joints::DofForces;
 use crate::kinematics::{Kinematics, V2};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use crate::joints::DofForces;
 use linkage_spec::ir;
 use symbolica::atom::{Atom, AtomCore};
 

@@ -15,9 +15,9 @@
 //! joints or muscles keep the dense form.
 
 use crate::dag::NodeId;
+use crate::joints::{self, Rotation};
 use crate::lower::Lowerer;
 use crate::rust_model::Roots;
-use crate::joints::{self, Rotation};
 use linkage_spec::ir::{self, Expr, Func};
 use std::fmt::Write;
 
@@ -136,7 +136,10 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     for &j in &order {
         let b = name(j);
         let _ = writeln!(w, "    let mut IA_{b} = I_{b};");
-        let _ = writeln!(w, "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));");
+        let _ = writeln!(
+            w,
+            "    let mut pA_{b} = cross_force(&v_{b}, &mul(&IA_{b}, &v_{b}));"
+        );
     }
 
     // joint-space forces: for absolute angles u_k = r_k' + omega_parent, so each
@@ -289,7 +292,6 @@ fn outward(w: &mut String, model: &ir::Model, order: &[usize], velocity: bool) {
             rust_top(&seg.inertia, model)
         );
     }
-
 }
 
 /// Joint rates in declared speeds, `r = T u`: row `j` of `T` for joint `j` (entries
@@ -331,8 +333,16 @@ fn transpose_apply(t: &[Vec<i32>], k: usize, term: &dyn Fn(usize) -> String) -> 
     for (j, row) in t.iter().enumerate() {
         match row[k] {
             0 => {}
-            1 => s.push_str(&format!("{}{}", if s.is_empty() { "" } else { " + " }, term(j))),
-            -1 => s.push_str(&format!("{}{}", if s.is_empty() { "-" } else { " - " }, term(j))),
+            1 => s.push_str(&format!(
+                "{}{}",
+                if s.is_empty() { "" } else { " + " },
+                term(j)
+            )),
+            -1 => s.push_str(&format!(
+                "{}{}",
+                if s.is_empty() { "-" } else { " - " },
+                term(j)
+            )),
             c => s.push_str(&format!(" + ({c}.0) * {}", term(j))),
         }
     }
@@ -361,13 +371,28 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
     let mut w = String::new();
 
     // --- composite-rigid-body algorithm
-    let _ = writeln!(w, "/// Mass matrix `M(q)` by the composite-rigid-body algorithm, unrolled for this");
-    let _ = writeln!(w, "/// tree: composite inertias inward, then `M_J[i][j] = S_j . (I_c,i S_i)` for each");
-    let _ = writeln!(w, "/// joint `j` on the path from joint `i` to the ground, and `M = T^T M_J T` with the");
-    let _ = writeln!(w, "/// joint rates `r = T u` (absolute angles).  Spatial vectors about the ground");
+    let _ = writeln!(
+        w,
+        "/// Mass matrix `M(q)` by the composite-rigid-body algorithm, unrolled for this"
+    );
+    let _ = writeln!(
+        w,
+        "/// tree: composite inertias inward, then `M_J[i][j] = S_j . (I_c,i S_i)` for each"
+    );
+    let _ = writeln!(
+        w,
+        "/// joint `j` on the path from joint `i` to the ground, and `M = T^T M_J T` with the"
+    );
+    let _ = writeln!(
+        w,
+        "/// joint rates `r = T u` (absolute angles).  Spatial vectors about the ground"
+    );
     let _ = writeln!(w, "/// origin need no transforms between bodies.");
     let _ = writeln!(w, "{attrs}");
-    let _ = writeln!(w, "pub fn mass_matrix_recursive(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{");
+    let _ = writeln!(
+        w,
+        "pub fn mass_matrix_recursive(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{"
+    );
     let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
     outward(&mut w, model, &order, false);
     let _ = writeln!(w, "    // --- inward: composite inertias");
@@ -380,7 +405,10 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
             let _ = writeln!(w, "    Ic_{p} = add_sym(&Ic_{p}, &Ic_{});", name(j));
         }
     }
-    let _ = writeln!(w, "    // --- joint-space entries: each joint with the joints on its path to the ground");
+    let _ = writeln!(
+        w,
+        "    // --- joint-space entries: each joint with the joints on its path to the ground"
+    );
     let mut nonzero = vec![vec![false; nj]; nj];
     for &i in order.iter().rev() {
         let b = name(i);
@@ -420,7 +448,11 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
                     }
                     if let Some(e) = mj(i, j) {
                         let c = ti[k] * tj[l];
-                        terms.push(if c == 1 { format!("+ {e}") } else { format!("- {e}") });
+                        terms.push(if c == 1 {
+                            format!("+ {e}")
+                        } else {
+                            format!("- {e}")
+                        });
                     }
                 }
             }
@@ -443,15 +475,30 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
     // --- recursive Newton-Euler at zero acceleration
     let gx = rust(&model.gravity[0], model);
     let gy = rust(&model.gravity[1], model);
-    let _ = writeln!(w, "/// Gravity and velocity-product generalized forces `b(q, u)` (so that");
-    let _ = writeln!(w, "/// `M q'' + b = applied`), by recursive Newton-Euler at zero acceleration: body");
-    let _ = writeln!(w, "/// forces `I a + v x* I v` with the base accelerating at `-g`, summed inward and");
-    let _ = writeln!(w, "/// projected on the joint axes, then `T^T` to the declared coordinates.");
+    let _ = writeln!(
+        w,
+        "/// Gravity and velocity-product generalized forces `b(q, u)` (so that"
+    );
+    let _ = writeln!(
+        w,
+        "/// `M q'' + b = applied`), by recursive Newton-Euler at zero acceleration: body"
+    );
+    let _ = writeln!(
+        w,
+        "/// forces `I a + v x* I v` with the base accelerating at `-g`, summed inward and"
+    );
+    let _ = writeln!(
+        w,
+        "/// projected on the joint axes, then `T^T` to the declared coordinates."
+    );
     let _ = writeln!(w, "{attrs}");
     let _ = writeln!(w, "pub fn bias_forces_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> SVector<f64, NQ> {{");
     let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
     outward(&mut w, model, &order, true);
-    let _ = writeln!(w, "    // --- outward: accelerations at zero joint acceleration, body forces");
+    let _ = writeln!(
+        w,
+        "    // --- outward: accelerations at zero joint acceleration, body forces"
+    );
     let _ = writeln!(w, "    let a_g = [0.0, -({gx}), -({gy})];");
     for &j in &order {
         let b = name(j);
@@ -459,7 +506,10 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
         let _ = writeln!(w, "    let a_{b} = add(&a_{pn}, &cb_{b});");
         let _ = writeln!(w, "    let mut f_{b} = add(&mul(&I_{b}, &a_{b}), &cross_force(&v_{b}, &mul(&I_{b}, &v_{b})));");
     }
-    let _ = writeln!(w, "    // --- inward: forces handed to the parent, joint torques");
+    let _ = writeln!(
+        w,
+        "    // --- inward: forces handed to the parent, joint torques"
+    );
     for &j in order.iter().rev() {
         let b = name(j);
         if let Some(p) = model.joints[j].parent {

@@ -116,7 +116,10 @@ mod tests {
         assert!(!at("/x/models/rod.rs").contains("compile_error"));
         assert!(!at("/x/tests/ui/other.rs").contains("compile_error"));
         let wrong = at("/x/models/pendulum.rs");
-        assert!(wrong.contains("compile_error") && wrong.contains("`models/pendulum.rs`"), "{wrong}");
+        assert!(
+            wrong.contains("compile_error") && wrong.contains("`models/pendulum.rs`"),
+            "{wrong}"
+        );
         let hyphen = at("/x/models/my-rod.rs");
         assert!(hyphen.contains("not a Rust identifier"), "{hyphen}");
     }

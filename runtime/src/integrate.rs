@@ -259,7 +259,7 @@ impl Run<'_> {
             .map_err(|e| self.fail(next_step, t, h, x, StepFailure::Model(e)))
     }
 
-        fn record_step(&mut self, h: f64) {
+    fn record_step(&mut self, h: f64) {
         self.min_step = self.min_step.min(h);
         self.max_step = self.max_step.max(h);
     }

@@ -37,9 +37,8 @@ pub use input_table::{
     BindOptions, BoundTable, InputTable, InputTableError, Interpolant, Interpolation, MissingInputs,
 };
 pub use integrate::{
-    fixed_grid,
-    simulate, validate_options, FnSink, LastSample, RunSummary, SampleSink, StopReason, Tee,
-    Trajectory,
+    fixed_grid, simulate, validate_options, FnSink, LastSample, RunSummary, SampleSink, StopReason,
+    Tee, Trajectory,
 };
 pub use model::{Model, ParamInfo, SimSettings};
 pub use solver::{ProgressHook, SolverKind, SolverOptions, StopCondition, StopEvent};

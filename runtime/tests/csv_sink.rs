@@ -514,7 +514,13 @@ fn model_system_outputs_refuse_non_finite_values() {
     else {
         panic!("{err}")
     };
-    assert_eq!((output.as_str(), *value, *t), ("energy", f64::INFINITY, 0.75));
+    assert_eq!(
+        (output.as_str(), *value, *t),
+        ("energy", f64::INFINITY, 0.75)
+    );
     assert_eq!(state.values, vec![1e140, 1e160]);
-    assert!(err.to_string().contains("q = 1e140, q_dot = 1e160"), "{err}");
+    assert!(
+        err.to_string().contains("q = 1e140, q_dot = 1e160"),
+        "{err}"
+    );
 }

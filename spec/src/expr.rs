@@ -153,28 +153,42 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
 /// `SEGMENT.POINT.C` (or `SEGMENT.com.C`) with `C` one of `x y vx vy`: a named
 /// point's position or velocity in ground components, in loads and stop conditions.
 fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
-    let usage = "write `SEGMENT.POINT.x` (or `.y`, `.vx`, `.vy`; `SEGMENT.com.x` for the centre of mass)";
+    let usage =
+        "write `SEGMENT.POINT.x` (or `.y`, `.vx`, `.vy`; `SEGMENT.com.x` for the centre of mass)";
     if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
         return Err(Error::new_spanned(
             f,
-            format!("point kinematics may be used in loads and stop conditions, not in {}", ctx.place),
+            format!(
+                "point kinematics may be used in loads and stop conditions, not in {}",
+                ctx.place
+            ),
         ));
     }
     let comp_name = match &f.member {
         syn::Member::Named(id) => id.to_string(),
         syn::Member::Unnamed(_) => String::new(),
     };
-    let Some(&(_, component)) = ir::PointComponent::ALL.iter().find(|(n, _)| *n == comp_name) else {
+    let Some(&(_, component)) = ir::PointComponent::ALL
+        .iter()
+        .find(|(n, _)| *n == comp_name)
+    else {
         return Err(Error::new_spanned(
             &f.member,
             format!("unknown point quantity `{comp_name}`; {usage}"),
         ));
     };
     let syn::Expr::Field(inner) = strip_parens(&f.base) else {
-        return Err(Error::new_spanned(&f.base, format!("expected `SEGMENT.POINT`; {usage}")));
+        return Err(Error::new_spanned(
+            &f.base,
+            format!("expected `SEGMENT.POINT`; {usage}"),
+        ));
     };
-    let (Some(seg_id), syn::Member::Named(pt_id)) = (single_ident(&inner.base), &inner.member) else {
-        return Err(Error::new_spanned(inner, format!("expected `SEGMENT.POINT`; {usage}")));
+    let (Some(seg_id), syn::Member::Named(pt_id)) = (single_ident(&inner.base), &inner.member)
+    else {
+        return Err(Error::new_spanned(
+            inner,
+            format!("expected `SEGMENT.POINT`; {usage}"),
+        ));
     };
     let seg_name = seg_id.to_string();
     let Some(segment) = scope.segments.iter().position(|(n, _)| *n == seg_name) else {

@@ -151,7 +151,12 @@ impl Expr {
     pub fn visit_params(&self, f: &mut impl FnMut(usize)) {
         match self {
             Expr::Param(i) => f(*i),
-            Expr::Num(_) | Expr::Pi | Expr::Input(_) | Expr::Coord(_) | Expr::Speed(_) | Expr::Time => {}
+            Expr::Num(_)
+            | Expr::Pi
+            | Expr::Input(_)
+            | Expr::Coord(_)
+            | Expr::Speed(_)
+            | Expr::Time => {}
             Expr::Neg(a) => a.visit_params(f),
             Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
                 a.visit_params(f);

@@ -591,7 +591,12 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
 
     let seg_point_names: Vec<(String, Vec<String>)> = segs
         .iter()
-        .map(|s| (s.name.clone(), s.points.iter().map(|p| p.1.clone()).collect()))
+        .map(|s| {
+            (
+                s.name.clone(),
+                s.points.iter().map(|p| p.1.clone()).collect(),
+            )
+        })
         .collect();
     let scope = Scope {
         params: &param_names,
@@ -1028,4 +1033,3 @@ fn positive(
         ))
     }
 }
-

@@ -479,9 +479,17 @@ fn chain(n: usize, planar_base: bool) -> String {
 fn models_beyond_the_size_the_generator_builds_are_refused_at_joints() {
     let limit = linkage_spec::ir::MAX_COORDINATES;
     assert!(parse_model(chain(limit, false).parse().unwrap()).is_ok());
-    one(&chain(limit + 1, false), &format!("{} coordinates are more than the {limit}", limit + 1), "joints");
+    one(
+        &chain(limit + 1, false),
+        &format!("{} coordinates are more than the {limit}", limit + 1),
+        "joints",
+    );
     // a planar base keeps the mass matrix symbolic: a lower limit
     let dense = linkage_spec::ir::MAX_DENSE_COORDINATES;
     assert!(parse_model(chain(dense - 2, true).parse().unwrap()).is_ok());
-    one(&chain(dense - 1, true), &format!("more than the {dense} this generator builds"), "joints");
+    one(
+        &chain(dense - 1, true),
+        &format!("more than the {dense} this generator builds"),
+        "joints",
+    );
 }

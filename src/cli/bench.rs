@@ -32,7 +32,11 @@ pub fn run(a: Args) -> Result<()> {
             "{:>3}  {:>8}  {:>9.4}  {:>18.1}  {:>21.1}  {:>13}",
             r.n,
             // models above 20 coordinates have no symbolic mass matrix to count
-            if r.ops == 0 { "-".to_string() } else { r.ops.to_string() },
+            if r.ops == 0 {
+                "-".to_string()
+            } else {
+                r.ops.to_string()
+            },
             r.derive_s,
             r.accelerations_ns,
             r.state_derivative_ns,

@@ -172,10 +172,7 @@ pub fn run(a: Args) -> Result<()> {
                 ),
                 None => "no CSV asked for".to_string(),
             };
-            bail!(
-                "simulation of `{}` failed: {e}\n({kept}{plotted})",
-                a.model,
-            );
+            bail!("simulation of `{}` failed: {e}\n({kept}{plotted})", a.model,);
         }
     }
     if matches!(outcome.plot, Some(Err(_))) {

@@ -91,7 +91,10 @@ impl JointModel for Prismatic<'_> {
         if n.velocity {
             let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
         }
-        let _ = writeln!(w, "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});");
+        let _ = writeln!(
+            w,
+            "    let (ox_{b}, oy_{b}) = (jx_{b} + __q[{k}] * dx_{b}, jy_{b} + __q[{k}] * dy_{b});"
+        );
         let _ = writeln!(w, "    let S_{b} = [0.0, dx_{b}, dy_{b}];");
     }
 }

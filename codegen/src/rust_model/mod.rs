@@ -1,0 +1,250 @@
+//! The generated Rust module of one model, one file per part: parameter struct, mass matrix, forcing,
+//! accelerations (numeric `L D L^T` solve), state derivative, its Jacobian,
+//! energies, point kinematics, and the runtime `Model` implementation.
+
+mod body;
+mod dynamics;
+mod header;
+mod jacobian;
+mod model_impl;
+mod muscles;
+mod outputs;
+
+use crate::dag::NodeId;
+use crate::emit::Emitted;
+use crate::lower::Lowerer;
+use body::body;
+pub(crate) use body::body_for;
+pub use body::SPLIT_LOCALS;
+use linkage_spec::ir;
+
+pub const GENERATOR: &str = concat!("biomotion-codegen ", env!("CARGO_PKG_VERSION"));
+
+/// Node ids of every output of the model, lowered into one graph.
+pub struct Roots {
+    pub mass: Vec<Vec<NodeId>>,
+    pub forcing: Vec<NodeId>,
+    pub kinetic: NodeId,
+    pub potential: NodeId,
+    /// per point: x, y, vx, vy
+    pub points: Vec<(String, [NodeId; 4])>,
+    pub dtau_dq: Vec<Vec<NodeId>>,
+    pub dtau_du: Vec<Vec<NodeId>>,
+    pub muscle_lengths: Vec<NodeId>,
+    pub moment_arms: Vec<Vec<NodeId>>,
+    pub excitations: Vec<NodeId>,
+    pub muscle_fields: Vec<Vec<NodeId>>,
+    pub stops: Vec<NodeId>,
+    /// generalized forces of loads and muscles (no gravity), for the recursive form
+    pub applied: Vec<NodeId>,
+}
+
+impl Roots {
+    /// A model too large for the symbolic mass matrix and forcing, which the
+    /// recursions of `recursive.rs` compute instead.
+    pub fn recursive_only(&self) -> bool {
+        self.mass.is_empty() && !self.applied.is_empty()
+    }
+}
+
+pub struct Stats {
+    /// operations of mass matrix + forcing (shared subexpressions counted once)
+    pub ops_mass_forcing: usize,
+    pub ops_jacobian: usize,
+}
+
+/// Local names of the leaves: the declared names of parameters, inputs, coordinates
+/// and speeds (distinct by the declaration's rules), and for the names the generator
+/// makes up (accelerations `q_ddot`, muscle forces `F_m`) the first of `x`, `x_`,
+/// `x__`, ... that no declared name takes, so no leaf ever shadows another.
+/// What every part of the generated module needs: the model, its lowered graph and
+/// outputs, sizes, and the mass matrix and forcing bodies several parts share.
+pub(super) struct Ctx<'a> {
+    pub model: &'a ir::Model,
+    pub lw: &'a Lowerer<'a>,
+    pub roots: &'a Roots,
+    pub n: usize,
+    pub nx: usize,
+    pub ni: usize,
+    pub npt: usize,
+    pub nm: usize,
+    pub ns: usize,
+    pub has_m: bool,
+    pub has_jac: bool,
+    pub fmp: &'static str,
+    pub fma: &'static str,
+    pub attrs: &'static str,
+    pub method: &'static str,
+    pub m_roots: Vec<NodeId>,
+    pub m_targets: Vec<String>,
+    pub m_body: String,
+    pub f_body: String,
+    pub mf_body: String,
+    pub mf: Emitted,
+    pub coords: Vec<String>,
+    pub states: Vec<String>,
+    pub inputs: Vec<String>,
+    pub outputs: Vec<String>,
+    pub muscle_idx: Vec<(usize, Option<usize>)>,
+}
+
+fn str_list(items: &[String]) -> String {
+    items
+        .iter()
+        .map(|s| format!("{s:?}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The extra parameter of the rigid-body functions of a model with muscles: the
+/// muscle forces, which the runtime's muscle elements compute from the state.
+fn fm_param(model: &ir::Model) -> &'static str {
+    if model.muscles.is_empty() {
+        ""
+    } else {
+        ", __fm: &[f64; NM]"
+    }
+}
+
+/// `mass_matrix_and_forcing` of the model derived by the other method, in a
+/// module `cross_check`, so that tests can hold Kane and Lagrange against each other.
+pub fn cross_check_module(
+    model: &ir::Model,
+    lw: &Lowerer,
+    roots: &Roots,
+    method: ir::Method,
+) -> String {
+    let n = model.coordinates.len();
+    let mut m_roots = Vec::new();
+    let mut targets = Vec::new();
+    for j in 0..n {
+        for k in 0..n {
+            m_roots.push(roots.mass[j][k]);
+            targets.push(format!("__m[({j}, {k})]"));
+        }
+    }
+    m_roots.extend(&roots.forcing);
+    targets.extend((0..n).map(|j| format!("__f[{j}]")));
+    let (b, e) = body(lw, model, &m_roots, &targets);
+    let method = match method {
+        ir::Method::Kane => "kane",
+        ir::Method::Lagrange => "lagrange",
+    };
+    format!(
+        "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n        let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n        let mut __f = SVector::<f64, NQ>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
+        e.ops,
+        fm_param(model),
+        b.lines().map(|l| format!("    {l}\n")).collect::<String>()
+    )
+}
+
+/// The generated module of one model, and its operation counts.
+pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) -> (String, Stats) {
+    let n = model.coordinates.len();
+    let nx = 2 * n;
+    let ni = model.inputs.len();
+    let npt = roots.points.len();
+    let has_jac = !roots.dtau_dq.is_empty();
+    let nm = model.muscles.len();
+    let has_m = nm > 0;
+    let fmp = fm_param(model);
+    let fma = if has_m { ", &fm" } else { "" };
+
+    // --- mass matrix / forcing roots ---------------------------------------------------
+    let mut m_roots = Vec::new();
+    let mut m_targets = Vec::new();
+    for (j, row) in roots.mass.iter().enumerate() {
+        for (k, &id) in row.iter().enumerate() {
+            m_roots.push(id);
+            m_targets.push(format!("__m[({j}, {k})]"));
+        }
+    }
+    let f_targets: Vec<String> = (0..roots.forcing.len())
+        .map(|j| format!("__f[{j}]"))
+        .collect();
+    let (m_body, _) = body(lw, model, &m_roots, &m_targets);
+    let (f_body, _) = body(lw, model, &roots.forcing, &f_targets);
+    let mf_roots: Vec<NodeId> = m_roots.iter().chain(&roots.forcing).copied().collect();
+    let mf_targets: Vec<String> = m_targets.iter().chain(&f_targets).cloned().collect();
+    let (mf_body, mf) = body(lw, model, &mf_roots, &mf_targets);
+
+    let coords = model.coordinates.clone();
+    let mut states = coords.clone();
+    states.extend(coords.iter().map(|c| format!("{c}_dot")));
+    // muscle states after [q, u]: each muscle's L_CE, then A with activation dynamics
+    let mut muscle_idx = Vec::new();
+    for mu in &model.muscles {
+        let names = mu.state_names();
+        let l = states.len();
+        muscle_idx.push((l, (names.len() > 1).then_some(l + 1)));
+        states.extend(names);
+    }
+    let ns = states.len();
+    let inputs: Vec<String> = model.inputs.iter().map(|i| i.name.clone()).collect();
+    let mut outputs = Vec::new();
+    for (name, _) in &roots.points {
+        let base = name.replace('.', "_");
+        for c in ["x", "y", "vx", "vy"] {
+            outputs.push(format!("{base}_{c}"));
+        }
+    }
+    outputs.push("kinetic_energy".into());
+    outputs.push("potential_energy".into());
+    for mu in &model.muscles {
+        let px = &mu.prefix;
+        for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {
+            outputs.push(format!("{px}{o}"));
+        }
+        for c in &coords {
+            outputs.push(format!("{px}moment_arm_{c}"));
+        }
+    }
+    let method = match model.method {
+        ir::Method::Kane => "Kane's method",
+        ir::Method::Lagrange => "Lagrange's equations",
+    };
+
+    let cx = Ctx {
+        model,
+        lw,
+        roots,
+        n,
+        nx,
+        ni,
+        npt,
+        nm,
+        ns,
+        has_m,
+        has_jac,
+        fmp,
+        fma,
+        method,
+        m_roots,
+        m_targets,
+        m_body,
+        f_body,
+        mf_body,
+        mf,
+        coords,
+        states,
+        inputs,
+        outputs,
+        muscle_idx,
+        attrs: "#[allow(non_snake_case, unused_variables, clippy::all)]",
+    };
+    let mut out = String::new();
+    let w = &mut out;
+    header::header(w, &cx, source);
+    header::parameters(w, &cx);
+    dynamics::dynamics(w, &cx);
+    let ops_jac = jacobian::jacobian(w, &cx);
+    outputs::outputs(w, &cx);
+    model_impl::model_impl(w, &cx);
+    (
+        out,
+        Stats {
+            ops_mass_forcing: cx.mf.ops,
+            ops_jacobian: ops_jac,
+        },
+    )
+}

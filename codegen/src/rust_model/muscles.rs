@@ -1,0 +1,136 @@
+//! The muscle part of a model with muscles.
+
+use super::{body, Roots};
+use crate::lower::Lowerer;
+use linkage_spec::ir;
+use std::fmt::Write;
+
+/// The muscle part of a model with muscles: lengths, moment arms, excitations,
+/// force elements, and the state derivative `[u, q'', L_CE', A']`.
+pub(super) fn muscle_functions(
+    w: &mut String,
+    model: &ir::Model,
+    lw: &Lowerer,
+    roots: &Roots,
+    muscle_idx: &[(usize, Option<usize>)],
+) {
+    let attrs = "#[allow(non_snake_case, unused_variables, clippy::all)]";
+    let nm = model.muscles.len();
+    let n = model.coordinates.len();
+    let (lb, _) = body(
+        lw,
+        model,
+        &roots.muscle_lengths,
+        &(0..nm).map(|i| format!("__l[{i}]")).collect::<Vec<_>>(),
+    );
+    let _ = writeln!(w, "/// Muscle-tendon lengths `L(q, t)` (eq. 23 or as declared).\n{attrs}\npub fn muscle_lengths(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __l = [0.0; NM];\n{lb}    __l\n}}\n");
+    let mut ar = Vec::new();
+    let mut at = Vec::new();
+    for i in 0..nm {
+        for k in 0..n {
+            ar.push(roots.moment_arms[i][k]);
+            at.push(format!("__r[{i}][{k}]"));
+        }
+    }
+    let (rb, _) = body(lw, model, &ar, &at);
+    let _ = writeln!(w, "/// Moment arms `-dL/dq_k` of each muscle about each coordinate (eqs. 25-27, derived symbolically):\n/// metres for angles, dimensionless for lengths.\n{attrs}\npub fn moment_arms(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [[f64; NQ]; NM] {{\n    let mut __r = [[0.0; NQ]; NM];\n{rb}    __r\n}}\n");
+    let (eb, _) = body(
+        lw,
+        model,
+        &roots.excitations,
+        &(0..nm).map(|i| format!("__e[{i}]")).collect::<Vec<_>>(),
+    );
+    let _ = writeln!(w, "/// Neural excitation of each muscle.\n{attrs}\npub fn excitations(__t: f64, __p: &Params, __inputs: &[f64; NI]) -> [f64; NM] {{\n    let mut __e = [0.0; NM];\n{eb}    __e\n}}\n");
+    let mut fr = Vec::new();
+    let mut ft = Vec::new();
+    for i in 0..nm {
+        for (j, id) in roots.muscle_fields[i].iter().enumerate() {
+            fr.push(*id);
+            ft.push(format!("__v[{i}][{j}]"));
+        }
+    }
+    let (fb, _) = body(lw, model, &fr, &ft);
+    let mut elems = String::new();
+    for (i, mu) in model.muscles.iter().enumerate() {
+        let v = |j: usize| format!("__v[{i}][{j}]");
+        let pee = match mu.pee {
+            Some(_) => format!(
+                "Some(QuadraticSpring::from_strain_at_force({}, {}, {}))",
+                v(7),
+                v(8),
+                v(0)
+            ),
+            None => "None".to_string(),
+        };
+        let ecc = match mu.eccentric {
+            ir::Eccentric::Abort => "Eccentric::Abort".to_string(),
+            ir::Eccentric::Hyperbola { .. } => format!(
+                "Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}",
+                v(9),
+                v(10)
+            ),
+        };
+        let act = match mu.activation {
+            ir::Activation::Fixed => "Activation::Fixed".to_string(),
+            ir::Activation::Linear { .. } => format!("Activation::Linear {{ t: {} }}", v(11)),
+            ir::Activation::He { .. } => {
+                format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12))
+            }
+        };
+        let _ = writeln!(
+            elems,
+            "        (\n            HillMuscle {{\n                name: {:?},\n                f_max: {},\n                l_ce_opt: {},\n                width: {},\n                a_rel: {},\n                b_rel: {},\n                see: QuadraticSpring::from_strain_at_force({}, {}, {}),\n                pee: {pee},\n                eccentric: {ecc},\n                min_activation: {},\n            }},\n            {act},\n        ),",
+            mu.name, v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(0), v(13)
+        );
+    }
+    let _ = writeln!(w, "/// Each muscle's force elements (runtime `HillMuscle`) and activation dynamics, with the parameter values.\n{attrs}\npub fn muscle_elements(__p: &Params) -> [(HillMuscle, Activation); NM] {{\n    let mut __v = [[0.0f64; {}]; NM];\n{fb}    [\n{elems}    ]\n}}\n", crate::dynamics::MUSCLE_FIELDS.len());
+    let mut evals = String::new();
+    let mut forces = Vec::new();
+    let mut rates = String::new();
+    for (i, (l_idx, a_idx)) in muscle_idx.iter().enumerate() {
+        let act = match a_idx {
+            Some(a) => format!("x[{a}]"),
+            None => format!("e[{i}]"),
+        };
+        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            el[{i}].0.eval_mode(l[{i}], x[{l_idx}], {act}, mode)?\n        }},");
+        forces.push(format!("ms[{i}].force"));
+        let _ = writeln!(rates, "    dx[{l_idx}] = ms[{i}].v_ce;");
+        if let Some(a) = a_idx {
+            let _ = writeln!(rates, "    dx[{a}] = el[{i}].1.rate(e[{i}], x[{a}]);");
+        }
+    }
+    let _ = writeln!(
+        w,
+        r#"/// Each muscle's force elements evaluated at state `x` and time `t`: the force of the
+/// series elastic element `F_SEE(L - L_CE)`, and the contractile-element velocity from
+/// the muscle equilibrium (eqs. 19-20).  `mode`: whether the listing's eccentric
+/// abort is an error (`Strict`, at accepted states), continued (`Trial`, at a
+/// solver's trial states) or reported with V_CE NaN (`Output`).
+#[allow(unused_variables)]
+pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], mode: EvalMode) -> Result<[MuscleEval; NM], ModelError> {{
+    let (q, _) = split_state(x);
+    let l = muscle_lengths(t, p, &q, inputs);
+    let e = excitations(t, p, inputs);
+    let el = muscle_elements(p);
+    Ok([
+{evals}    ])
+}}
+
+/// First-order state derivative `[q' = u, u' = q'', L_CE' = V_CE, A' = activation rate]`.
+#[allow(unused_variables)]
+pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -> Result<[f64; NS], ModelError> {{
+    let (q, u) = split_state(x);
+    let ms = muscle_states(p, t, x, inputs, EvalMode::Trial)?;
+    let fm: [f64; NM] = [{}];
+    let a = accelerations(p, &q, &u, inputs, &fm)?;
+    let e = excitations(t, p, inputs);
+    let el = muscle_elements(p);
+    let mut dx = [0.0; NS];
+    dx[..NQ].copy_from_slice(&u);
+    dx[NQ..NX].copy_from_slice(a.as_slice());
+{rates}    Ok(dx)
+}}
+"#,
+        forces.join(", ")
+    );
+}

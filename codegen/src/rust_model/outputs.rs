@@ -1,0 +1,76 @@
+//! Energies, point kinematics, stop conditions and the parameter rules.
+
+use super::{body, str_list, Ctx};
+use linkage_spec::ir;
+use std::fmt::Write;
+
+/// Kinetic and potential energy, points, stop conditions, `check_params`.
+pub(super) fn outputs(w: &mut String, cx: &Ctx) {
+    let model = cx.model;
+    let lw = cx.lw;
+    let roots = cx.roots;
+    let attrs = cx.attrs;
+    let (kb, _) = body(lw, model, &[roots.kinetic], &["__t".to_string()]);
+    let (vb, _) = body(lw, model, &[roots.potential], &["__v".to_string()]);
+    let _ = writeln!(w, "/// Kinetic energy.\n{attrs}\npub fn kinetic_energy(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> f64 {{\n    let __t;\n{kb}    __t\n}}\n");
+    let _ = writeln!(w, "/// Potential energy of gravity (zero at the ground origin).\n{attrs}\npub fn potential_energy(__p: &Params, __q: &[f64; NQ]) -> f64 {{\n    let __v;\n{vb}    __v\n}}\n");
+    let mut pr = Vec::new();
+    let mut pt = Vec::new();
+    for (i, (_, ids)) in roots.points.iter().enumerate() {
+        for (c, id) in ids.iter().enumerate() {
+            pr.push(*id);
+            pt.push(format!("__out[{i}][{c}]"));
+        }
+    }
+    let (pb, _) = body(lw, model, &pr, &pt);
+    let _ = writeln!(
+        w,
+        "/// Position and velocity `[x, y, vx, vy]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [[f64; 4]; NPT] {{\n    let mut __out = [[0.0; 4]; NPT];\n{pb}    __out\n}}\n"
+    );
+
+    // --- stop conditions -------------------------------------------------------------------
+    let nstop = model.stops.len();
+    let stop_names: Vec<String> = model.stops.iter().map(|(n, _)| n.clone()).collect();
+    let (sb, _) = body(
+        lw,
+        model,
+        &roots.stops,
+        &(0..nstop).map(|i| format!("__s[{i}]")).collect::<Vec<_>>(),
+    );
+    let _ = writeln!(w, "/// Names of the declared stop conditions.\npub const STOP_NAMES: [&str; {nstop}] = [{}];\n", str_list(&stop_names));
+    check_params_fn(w, model);
+    let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
+}
+
+/// `check_params`: the declaration's rules on masses and inertias, and each muscle's
+/// properties, evaluated with the current parameter values.
+fn check_params_fn(w: &mut String, model: &ir::Model) {
+    let _ = writeln!(w, "/// The declaration's rules on parameter values, with the current values: each\n/// segment's mass positive and inertia not negative (0 is a point mass), each\n/// muscle's properties valid.\n#[allow(unused_variables, clippy::all)]\npub fn check_params(__p: &Params) -> Result<(), ModelError> {{");
+    for seg in &model.segments {
+        for (what, e, positive) in [("mass", &seg.mass, true), ("inertia", &seg.inertia, false)] {
+            let mut used = Vec::new();
+            e.visit_params(&mut |i| used.push(model.params[i].name.clone()));
+            used.sort();
+            used.dedup();
+            if used.is_empty() {
+                continue; // a literal, checked at compile time
+            }
+            let (test, req) = if positive {
+                ("v > 0.0", "must be positive")
+            } else {
+                ("v >= 0.0", "must not be negative (0 for a point mass)")
+            };
+            let _ = writeln!(
+                w,
+                "    let v: f64 = {};\n    if !(v.is_finite() && {test}) {{\n        return Err(ModelError::InvalidParameter {{ what: {:?}.to_string(), value: v, requirement: {req:?}, params: {:?}.to_string() }});\n    }}",
+                crate::recursive::rust_expr(e, model),
+                format!("the {what} of segment `{}`", seg.name),
+                used.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ")
+            );
+        }
+    }
+    if !model.muscles.is_empty() {
+        let _ = writeln!(w, "    for (m, a) in muscle_elements(__p).iter() {{\n        m.validate()?;\n        a.validate()?;\n    }}");
+    }
+    let _ = writeln!(w, "    Ok(())\n}}\n");
+}
