@@ -88,14 +88,14 @@ fn arm_equals_hand(frames: bool) -> Result<(), String> {
     ];
     for j in 0..2 {
         for l in 0..2 {
-            let diff = expanded(&d.tape, &d.mass[j][l]) - hand_m[j][l].clone();
+            let diff = expanded(&d.tape, &d.out.mass[j][l]) - hand_m[j][l].clone();
             is_identically_zero(&diff).map_err(|e| format!("M[{}][{}]: {e}", j + 1, l + 1))?;
         }
-        let diff = expanded(&d.tape, &d.forcing[j]) - hand_f[j].clone();
+        let diff = expanded(&d.tape, &d.out.forcing[j]) - hand_f[j].clone();
         is_identically_zero(&diff).map_err(|e| format!("f[{}]: {e}", j + 1))?;
     }
     // and the check can fail: a wrong hand entry (A without the m2 d1^2 term) must not cancel
-    let wrong = expanded(&d.tape, &d.mass[0][0]) - hand_m[1][1].clone();
+    let wrong = expanded(&d.tape, &d.out.mass[0][0]) - hand_m[1][1].clone();
     if is_identically_zero(&wrong).is_ok() {
         return Err("a deliberately wrong entry simplified to zero".into());
     }
@@ -113,11 +113,11 @@ fn kane_equals_lagrange(name: &str, frames_kane: bool) -> Result<(), String> {
     // the two tapes use the same leaf symbols (same names), so atoms compare directly
     for j in 0..n {
         for c in 0..n {
-            let diff = expanded(&k.tape, &k.mass[j][c]) - expanded(&l.tape, &l.mass[j][c]);
+            let diff = expanded(&k.tape, &k.out.mass[j][c]) - expanded(&l.tape, &l.out.mass[j][c]);
             is_identically_zero(&diff)
                 .map_err(|e| format!("{name} M[{}][{}]: {e}", j + 1, c + 1))?;
         }
-        let diff = expanded(&k.tape, &k.forcing[j]) - expanded(&l.tape, &l.forcing[j]);
+        let diff = expanded(&k.tape, &k.out.forcing[j]) - expanded(&l.tape, &l.out.forcing[j]);
         is_identically_zero(&diff).map_err(|e| format!("{name} f[{}]: {e}", j + 1))?;
     }
     Ok(())
@@ -144,9 +144,9 @@ fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
         ));
     }
     for j in 0..n {
-        let mut dense = -d.forcing[j].clone();
+        let mut dense = -d.out.forcing[j].clone();
         for k in 0..n {
-            dense = dense + d.mass[j][k].clone() * d.symbols.a[k].clone();
+            dense = dense + d.out.mass[j][k].clone() * d.symbols.a[k].clone();
         }
         let diff = expanded(&d.tape, &d.tau[j]) - expanded(&d.tape, &dense);
         is_identically_zero(&diff).map_err(|e| format!("{name} tau[{}]: {e}", j + 1))?;

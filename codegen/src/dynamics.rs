@@ -2,7 +2,8 @@
 //! kinematics, and the derivatives of the inverse dynamics that the state
 //! Jacobian is assembled from.
 
-use crate::kinematics::{self, PointKin};
+use crate::kinematics;
+use crate::outputs::Outputs;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use crate::{inverse_dynamics, kane, lagrange, loads};
@@ -12,31 +13,10 @@ use symbolica::atom::Atom;
 pub struct Dynamics {
     pub tape: Tape,
     pub symbols: Symbols,
-    pub mass: Vec<Vec<Atom>>,
-    pub forcing: Vec<Atom>,
-    pub kinetic: Atom,
-    pub potential: Atom,
-    /// named points (and each centre of mass): "segment.point" with kinematics
-    pub points: Vec<(String, PointKin)>,
-    /// d tau_j / d q_l and d tau_j / d u_l, tau = M a - f, `a` the acceleration symbols
-    pub dtau_dq: Vec<Vec<Atom>>,
-    pub dtau_du: Vec<Vec<Atom>>,
-    /// the same partials from `tau = M a - f` (models up to [`JACOBIAN_BOTH_MAX_COORDS`]
-    /// coordinates, where that can be the smaller form; the generator keeps the one
-    /// with fewer operations)
-    pub dtau_dense: Option<(Vec<Vec<Atom>>, Vec<Vec<Atom>>)>,
+    /// every output, as expressions of the tape
+    pub out: Outputs<Atom>,
     /// `tau = M a - f` from the recursion the partials differentiate (with the Jacobian)
     pub tau: Vec<Atom>,
-    /// per muscle: muscle-tendon length, moment arms `-dL/dq_k`, excitation
-    pub muscle_lengths: Vec<Atom>,
-    pub moment_arms: Vec<Vec<Atom>>,
-    pub excitations: Vec<Atom>,
-    /// per muscle: the property values in [`MUSCLE_FIELDS`] order
-    pub muscle_fields: Vec<Vec<Atom>>,
-    /// declared stop conditions (stop when >= 0)
-    pub stops: Vec<Atom>,
-    /// generalized forces of the loads and muscles, without gravity
-    pub applied: Vec<Atom>,
 }
 
 /// Order of a muscle's property values in [`Dynamics::muscle_fields`] (absent
@@ -222,28 +202,37 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut points = Vec::new();
     for (b, seg) in kin.segments.into_iter().enumerate() {
         let sname = &model.segments[b].name;
-        points.push((format!("{sname}.com"), seg.com));
-        for (p, pk) in seg.points.into_iter().enumerate() {
-            points.push((format!("{sname}.{}", model.segments[b].points[p].name), pk));
+        let all = std::iter::once(("com".to_string(), seg.com)).chain(
+            seg.points
+                .into_iter()
+                .enumerate()
+                .map(|(p, pk)| (model.segments[b].points[p].name.clone(), pk)),
+        );
+        for (pname, pk) in all {
+            let [x, y] = pk.pos;
+            let [vx, vy] = pk.vel;
+            points.push((format!("{sname}.{pname}"), [x, y, vx, vy]));
         }
     }
     Dynamics {
         tape,
         symbols: sy,
-        mass,
-        forcing,
-        kinetic,
-        potential,
-        points,
-        dtau_dq,
-        dtau_du,
-        dtau_dense,
+        out: Outputs {
+            mass,
+            forcing,
+            kinetic,
+            potential,
+            points,
+            dtau_dq,
+            dtau_du,
+            dtau_dense,
+            muscle_lengths,
+            excitations,
+            moment_arms,
+            muscle_fields,
+            stops,
+            applied,
+        },
         tau: taus,
-        muscle_lengths,
-        moment_arms,
-        excitations,
-        muscle_fields,
-        stops,
-        applied,
     }
 }

@@ -36,68 +36,25 @@ pub const FRAME_ALGEBRA_MAX_COORDS: usize = 6;
 pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
 fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> Roots {
-    let n = d.mass.len();
-    let mut mass = vec![vec![0; n]; n];
-    for j in 0..n {
-        for k in 0..n {
-            mass[j][k] = lw.lower(&map(&d.mass[j][k]));
-        }
-    }
-    let forcing = d.forcing.iter().map(|f| lw.lower(&map(f))).collect();
-    let kinetic = lw.lower(&map(&d.kinetic));
-    let potential = lw.lower(&map(&d.potential));
-    let points = d
-        .points
-        .iter()
-        .map(|(name, pk)| {
-            let ids = [
-                lw.lower(&map(&pk.pos[0])),
-                lw.lower(&map(&pk.pos[1])),
-                lw.lower(&map(&pk.vel[0])),
-                lw.lower(&map(&pk.vel[1])),
-            ];
-            (name.clone(), ids)
-        })
-        .collect();
-    let lower_mat = |lw: &mut Lowerer, m: &Vec<Vec<Atom>>| -> Vec<Vec<u32>> {
-        m.iter()
-            .map(|r| r.iter().map(|a| lw.lower(&map(a))).collect())
-            .collect()
-    };
-    let mut dtau_dq = lower_mat(lw, &d.dtau_dq);
-    let mut dtau_du = lower_mat(lw, &d.dtau_du);
-    if let Some((dq, du)) = &d.dtau_dense {
+    let mut r = d.out.map(&mut |a| lw.lower(&map(a)));
+    if let Some((dq, du)) = r.dtau_dense.take() {
         // keep whichever form of the partials the emitted Jacobian computes faster
-        let (dq2, du2) = (lower_mat(lw, dq), lower_mat(lw, du));
         let ops = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
-            let ids: Vec<u32> = mass.iter().chain(dq).chain(du).flatten().copied().collect();
+            let ids: Vec<u32> = r
+                .mass
+                .iter()
+                .chain(dq)
+                .chain(du)
+                .flatten()
+                .copied()
+                .collect();
             crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
         };
-        if ops(&dq2, &du2) < ops(&dtau_dq, &dtau_du) {
-            (dtau_dq, dtau_du) = (dq2, du2);
+        if ops(&dq, &du) < ops(&r.dtau_dq, &r.dtau_du) {
+            (r.dtau_dq, r.dtau_du) = (dq, du);
         }
     }
-    let muscle_lengths = d.muscle_lengths.iter().map(|a| lw.lower(&map(a))).collect();
-    let excitations = d.excitations.iter().map(|a| lw.lower(&map(a))).collect();
-    let moment_arms = lower_mat(lw, &d.moment_arms);
-    let muscle_fields = lower_mat(lw, &d.muscle_fields);
-    let stops = d.stops.iter().map(|a| lw.lower(&map(a))).collect();
-    let applied = d.applied.iter().map(|a| lw.lower(&map(a))).collect();
-    Roots {
-        mass,
-        forcing,
-        kinetic,
-        potential,
-        points,
-        dtau_dq,
-        dtau_du,
-        muscle_lengths,
-        moment_arms,
-        excitations,
-        muscle_fields,
-        stops,
-        applied,
-    }
+    r
 }
 
 /// `a` expanded, with `sin(x)^2 = 1 - cos(x)^2` applied (and expanded again) until it

@@ -14,6 +14,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod loads;
 pub mod lower;
+pub mod outputs;
 pub mod recursive;
 pub mod symbols;
 pub mod tape;

@@ -21,31 +21,7 @@ use linkage_spec::ir;
 pub const GENERATOR: &str = concat!("biomotion-codegen ", env!("CARGO_PKG_VERSION"));
 
 /// Node ids of every output of the model, lowered into one graph.
-pub struct Roots {
-    pub mass: Vec<Vec<NodeId>>,
-    pub forcing: Vec<NodeId>,
-    pub kinetic: NodeId,
-    pub potential: NodeId,
-    /// per point: x, y, vx, vy
-    pub points: Vec<(String, [NodeId; 4])>,
-    pub dtau_dq: Vec<Vec<NodeId>>,
-    pub dtau_du: Vec<Vec<NodeId>>,
-    pub muscle_lengths: Vec<NodeId>,
-    pub moment_arms: Vec<Vec<NodeId>>,
-    pub excitations: Vec<NodeId>,
-    pub muscle_fields: Vec<Vec<NodeId>>,
-    pub stops: Vec<NodeId>,
-    /// generalized forces of loads and muscles (no gravity), for the recursive form
-    pub applied: Vec<NodeId>,
-}
-
-impl Roots {
-    /// A model too large for the symbolic mass matrix and forcing, which the
-    /// recursions of `recursive.rs` compute instead.
-    pub fn recursive_only(&self) -> bool {
-        self.mass.is_empty() && !self.applied.is_empty()
-    }
-}
+pub type Roots = crate::outputs::Outputs<NodeId>;
 
 pub struct Stats {
     /// operations of mass matrix + forcing (shared subexpressions counted once)

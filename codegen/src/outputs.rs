@@ -1,0 +1,89 @@
+//! Every output of a model's derivation in one place: the same fields hold the
+//! derived expressions ([`Outputs<Atom>`], in [`crate::dynamics::Dynamics`]) and, once
+//! lowered into the shared graph, their nodes ([`Outputs<NodeId>`], the emitters'
+//! [`crate::rust_model::Roots`]).  A new output is one field here and one line in
+//! [`Outputs::map`]; lowering follows from it, in this order (which fixes the graph's
+//! node numbering, so regenerating gives the same bytes).
+
+use crate::dag::NodeId;
+
+pub struct Outputs<T> {
+    /// `M(q)` of `M q'' = f` (empty for models above the symbolic size: the recursions
+    /// compute it)
+    pub mass: Vec<Vec<T>>,
+    pub forcing: Vec<T>,
+    pub kinetic: T,
+    pub potential: T,
+    /// named points (`segment.point`, each centre of mass first): x, y, vx, vy
+    pub points: Vec<(String, [T; 4])>,
+    /// `d tau / d q` and `d tau / d u` of the inverse dynamics `tau = M a - f`
+    pub dtau_dq: Vec<Vec<T>>,
+    pub dtau_du: Vec<Vec<T>>,
+    /// the same partials differentiated from `M a - f` (small models, where that can
+    /// be the smaller form; the generator keeps the one with fewer operations)
+    pub dtau_dense: Option<(Vec<Vec<T>>, Vec<Vec<T>>)>,
+    /// per muscle: muscle-tendon length, excitation, moment arms `-dL/dq_k`, and the
+    /// property values in [`crate::dynamics::MUSCLE_FIELDS`] order
+    pub muscle_lengths: Vec<T>,
+    pub excitations: Vec<T>,
+    pub moment_arms: Vec<Vec<T>>,
+    pub muscle_fields: Vec<Vec<T>>,
+    /// declared stop conditions (a run stops when one is >= 0)
+    pub stops: Vec<T>,
+    /// generalized forces of the loads and muscles, without gravity
+    pub applied: Vec<T>,
+}
+
+impl<T> Outputs<T> {
+    /// Every output through `f`, field by field in declaration order.
+    pub fn map<U>(&self, f: &mut impl FnMut(&T) -> U) -> Outputs<U> {
+        let mat = |m: &Vec<Vec<T>>, f: &mut dyn FnMut(&T) -> U| -> Vec<Vec<U>> {
+            m.iter().map(|r| r.iter().map(&mut *f).collect()).collect()
+        };
+        let mass = mat(&self.mass, f);
+        let forcing = self.forcing.iter().map(&mut *f).collect();
+        let kinetic = f(&self.kinetic);
+        let potential = f(&self.potential);
+        let points = self
+            .points
+            .iter()
+            .map(|(name, p)| (name.clone(), [f(&p[0]), f(&p[1]), f(&p[2]), f(&p[3])]))
+            .collect();
+        let dtau_dq = mat(&self.dtau_dq, f);
+        let dtau_du = mat(&self.dtau_du, f);
+        let dtau_dense = self
+            .dtau_dense
+            .as_ref()
+            .map(|(dq, du)| (mat(dq, f), mat(du, f)));
+        let muscle_lengths = self.muscle_lengths.iter().map(&mut *f).collect();
+        let excitations = self.excitations.iter().map(&mut *f).collect();
+        let moment_arms = mat(&self.moment_arms, f);
+        let muscle_fields = mat(&self.muscle_fields, f);
+        let stops = self.stops.iter().map(&mut *f).collect();
+        let applied = self.applied.iter().map(&mut *f).collect();
+        Outputs {
+            mass,
+            forcing,
+            kinetic,
+            potential,
+            points,
+            dtau_dq,
+            dtau_du,
+            dtau_dense,
+            muscle_lengths,
+            excitations,
+            moment_arms,
+            muscle_fields,
+            stops,
+            applied,
+        }
+    }
+}
+
+impl Outputs<NodeId> {
+    /// A model too large for the symbolic mass matrix and forcing, which the
+    /// recursions of `recursive.rs` compute instead.
+    pub fn recursive_only(&self) -> bool {
+        self.mass.is_empty() && !self.applied.is_empty()
+    }
+}
