@@ -65,7 +65,8 @@ fn temp_project(root: &Path, model: &str) -> (PathBuf, PathBuf) {
 }
 
 /// Two builds that both must derive, started together with different `TMPDIR`s: both
-/// succeed (one waits for the other) and derive the same bytes.
+/// succeed (one waits for the other) and derive the same bytes, the bytes this build
+/// derived for the model among all the others.
 fn concurrent_builds() -> Result<(), String> {
     let base = std::env::temp_dir().join(format!("biomotion-lock-test-{}", std::process::id()));
     let model = "nlink20";
@@ -103,6 +104,14 @@ fn concurrent_builds() -> Result<(), String> {
     }
     if outputs[0] != outputs[1] {
         return Err("the two builds generated different bytes for the same model".into());
+    }
+    // derived alone, it is the same as derived beside every other model in this build
+    let here = std::fs::read(format!("{}/models/{model}.rs", env!("OUT_DIR")))
+        .map_err(|e| format!("this build's {model}: {e}"))?;
+    if outputs[0] != here {
+        return Err(format!(
+            "{model} derived alone differs from this build's {model}: the generated source depends on what else was derived"
+        ));
     }
     let _ = std::fs::remove_dir_all(&base);
     Ok(())

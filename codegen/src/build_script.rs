@@ -189,13 +189,13 @@ fn build() {
             misses.push((e.path.clone(), dir));
         }
     }
-    if !misses.is_empty() {
+    // one worker per model: Symbolica orders terms by the order its symbols were made
+    // in, so a model derived after others would come out in other (equal) terms; alone
+    // in its process, a model's source depends on its declaration only
+    for (path, dir) in &misses {
         let job = out.join("derive-job.txt");
-        let mut text = String::new();
-        for (path, dir) in &misses {
-            let _ = writeln!(text, "{}\t{}", path.display(), dir.display());
-        }
-        fs::write(&job, text).expect("write the derivation job");
+        fs::write(&job, format!("{}\t{}\n", path.display(), dir.display()))
+            .expect("write the derivation job");
         derive_in_worker(&job);
     }
     for e in entries.iter().chain(&test_entries) {

@@ -57,6 +57,9 @@ pub struct Options {
 }
 
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
+    if model.dim == 3 {
+        return crate::spatial::derive(model, opts);
+    }
     let mut tape = Tape::new("bm");
     let mut sy = Symbols::new(model, &mut tape);
     let n = model.coordinates.len();
@@ -70,14 +73,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .map(|s| {
             std::iter::once(&s.com)
                 .chain(&s.points)
-                .map(|p| {
-                    [
-                        p.pos[0].clone(),
-                        p.pos[1].clone(),
-                        p.vel[0].clone(),
-                        p.vel[1].clone(),
-                    ]
-                })
+                .map(|p| p.pos.iter().chain(&p.vel).cloned().collect())
                 .collect()
         })
         .collect();
@@ -211,7 +207,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         for (pname, pk) in all {
             let [x, y] = pk.pos;
             let [vx, vy] = pk.vel;
-            points.push((format!("{sname}.{pname}"), [x, y, vx, vy]));
+            points.push((format!("{sname}.{pname}"), vec![x, y, vx, vy]));
         }
     }
     Dynamics {

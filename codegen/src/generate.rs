@@ -135,6 +135,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     // mass matrix and forcing come from the recursions (code size n^2, not n^3 or more)
     let large = n > JACOBIAN_MAX_COORDS && crate::recursive::supported(model);
     let frames = !large
+        && model.dim == 2
         && n <= FRAME_ALGEBRA_MAX_COORDS
         && mass_forcing_ops(model, true) < mass_forcing_ops(model, false);
     let opts = Options {

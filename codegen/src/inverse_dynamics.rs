@@ -50,7 +50,7 @@ pub fn inertial_forces(
     for (b, seg) in model.segments.iter().enumerate() {
         let k = &kin.segments[b];
         let m = sy.expr(&seg.mass, tape);
-        let i = sy.expr(&seg.inertia, tape);
+        let i = sy.expr(&seg.inertia[0], tape);
         let ax = tape.derive(&k.com.vel[0], &dt);
         let ay = tape.derive(&k.com.vel[1], &dt);
         let alpha = tape.derive(&k.omega, &dt);

@@ -23,7 +23,7 @@ pub fn equations(
     let masses: Vec<(Atom, Atom)> = model
         .segments
         .iter()
-        .map(|s| (sy.expr(&s.mass, tape), sy.expr(&s.inertia, tape)))
+        .map(|s| (sy.expr(&s.mass, tape), sy.expr(&s.inertia[0], tape)))
         .collect();
     // velocity-product accelerations of each centre of mass and angular remainder
     let mut gamma = Vec::new();

@@ -16,6 +16,7 @@ pub mod loads;
 pub mod lower;
 pub mod outputs;
 pub mod recursive;
+pub mod spatial;
 pub mod symbols;
 pub mod tape;
 

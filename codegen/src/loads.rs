@@ -22,7 +22,7 @@ pub fn generalized_forces(
     for load in &model.loads {
         match &load.kind {
             LoadKind::Torque { segment, torque } => {
-                let t = sy.expr(torque, tape);
+                let t = sy.expr(&torque[0], tape);
                 let t = tape.define(&load.name, t);
                 for (j, qj) in q.iter_mut().enumerate() {
                     let w = kin.segments[*segment].partial_omega[j].clone();
@@ -136,7 +136,7 @@ pub fn kinetic_energy(
     let mut t = Atom::num(0);
     for (b, seg) in model.segments.iter().enumerate() {
         let m = sy.expr(&seg.mass, tape);
-        let i = sy.expr(&seg.inertia, tape);
+        let i = sy.expr(&seg.inertia[0], tape);
         let k = &kin.segments[b];
         let vv = match &k.fcom {
             Some(fc) => kin.frames.dot(&fc.vel, &fc.vel, tape),

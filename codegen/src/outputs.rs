@@ -14,8 +14,9 @@ pub struct Outputs<T> {
     pub forcing: Vec<T>,
     pub kinetic: T,
     pub potential: T,
-    /// named points (`segment.point`, each centre of mass first): x, y, vx, vy
-    pub points: Vec<(String, [T; 4])>,
+    /// named points (`segment.point`, each centre of mass first): position then
+    /// velocity, `[x, y, vx, vy]` or `[x, y, z, vx, vy, vz]`
+    pub points: Vec<(String, Vec<T>)>,
     /// `d tau / d q` and `d tau / d u` of the inverse dynamics `tau = M a - f`
     pub dtau_dq: Vec<Vec<T>>,
     pub dtau_du: Vec<Vec<T>>,
@@ -47,7 +48,7 @@ impl<T> Outputs<T> {
         let points = self
             .points
             .iter()
-            .map(|(name, p)| (name.clone(), [f(&p[0]), f(&p[1]), f(&p[2]), f(&p[3])]))
+            .map(|(name, p)| (name.clone(), p.iter().map(&mut *f).collect()))
             .collect();
         let dtau_dq = mat(&self.dtau_dq, f);
         let dtau_du = mat(&self.dtau_du, f);

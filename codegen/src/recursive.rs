@@ -72,7 +72,8 @@ fn rust_top(e: &Expr, model: &ir::Model) -> String {
 
 /// Whether the recursive form applies to `model`.
 pub fn supported(model: &ir::Model) -> bool {
-    model.muscles.is_empty()
+    model.dim == 2
+        && model.muscles.is_empty()
         && !model.coordinates.is_empty()
         && model.joints.iter().all(|j| joints::model(j).recursive())
 }
@@ -289,7 +290,7 @@ fn outward(w: &mut String, model: &ir::Model, order: &[usize], velocity: bool) {
             w,
             "    let I_{b} = body_inertia({}, {}, cx_{b}, cy_{b});",
             rust_top(&seg.mass, model),
-            rust_top(&seg.inertia, model)
+            rust_top(&seg.inertia[0], model)
         );
     }
 }

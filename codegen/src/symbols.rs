@@ -20,7 +20,9 @@ pub struct Symbols {
     pub muscle_force: Vec<Atom>,
     /// per segment: `[x, y, vx, vy]` of its centre of mass, then of each named point
     /// (set once the kinematics are built; loads and stops may use them)
-    pub points: Vec<Vec<[Atom; 4]>>,
+    pub points: Vec<Vec<Vec<Atom>>>,
+    /// the model's dimension (2 or 3)
+    pub dim: usize,
 }
 
 impl Symbols {
@@ -48,6 +50,7 @@ impl Symbols {
                 .map(|i| tape.leaf(&format!("fm{i}"), Leaf::MuscleForce(i)))
                 .collect(),
             points: Vec::new(),
+            dim: model.dim,
         }
     }
 
@@ -131,7 +134,10 @@ impl Symbols {
                 let pk = &self.points.get(*segment).unwrap_or_else(|| {
                     panic!("point kinematics used before the kinematics were built")
                 })[k];
-                pk[*component as usize].clone()
+                let i = component
+                    .index(self.dim)
+                    .expect("checked against the dimension");
+                pk[i].clone()
             }
             Expr::Call(f, args) => {
                 let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();
@@ -161,7 +167,7 @@ impl Symbols {
         }
     }
 
-    pub fn vec2(&self, v: &ir::Vec2, tape: &mut Tape) -> [Atom; 2] {
+    pub fn vec2(&self, v: &ir::Vector, tape: &mut Tape) -> [Atom; 2] {
         [self.expr(&v[0], tape), self.expr(&v[1], tape)]
     }
 }

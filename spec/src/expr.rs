@@ -29,6 +29,8 @@ pub struct Scope<'a> {
     pub coords: &'a [String],
     /// segments with their named points (for `SEGMENT.POINT.x` in loads and stops)
     pub segments: &'a [(String, Vec<String>)],
+    /// the model's dimension: 2 (planar) or 3 (spatial)
+    pub dim: usize,
 }
 
 impl Scope<'_> {
@@ -37,6 +39,7 @@ impl Scope<'_> {
         inputs: &[],
         coords: &[],
         segments: &[],
+        dim: 2,
     };
 
     fn speeds(&self) -> Vec<String> {
@@ -154,7 +157,7 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
 /// point's position or velocity in ground components, in loads and stop conditions.
 fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
     let usage =
-        "write `SEGMENT.POINT.x` (or `.y`, `.vx`, `.vy`; `SEGMENT.com.x` for the centre of mass)";
+        "write `SEGMENT.POINT.x` (or `.y`, `.z`, `.vx`, `.vy`, `.vz`; `SEGMENT.com.x` for the centre of mass)";
     if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
         return Err(Error::new_spanned(
             f,
@@ -168,13 +171,19 @@ fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
         syn::Member::Named(id) => id.to_string(),
         syn::Member::Unnamed(_) => String::new(),
     };
-    let Some(&(_, component)) = ir::PointComponent::ALL
+    let found = ir::PointComponent::ALL
         .iter()
         .find(|(n, _)| *n == comp_name)
-    else {
+        .filter(|(_, c)| c.index(scope.dim).is_some());
+    let Some(&(_, component)) = found else {
+        let z = if scope.dim == 2 && matches!(comp_name.as_str(), "z" | "vz") {
+            " (a planar model has no z)"
+        } else {
+            ""
+        };
         return Err(Error::new_spanned(
             &f.member,
-            format!("unknown point quantity `{comp_name}`; {usage}"),
+            format!("unknown point quantity `{comp_name}`{z}; {usage}"),
         ));
     };
     let syn::Expr::Field(inner) = strip_parens(&f.base) else {
@@ -440,6 +449,7 @@ mod tests {
             inputs: &inputs,
             coords: &coords,
             segments: &segments,
+            dim: 2,
         };
         convert(
             &e,

@@ -38,17 +38,35 @@ pub enum Expr {
 pub enum PointComponent {
     X,
     Y,
+    Z,
     Vx,
     Vy,
+    Vz,
 }
 
 impl PointComponent {
-    pub const ALL: [(&'static str, PointComponent); 4] = [
+    pub const ALL: [(&'static str, PointComponent); 6] = [
         ("x", PointComponent::X),
         ("y", PointComponent::Y),
+        ("z", PointComponent::Z),
         ("vx", PointComponent::Vx),
         ("vy", PointComponent::Vy),
+        ("vz", PointComponent::Vz),
     ];
+
+    /// Index in a point's `[position..., velocity...]` of a model of dimension `dim`
+    /// (`None` for `z`, `vz` in a planar model).
+    pub fn index(self, dim: usize) -> Option<usize> {
+        let (axis, velocity) = match self {
+            PointComponent::X => (0, false),
+            PointComponent::Y => (1, false),
+            PointComponent::Z => (2, false),
+            PointComponent::Vx => (0, true),
+            PointComponent::Vy => (1, true),
+            PointComponent::Vz => (2, true),
+        };
+        (axis < dim).then_some(axis + if velocity { dim } else { 0 })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -193,7 +211,9 @@ impl Expr {
     }
 }
 
-pub type Vec2 = [Expr; 2];
+/// A vector of the model's dimension: `[x, y]` in a planar model, `[x, y, z]` in a
+/// spatial one.
+pub type Vector = Vec<Expr>;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
@@ -213,27 +233,31 @@ pub struct Param {
 pub struct Point {
     pub name: String,
     /// position in the segment frame
-    pub pos: Vec2,
+    pub pos: Vector,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Segment {
     pub name: String,
     pub mass: Expr,
-    /// central moment of inertia
-    pub inertia: Expr,
+    /// central inertia in the segment frame: `[I]` (about the plane's normal) in a
+    /// planar model, `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (the tensor's entries) in a
+    /// spatial one
+    pub inertia: Vec<Expr>,
     /// centre of mass in the segment frame
-    pub com: Vec2,
+    pub com: Vector,
     pub points: Vec<Point>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum JointKind {
     /// one angle; `absolute` = measured from the ground x axis instead of the parent
-    Revolute { absolute: bool },
+    /// (planar); `axis`: the fixed rotation axis in the parent frame (spatial models;
+    /// empty in planar ones, whose axis is the plane's normal)
+    Revolute { absolute: bool, axis: Vector },
     /// one distance along `direction` (parent frame, normalised by the generator);
     /// the child is rotated by the fixed `angle` relative to the parent
-    Prismatic { direction: Vec2, angle: Expr },
+    Prismatic { direction: Vector, angle: Expr },
     /// x, y in the parent frame, then the angle relative to the parent
     Planar,
 }
@@ -246,7 +270,7 @@ pub struct Joint {
     pub parent: Option<usize>,
     pub child: usize,
     /// location on the parent, parent frame (a named point is resolved to its position)
-    pub at: Vec2,
+    pub at: Vector,
     /// indices into `Model::coordinates`, in the kind's order
     pub coords: Vec<usize>,
 }
@@ -270,12 +294,13 @@ pub enum LoadKind {
     /// force applied at `point` (segment frame) of `segment`, components in `frame`
     Force {
         segment: usize,
-        point: Vec2,
-        force: Vec2,
+        point: Vector,
+        force: Vector,
         frame: Frame,
     },
-    /// pure torque on a segment
-    Torque { segment: usize, torque: Expr },
+    /// pure torque on a segment: `[T]` in a planar model, `[Tx, Ty, Tz]` in ground
+    /// components in a spatial one
+    Torque { segment: usize, torque: Vector },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -385,7 +410,9 @@ pub struct Model {
     pub name: String,
     pub title: String,
     pub method: Method,
-    pub gravity: Vec2,
+    /// 2 (planar) or 3 (spatial): the length of every vector
+    pub dim: usize,
+    pub gravity: Vector,
     pub params: Vec<Param>,
     pub segments: Vec<Segment>,
     /// in declaration order; joint i need not carry segment i

@@ -5,6 +5,7 @@
 //! only repeat an earlier error (a segment "without a joint" because the joint
 //! naming it had a typo) are skipped.
 
+mod inertia;
 mod loads;
 mod muscles;
 mod settings;
@@ -142,29 +143,87 @@ fn strip(e: &Expr) -> &Expr {
     }
 }
 
-fn vec2(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Vec2> {
+/// A vector of the model's dimension (`scope.dim`): `[x, y]` or `[x, y, z]`.
+fn vec2(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Vector> {
+    let form = if scope.dim == 3 {
+        "[x, y, z]"
+    } else {
+        "[x, y]"
+    };
+    let kind = if scope.dim == 3 { "spatial" } else { "planar" };
     match strip(e) {
-        Expr::Array(a) if a.elems.len() == 2 => Ok([
-            expr::convert(&a.elems[0], scope, ctx)?,
-            expr::convert(&a.elems[1], scope, ctx)?,
-        ]),
+        Expr::Array(a) if a.elems.len() == scope.dim => a
+            .elems
+            .iter()
+            .map(|x| expr::convert(x, scope, ctx))
+            .collect(),
         Expr::Array(a) => Err(Error::new_spanned(
             e,
             format!(
-                "expected a vector `[x, y]` for {}, found {} components",
+                "expected a vector `{form}` for {} (the model is {kind}), found {} components",
                 ctx.place,
                 a.elems.len()
             ),
         )),
         _ => Err(Error::new_spanned(
             e,
-            format!("expected a vector `[x, y]` for {}", ctx.place),
+            format!("expected a vector `{form}` for {}", ctx.place),
         )),
     }
 }
 
-fn zero2() -> ir::Vec2 {
-    [ir::Expr::Num(0.0), ir::Expr::Num(0.0)]
+/// `v` unless it is zero with the parameter defaults (an axis or a direction).
+fn nonzero(v: ir::Vector, e: &Expr, params: &[ir::Param], what: &str) -> Result<ir::Vector> {
+    let p: Vec<f64> = params.iter().map(|p| p.default).collect();
+    if v.iter().all(|x| x.eval(&p, &[], &[], &[]) == 0.0) {
+        Err(Error::new_spanned(e, format!("{what} must not be zero")))
+    } else {
+        Ok(v)
+    }
+}
+
+/// The zero vector of dimension `dim`.
+fn zero(dim: usize) -> ir::Vector {
+    vec![ir::Expr::Num(0.0); dim]
+}
+
+/// The model's dimension, told by its vectors: the length most of them have
+/// (gravity, centres of mass, points, joint locations, directions and axes, with an
+/// inertia written as a tensor counting for three), planar on a tie.  A vector of the
+/// other length is then an error at it, and a slip of one vector is reported there.
+fn model_dim(m: &raw::Model) -> usize {
+    let (mut two, mut three) = (0, 0);
+    let mut count = |e: &Expr, tensor: bool| match strip(e) {
+        Expr::Array(_) if tensor => three += 1,
+        Expr::Array(a) if a.elems.len() == 2 => two += 1,
+        Expr::Array(a) if a.elems.len() == 3 => three += 1,
+        _ => {}
+    };
+    if let Some(f) = &m.gravity {
+        count(&f.value, false);
+    }
+    for s in entries(&m.segments) {
+        for f in &s.fields {
+            if f.key == "com" || f.key == "inertia" {
+                count(&f.value, f.key == "inertia");
+            }
+        }
+        for p in &s.points {
+            count(&p.value, false);
+        }
+    }
+    for j in entries(&m.joints) {
+        for f in &j.fields {
+            if matches!(f.key.to_string().as_str(), "at" | "direction" | "axis") {
+                count(&f.value, false);
+            }
+        }
+    }
+    if three > two {
+        3
+    } else {
+        2
+    }
 }
 
 fn params_ctx(place: &str) -> Ctx<'_> {
@@ -191,7 +250,7 @@ impl Kind {
     }
     fn fields(self) -> &'static [&'static str] {
         match self {
-            Kind::Revolute => &["parent", "child", "at", "coordinate", "angle"],
+            Kind::Revolute => &["parent", "child", "at", "coordinate", "angle", "axis"],
             Kind::Prismatic => &["parent", "child", "at", "coordinate", "direction", "angle"],
             Kind::Planar => &["parent", "child", "at", "coordinates"],
         }
@@ -223,6 +282,7 @@ struct Jnt<'a> {
 
 pub fn check(m: &raw::Model) -> Result<ir::Model> {
     let mut d = Diag::default();
+    let dim = model_dim(m);
     let mut ns = Namespace::default();
 
     // ---- name, title
@@ -603,12 +663,13 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         inputs: &input_names,
         coords: &coords,
         segments: &seg_point_names,
+        dim,
     };
 
     // ---- segment expressions
     let mut segments = Vec::new();
     // point positions by segment: (name, position), `com` included
-    let mut seg_points: Vec<Vec<(String, Option<ir::Vec2>)>> = Vec::new();
+    let mut seg_points: Vec<Vec<(String, Option<ir::Vector>)>> = Vec::new();
     // a parameter used as several masses has its bad default reported once
     let mut reported = vec![false; params.len()];
     for s in &segs {
@@ -628,9 +689,16 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             Some(v)
         };
         let mass = s.mass.and_then(|e| positive_field(e, "mass", &mut d));
-        let inertia = s.inertia.and_then(|e| positive_field(e, "inertia", &mut d));
+        let inertia = if dim == 2 {
+            s.inertia
+                .and_then(|e| positive_field(e, "inertia", &mut d))
+                .map(|v| vec![v])
+        } else {
+            s.inertia
+                .and_then(|e| d.ok(inertia::tensor(e, &scope, &s.name, &params)))
+        };
         let com = match s.com {
-            None => Some(zero2()),
+            None => Some(zero(dim)),
             Some(e) => d.ok(vec2(e, &scope, params_ctx("a centre of mass (`com`)"))),
         };
         let mut points = Vec::new();
@@ -649,8 +717,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         segments.push(ir::Segment {
             name: s.name.clone(),
             mass: mass.unwrap_or(ir::Expr::Num(1.0)),
-            inertia: inertia.unwrap_or(ir::Expr::Num(1.0)),
-            com: com.unwrap_or_else(zero2),
+            inertia: inertia
+                .unwrap_or_else(|| vec![ir::Expr::Num(1.0); if dim == 2 { 1 } else { 6 }]),
+            com: com.unwrap_or_else(|| zero(dim)),
             points,
         });
     }
@@ -659,7 +728,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     let mut joints = Vec::new();
     for j in &jnts {
         let at = match j.fields.get("at") {
-            None => Some(zero2()),
+            None => Some(zero(dim)),
             Some(e) => match single_ident(e) {
                 Some(pid) => match j.parent {
                     Some(None) => {
@@ -700,28 +769,56 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                         }
                     },
                 };
-                absolute.map(|absolute| ir::JointKind::Revolute { absolute })
+                let axis = match (dim, j.fields.get("axis")) {
+                    (2, Some(e)) => {
+                        d.push(Error::new_spanned(
+                            e,
+                            "`axis` is for revolute joints of spatial models; a planar model's joints turn about the plane's normal",
+                        ));
+                        None
+                    }
+                    (2, None) => Some(Vec::new()),
+                    (_, None) => Some(vec![
+                        ir::Expr::Num(0.0),
+                        ir::Expr::Num(0.0),
+                        ir::Expr::Num(1.0),
+                    ]),
+                    (_, Some(e)) => {
+                        let ctx = params_ctx("a revolute joint's axis");
+                        d.ok(vec2(e, &scope, ctx)
+                            .and_then(|v| nonzero(v, e, &params, "the axis of a revolute joint")))
+                    }
+                };
+                if dim == 3 && absolute == Some(true) {
+                    d.push(Error::new_spanned(
+                        j.fields["angle"],
+                        "`angle: absolute` is for planar models; a spatial revolute joint's angle is relative to its parent",
+                    ));
+                }
+                absolute
+                    .zip(axis)
+                    .map(|(absolute, axis)| ir::JointKind::Revolute { absolute, axis })
             }
             Some(Kind::Prismatic) => {
                 let direction = match j.fields.get("direction") {
-                    None => Some([ir::Expr::Num(1.0), ir::Expr::Num(0.0)]),
+                    None => {
+                        let mut x = zero(dim);
+                        x[0] = ir::Expr::Num(1.0);
+                        Some(x)
+                    }
                     Some(e) => {
                         let ctx = params_ctx("a prismatic joint's direction");
                         d.ok(vec2(e, &scope, ctx).and_then(|v| {
-                            let p = params.iter().map(|p| p.default).collect::<Vec<_>>();
-                            let (x, y) =
-                                (v[0].eval(&p, &[], &[], &[]), v[1].eval(&p, &[], &[], &[]));
-                            if x == 0.0 && y == 0.0 {
-                                Err(Error::new_spanned(
-                                    e,
-                                    "the direction of a prismatic joint must not be zero",
-                                ))
-                            } else {
-                                Ok(v)
-                            }
+                            nonzero(v, e, &params, "the direction of a prismatic joint")
                         }))
                     }
                 };
+                if let (3, Some(e)) = (dim, j.fields.get("angle")) {
+                    d.push(Error::new_spanned(
+                        e,
+                        "a prismatic joint's fixed `angle` is for planar models",
+                    ));
+                }
                 let angle = match j.fields.get("angle") {
                     None => Some(ir::Expr::Num(0.0)),
                     Some(e) => d.ok(expr::convert(
@@ -733,6 +830,13 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 direction
                     .zip(angle)
                     .map(|(direction, angle)| ir::JointKind::Prismatic { direction, angle })
+            }
+            Some(Kind::Planar) if dim == 3 => {
+                d.push(err(
+                    j.ident.span(),
+                    "planar joints belong to planar models; this model is spatial (its vectors have three components)",
+                ));
+                None
             }
             Some(Kind::Planar) => Some(ir::JointKind::Planar),
             None => None,
@@ -756,10 +860,10 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
 
     // ---- gravity, method
     let gravity = match &m.gravity {
-        None => Some(zero2()),
+        None => Some(zero(dim)),
         Some(f) => d.ok(vec2(&f.value, &scope, params_ctx("gravity"))),
     }
-    .unwrap_or_else(zero2);
+    .unwrap_or_else(|| zero(dim));
     let method = match &m.method {
         None => ir::Method::Kane,
         Some(f) => match single_ident(&f.value).map(|i| i.to_string()).as_deref() {
@@ -865,6 +969,17 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     }
     let simulate = settings::simulate(&mut d, &m.simulate, &scope);
 
+    // ---- muscles act along lengths of planar models for now (the paths of issue 11
+    // bring them to spatial ones)
+    if dim == 3 {
+        if let Some(b) = &m.muscles {
+            d.push(err(
+                b.key.span(),
+                "muscles are available in planar models; spatial models get them with muscle paths",
+            ));
+        }
+    }
+
     // ---- size: what the generator can build (docs/linkage-dsl.md, "Size")
     if let Some(b) = &m.joints {
         let recursive = muscles.is_empty()
@@ -896,6 +1011,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         name,
         title,
         method,
+        dim,
         gravity,
         params,
         segments,
@@ -953,8 +1069,8 @@ fn resolve_segment(e: &Expr, segs: &[String], parent: bool) -> Result<Option<usi
 fn resolve_point(
     id: &Ident,
     seg: &Seg,
-    points: &[(String, Option<ir::Vec2>)],
-) -> Result<Option<ir::Vec2>> {
+    points: &[(String, Option<ir::Vector>)],
+) -> Result<Option<ir::Vector>> {
     let name = id.to_string();
     if let Some((_, pos)) = points.iter().find(|(n, _)| *n == name) {
         return Ok(pos.clone());

@@ -90,7 +90,7 @@ fn items() {
     );
     one(
         &edit("name: m,", "name: m, gravity: [0, -9.81, 0],"),
-        "expected a vector `[x, y]` for gravity, found 3 components",
+        "expected a vector `[x, y]` for gravity (the model is planar), found 3 components",
         "[0, -9.81, 0]",
     );
     one(

@@ -92,7 +92,7 @@ fn arm_declaration() {
     let ua = &m.segments[0];
     assert_eq!(ua.name, "upper_arm");
     assert_eq!(ua.mass, Expr::Param(0));
-    assert_eq!(ua.inertia, Expr::Param(2));
+    assert_eq!(ua.inertia, vec![Expr::Param(2)]);
     assert_eq!(ua.com, [Expr::Param(5), Expr::Num(0.0)]);
     assert_eq!(ua.points.len(), 1);
     assert_eq!(ua.points[0].name, "elbow");
@@ -104,7 +104,13 @@ fn arm_declaration() {
     assert_eq!(m.state_names(), ["phi1", "phi2", "phi1_dot", "phi2_dot"]);
     let (sh, el) = (&m.joints[0], &m.joints[1]);
     assert_eq!(sh.name, "shoulder");
-    assert_eq!(sh.kind, JointKind::Revolute { absolute: true });
+    assert_eq!(
+        sh.kind,
+        JointKind::Revolute {
+            absolute: true,
+            axis: vec![]
+        }
+    );
     assert_eq!(sh.parent, None);
     assert_eq!(sh.child, 0);
     assert_eq!(sh.at, [Expr::Num(0.0), Expr::Num(0.0)]);
@@ -198,7 +204,13 @@ fn relative_three_link_pendulum_with_defaults() {
         ]
     );
     for joint in &m.joints {
-        assert_eq!(joint.kind, JointKind::Revolute { absolute: false });
+        assert_eq!(
+            joint.kind,
+            JointKind::Revolute {
+                absolute: false,
+                axis: vec![]
+            }
+        );
     }
     assert_eq!(m.joints[1].at, [Expr::Num(0.0), Expr::Num(0.0)]);
     assert_eq!(m.joints[0].at, [Expr::Param(2), Expr::Num(0.0)]);
@@ -249,7 +261,7 @@ fn prismatic_and_planar_joints() {
     assert_eq!(
         rail.kind,
         JointKind::Prismatic {
-            direction: [
+            direction: vec![
                 Expr::Call(Func::Cos, vec![Expr::Param(1)]),
                 Expr::Call(Func::Sin, vec![Expr::Param(1)])
             ],
@@ -284,8 +296,8 @@ fn prismatic_and_planar_joints() {
         m.loads[1].kind,
         LoadKind::Force {
             segment: 1,
-            point: [Num(0.1), Num(0.0)],
-            force: [Input(0), Num(0.0)],
+            point: vec![Num(0.1), Num(0.0)],
+            force: vec![Input(0), Num(0.0)],
             frame: None
         }
     );
@@ -293,8 +305,8 @@ fn prismatic_and_planar_joints() {
         m.loads[2].kind,
         LoadKind::Force {
             segment: 0,
-            point: [Num(0.0), Num(0.2)],
-            force: [Num(0.0), Neg(b(Input(0)))],
+            point: vec![Num(0.0), Num(0.2)],
+            force: vec![Num(0.0), Neg(b(Input(0)))],
             frame: Some(0)
         }
     );
@@ -302,7 +314,7 @@ fn prismatic_and_planar_joints() {
         m.loads[3].kind,
         LoadKind::Torque {
             segment: 1,
-            torque: Mul(b(Neg(b(Speed(3)))), b(Param(3)))
+            torque: vec![Mul(b(Neg(b(Speed(3)))), b(Param(3)))]
         }
     );
     let pi = std::f64::consts::PI;
@@ -332,7 +344,7 @@ fn expression_conversion() {
         Call(Func::Exp, vec![Call(Func::Ln, vec![Param(0)])])
     );
     assert_eq!(
-        m.segments[0].inertia,
+        m.segments[0].inertia[0],
         Div(
             b(Mul(
                 b(Call(Func::Sqrt, vec![Param(0)])),
@@ -343,13 +355,13 @@ fn expression_conversion() {
     );
     assert_eq!(
         m.joints[0].at,
-        [Neg(b(Param(0))), Sub(b(Param(0)), b(Param(1)))]
+        vec![Neg(b(Param(0))), Sub(b(Param(0)), b(Param(1)))]
     );
     let LoadKind::Torque { torque, .. } = &m.loads[0].kind else {
         panic!()
     };
     assert_eq!(
-        *torque,
+        torque[0],
         Sub(
             b(Add(
                 b(Mul(
@@ -362,7 +374,7 @@ fn expression_conversion() {
         )
     );
     // evaluation helper
-    let v = torque.eval(&[2.0, 7.0, 0.0], &[pi()], &[0.5], &[0.25]);
+    let v = torque[0].eval(&[2.0, 7.0, 0.0], &[pi()], &[0.5], &[0.25]);
     assert!((v - (0.5f64.sin() * 0.25f64.cos() + 1.0 - 2.0)).abs() < 1e-15);
 }
 

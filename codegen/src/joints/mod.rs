@@ -47,8 +47,28 @@ pub struct OutwardNames<'a> {
     pub velocity: bool,
 }
 
+/// A joint in a spatial model: the child frame relative to the parent frame.
+pub struct SpatialPlacement {
+    /// the child frame's rotation in the parent frame (child components to parent)
+    pub rotation: [[Atom; 3]; 3],
+    /// the child origin from the joint location, in parent-frame components
+    pub offset: [Atom; 3],
+    /// the child's angular velocity relative to the parent, in child components
+    pub omega: [Atom; 3],
+}
+
 /// A joint kind as the generator sees it.
 pub trait JointModel {
+    /// Spatial models: the child frame from the joint's coordinates `q` and speeds `u`
+    /// (`name` names the quantities).
+    fn place_spatial(
+        &self,
+        name: &str,
+        q: &[Atom],
+        u: &[Atom],
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> SpatialPlacement;
     /// The child's frame: its angle and origin in the ground frame, from the parent's
     /// frame, the joint location `at` (parent frame) and `at_g` (ground), and the joint's
     /// coordinates `q`; adds the origin's frame-fixed parts to `origin_f`.
@@ -75,11 +95,31 @@ pub trait JointModel {
     fn emit_outward(&self, w: &mut String, names: &OutwardNames, model: &ir::Model);
 }
 
+/// `v / |v|` of a declared vector (an axis or a direction).
+pub(crate) fn unit3(v: &ir::Vector, sy: &Symbols, tape: &mut Tape) -> [Atom; 3] {
+    use symbolica::atom::AtomCore;
+    let a: Vec<Atom> = v.iter().map(|x| sy.expr(x, tape)).collect();
+    let norm =
+        (a[0].clone() * a[0].clone() + a[1].clone() * a[1].clone() + a[2].clone() * a[2].clone())
+            .pow(crate::symbols::number(0.5));
+    [
+        a[0].clone() / norm.clone(),
+        a[1].clone() / norm.clone(),
+        a[2].clone() / norm,
+    ]
+}
+
+/// The identity rotation.
+pub(crate) fn identity3() -> [[Atom; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| Atom::num(i64::from(i == j))))
+}
+
 /// The model of a declared joint.
 pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
     match &joint.kind {
-        ir::JointKind::Revolute { absolute } => Box::new(revolute::Revolute {
+        ir::JointKind::Revolute { absolute, axis } => Box::new(revolute::Revolute {
             absolute: *absolute,
+            axis,
         }),
         ir::JointKind::Prismatic { direction, angle } => {
             Box::new(prismatic::Prismatic { direction, angle })

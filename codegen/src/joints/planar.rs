@@ -2,7 +2,7 @@
 //! degrees of freedom; the recursive algorithms, one degree of freedom per joint, do
 //! not cover it).
 
-use super::{DofForces, JointModel, OutwardNames, Rotation};
+use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
 use crate::symbols::Symbols;
@@ -13,6 +13,17 @@ use symbolica::atom::Atom;
 pub struct Planar;
 
 impl JointModel for Planar {
+    fn place_spatial(
+        &self,
+        _name: &str,
+        _q: &[Atom],
+        _u: &[Atom],
+        _sy: &Symbols,
+        _tape: &mut Tape,
+    ) -> SpatialPlacement {
+        unreachable!("the declaration refuses planar joints in spatial models")
+    }
+
     fn place(
         &self,
         parent: &Frame,

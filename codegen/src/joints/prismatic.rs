@@ -1,7 +1,7 @@
 //! Prismatic joint: one distance along a fixed direction of the parent frame (made a
 //! unit vector); the child keeps the parent's angle plus a fixed angle.
 
-use super::{DofForces, JointModel, OutwardNames, Rotation};
+use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
 use crate::recursive::rust_code;
@@ -12,11 +12,28 @@ use std::fmt::Write;
 use symbolica::atom::{Atom, AtomCore};
 
 pub struct Prismatic<'a> {
-    pub direction: &'a ir::Vec2,
+    pub direction: &'a ir::Vector,
     pub angle: &'a ir::Expr,
 }
 
 impl JointModel for Prismatic<'_> {
+    /// A slide by `q` along the unit direction, without rotation.
+    fn place_spatial(
+        &self,
+        _name: &str,
+        q: &[Atom],
+        _u: &[Atom],
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> SpatialPlacement {
+        let d = super::unit3(self.direction, sy, tape);
+        SpatialPlacement {
+            rotation: super::identity3(),
+            offset: std::array::from_fn(|i| d[i].clone() * q[0].clone()),
+            omega: [Atom::num(0), Atom::num(0), Atom::num(0)],
+        }
+    }
+
     fn place(
         &self,
         parent: &Frame,

@@ -1,7 +1,7 @@
 //! Revolute joint: one angle, relative to the parent or absolute (from the ground's
 //! x axis); the child's origin is the joint.
 
-use super::{DofForces, JointModel, OutwardNames, Rotation};
+use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
 use crate::symbols::Symbols;
@@ -10,11 +10,44 @@ use linkage_spec::ir;
 use std::fmt::Write;
 use symbolica::atom::Atom;
 
-pub struct Revolute {
+pub struct Revolute<'a> {
     pub absolute: bool,
+    /// spatial models: the axis in the parent frame (empty in planar ones)
+    pub axis: &'a ir::Vector,
 }
 
-impl JointModel for Revolute {
+impl JointModel for Revolute<'_> {
+    /// Rotation by `q` about the unit axis `a` (Rodrigues): `R = c I + s [a]x + (1 - c) a a^T`;
+    /// `a` is the same in both frames, so the relative angular velocity is `a u`.
+    fn place_spatial(
+        &self,
+        name: &str,
+        q: &[Atom],
+        u: &[Atom],
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> SpatialPlacement {
+        let a = super::unit3(self.axis, sy, tape);
+        let (c, s) = tape.trig(name, &q[0]);
+        let one_c = Atom::num(1) - c.clone();
+        let cross = [
+            [Atom::num(0), -a[2].clone(), a[1].clone()],
+            [a[2].clone(), Atom::num(0), -a[0].clone()],
+            [-a[1].clone(), a[0].clone(), Atom::num(0)],
+        ];
+        let rotation = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let id = if i == j { c.clone() } else { Atom::num(0) };
+                id + s.clone() * cross[i][j].clone() + one_c.clone() * a[i].clone() * a[j].clone()
+            })
+        });
+        SpatialPlacement {
+            rotation,
+            offset: [Atom::num(0), Atom::num(0), Atom::num(0)],
+            omega: std::array::from_fn(|i| a[i].clone() * u[0].clone()),
+        }
+    }
+
     fn place(
         &self,
         parent: &Frame,

@@ -23,6 +23,15 @@ pub const GENERATOR: &str = concat!("biomotion-codegen ", env!("CARGO_PKG_VERSIO
 /// Node ids of every output of the model, lowered into one graph.
 pub type Roots = crate::outputs::Outputs<NodeId>;
 
+/// The names of a point's components: position, then velocity.
+pub(crate) fn point_components(model: &ir::Model) -> &'static [&'static str] {
+    if model.dim == 3 {
+        &["x", "y", "z", "vx", "vy", "vz"]
+    } else {
+        &["x", "y", "vx", "vy"]
+    }
+}
+
 pub struct Stats {
     /// operations of mass matrix + forcing (shared subexpressions counted once)
     pub ops_mass_forcing: usize,
@@ -160,7 +169,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
     let mut outputs = Vec::new();
     for (name, _) in &roots.points {
         let base = name.replace('.', "_");
-        for c in ["x", "y", "vx", "vy"] {
+        for c in point_components(model) {
             outputs.push(format!("{base}_{c}"));
         }
     }

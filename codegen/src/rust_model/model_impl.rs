@@ -64,10 +64,10 @@ impl ::biomotion_runtime::Model for Model {{
         let (q, u) = split_state(&x);
         let pts = points(&self.params, &q, &u);
         for (i, p) in pts.iter().enumerate() {{
-            out[4 * i..4 * i + 4].copy_from_slice(p);
+            out[{pd} * i..{pd} * i + {pd}].copy_from_slice(p);
         }}
-        out[4 * NPT] = kinetic_energy(&self.params, &q, &u);
-        out[4 * NPT + 1] = potential_energy(&self.params, &q);
+        out[{pd} * NPT] = kinetic_energy(&self.params, &q, &u);
+        out[{pd} * NPT + 1] = potential_energy(&self.params, &q);
         {muscle_outputs}Ok(())
     }}
     fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), ModelError> {{
@@ -114,6 +114,7 @@ impl ::biomotion_runtime::Model for Model {{
         } else {
             ""
         },
+        pd = 2 * cx.model.dim,
         time_arg = if has_m { "_t, " } else { "" },
         acc_impl = if has_m {
             ""

@@ -10,6 +10,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let lw = cx.lw;
     let roots = cx.roots;
     let attrs = cx.attrs;
+    let pd = 2 * model.dim;
     let (kb, _) = body(lw, model, &[roots.kinetic], &["__t".to_string()]);
     let (vb, _) = body(lw, model, &[roots.potential], &["__v".to_string()]);
     let _ = writeln!(w, "/// Kinetic energy.\n{attrs}\npub fn kinetic_energy(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> f64 {{\n    let __t;\n{kb}    __t\n}}\n");
@@ -25,7 +26,8 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let (pb, _) = body(lw, model, &pr, &pt);
     let _ = writeln!(
         w,
-        "/// Position and velocity `[x, y, vx, vy]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [[f64; 4]; NPT] {{\n    let mut __out = [[0.0; 4]; NPT];\n{pb}    __out\n}}\n"
+        "/// Position and velocity `[{}]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [[f64; {pd}]; NPT] {{\n    let mut __out = [[0.0; {pd}]; NPT];\n{pb}    __out\n}}\n",
+        super::point_components(model).join(", "),
     );
 
     // --- stop conditions -------------------------------------------------------------------
@@ -47,7 +49,10 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
 fn check_params_fn(w: &mut String, model: &ir::Model) {
     let _ = writeln!(w, "/// The declaration's rules on parameter values, with the current values: each\n/// segment's mass positive and inertia not negative (0 is a point mass), each\n/// muscle's properties valid.\n#[allow(unused_variables, clippy::all)]\npub fn check_params(__p: &Params) -> Result<(), ModelError> {{");
     for seg in &model.segments {
-        for (what, e, positive) in [("mass", &seg.mass, true), ("inertia", &seg.inertia, false)] {
+        for (what, e, positive) in [
+            ("mass", &seg.mass, true),
+            ("inertia", &seg.inertia[0], false),
+        ] {
             let mut used = Vec::new();
             e.visit_params(&mut |i| used.push(model.params[i].name.clone()));
             used.sort();

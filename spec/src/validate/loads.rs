@@ -1,6 +1,6 @@
 //! Loads: `joint_torque`, `joint_force`, `force` and `torque`.
 
-use super::{err, ident, resolve_point, resolve_segment, strip, vec2, zero2, Jnt, Kind, Seg};
+use super::{err, ident, resolve_point, resolve_segment, strip, vec2, zero, Jnt, Kind, Seg};
 use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
 use crate::ir;
 use crate::names::{list, suggestion};
@@ -9,7 +9,7 @@ use syn::{Error, Expr, Member, Result};
 pub(super) struct Env<'a> {
     pub scope: &'a Scope<'a>,
     pub segs: &'a [Seg<'a>],
-    pub seg_points: &'a [Vec<(String, Option<ir::Vec2>)>],
+    pub seg_points: &'a [Vec<(String, Option<ir::Vector>)>],
     pub jnts: &'a [Jnt<'a>],
 }
 
@@ -132,7 +132,12 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
             let id = ident(args[0], "a segment name")?;
             let segment = resolve_segment(args[0], &seg_names, false)?
                 .ok_or_else(|| err(id.span(), "expected a segment"))?;
-            let torque = expr::convert(args[1], scope, ctx)?;
+            // planar: the torque about the plane's normal; spatial: [Tx, Ty, Tz] in ground
+            let torque = if scope.dim == 2 {
+                vec![expr::convert(args[1], scope, ctx)?]
+            } else {
+                vec2(args[1], scope, ctx)?
+            };
             Ok(ir::LoadKind::Torque { segment, torque })
         }
         _ => {
@@ -151,7 +156,7 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
             };
             let segment = resolve_segment(&field.base, &seg_names, false)?.unwrap();
             let point = resolve_point(pid, &env.segs[segment], &env.seg_points[segment])?
-                .unwrap_or_else(zero2);
+                .unwrap_or_else(|| zero(scope.dim));
             let force = vec2(args[1], scope, ctx)?;
             let fr = ident(args[2], "a frame: `ground` or a segment name")?;
             let frame = if fr == "ground" {

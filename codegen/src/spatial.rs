@@ -1,0 +1,415 @@
+//! The dynamics of a spatial (3-D) model by Kane's method, with body-fixed angular
+//! velocities: for each generalized speed `j`,
+//! `sum_b m_b V_bj . a_b + W_bj . (I_b alpha_b + omega_b x I_b omega_b) = Q_j`,
+//! where `V_bj = d v_b / d u_j` (ground components) and `W_bj = d omega_b / d u_j` (the
+//! body's own components, in which its central inertia `I_b` is constant).  So
+//! `M_jk = sum_b m_b V_bj . V_bk + W_bj . I_b W_bk` and
+//! `f_j = Q_j - sum_b m_b V_bj . gamma_b + W_bj . (I_b alpha_rem_b + omega_b x I_b omega_b)`,
+//! `gamma`, `alpha_rem` being the velocity-product parts of the accelerations.
+//!
+//! Frames are built outward along the tree from the joint models
+//! ([`crate::joints::JointModel::place_spatial`]): `R_b = R_p R_j(q)` (child components
+//! to ground), `o_b = o_p + R_p (at + offset)`, `omega_b = R_j^T omega_p + omega_rel`.
+//! The Jacobian differentiates `tau = M a - f` (the 6-D recursion of the planar
+//! `inverse_dynamics.rs` is not written for spatial models yet).
+
+use crate::dynamics::{Dynamics, Options};
+use crate::outputs::Outputs;
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use crate::{joints, lagrange};
+use linkage_spec::ir::{self, LoadKind, Method};
+use symbolica::atom::Atom;
+
+type V3 = [Atom; 3];
+type M3 = [[Atom; 3]; 3];
+
+fn zero3() -> V3 {
+    [Atom::num(0), Atom::num(0), Atom::num(0)]
+}
+
+fn dot(a: &V3, b: &V3) -> Atom {
+    a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone() + a[2].clone() * b[2].clone()
+}
+
+fn cross(a: &V3, b: &V3) -> V3 {
+    [
+        a[1].clone() * b[2].clone() - a[2].clone() * b[1].clone(),
+        a[2].clone() * b[0].clone() - a[0].clone() * b[2].clone(),
+        a[0].clone() * b[1].clone() - a[1].clone() * b[0].clone(),
+    ]
+}
+
+fn add(a: &V3, b: &V3) -> V3 {
+    std::array::from_fn(|i| a[i].clone() + b[i].clone())
+}
+
+/// `R v`.
+fn mul(r: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| dot(&r[i], v))
+}
+
+/// `R^T v`.
+fn mul_t(r: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| {
+        r[0][i].clone() * v[0].clone()
+            + r[1][i].clone() * v[1].clone()
+            + r[2][i].clone() * v[2].clone()
+    })
+}
+
+/// `A B`.
+fn matmul(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            a[i][0].clone() * b[0][j].clone()
+                + a[i][1].clone() * b[1][j].clone()
+                + a[i][2].clone() * b[2][j].clone()
+        })
+    })
+}
+
+fn is_zero3(v: &V3) -> bool {
+    v.iter().all(|x| x.is_zero())
+}
+
+/// A body's frame: rotation (body components to ground), origin, body-fixed angular
+/// velocity.
+struct Frame3 {
+    r: M3,
+    origin: V3,
+    omega: V3,
+}
+
+/// A point moving with a body: ground position, velocity and partial velocities.
+struct Point3 {
+    pos: V3,
+    vel: V3,
+    partial: Vec<V3>,
+}
+
+fn vec3(v: &ir::Vector, sy: &Symbols, tape: &mut Tape) -> V3 {
+    std::array::from_fn(|i| sy.expr(&v[i], tape))
+}
+
+fn point(name: &str, f: &Frame3, local: &V3, sy: &Symbols, tape: &mut Tape) -> Point3 {
+    let p = add(&f.origin, &mul(&f.r, local));
+    let pos: V3 = std::array::from_fn(|i| {
+        tape.define(&format!("{}_{name}", ["x", "y", "z"][i]), p[i].clone())
+    });
+    let dt = sy.dt();
+    let vel: V3 = std::array::from_fn(|i| {
+        let v = tape.derive(&pos[i], &dt);
+        tape.define(&format!("{}_{name}", ["vx", "vy", "vz"][i]), v)
+    });
+    let partial = (0..sy.u.len())
+        .map(|j| {
+            let d = sy.d_u(j);
+            std::array::from_fn(|i| tape.derive(&vel[i], &d))
+        })
+        .collect();
+    Point3 { pos, vel, partial }
+}
+
+/// `I w` with `I = [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
+fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
+    let (xx, yy, zz, xy, xz, yz) = (&i[0], &i[1], &i[2], &i[3], &i[4], &i[5]);
+    [
+        xx.clone() * w[0].clone() + xy.clone() * w[1].clone() + xz.clone() * w[2].clone(),
+        xy.clone() * w[0].clone() + yy.clone() * w[1].clone() + yz.clone() * w[2].clone(),
+        xz.clone() * w[0].clone() + yz.clone() * w[1].clone() + zz.clone() * w[2].clone(),
+    ]
+}
+
+pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
+    let mut tape = Tape::new("bm");
+    let mut sy = Symbols::new(model, &mut tape);
+    let n = model.coordinates.len();
+    let dt = sy.dt();
+
+    // --- frames outward along the tree -------------------------------------------------
+    let mut frames: Vec<Option<Frame3>> = (0..model.segments.len()).map(|_| None).collect();
+    for j in model.topological_joints() {
+        let jt = &model.joints[j];
+        let seg = &model.segments[jt.child].name;
+        let ground = Frame3 {
+            r: joints::identity3(),
+            origin: zero3(),
+            omega: zero3(),
+        };
+        let parent = match jt.parent {
+            Some(p) => frames[p].as_ref().expect("parents come first"),
+            None => &ground,
+        };
+        let q: Vec<Atom> = jt.coords.iter().map(|&c| sy.q[c].clone()).collect();
+        let u: Vec<Atom> = jt.coords.iter().map(|&c| sy.u[c].clone()).collect();
+        let pl = joints::model(jt).place_spatial(seg, &q, &u, &sy, &mut tape);
+        let at = vec3(&jt.at, &sy, &mut tape);
+        let r_raw = matmul(&parent.r, &pl.rotation);
+        let r: M3 = std::array::from_fn(|i| {
+            std::array::from_fn(|k| {
+                tape.define(&format!("R{}{}_{seg}", i + 1, k + 1), r_raw[i][k].clone())
+            })
+        });
+        let o_raw = add(&parent.origin, &mul(&parent.r, &add(&at, &pl.offset)));
+        let origin: V3 = std::array::from_fn(|i| {
+            tape.define(&format!("{}_{seg}", ["x", "y", "z"][i]), o_raw[i].clone())
+        });
+        let w_raw = add(&mul_t(&pl.rotation, &parent.omega), &pl.omega);
+        let omega: V3 = std::array::from_fn(|i| {
+            tape.define(&format!("w{}_{seg}", ["x", "y", "z"][i]), w_raw[i].clone())
+        });
+        frames[jt.child] = Some(Frame3 { r, origin, omega });
+    }
+    let frames: Vec<Frame3> = frames
+        .into_iter()
+        .map(|f| f.expect("every segment has a joint"))
+        .collect();
+
+    // --- points, partial velocities and angular velocities ------------------------------
+    let mut coms = Vec::new();
+    let mut named: Vec<Vec<Point3>> = Vec::new();
+    let mut partial_w: Vec<Vec<V3>> = Vec::new();
+    for (b, seg) in model.segments.iter().enumerate() {
+        let f = &frames[b];
+        let c = vec3(&seg.com, &sy, &mut tape);
+        coms.push(point(&format!("{}_com", seg.name), f, &c, &sy, &mut tape));
+        let pts = seg
+            .points
+            .iter()
+            .map(|p| {
+                let local = vec3(&p.pos, &sy, &mut tape);
+                point(
+                    &format!("{}_{}", seg.name, p.name),
+                    f,
+                    &local,
+                    &sy,
+                    &mut tape,
+                )
+            })
+            .collect();
+        named.push(pts);
+        partial_w.push(
+            (0..n)
+                .map(|j| {
+                    let d = sy.d_u(j);
+                    std::array::from_fn(|i| tape.derive(&f.omega[i], &d))
+                })
+                .collect(),
+        );
+    }
+    sy.points = coms
+        .iter()
+        .zip(&named)
+        .map(|(c, pts)| {
+            std::iter::once(c)
+                .chain(pts)
+                .map(|p| p.pos.iter().chain(&p.vel).cloned().collect())
+                .collect()
+        })
+        .collect();
+
+    // --- generalized forces of the loads ----------------------------------------------
+    let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
+    for load in &model.loads {
+        match &load.kind {
+            LoadKind::JointTorque { joint, torque } => {
+                // the pair's power is T times the joint's own rate, its speed
+                let t = sy.expr(torque, &mut tape);
+                let t = tape.define(&load.name, t);
+                let k = model.joints[*joint].coords[0];
+                q_loads[k] = q_loads[k].clone() + t;
+            }
+            LoadKind::JointForce { joint, force } => {
+                let f = sy.expr(force, &mut tape);
+                let f = tape.define(&load.name, f);
+                let k = model.joints[*joint].coords[0];
+                q_loads[k] = q_loads[k].clone() + f;
+            }
+            LoadKind::Force {
+                segment,
+                point: at,
+                force,
+                frame,
+            } => {
+                let local = vec3(at, &sy, &mut tape);
+                let pk = point(
+                    &format!("{}_at", load.name),
+                    &frames[*segment],
+                    &local,
+                    &sy,
+                    &mut tape,
+                );
+                let fv = vec3(force, &sy, &mut tape);
+                let fg = match frame {
+                    None => fv,
+                    Some(fr) => mul(&frames[*fr].r, &fv),
+                };
+                let fg: V3 = std::array::from_fn(|i| {
+                    tape.define(
+                        &format!("F{}_{}", ["x", "y", "z"][i], load.name),
+                        fg[i].clone(),
+                    )
+                });
+                for (j, qj) in q_loads.iter_mut().enumerate() {
+                    *qj = qj.clone() + dot(&pk.partial[j], &fg);
+                }
+            }
+            LoadKind::Torque { segment, torque } => {
+                // ground components, taken into the body's: W_j . R^T T
+                let tg = vec3(torque, &sy, &mut tape);
+                let tb = mul_t(&frames[*segment].r, &tg);
+                let tb: V3 = std::array::from_fn(|i| {
+                    tape.define(
+                        &format!("T{}_{}", ["x", "y", "z"][i], load.name),
+                        tb[i].clone(),
+                    )
+                });
+                for (j, qj) in q_loads.iter_mut().enumerate() {
+                    *qj = qj.clone() + dot(&partial_w[*segment][j], &tb);
+                }
+            }
+        }
+    }
+    let applied = q_loads.clone();
+
+    // --- masses, inertias, gravity, energies -------------------------------------------
+    let g = vec3(&model.gravity, &sy, &mut tape);
+    let masses: Vec<Atom> = model
+        .segments
+        .iter()
+        .map(|s| sy.expr(&s.mass, &mut tape))
+        .collect();
+    let inertias: Vec<Vec<Atom>> = model
+        .segments
+        .iter()
+        .map(|s| s.inertia.iter().map(|e| sy.expr(e, &mut tape)).collect())
+        .collect();
+    let mut kinetic = Atom::num(0);
+    let mut potential = Atom::num(0);
+    for b in 0..model.segments.len() {
+        let (m, w) = (&masses[b], &frames[b].omega);
+        kinetic = kinetic
+            + m.clone() * dot(&coms[b].vel, &coms[b].vel) / Atom::num(2)
+            + dot(w, &inertia_mul(&inertias[b], w)) / Atom::num(2);
+        potential = potential - m.clone() * dot(&coms[b].pos, &g);
+    }
+    let kinetic = tape.define("kinetic_energy", kinetic);
+    let potential = tape.define("potential_energy", potential);
+
+    // --- equations of motion -----------------------------------------------------------
+    let (mass, forcing) = match opts.method {
+        Method::Lagrange => {
+            lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)
+        }
+        Method::Kane => {
+            let mut gamma = Vec::new();
+            let mut alpha_rem = Vec::new();
+            let mut gyro = Vec::new();
+            for (b, seg) in model.segments.iter().enumerate() {
+                let c = &coms[b];
+                let ga: V3 = std::array::from_fn(|i| {
+                    let a = tape.derive(&c.vel[i], &dt);
+                    tape.define(&format!("a{}_{}_com", ["x", "y", "z"][i], seg.name), a)
+                });
+                let w = &frames[b].omega;
+                let ar: V3 = std::array::from_fn(|i| tape.derive(&w[i], &dt));
+                let iw = inertia_mul(&inertias[b], w);
+                gyro.push(cross(w, &iw));
+                gamma.push(ga);
+                alpha_rem.push(ar);
+            }
+            let mut mm = vec![vec![Atom::num(0); n]; n];
+            for j in 0..n {
+                for k in j..n {
+                    let mut acc = Atom::num(0);
+                    for b in 0..model.segments.len() {
+                        let (vj, vk) = (&coms[b].partial[j], &coms[b].partial[k]);
+                        if !is_zero3(vj) && !is_zero3(vk) {
+                            acc = acc + masses[b].clone() * dot(vj, vk);
+                        }
+                        let (wj, wk) = (&partial_w[b][j], &partial_w[b][k]);
+                        if !is_zero3(wj) && !is_zero3(wk) {
+                            acc = acc + dot(wj, &inertia_mul(&inertias[b], wk));
+                        }
+                    }
+                    let e = tape.define(&format!("M_{}_{}", j + 1, k + 1), acc);
+                    mm[j][k] = e.clone();
+                    mm[k][j] = e;
+                }
+            }
+            let mut f = Vec::with_capacity(n);
+            for j in 0..n {
+                let mut acc = q_loads[j].clone();
+                for b in 0..model.segments.len() {
+                    let vj = &coms[b].partial[j];
+                    if !is_zero3(vj) {
+                        acc = acc + masses[b].clone() * dot(vj, &g);
+                        acc = acc - masses[b].clone() * dot(vj, &gamma[b]);
+                    }
+                    let wj = &partial_w[b][j];
+                    if !is_zero3(wj) {
+                        let moment = add(&inertia_mul(&inertias[b], &alpha_rem[b]), &gyro[b]);
+                        acc = acc - dot(wj, &moment);
+                    }
+                }
+                f.push(tape.define(&format!("f_{}", j + 1), acc));
+            }
+            (mm, f)
+        }
+    };
+
+    // --- the Jacobian's partials from tau = M a - f --------------------------------------
+    let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
+    if opts.jacobian {
+        for j in 0..n {
+            let mut tau = -forcing[j].clone();
+            for k in 0..n {
+                tau = tau + mass[j][k].clone() * sy.a[k].clone();
+            }
+            let tau = tape.define(&format!("tau_{}", j + 1), tau);
+            taus.push(tau.clone());
+            dtau_dq.push((0..n).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
+            dtau_du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
+        }
+    }
+    let stops = model
+        .stops
+        .iter()
+        .map(|(_, e)| sy.expr(e, &mut tape))
+        .collect();
+    let mut points = Vec::new();
+    for (b, seg) in model.segments.iter().enumerate() {
+        let all = std::iter::once(("com".to_string(), &coms[b])).chain(
+            named[b]
+                .iter()
+                .enumerate()
+                .map(|(p, pk)| (seg.points[p].name.clone(), pk)),
+        );
+        for (pname, pk) in all {
+            let comps = pk.pos.iter().chain(&pk.vel).cloned().collect();
+            points.push((format!("{}.{pname}", seg.name), comps));
+        }
+    }
+    Dynamics {
+        tape,
+        symbols: sy,
+        out: Outputs {
+            mass,
+            forcing,
+            kinetic,
+            potential,
+            points,
+            dtau_dq,
+            dtau_du,
+            dtau_dense: None,
+            muscle_lengths: Vec::new(),
+            excitations: Vec::new(),
+            moment_arms: Vec::new(),
+            muscle_fields: Vec::new(),
+            stops,
+            applied,
+        },
+        tau: taus,
+    }
+}

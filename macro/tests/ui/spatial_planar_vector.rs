@@ -1,0 +1,9 @@
+// a planar vector in a spatial model (its gravity has three components)
+linkage_macro::linkage! {
+    name: spatial_planar_vector,
+    gravity: [0.0, 0.0, -9.81],
+    segments { rod { mass: 1.0, inertia: [0.01, 0.01, 0.001], com: [0.0, -0.5] } }
+    joints { hinge: revolute { parent: ground, child: rod, axis: [1.0, 0.0, 0.0], coordinate: q } }
+}
+
+fn main() {}

@@ -1,0 +1,138 @@
+//! Spatial (3-D) models against independent engines and invariants: `chain3d_N`'s mass
+//! matrix, forcing and accelerations equal Pinocchio's (checked against MuJoCo when the
+//! fixtures were made, `scripts/fixtures/spatial_references.py`) at random states and
+//! parameters; the generated Jacobian equals finite differences; energy is conserved.
+
+use biomotion::models;
+use biomotion::runtime::{
+    jacobian_mismatch, simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
+};
+use nalgebra::DMatrix;
+use serde_json::Value;
+
+fn fixture(name: &str) -> Value {
+    let path = format!(
+        "{}/tests/fixtures/spatial/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON")
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Largest difference relative to the largest entry of the reference (at least 1).
+fn rel(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len());
+    let scale = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    ours.iter()
+        .zip(theirs)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+fn model_with(name: &str, params: &serde_json::Map<String, Value>) -> Box<dyn Model> {
+    let mut m = models::by_name(name).unwrap_or_else(|| panic!("model {name}"));
+    for (k, v) in params {
+        m.set_param(k, v.as_f64().unwrap()).unwrap();
+    }
+    m.check_params().unwrap();
+    m
+}
+
+#[test]
+fn chains_equal_pinocchio_at_random_states_and_parameters() {
+    for n in [1, 2, 3, 4, 6, 12] {
+        let name = format!("chain3d_{n}");
+        let fx = fixture(&name);
+        for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
+            let m = model_with(&name, case["params"].as_object().unwrap());
+            let (q, u, tau) = (
+                floats(&case["q"]),
+                floats(&case["u"]),
+                floats(&case["inputs"]),
+            );
+            let x: Vec<f64> = q.iter().chain(&u).copied().collect();
+            let mut mass = DMatrix::zeros(n, n);
+            m.mass_matrix(&x, &mut mass).unwrap();
+            let want_m: Vec<f64> = case["mass_matrix"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(floats)
+                .collect();
+            let ours_m: Vec<f64> = (0..n)
+                .flat_map(|r| (0..n).map(move |k| (r, k)))
+                .map(|(r, k)| mass[(r, k)])
+                .collect();
+            let e = rel(&ours_m, &want_m);
+            assert!(e < 1e-10, "{name} case {c}: mass matrix off by {e:e}");
+            // f = inputs - (C u + g)
+            let mut f = vec![0.0; n];
+            m.forcing(&x, &tau, &mut f).unwrap();
+            let want_f: Vec<f64> = tau
+                .iter()
+                .zip(floats(&case["bias"]))
+                .map(|(t, b)| t - b)
+                .collect();
+            let e = rel(&f, &want_f);
+            assert!(e < 1e-10, "{name} case {c}: forcing off by {e:e}");
+            let mut dx = vec![0.0; 2 * n];
+            m.state_derivative(0.0, &x, &tau, &mut dx).unwrap();
+            let e = rel(&dx[n..], &floats(&case["accelerations"]));
+            assert!(e < 1e-10, "{name} case {c}: accelerations off by {e:e}");
+            assert_eq!(&dx[..n], &u[..]);
+        }
+    }
+}
+
+#[test]
+fn the_generated_jacobian_equals_finite_differences() {
+    for n in [2, 3, 6, 12] {
+        let name = format!("chain3d_{n}");
+        let fx = fixture(&name);
+        let case = &fx["cases"].as_array().unwrap()[4];
+        let m = model_with(&name, case["params"].as_object().unwrap());
+        let x: Vec<f64> = floats(&case["q"])
+            .into_iter()
+            .chain(floats(&case["u"]))
+            .collect();
+        let sys = ModelSystem::new(m.as_ref(), Inputs::Constant(floats(&case["inputs"]))).unwrap();
+        let worst = jacobian_mismatch(&sys, 0.0, &x)
+            .unwrap()
+            .expect("a generated Jacobian");
+        assert!(worst < 1e-6, "{name}: Jacobian mismatch {worst:e}");
+    }
+}
+
+#[test]
+fn energy_is_conserved_without_inputs() {
+    let m = models::by_name("chain3d_3").unwrap();
+    let sys = ModelSystem::new(m.as_ref(), Inputs::Constant(vec![0.0; 3])).unwrap();
+    let x0 = [0.3, 0.8, -0.5, 1.0, -2.0, 0.5];
+    let opts = SolverOptions::new(0.0005, 10.0);
+    let mut traj = Trajectory::new();
+    simulate(&sys, SolverKind::Rk4, &x0, 0.0, &opts, &mut traj).unwrap();
+    let energy = |x: &[f64]| m.kinetic_energy(x).unwrap() + m.potential_energy(x).unwrap();
+    let e0 = energy(&x0);
+    let scale = m.kinetic_energy(&x0).unwrap().abs().max(e0.abs());
+    let drift = traj
+        .states
+        .iter()
+        .map(|x| (energy(x) - e0).abs())
+        .fold(0.0, f64::max)
+        / scale;
+    assert!(drift < 1e-9, "relative energy drift {drift:e}");
+    // and the motion is three-dimensional: every joint moves
+    let last = traj.last().unwrap().1;
+    assert!(last[..3]
+        .iter()
+        .zip(&x0[..3])
+        .all(|(a, b)| (a - b).abs() > 1e-3));
+}
