@@ -214,6 +214,15 @@ pub fn main() {
             "kane_frames_equals_lagrange_free_body",
             Box::new(|| kane_equals_lagrange("free_body", true)),
         ),
+        // spatial: Kane with body-fixed angular velocities against Lagrange's equations
+        (
+            "kane_equals_lagrange_chain3d_2",
+            Box::new(|| kane_equals_lagrange("chain3d_2", false)),
+        ),
+        (
+            "kane_equals_lagrange_chain3d_3",
+            Box::new(|| kane_equals_lagrange("chain3d_3", false)),
+        ),
     ];
     let (mut passed, mut failed) = (0, 0);
     for (name, case) in &cases {
