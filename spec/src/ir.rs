@@ -260,6 +260,12 @@ pub enum JointKind {
     Prismatic { direction: Vector, angle: Expr },
     /// x, y in the parent frame, then the angle relative to the parent
     Planar,
+    /// spatial: two angles about two axes, the first fixed in the parent frame, the
+    /// second in the frame the first rotation leaves (the child's first axis)
+    Universal { axes: Vec<Vector> },
+    /// spatial: three angles about the axes of a sequence (`zyx`, ...), each in the frame
+    /// the rotations before it leave (intrinsic, body-fixed angles)
+    Gimbal { sequence: String, axes: Vec<Vector> },
 }
 
 #[derive(Clone, Debug, PartialEq)]

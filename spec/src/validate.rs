@@ -182,6 +182,73 @@ fn nonzero(v: ir::Vector, e: &Expr, params: &[ir::Param], what: &str) -> Result<
     }
 }
 
+/// A universal joint's two axes: `[[x, y, z], [x, y, z]]`, neither zero nor parallel to
+/// the other with the parameter defaults (a universal joint about one axis twice has one
+/// degree of freedom, not two).
+fn universal_axes(e: &Expr, scope: &Scope, params: &[ir::Param]) -> Result<Vec<ir::Vector>> {
+    let Expr::Array(a) = strip(e) else {
+        return Err(Error::new_spanned(e, "expected two axes: `axes: [[x, y, z], [x, y, z]]`"));
+    };
+    if a.elems.len() != 2 {
+        return Err(Error::new_spanned(
+            e,
+            format!("expected two axes: `axes: [[x, y, z], [x, y, z]]`, found {}", a.elems.len()),
+        ));
+    }
+    let ctx = params_ctx("a universal joint's axis");
+    let axes = a
+        .elems
+        .iter()
+        .map(|x| vec2(x, scope, ctx).and_then(|v| nonzero(v, x, params, "a universal joint's axis")))
+        .collect::<Result<Vec<_>>>()?;
+    let p: Vec<f64> = params.iter().map(|p| p.default).collect();
+    let v: Vec<Vec<f64>> = axes
+        .iter()
+        .map(|ax| ax.iter().map(|c| c.eval(&p, &[], &[], &[])).collect())
+        .collect();
+    let cross = [
+        v[0][1] * v[1][2] - v[0][2] * v[1][1],
+        v[0][2] * v[1][0] - v[0][0] * v[1][2],
+        v[0][0] * v[1][1] - v[0][1] * v[1][0],
+    ];
+    let norm = |x: &[f64]| x.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if norm(&cross) <= 1e-12 * norm(&v[0]) * norm(&v[1]) {
+        return Err(Error::new_spanned(
+            e,
+            "the two axes of a universal joint must not be parallel",
+        ));
+    }
+    Ok(axes)
+}
+
+/// A gimbal joint's sequence: three of `x`, `y`, `z`, no two in a row the same.
+fn gimbal_sequence(e: &Expr) -> Result<String> {
+    let s = single_ident(e).map(|i| i.to_string()).unwrap_or_default();
+    let ok = s.len() == 3
+        && s.chars().all(|c| matches!(c, 'x' | 'y' | 'z'))
+        && s.as_bytes()[0] != s.as_bytes()[1]
+        && s.as_bytes()[1] != s.as_bytes()[2];
+    if ok {
+        Ok(s)
+    } else {
+        Err(Error::new_spanned(
+            e,
+            "expected a sequence of three axes of the rotated frames, no two in a row the same: `sequence: zyx` (default), `xyz`, `zxz`, ...",
+        ))
+    }
+}
+
+/// The unit vector along `x`, `y` or `z`.
+fn unit_axis(c: char) -> ir::Vector {
+    let mut v = zero(3);
+    v[match c {
+        'x' => 0,
+        'y' => 1,
+        _ => 2,
+    }] = ir::Expr::Num(1.0);
+    v
+}
+
 /// The zero vector of dimension `dim`.
 fn zero(dim: usize) -> ir::Vector {
     vec![ir::Expr::Num(0.0); dim]
@@ -238,14 +305,27 @@ enum Kind {
     Revolute,
     Prismatic,
     Planar,
+    Universal,
+    Gimbal,
 }
 
 impl Kind {
+    /// How its `coordinates` are written (the multi-coordinate kinds).
+    fn coordinates_form(self) -> &'static str {
+        match self {
+            Kind::Universal => "[a, b]",
+            Kind::Gimbal => "[a, b, c]",
+            _ => "[x, y, theta]",
+        }
+    }
+
     fn name(self) -> &'static str {
         match self {
             Kind::Revolute => "revolute",
             Kind::Prismatic => "prismatic",
             Kind::Planar => "planar",
+            Kind::Universal => "universal",
+            Kind::Gimbal => "gimbal",
         }
     }
     fn fields(self) -> &'static [&'static str] {
@@ -253,6 +333,8 @@ impl Kind {
             Kind::Revolute => &["parent", "child", "at", "coordinate", "angle", "axis"],
             Kind::Prismatic => &["parent", "child", "at", "coordinate", "direction", "angle"],
             Kind::Planar => &["parent", "child", "at", "coordinates"],
+            Kind::Universal => &["parent", "child", "at", "coordinates", "axes"],
+            Kind::Gimbal => &["parent", "child", "at", "coordinates", "sequence"],
         }
     }
 }
@@ -492,12 +574,16 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "revolute" => Some(Kind::Revolute),
             "prismatic" => Some(Kind::Prismatic),
             "planar" => Some(Kind::Planar),
+            "universal" => Some(Kind::Universal),
+            "gimbal" => Some(Kind::Gimbal),
             other => {
+                const KINDS: [&str; 5] = ["revolute", "prismatic", "planar", "universal", "gimbal"];
                 d.push(err(
                     j.kind.span(),
                     format!(
-                        "unknown joint kind `{other}`; expected revolute, prismatic or planar{}",
-                        suggestion(other, ["revolute", "prismatic", "planar"])
+                        "unknown joint kind `{other}`; expected one of: {}{}",
+                        KINDS.join(", "),
+                        suggestion(other, KINDS)
                     ),
                 ));
                 None
@@ -521,6 +607,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "coordinates",
             "direction",
             "angle",
+            "axis",
+            "axes",
+            "sequence",
         ];
         // `coordinates` on a revolute joint (or the reverse) is reported once, as the wrong field
         let mut misnamed_coords = false;
@@ -533,6 +622,14 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     (Some(Kind::Planar), "coordinate") => {
                         misnamed_coords = true;
                         "; planar joints have three: `coordinates: [x, y, theta]`".to_string()
+                    }
+                    (Some(Kind::Universal), "coordinate") => {
+                        misnamed_coords = true;
+                        "; universal joints have two: `coordinates: [a, b]`".to_string()
+                    }
+                    (Some(Kind::Gimbal), "coordinate") => {
+                        misnamed_coords = true;
+                        "; gimbal joints have three: `coordinates: [a, b, c]`".to_string()
                     }
                     (Some(_), "coordinates") => {
                         misnamed_coords = true;
@@ -614,18 +711,20 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     None => coords_incomplete = true,
                 },
             },
-            Some(Kind::Planar) => match jnt.fields.get("coordinates") {
+            Some(k @ (Kind::Planar | Kind::Universal | Kind::Gimbal)) => match jnt.fields.get("coordinates") {
                 None => {
                     coords_incomplete = true;
                     d.push(err(
                         j.name.span(),
                         format!(
-                            "planar joint `{jname}` has no `coordinates`; add `coordinates: [x, y, theta]`"
+                            "{} joint `{jname}` has no `coordinates`; add `coordinates: {}`",
+                            k.name(),
+                            k.coordinates_form()
                         ),
                     ))
                 }
                 Some(e) => match strip(e) {
-                    Expr::Array(a) if a.elems.len() == 3 => {
+                    Expr::Array(a) if a.elems.len() == k.coordinates_form().split(',').count() => {
                         for el in &a.elems {
                             match d.ok(ident(el, "a coordinate name")) {
                                 Some(id) => {
@@ -639,7 +738,11 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                         coords_incomplete = true;
                         d.push(Error::new_spanned(
                             e,
-                            "expected three coordinate names: `coordinates: [x, y, theta]`",
+                            format!(
+                                "expected {} coordinate names: `coordinates: {}`",
+                                if k == Kind::Universal { "two" } else { "three" },
+                                k.coordinates_form()
+                            ),
                         ))
                     }
                 },
@@ -839,6 +942,33 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 None
             }
             Some(Kind::Planar) => Some(ir::JointKind::Planar),
+            Some(k @ (Kind::Universal | Kind::Gimbal)) if dim == 2 => {
+                d.push(err(
+                    j.ident.span(),
+                    format!("{} joints belong to spatial models (their vectors have three components)", k.name()),
+                ));
+                None
+            }
+            Some(Kind::Universal) => match j.fields.get("axes") {
+                None => {
+                    d.push(err(
+                        j.ident.span(),
+                        format!("universal joint `{}` has no `axes`; add `axes: [[x, y, z], [x, y, z]]` (the first in the parent frame, the second in the frame the first turns)", j.name),
+                    ));
+                    None
+                }
+                Some(e) => d.ok(universal_axes(e, &scope, &params)).map(|axes| ir::JointKind::Universal { axes }),
+            },
+            Some(Kind::Gimbal) => {
+                let sequence = match j.fields.get("sequence") {
+                    None => Some("zyx".to_string()),
+                    Some(e) => d.ok(gimbal_sequence(e)),
+                };
+                sequence.map(|sequence| {
+                    let axes = sequence.chars().map(unit_axis).collect();
+                    ir::JointKind::Gimbal { sequence, axes }
+                })
+            }
             None => None,
         };
         if let (Some(kind), Some(parent), Some(child), Some(at)) = (kind, j.parent, j.child, at) {
@@ -982,10 +1112,14 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
 
     // ---- size: what the generator can build (docs/linkage-dsl.md, "Size")
     if let Some(b) = &m.joints {
-        let recursive = muscles.is_empty()
-            && joints
-                .iter()
-                .all(|j| !matches!(j.kind, ir::JointKind::Planar));
+        let recursive = dim == 2
+            && muscles.is_empty()
+            && joints.iter().all(|j| {
+                matches!(
+                    j.kind,
+                    ir::JointKind::Revolute { .. } | ir::JointKind::Prismatic { .. }
+                )
+            });
         let limit = if recursive {
             ir::MAX_COORDINATES
         } else {
@@ -995,7 +1129,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             let why = if recursive {
                 "the generated recursions (code growing as n^2) are built up to this size"
             } else {
-                "models with planar joints or muscles get a symbolic mass matrix, whose code grows as n^3 and more"
+                "spatial models and models with planar joints or muscles get a symbolic mass matrix, whose code grows as n^3 and more"
             };
             d.push(err(
                 b.key.span(),

@@ -3,9 +3,11 @@
 //! dynamics, the recursive algorithms and the emitter iterate over joints and never
 //! match on the kind.  A new kind is one file here plus its grammar in `linkage-spec`.
 
+mod gimbal;
 mod planar;
 mod prismatic;
 mod revolute;
+mod universal;
 
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
@@ -109,6 +111,72 @@ pub(crate) fn unit3(v: &ir::Vector, sy: &Symbols, tape: &mut Tape) -> [Atom; 3] 
     ]
 }
 
+/// The rotation by the angle with cosine `c` and sine `s` about the unit axis `a`
+/// (Rodrigues): `R = c I + s [a]x + (1 - c) a a^T`.
+pub(crate) fn axis_rotation(a: &[Atom; 3], c: &Atom, s: &Atom) -> [[Atom; 3]; 3] {
+    let one_c = Atom::num(1) - c.clone();
+    let cross = [
+        [Atom::num(0), -a[2].clone(), a[1].clone()],
+        [a[2].clone(), Atom::num(0), -a[0].clone()],
+        [-a[1].clone(), a[0].clone(), Atom::num(0)],
+    ];
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let id = if i == j { c.clone() } else { Atom::num(0) };
+            id + s.clone() * cross[i][j].clone() + one_c.clone() * a[i].clone() * a[j].clone()
+        })
+    })
+}
+
+/// Successive rotations about unit axes, each axis in the frame the rotations before it
+/// leave (intrinsic angles `q`, rates `u`): `R = R_1 R_2 ...`, and the relative angular
+/// velocity in child components `sum_i (R_(i+1) ... R_k)^T a_i u_i`.
+pub(crate) fn successive_rotations(
+    name: &str,
+    axes: &[[Atom; 3]],
+    q: &[Atom],
+    u: &[Atom],
+    tape: &mut Tape,
+) -> SpatialPlacement {
+    let rots: Vec<[[Atom; 3]; 3]> = axes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let (c, s) = tape.trig(&format!("{name}_{}", i + 1), &q[i]);
+            axis_rotation(a, &c, &s)
+        })
+        .collect();
+    let mut rotation = identity3();
+    for r in &rots {
+        rotation = matmul3(&rotation, r);
+    }
+    // omega = a_k u_k + R_k^T (a_(k-1) u_(k-1) + R_(k-1)^T (...)), from the first axis out
+    let mut omega: [Atom; 3] = [Atom::num(0), Atom::num(0), Atom::num(0)];
+    for (i, (a, r)) in axes.iter().zip(&rots).enumerate() {
+        let turned: [Atom; 3] = std::array::from_fn(|k| {
+            r[0][k].clone() * omega[0].clone()
+                + r[1][k].clone() * omega[1].clone()
+                + r[2][k].clone() * omega[2].clone()
+        });
+        omega = std::array::from_fn(|k| turned[k].clone() + a[k].clone() * u[i].clone());
+    }
+    SpatialPlacement {
+        rotation,
+        offset: [Atom::num(0), Atom::num(0), Atom::num(0)],
+        omega,
+    }
+}
+
+fn matmul3(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            a[i][0].clone() * b[0][j].clone()
+                + a[i][1].clone() * b[1][j].clone()
+                + a[i][2].clone() * b[2][j].clone()
+        })
+    })
+}
+
 /// The identity rotation.
 pub(crate) fn identity3() -> [[Atom; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| Atom::num(i64::from(i == j))))
@@ -125,5 +193,7 @@ pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
             Box::new(prismatic::Prismatic { direction, angle })
         }
         ir::JointKind::Planar => Box::new(planar::Planar),
+        ir::JointKind::Universal { axes } => Box::new(universal::Universal { axes }),
+        ir::JointKind::Gimbal { axes, .. } => Box::new(gimbal::Gimbal { axes }),
     }
 }

@@ -29,18 +29,7 @@ impl JointModel for Revolute<'_> {
     ) -> SpatialPlacement {
         let a = super::unit3(self.axis, sy, tape);
         let (c, s) = tape.trig(name, &q[0]);
-        let one_c = Atom::num(1) - c.clone();
-        let cross = [
-            [Atom::num(0), -a[2].clone(), a[1].clone()],
-            [a[2].clone(), Atom::num(0), -a[0].clone()],
-            [-a[1].clone(), a[0].clone(), Atom::num(0)],
-        ];
-        let rotation = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                let id = if i == j { c.clone() } else { Atom::num(0) };
-                id + s.clone() * cross[i][j].clone() + one_c.clone() * a[i].clone() * a[j].clone()
-            })
-        });
+        let rotation = super::axis_rotation(&a, &c, &s);
         SpatialPlacement {
             rotation,
             offset: [Atom::num(0), Atom::num(0), Atom::num(0)],
