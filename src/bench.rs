@@ -1,5 +1,5 @@
-//! `biomotion bench`: the cost of the generated n-link dynamics on this machine, one
-//! row per chain length (operations, the build script's derivation time, and
+//! `biomotion bench`: the cost of the generated n-link dynamics (planar `nlinkN`,
+//! spatial `chain3d_N`) on this machine, one row per model (operations, the build script's derivation time, and
 //! nanoseconds per call of accelerations, state derivative and Jacobian).
 //!
 //! Each figure is the median over repeats of the mean wall-clock time of a batch of
@@ -13,6 +13,9 @@ use std::time::{Duration, Instant};
 
 /// Chain lengths of the table.
 pub const SIZES: [usize; 8] = [1, 2, 3, 5, 8, 10, 20, 50];
+
+/// Lengths of the spatial chains (`chain3d_N`) in the table.
+pub const SPATIAL_SIZES: [usize; 6] = [1, 2, 3, 4, 6, 12];
 
 /// One row of the table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -112,11 +115,14 @@ pub fn measure(model: &dyn Model, n: usize, repeats: usize, min_batch: Duration)
     }
 }
 
-/// The table for every `nlinkN` model of [`SIZES`] that exists.
+/// The table for every planar `nlinkN` of [`SIZES`] and spatial `chain3d_N` of
+/// [`SPATIAL_SIZES`] that exists.
 pub fn table(repeats: usize, min_batch: Duration) -> Vec<BenchRow> {
-    SIZES
-        .iter()
-        .filter_map(|&n| crate::models::by_name(&format!("nlink{n}")).map(|m| (n, m)))
+    let planar = SIZES.iter().map(|&n| (n, format!("nlink{n}")));
+    let spatial = SPATIAL_SIZES.iter().map(|&n| (n, format!("chain3d_{n}")));
+    planar
+        .chain(spatial)
+        .filter_map(|(n, name)| crate::models::by_name(&name).map(|m| (n, m)))
         .map(|(n, m)| measure(m.as_ref(), n, repeats, min_batch))
         .collect()
 }

@@ -81,21 +81,37 @@ fn loads_and_stops_use_point_kinematics() {
 
 #[test]
 fn universal_and_gimbal_joints_equal_mujoco() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/spatial/gimbal_universal.json");
-    let fx: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/spatial/gimbal_universal.json"
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let floats = |v: &serde_json::Value| -> Vec<f64> {
-        v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
     };
     for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
         let mut m = gimbal_universal::Model::default();
         for (k, v) in case["params"].as_object().unwrap() {
             m.set_param(k, v.as_f64().unwrap()).unwrap();
         }
-        let x: Vec<f64> = floats(&case["q"]).into_iter().chain(floats(&case["u"])).collect();
+        let x: Vec<f64> = floats(&case["q"])
+            .into_iter()
+            .chain(floats(&case["u"]))
+            .collect();
         let inputs = floats(&case["inputs"]);
         let mut mass = nalgebra::DMatrix::zeros(5, 5);
         m.mass_matrix(&x, &mut mass).unwrap();
-        let want: Vec<Vec<f64>> = case["mass_matrix"].as_array().unwrap().iter().map(floats).collect();
+        let want: Vec<Vec<f64>> = case["mass_matrix"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(floats)
+            .collect();
         let mut f = vec![0.0; 5];
         m.forcing(&x, &inputs, &mut f).unwrap();
         let mut dx = vec![0.0; 10];
@@ -107,10 +123,21 @@ fn universal_and_gimbal_joints_equal_mujoco() {
         );
         for i in 0..5 {
             for j in 0..5 {
-                assert!((mass[(i, j)] - want[i][j]).abs() < 1e-10, "case {c}: M[{i}][{j}]");
+                assert!(
+                    (mass[(i, j)] - want[i][j]).abs() < 1e-10,
+                    "case {c}: M[{i}][{j}]"
+                );
             }
-            assert!((f[i] - (gen[i] - bias[i])).abs() < 1e-10, "case {c}: f[{i}] {} vs {}", f[i], gen[i] - bias[i]);
-            assert!((dx[5 + i] - acc[i]).abs() < 1e-9 * acc[i].abs().max(1.0), "case {c}: qdd[{i}]");
+            assert!(
+                (f[i] - (gen[i] - bias[i])).abs() < 1e-10,
+                "case {c}: f[{i}] {} vs {}",
+                f[i],
+                gen[i] - bias[i]
+            );
+            assert!(
+                (dx[5 + i] - acc[i]).abs() < 1e-9 * acc[i].abs().max(1.0),
+                "case {c}: qdd[{i}]"
+            );
         }
         jacobian_holds(&m, &x);
     }

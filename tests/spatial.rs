@@ -141,7 +141,11 @@ fn energy_is_conserved_without_inputs() {
 fn kane_and_lagrange_agree_in_the_generated_code() {
     use biomotion::models::chain3d_4 as c4;
     let p = c4::Params::default();
-    let (q, u, tau) = ([0.3, -1.1, 2.0, 0.4], [1.5, -0.7, 0.2, 2.5], [0.1, -0.2, 0.3, 0.0]);
+    let (q, u, tau) = (
+        [0.3, -1.1, 2.0, 0.4],
+        [1.5, -0.7, 0.2, 2.5],
+        [0.1, -0.2, 0.3, 0.0],
+    );
     let (m1, f1) = c4::mass_matrix_and_forcing(&p, &q, &u, &tau);
     let (m2, f2) = c4::cross_check::mass_matrix_and_forcing(&p, &q, &u, &tau);
     assert_eq!(c4::cross_check::METHOD, "lagrange");

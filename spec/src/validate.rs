@@ -187,19 +187,27 @@ fn nonzero(v: ir::Vector, e: &Expr, params: &[ir::Param], what: &str) -> Result<
 /// degree of freedom, not two).
 fn universal_axes(e: &Expr, scope: &Scope, params: &[ir::Param]) -> Result<Vec<ir::Vector>> {
     let Expr::Array(a) = strip(e) else {
-        return Err(Error::new_spanned(e, "expected two axes: `axes: [[x, y, z], [x, y, z]]`"));
+        return Err(Error::new_spanned(
+            e,
+            "expected two axes: `axes: [[x, y, z], [x, y, z]]`",
+        ));
     };
     if a.elems.len() != 2 {
         return Err(Error::new_spanned(
             e,
-            format!("expected two axes: `axes: [[x, y, z], [x, y, z]]`, found {}", a.elems.len()),
+            format!(
+                "expected two axes: `axes: [[x, y, z], [x, y, z]]`, found {}",
+                a.elems.len()
+            ),
         ));
     }
     let ctx = params_ctx("a universal joint's axis");
     let axes = a
         .elems
         .iter()
-        .map(|x| vec2(x, scope, ctx).and_then(|v| nonzero(v, x, params, "a universal joint's axis")))
+        .map(|x| {
+            vec2(x, scope, ctx).and_then(|v| nonzero(v, x, params, "a universal joint's axis"))
+        })
         .collect::<Result<Vec<_>>>()?;
     let p: Vec<f64> = params.iter().map(|p| p.default).collect();
     let v: Vec<Vec<f64>> = axes
@@ -711,7 +719,10 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     None => coords_incomplete = true,
                 },
             },
-            Some(k @ (Kind::Planar | Kind::Universal | Kind::Gimbal)) => match jnt.fields.get("coordinates") {
+            Some(k @ (Kind::Planar | Kind::Universal | Kind::Gimbal)) => match jnt
+                .fields
+                .get("coordinates")
+            {
                 None => {
                     coords_incomplete = true;
                     d.push(err(
@@ -945,7 +956,10 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             Some(k @ (Kind::Universal | Kind::Gimbal)) if dim == 2 => {
                 d.push(err(
                     j.ident.span(),
-                    format!("{} joints belong to spatial models (their vectors have three components)", k.name()),
+                    format!(
+                        "{} joints belong to spatial models (their vectors have three components)",
+                        k.name()
+                    ),
                 ));
                 None
             }
@@ -957,7 +971,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     ));
                     None
                 }
-                Some(e) => d.ok(universal_axes(e, &scope, &params)).map(|axes| ir::JointKind::Universal { axes }),
+                Some(e) => d
+                    .ok(universal_axes(e, &scope, &params))
+                    .map(|axes| ir::JointKind::Universal { axes }),
             },
             Some(Kind::Gimbal) => {
                 let sequence = match j.fields.get("sequence") {

@@ -24,12 +24,13 @@ pub fn run(a: Args) -> Result<()> {
         return Ok(());
     }
     println!(
-        "{:>3}  {:>8}  {:>9}  {:>18}  {:>21}  {:>13}",
-        "n", "ops", "derive s", "accelerations ns", "state derivative ns", "jacobian ns"
+        "{:>11}  {:>3}  {:>8}  {:>9}  {:>18}  {:>21}  {:>13}",
+        "model", "n", "ops", "derive s", "accelerations ns", "state derivative ns", "jacobian ns"
     );
     for r in &rows {
         println!(
-            "{:>3}  {:>8}  {:>9.4}  {:>18.1}  {:>21.1}  {:>13}",
+            "{:>11}  {:>3}  {:>8}  {:>9.4}  {:>18.1}  {:>21.1}  {:>13}",
+            r.model,
             r.n,
             // models above 20 coordinates have no symbolic mass matrix to count
             if r.ops == 0 {

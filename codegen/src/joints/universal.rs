@@ -24,7 +24,11 @@ impl JointModel for Universal<'_> {
         sy: &Symbols,
         tape: &mut Tape,
     ) -> SpatialPlacement {
-        let axes: Vec<[Atom; 3]> = self.axes.iter().map(|a| super::unit3(a, sy, tape)).collect();
+        let axes: Vec<[Atom; 3]> = self
+            .axes
+            .iter()
+            .map(|a| super::unit3(a, sy, tape))
+            .collect();
         super::successive_rotations(name, &axes, q, u, tape)
     }
 

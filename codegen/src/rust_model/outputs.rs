@@ -49,10 +49,20 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
 fn check_params_fn(w: &mut String, model: &ir::Model) {
     let _ = writeln!(w, "/// The declaration's rules on parameter values, with the current values: each\n/// segment's mass positive and inertia not negative (0 is a point mass), each\n/// muscle's properties valid.\n#[allow(unused_variables, clippy::all)]\npub fn check_params(__p: &Params) -> Result<(), ModelError> {{");
     for seg in &model.segments {
-        for (what, e, positive) in [
-            ("mass", &seg.mass, true),
-            ("inertia", &seg.inertia[0], false),
-        ] {
+        // planar: the moment; spatial: the principal moments along the frame (the full
+        // tensor's definiteness and triangle inequality are checked at compile time)
+        let moments: Vec<(&str, &ir::Expr)> = if model.dim == 2 {
+            vec![("inertia", &seg.inertia[0])]
+        } else {
+            vec![
+                ("Ixx", &seg.inertia[0]),
+                ("Iyy", &seg.inertia[1]),
+                ("Izz", &seg.inertia[2]),
+            ]
+        };
+        let rules = std::iter::once(("mass", &seg.mass, true))
+            .chain(moments.into_iter().map(|(w, e)| (w, e, false)));
+        for (what, e, positive) in rules {
             let mut used = Vec::new();
             e.visit_params(&mut |i| used.push(model.params[i].name.clone()));
             used.sort();
