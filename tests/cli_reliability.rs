@@ -2,73 +2,8 @@
 //! do not divide the run, output size, parameter rules, solver options, input tables.
 //! Each case failed (exit 0 with a wrong or huge result, or a crash) before its fix.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_biomotion");
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("biomotion-cli-reliability")
-        .join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("run biomotion")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn success(o: &Output) -> String {
-    assert!(
-        o.status.success(),
-        "failed ({}):\n{}",
-        o.status,
-        text(&o.stderr)
-    );
-    text(&o.stdout)
-}
-
-/// A clean error: exit 1 (ours) or 2 (usage), no panic.
-fn failure(o: &Output) -> String {
-    assert!(
-        !o.status.success(),
-        "should have failed:\n{}",
-        text(&o.stdout)
-    );
-    assert!(
-        matches!(o.status.code(), Some(1 | 2)),
-        "{}: {}",
-        o.status,
-        text(&o.stderr)
-    );
-    let e = text(&o.stderr);
-    assert!(!e.contains("panicked"), "{e}");
-    e
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// (header, rows) of a CSV file.
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let t = std::fs::read_to_string(path).unwrap();
-    let mut lines = t.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
+mod common;
+use common::cli::*;
 
 #[test]
 fn a_diverging_run_fails_naming_time_and_state() {
@@ -257,7 +192,7 @@ fn dynamics_refuses_a_state_it_cannot_evaluate() {
     let o = run(&["dynamics", "arm", "--input", s(&json)]);
     let e = failure(&o);
     assert!(e.contains("not finite") && e.contains("phi1 ="), "{e}");
-    assert!(!text(&o.stdout).contains("null"));
+    assert!(!stdout(&o).contains("null"));
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! simulation runner.  No symbolic algebra here (that lives in tests/symbolic.rs).
 #![allow(dead_code)]
 
+pub mod cli;
+
 use biomotion::runtime::{simulate, Inputs, ModelSystem, SolverKind, SolverOptions, Trajectory};
 use biomotion::Model;
 use rand::rngs::StdRng;

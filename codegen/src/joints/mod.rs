@@ -3,11 +3,10 @@
 //! dynamics, the recursive algorithms and the emitter iterate over joints and never
 //! match on the kind.  A new kind is one file here plus its grammar in `linkage-spec`.
 
-mod gimbal;
 mod planar;
 mod prismatic;
 mod revolute;
-mod universal;
+mod rotations;
 
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
@@ -193,7 +192,13 @@ pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
             Box::new(prismatic::Prismatic { direction, angle })
         }
         ir::JointKind::Planar => Box::new(planar::Planar),
-        ir::JointKind::Universal { axes } => Box::new(universal::Universal { axes }),
-        ir::JointKind::Gimbal { axes, .. } => Box::new(gimbal::Gimbal { axes }),
+        ir::JointKind::Universal { axes } => Box::new(rotations::Rotations {
+            kind: "universal",
+            axes,
+        }),
+        ir::JointKind::Gimbal { axes, .. } => Box::new(rotations::Rotations {
+            kind: "gimbal",
+            axes,
+        }),
     }
 }

@@ -1,7 +1,8 @@
-//! Gimbal joint (spatial models): three intrinsic angles about the axes of a sequence
-//! (`zyx`: first about the parent's z, then about the turned y, then about the twice
-//! turned x), for users who want angles; singular where the middle angle lines the first
-//! and last axes up.
+//! Joints of successive rotations (spatial models): two or three angles, each about an
+//! axis of the frame the rotations before it leave.  A `universal` joint declares its two
+//! axes (the cross of a Cardan joint); a `gimbal` joint a sequence of three frame axes
+//! (`zyx`: about the parent's z, then the turned y, then the twice turned x), for users
+//! who want angles, singular where the middle angle lines the first and last axes up.
 
 use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
 use crate::frames::FVec;
@@ -11,12 +12,14 @@ use crate::tape::Tape;
 use linkage_spec::ir;
 use symbolica::atom::Atom;
 
-pub struct Gimbal<'a> {
+pub struct Rotations<'a> {
+    /// `universal` or `gimbal`, for messages
+    pub kind: &'static str,
     /// the axes, each in the frame the rotations before it leave
     pub axes: &'a [ir::Vector],
 }
 
-impl JointModel for Gimbal<'_> {
+impl JointModel for Rotations<'_> {
     fn place_spatial(
         &self,
         name: &str,
@@ -42,7 +45,10 @@ impl JointModel for Gimbal<'_> {
         _sy: &Symbols,
         _tape: &mut Tape,
     ) -> (Atom, V2) {
-        unreachable!("the declaration allows gimbal joints in spatial models only")
+        unreachable!(
+            "the declaration allows {} joints in spatial models only",
+            self.kind
+        )
     }
 
     fn angle_coordinates(&self) -> Vec<bool> {
@@ -62,6 +68,6 @@ impl JointModel for Gimbal<'_> {
     }
 
     fn emit_outward(&self, _w: &mut String, _n: &OutwardNames, _model: &ir::Model) {
-        unreachable!("the recursive algorithms do not cover gimbal joints")
+        unreachable!("the recursive algorithms do not cover {} joints", self.kind)
     }
 }
