@@ -19,6 +19,8 @@ mod name_collisions;
 mod no_parameters;
 #[path = "models/point_kinematics.rs"]
 mod point_kinematics;
+#[path = "models/symmetric_top.rs"]
+mod symmetric_top;
 
 /// The generated Jacobian against central differences of the state derivative.
 fn jacobian_holds(model: &dyn Model, x: &[f64]) {
@@ -141,4 +143,50 @@ fn universal_and_gimbal_joints_equal_mujoco() {
         }
         jacobian_holds(&m, &x);
     }
+}
+
+#[test]
+fn the_heavy_top_keeps_its_energy_and_its_two_momenta() {
+    use biomotion::runtime::{simulate, SolverKind, SolverOptions, Trajectory};
+    let m = symmetric_top::Model::default();
+    let (mass, g, d, i1, i3) = (0.5, 9.81, 0.04, 0.0002, 0.0003);
+    let a = i1 + mass * d * d;
+    // phi and psi are cyclic: p_psi = I3 (psi' + phi' cos theta) is the spin momentum and
+    // p_phi = A phi' sin^2 theta + p_psi cos theta the vertical angular momentum H_z
+    let momenta = |x: &[f64]| {
+        let (th, wphi, wpsi) = (x[1], x[3], x[5]);
+        let p_psi = i3 * (wpsi + wphi * th.cos());
+        (a * wphi * th.sin().powi(2) + p_psi * th.cos(), p_psi)
+    };
+    let energy = |x: &[f64]| m.kinetic_energy(x).unwrap() + m.potential_energy(x).unwrap();
+    let x0 = m.default_state();
+    let v0 = m.potential_energy(&x0).unwrap();
+    assert!((v0 - mass * g * d * 0.3f64.cos()).abs() < 1e-15);
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::Rk4,
+        &x0,
+        0.0,
+        &SolverOptions::new(1e-4, 2.0),
+        &mut traj,
+    )
+    .unwrap();
+    let (e0, (h0, s0)) = (energy(&x0), momenta(&x0));
+    for x in &traj.states {
+        let (h, s) = momenta(x);
+        assert!((energy(x) - e0).abs() < 1e-9 * e0.abs(), "energy");
+        assert!(
+            (h - h0).abs() < 1e-9 * s0.abs() && (s - s0).abs() < 1e-9 * s0.abs(),
+            "momenta"
+        );
+    }
+    // it precesses: phi advances, at about m g d / p_psi for a fast top
+    let phi_end = traj.last().unwrap().1[0];
+    let slow = mass * g * d / s0 * 2.0;
+    assert!(
+        phi_end > 0.5 * slow && phi_end < 1.5 * slow,
+        "phi {phi_end} vs {slow}"
+    );
 }

@@ -22,7 +22,12 @@ fn manifest_dir() -> String {
 }
 
 fn load(name: &str) -> Model {
-    let path = format!("{}/models/{name}.rs", manifest_dir());
+    load_from("models", name)
+}
+
+/// A declaration of `dir/` (`models`, or `tests/models` for the test declarations).
+fn load_from(dir: &str, name: &str) -> Model {
+    let path = format!("{}/{dir}/{name}.rs", manifest_dir());
     let text = std::fs::read_to_string(&path).expect("model file");
     let tokens = linkage_spec::find_linkage(&text).expect("one linkage! in the file");
     linkage_spec::parse_model(tokens)
@@ -154,6 +159,57 @@ fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The heavy symmetric top in Euler angles (`tests/models/symmetric_top.rs`, a gimbal
+/// joint z-x-z): with `A = I1 + m d^2` the moment about a transverse axis through the
+/// pivot, the textbook's `T = A/2 (theta'^2 + phi'^2 sin^2 theta) + I3/2 (psi' + phi' cos
+/// theta)^2` and `V = m g d cos theta`, so `M = [[A s^2 + I3 c^2, 0, I3 c], [0, A, 0],
+/// [I3 c, 0, I3]]`; the generated mass matrix and energies equal them, symbolically.
+fn symmetric_top_equals_textbook() -> Result<(), String> {
+    let model = load_from("tests/models", "symmetric_top");
+    let d = derive(&model, Method::Kane, false);
+    let p = |name: &str| {
+        d.symbols.params[model.params.iter().position(|p| p.name == name).unwrap()].clone()
+    };
+    let (g, m, dd, i1, i3) = (p("g"), p("m"), p("d"), p("I1"), p("I3"));
+    let theta = d.symbols.q[1].clone();
+    let (wphi, wth, wpsi) = (
+        d.symbols.u[0].clone(),
+        d.symbols.u[1].clone(),
+        d.symbols.u[2].clone(),
+    );
+    let (c, s) = (
+        function!(Symbol::COS, theta.clone()),
+        function!(Symbol::SIN, theta),
+    );
+    let a = i1 + m.clone() * dd.clone() * dd.clone();
+    let zero = Atom::num(0);
+    let hand_m = [
+        [
+            a.clone() * s.clone() * s.clone() + i3.clone() * c.clone() * c.clone(),
+            zero.clone(),
+            i3.clone() * c.clone(),
+        ],
+        [zero.clone(), a.clone(), zero.clone()],
+        [i3.clone() * c.clone(), zero, i3.clone()],
+    ];
+    for (j, row) in hand_m.iter().enumerate() {
+        for (k, want) in row.iter().enumerate() {
+            let diff = expanded(&d.tape, &d.out.mass[j][k]) - want.clone();
+            is_identically_zero(&diff).map_err(|e| format!("M[{}][{}]: {e}", j + 1, k + 1))?;
+        }
+    }
+    let spin = wpsi + wphi.clone() * c.clone();
+    let hand_t = a.clone() * (wth.clone() * wth + wphi.clone() * wphi * s.clone() * s)
+        / Atom::num(2)
+        + i3 * spin.clone() * spin / Atom::num(2);
+    is_identically_zero(&(expanded(&d.tape, &d.out.kinetic) - hand_t))
+        .map_err(|e| format!("T: {e}"))?;
+    let hand_v = m * g * dd * c;
+    is_identically_zero(&(expanded(&d.tape, &d.out.potential) - hand_v))
+        .map_err(|e| format!("V: {e}"))?;
+    Ok(())
+}
+
 /// Runs every check in turn on this thread and prints `test NAME ... ok|FAILED`
 /// lines and `symbolic: P passed, F failed`; exits 1 when one failed.
 pub fn main() {
@@ -213,6 +269,10 @@ pub fn main() {
         (
             "kane_frames_equals_lagrange_free_body",
             Box::new(|| kane_equals_lagrange("free_body", true)),
+        ),
+        (
+            "symmetric_top_equals_textbook",
+            Box::new(symmetric_top_equals_textbook),
         ),
         // spatial: Kane with body-fixed angular velocities against Lagrange's equations
         (
