@@ -1,10 +1,10 @@
-//! The `linkage!` macro: declares a planar multibody model (see `docs/linkage-dsl.md`).
+//! The `linkage!` macro: declares a planar or spatial multibody model (see `docs/linkage-dsl.md`).
 
 use proc_macro::TokenStream;
 use quote::quote;
 use std::path::Path;
 
-/// Declares a planar multibody model.
+/// Declares a planar or spatial multibody model.
 ///
 /// ```text
 /// linkage_macro::linkage! {

@@ -12,7 +12,7 @@ mod simulate;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-/// Planar multibody models: equations derived at build time, simulated here.
+/// Planar and spatial multibody models: equations derived at build time, simulated here.
 #[derive(Debug, Parser)]
 #[command(name = "biomotion", version, about, allow_negative_numbers = true)]
 struct Cli {
