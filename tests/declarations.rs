@@ -145,6 +145,14 @@ fn universal_and_gimbal_joints_equal_mujoco() {
     }
 }
 
+/// A few states of the top (angles and rates).
+fn traj_states_probe(x0: &[f64]) -> Vec<Vec<f64>> {
+    let mut xs = vec![x0.to_vec()];
+    xs.push(vec![0.4, 1.1, -0.3, 2.0, -1.5, 120.0]);
+    xs.push(vec![-2.0, 0.2, 1.0, -0.7, 3.0, -40.0]);
+    xs
+}
+
 #[test]
 fn the_heavy_top_keeps_its_energy_and_its_two_momenta() {
     use biomotion::runtime::{simulate, SolverKind, SolverOptions, Trajectory};
@@ -174,6 +182,19 @@ fn the_heavy_top_keeps_its_energy_and_its_two_momenta() {
     )
     .unwrap();
     let (e0, (h0, s0)) = (energy(&x0), momenta(&x0));
+    // the generated H_z output is the momentum conjugate to the precession angle
+    let names = m.output_names();
+    let hz = names.iter().position(|n| n == "H_z").unwrap();
+    let mut out = vec![0.0; names.len()];
+    for x in traj_states_probe(&x0) {
+        m.outputs(0.0, &x, &[], &mut out).unwrap();
+        assert!(
+            (out[hz] - momenta(&x).0).abs() < 1e-15,
+            "H_z {} vs {}",
+            out[hz],
+            momenta(&x).0
+        );
+    }
     for x in &traj.states {
         let (h, s) = momenta(x);
         assert!((energy(x) - e0).abs() < 1e-9 * e0.abs(), "energy");

@@ -5,7 +5,7 @@
 mod common;
 
 use biomotion::models;
-use biomotion::runtime::{jacobian_mismatch, Inputs, ModelSystem};
+use biomotion::runtime::{jacobian_mismatch, Inputs, ModelSystem, SolverKind};
 use biomotion::Model;
 use common::*;
 
@@ -220,4 +220,48 @@ fn jacobian_matches_finite_differences() {
             }
         }
     }
+}
+
+/// Without gravity and torques a chain pinned at the origin keeps its angular momentum
+/// about the origin (the pin's force passes through it); the generated `H_z` equals
+/// `sum m (x vy - y vx) + I omega` from the centres of mass the model reports.
+#[test]
+fn angular_momentum_about_the_pin_is_kept_without_gravity() {
+    let mut m = biomotion::models::by_name("nlink3").unwrap();
+    m.set_param("g", 0.0).unwrap();
+    let names = m.output_names();
+    let col = |n: &str| names.iter().position(|x| x == n).unwrap();
+    let (hz, ke) = (col("H_z"), col("kinetic_energy"));
+    let mut out = vec![0.0; names.len()];
+    let x0 = [0.3, -0.8, 1.2, 1.5, -2.0, 0.7];
+    let traj = run(m.as_ref(), vec![0.0; 3], SolverKind::Rk4, 0.0005, 5.0, &x0);
+    m.outputs(0.0, &x0, &[0.0; 3], &mut out).unwrap();
+    let h0 = out[hz];
+    // by hand from the reported centres of mass (link k: mass 1 + 0.1 k, I = m l^2 / 12)
+    let mut hand = 0.0;
+    let mut omega = 0.0;
+    for k in 1..=3 {
+        let mk = 1.0 + 0.1 * k as f64;
+        omega += x0[2 + k];
+        let (x, y) = (
+            out[col(&format!("link{k}_com_x"))],
+            out[col(&format!("link{k}_com_y"))],
+        );
+        let (vx, vy) = (
+            out[col(&format!("link{k}_com_vx"))],
+            out[col(&format!("link{k}_com_vy"))],
+        );
+        hand += mk * (x * vy - y * vx) + mk * 0.25 / 12.0 * omega;
+    }
+    assert!(
+        (h0 - hand).abs() < 1e-12 * h0.abs().max(1.0),
+        "H_z {h0} vs {hand}"
+    );
+    let mut worst = 0.0f64;
+    for x in &traj.states {
+        m.outputs(0.0, x, &[0.0; 3], &mut out).unwrap();
+        worst = worst.max((out[hz] - h0).abs());
+        assert!(out[ke].is_finite());
+    }
+    assert!(worst < 1e-9 * h0.abs(), "H_z drift {worst:e} of {h0}");
 }

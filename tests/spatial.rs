@@ -129,6 +129,26 @@ fn energy_is_conserved_without_inputs() {
         .fold(0.0, f64::max)
         / scale;
     assert!(drift < 1e-9, "relative energy drift {drift:e}");
+    // joint 1 turns about the vertical through the origin, where the only support force
+    // acts, and gravity is vertical: the vertical angular momentum H_z stays
+    let names = m.output_names();
+    let hz = names
+        .iter()
+        .position(|n| n == "H_z")
+        .expect("an H_z output");
+    let mut out = vec![0.0; names.len()];
+    let mut h_z = |x: &[f64]| {
+        m.outputs(0.0, x, &[0.0; 3], &mut out).unwrap();
+        out[hz]
+    };
+    let h0 = h_z(&x0);
+    assert!(h0.abs() > 1e-3, "a non-trivial H_z: {h0}");
+    let worst = traj
+        .states
+        .iter()
+        .map(|x| (h_z(x) - h0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9 * h0.abs(), "H_z drift {worst:e} of {h0}");
     // and the motion is three-dimensional: every joint moves
     let last = traj.last().unwrap().1;
     assert!(last[..3]

@@ -33,6 +33,9 @@ pub struct Outputs<T> {
     pub stops: Vec<T>,
     /// generalized forces of the loads and muscles, without gravity
     pub applied: Vec<T>,
+    /// the whole system's linear momentum, then its angular momentum about the ground
+    /// origin, ground components: `[px, py, Hz]` (planar) or `[px, py, pz, Hx, Hy, Hz]`
+    pub momentum: Vec<T>,
 }
 
 impl<T> Outputs<T> {
@@ -62,6 +65,8 @@ impl<T> Outputs<T> {
         let muscle_fields = mat(&self.muscle_fields, f);
         let stops = self.stops.iter().map(&mut *f).collect();
         let applied = self.applied.iter().map(&mut *f).collect();
+        // last, so that adding it left the numbering of the others as it was
+        let momentum = self.momentum.iter().map(&mut *f).collect();
         Outputs {
             mass,
             forcing,
@@ -77,6 +82,7 @@ impl<T> Outputs<T> {
             muscle_fields,
             stops,
             applied,
+            momentum,
         }
     }
 }

@@ -295,6 +295,22 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         potential = potential - m.clone() * dot(&coms[b].pos, &g);
     }
     let kinetic = tape.define("kinetic_energy", kinetic);
+    // momentum: sum m v_com, and sum m r x v + R I omega about the ground origin
+    let (mut lin, mut ang) = (zero3(), zero3());
+    for b in 0..model.segments.len() {
+        let (m, c) = (&masses[b], &coms[b]);
+        lin = add(&lin, &std::array::from_fn(|i| m.clone() * c.vel[i].clone()));
+        let spin = mul(&frames[b].r, &inertia_mul(&inertias[b], &frames[b].omega));
+        let orbit = cross(&c.pos, &c.vel);
+        ang = add(
+            &ang,
+            &add(
+                &std::array::from_fn(|i| m.clone() * orbit[i].clone()),
+                &spin,
+            ),
+        );
+    }
+    let momentum: Vec<Atom> = lin.into_iter().chain(ang).collect();
     let potential = tape.define("potential_energy", potential);
 
     // --- equations of motion -----------------------------------------------------------
@@ -409,6 +425,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             muscle_fields: Vec::new(),
             stops,
             applied,
+            momentum,
         },
         tau: taus,
     }

@@ -23,6 +23,22 @@ pub const GENERATOR: &str = concat!("biomotion-codegen ", env!("CARGO_PKG_VERSIO
 /// Node ids of every output of the model, lowered into one graph.
 pub type Roots = crate::outputs::Outputs<NodeId>;
 
+/// The names of the momentum outputs: linear, then angular about the ground origin.
+pub(crate) fn momentum_names(model: &ir::Model) -> &'static [&'static str] {
+    if model.dim == 3 {
+        &[
+            "momentum_x",
+            "momentum_y",
+            "momentum_z",
+            "H_x",
+            "H_y",
+            "H_z",
+        ]
+    } else {
+        &["momentum_x", "momentum_y", "H_z"]
+    }
+}
+
 /// The names of a point's components: position, then velocity.
 pub(crate) fn point_components(model: &ir::Model) -> &'static [&'static str] {
     if model.dim == 3 {
@@ -175,6 +191,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
     }
     outputs.push("kinetic_energy".into());
     outputs.push("potential_energy".into());
+    outputs.extend(momentum_names(model).iter().map(|s| s.to_string()));
     for mu in &model.muscles {
         let px = &mu.prefix;
         for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {

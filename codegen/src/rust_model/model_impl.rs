@@ -68,6 +68,8 @@ impl ::biomotion_runtime::Model for Model {{
         }}
         out[{pd} * NPT] = kinetic_energy(&self.params, &q, &u);
         out[{pd} * NPT + 1] = potential_energy(&self.params, &q);
+        let h = momentum(&self.params, &q, &u);
+        out[{pd} * NPT + 2..{pd} * NPT + 2 + h.len()].copy_from_slice(&h);
         {muscle_outputs}Ok(())
     }}
     fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), ModelError> {{
@@ -122,7 +124,7 @@ impl ::biomotion_runtime::Model for Model {{
             "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NQ].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
         },
         muscle_outputs = if has_m {
-            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 2;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 5;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
         } else {
             ""
         },

@@ -41,6 +41,10 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     );
     let _ = writeln!(w, "/// Names of the declared stop conditions.\npub const STOP_NAMES: [&str; {nstop}] = [{}];\n", str_list(&stop_names));
     check_params_fn(w, model);
+    let nh = roots.momentum.len();
+    let targets: Vec<String> = (0..nh).map(|i| format!("__h[{i}]")).collect();
+    let (hb, _) = body(lw, model, &roots.momentum, &targets);
+    let _ = writeln!(w, "/// Linear momentum, then angular momentum about the ground origin, of the whole\n/// system in ground components: `[{}]`.\n{attrs}\npub fn momentum(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nh}] {{\n    let mut __h = [0.0; {nh}];\n{hb}    __h\n}}\n", super::momentum_names(model).join(", "));
     let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
 }
 
