@@ -177,33 +177,31 @@ fn build() {
         }
     }
 
-    // --- cache hits are copied; misses are derived by a worker -------------------------
-    let mut misses = Vec::new();
-    for e in entries.iter().chain(&test_entries) {
-        let Some(m) = &e.model else { continue };
-        let dir = cache.join(format!("{}-{}", m.name, cache_key(m)));
-        if !OUTPUTS
+    // --- misses are derived by a worker, then every entry is copied out --------------
+    let keyed: Vec<(&linkage_spec::ir::Model, &Path, PathBuf)> = entries
+        .iter()
+        .chain(&test_entries)
+        .filter_map(|e| {
+            let m = e.model.as_ref()?;
+            Some((
+                m,
+                e.path.as_path(),
+                cache.join(format!("{}-{}", m.name, cache_key(m))),
+            ))
+        })
+        .collect();
+    for (m, path, dir) in &keyed {
+        let cached = OUTPUTS
             .iter()
-            .all(|x| dir.join(format!("model.{x}")).exists())
-        {
-            misses.push((e.path.clone(), dir));
+            .all(|x| dir.join(format!("model.{x}")).exists());
+        if !cached {
+            // one worker per model: Symbolica orders terms by the order its symbols were
+            // made in, so a model derived after others would come out in other (equal)
+            // terms; alone in its process, a model's source depends on its declaration
+            derive_in_worker(path, dir);
+            prune_stale(&cache, &m.name, dir);
         }
-    }
-    // one worker per model: Symbolica orders terms by the order its symbols were made
-    // in, so a model derived after others would come out in other (equal) terms; alone
-    // in its process, a model's source depends on its declaration only
-    for (path, dir) in &misses {
-        let job = out.join("derive-job.txt");
-        fs::write(&job, format!("{}\t{}\n", path.display(), dir.display()))
-            .expect("write the derivation job");
-        derive_in_worker(&job);
-    }
-    for e in entries.iter().chain(&test_entries) {
-        if let Some(m) = &e.model {
-            let dir = cache.join(format!("{}-{}", m.name, cache_key(m)));
-            prune_stale(&cache, &m.name, &dir);
-            copy_out(&dir, &out_models, &m.name);
-        }
+        copy_out(dir, &out_models, &m.name);
     }
 
     // --- the module index ----------------------------------------------------------------
@@ -248,9 +246,10 @@ fn build() {
 /// instance of this user that is not a biomotion build); `BIOMOTION_SYMBOLICA_WAIT`.
 const DEFAULT_WAIT_SECONDS: u64 = 300;
 
-/// Runs this binary as the derivation worker on `job`; waits and retries while
-/// Symbolica refuses to start, then fails with what to do.
-fn derive_in_worker(job: &Path) {
+/// Runs this binary as the derivation worker of the model file `model` into the cache
+/// entry `entry`; waits and retries while Symbolica refuses to start, then fails with
+/// what to do.
+fn derive_in_worker(model: &Path, entry: &Path) {
     use std::time::{Duration, Instant};
     let exe = std::env::current_exe().expect("the build script's own path");
     let wait = std::env::var("BIOMOTION_SYMBOLICA_WAIT")
@@ -261,7 +260,8 @@ fn derive_in_worker(job: &Path) {
     loop {
         let status = std::process::Command::new(&exe)
             .env("BIOMOTION_WORKER", "derive")
-            .env("BIOMOTION_JOB", job)
+            .env("BIOMOTION_MODEL_FILE", model)
+            .env("BIOMOTION_CACHE_ENTRY", entry)
             .status()
             .unwrap_or_else(|e| {
                 panic!("cannot start the derivation worker {}: {e}", exe.display())
@@ -304,30 +304,28 @@ fn refused(status: &std::process::ExitStatus) -> bool {
     }
 }
 
-/// The worker: derives every model of the job into its cache entry, on this process's
-/// main thread, under the per-user lock held until the process exits.
+/// The worker: derives one model (`BIOMOTION_MODEL_FILE`) into its cache entry
+/// (`BIOMOTION_CACHE_ENTRY`), on this process's main thread, under the per-user lock held
+/// until the process exits.
 fn worker_derive() {
-    let job = std::env::var("BIOMOTION_JOB").expect("BIOMOTION_JOB");
-    let text = fs::read_to_string(&job).expect("read the derivation job");
+    let var =
+        |k: &str| PathBuf::from(std::env::var_os(k).unwrap_or_else(|| panic!("{k} is not set")));
+    let (path, dir) = (var("BIOMOTION_MODEL_FILE"), var("BIOMOTION_CACHE_ENTRY"));
     if let Err(e) = crate::symbolica_lock::hold() {
         eprintln!("biomotion: {e}");
         std::process::exit(1);
     }
-    for line in text.lines().filter(|l| !l.is_empty()) {
-        let (path, dir) = line.split_once('\t').expect("job line: path TAB cache dir");
-        let (path, dir) = (PathBuf::from(path), PathBuf::from(dir));
-        let src = fs::read_to_string(&path).expect("read model file");
-        let rel = path
-            .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
-            .map(|p| p.display().to_string())
-            .unwrap_or_else(|_| path.display().to_string());
-        let m = linkage_spec::find_linkage(&src)
-            .and_then(|t| {
-                linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e))
-            })
-            .unwrap_or_else(|e| panic!("{e}"));
-        derive_entry(&m, &rel, &dir);
-    }
+    let src = fs::read_to_string(&path).expect("read model file");
+    let rel = path
+        .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| path.display().to_string());
+    let m = linkage_spec::find_linkage(&src)
+        .and_then(|t| {
+            linkage_spec::parse_model(t).map_err(|e| linkage_spec::format_error(&rel, &e))
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    derive_entry(&m, &rel, &dir);
 }
 
 /// Derives one model and publishes its cache entry atomically (written to a temporary

@@ -208,21 +208,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .map(|(_, e)| sy.expr(e, &mut tape))
         .collect();
 
-    let mut points = Vec::new();
-    for (b, seg) in kin.segments.into_iter().enumerate() {
-        let sname = &model.segments[b].name;
-        let all = std::iter::once(("com".to_string(), seg.com)).chain(
-            seg.points
-                .into_iter()
-                .enumerate()
-                .map(|(p, pk)| (model.segments[b].points[p].name.clone(), pk)),
-        );
-        for (pname, pk) in all {
-            let [x, y] = pk.pos;
-            let [vx, vy] = pk.vel;
-            points.push((format!("{sname}.{pname}"), vec![x, y, vx, vy]));
-        }
-    }
+    let points = crate::outputs::named_points(model, &sy.points);
     Dynamics {
         tape,
         symbols: sy,

@@ -6,6 +6,22 @@
 //! node numbering, so regenerating gives the same bytes).
 
 use crate::dag::NodeId;
+use linkage_spec::ir;
+use symbolica::atom::Atom;
+
+/// The point outputs `segment.point` (each centre of mass first) from the kinematics
+/// loads and stops use ([`crate::symbols::Symbols::points`]: per segment, the centre of
+/// mass then each named point, position then velocity).
+pub fn named_points(model: &ir::Model, points: &[Vec<Vec<Atom>>]) -> Vec<(String, Vec<Atom>)> {
+    let mut out = Vec::new();
+    for (seg, pts) in model.segments.iter().zip(points) {
+        let names = std::iter::once("com").chain(seg.points.iter().map(|p| p.name.as_str()));
+        for (pname, comps) in names.zip(pts) {
+            out.push((format!("{}.{pname}", seg.name), comps.clone()));
+        }
+    }
+    out
+}
 
 pub struct Outputs<T> {
     /// `M(q)` of `M q'' = f` (empty for models above the symbolic size: the recursions

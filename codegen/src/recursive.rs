@@ -21,13 +21,9 @@ use crate::rust_model::Roots;
 use linkage_spec::ir::{self, Expr, Func};
 use std::fmt::Write;
 
-/// Rust for a parameter expression, fully parenthesised, for the joint models.
-pub(crate) fn rust_code(e: &Expr, model: &ir::Model) -> String {
-    rust(e, model)
-}
-
-/// Rust for a parameter expression (`p.NAME`, literals, functions).
-fn rust(e: &Expr, model: &ir::Model) -> String {
+/// Rust for a parameter expression (`__p.NAME`, literals, functions), fully
+/// parenthesised.
+pub(crate) fn rust(e: &Expr, model: &ir::Model) -> String {
     let r = |e: &Expr| rust(e, model);
     match e {
         Expr::Num(v) => format!("{v:?}"),
@@ -53,14 +49,9 @@ fn rust(e: &Expr, model: &ir::Model) -> String {
     }
 }
 
-/// Rust for a parameter expression (`__p.NAME`), for the other emitters.
-pub fn rust_expr(e: &Expr, model: &ir::Model) -> String {
-    rust_top(e, model)
-}
-
 /// [`rust`] without the parentheses around the whole expression, for positions where
 /// they would be redundant (function arguments, `let` values).
-fn rust_top(e: &Expr, model: &ir::Model) -> String {
+pub(crate) fn rust_top(e: &Expr, model: &ir::Model) -> String {
     let s = rust(e, model);
     match e {
         Expr::Add(..) | Expr::Sub(..) | Expr::Mul(..) | Expr::Div(..) | Expr::Neg(..) => {
@@ -436,19 +427,24 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
     let _ = writeln!(w, "    // --- declared coordinates: M = T^T M_J T");
     let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();");
     let n = model.coordinates.len();
+    // the joints each declared speed drives (T's nonzero entries by column: one or two
+    // per column), so that the sums below visit only those
+    let cols: Vec<Vec<(usize, i32)>> = (0..n)
+        .map(|k| {
+            t.iter()
+                .enumerate()
+                .filter(|(_, row)| row[k] != 0)
+                .map(|(i, row)| (i, row[k]))
+                .collect()
+        })
+        .collect();
     for k in 0..n {
         for l in k..n {
             let mut terms = Vec::new();
-            for (i, ti) in t.iter().enumerate() {
-                if ti[k] == 0 {
-                    continue;
-                }
-                for (j, tj) in t.iter().enumerate() {
-                    if tj[l] == 0 {
-                        continue;
-                    }
+            for &(i, tik) in &cols[k] {
+                for &(j, tjl) in &cols[l] {
                     if let Some(e) = mj(i, j) {
-                        let c = ti[k] * tj[l];
+                        let c = tik * tjl;
                         terms.push(if c == 1 {
                             format!("+ {e}")
                         } else {

@@ -50,7 +50,7 @@ fn mul(r: &M3, v: &V3) -> V3 {
 }
 
 /// `R^T v`.
-fn mul_t(r: &M3, v: &V3) -> V3 {
+pub(crate) fn mul_t(r: &M3, v: &V3) -> V3 {
     std::array::from_fn(|i| {
         r[0][i].clone() * v[0].clone()
             + r[1][i].clone() * v[1].clone()
@@ -59,7 +59,7 @@ fn mul_t(r: &M3, v: &V3) -> V3 {
 }
 
 /// `A B`.
-fn matmul(a: &M3, b: &M3) -> M3 {
+pub(crate) fn matmul(a: &M3, b: &M3) -> M3 {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
             a[i][0].clone() * b[0][j].clone()
@@ -394,19 +394,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .iter()
         .map(|(_, e)| sy.expr(e, &mut tape))
         .collect();
-    let mut points = Vec::new();
-    for (b, seg) in model.segments.iter().enumerate() {
-        let all = std::iter::once(("com".to_string(), &coms[b])).chain(
-            named[b]
-                .iter()
-                .enumerate()
-                .map(|(p, pk)| (seg.points[p].name.clone(), pk)),
-        );
-        for (pname, pk) in all {
-            let comps = pk.pos.iter().chain(&pk.vel).cloned().collect();
-            points.push((format!("{}.{pname}", seg.name), comps));
-        }
-    }
+    let points = crate::outputs::named_points(model, &sy.points);
     Dynamics {
         tape,
         symbols: sy,

@@ -147,16 +147,12 @@ pub(crate) fn successive_rotations(
         .collect();
     let mut rotation = identity3();
     for r in &rots {
-        rotation = matmul3(&rotation, r);
+        rotation = crate::spatial::matmul(&rotation, r);
     }
     // omega = a_k u_k + R_k^T (a_(k-1) u_(k-1) + R_(k-1)^T (...)), from the first axis out
     let mut omega: [Atom; 3] = [Atom::num(0), Atom::num(0), Atom::num(0)];
     for (i, (a, r)) in axes.iter().zip(&rots).enumerate() {
-        let turned: [Atom; 3] = std::array::from_fn(|k| {
-            r[0][k].clone() * omega[0].clone()
-                + r[1][k].clone() * omega[1].clone()
-                + r[2][k].clone() * omega[2].clone()
-        });
+        let turned = crate::spatial::mul_t(r, &omega);
         omega = std::array::from_fn(|k| turned[k].clone() + a[k].clone() * u[i].clone());
     }
     SpatialPlacement {
@@ -164,16 +160,6 @@ pub(crate) fn successive_rotations(
         offset: [Atom::num(0), Atom::num(0), Atom::num(0)],
         omega,
     }
-}
-
-fn matmul3(a: &[[Atom; 3]; 3], b: &[[Atom; 3]; 3]) -> [[Atom; 3]; 3] {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            a[i][0].clone() * b[0][j].clone()
-                + a[i][1].clone() * b[1][j].clone()
-                + a[i][2].clone() * b[2][j].clone()
-        })
-    })
 }
 
 /// The identity rotation.

@@ -4,7 +4,7 @@
 use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
-use crate::recursive::rust_code;
+use crate::recursive::rust;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use linkage_spec::ir;
@@ -84,8 +84,8 @@ impl JointModel for Prismatic<'_> {
     fn emit_outward(&self, w: &mut String, n: &OutwardNames, model: &ir::Model) {
         let (b, pn, k) = (n.b, n.pn, n.k);
         let (dx, dy) = (
-            rust_code(&self.direction[0], model),
-            rust_code(&self.direction[1], model),
+            rust(&self.direction[0], model),
+            rust(&self.direction[1], model),
         );
         let _ = writeln!(w, "    let (dlx_{b}, dly_{b}): (f64, f64) = ({dx}, {dy});");
         let _ = writeln!(
@@ -100,11 +100,7 @@ impl JointModel for Prismatic<'_> {
             w,
             "    let dy_{b} = (s_{pn} * dlx_{b} + c_{pn} * dly_{b}) / dn_{b};"
         );
-        let _ = writeln!(
-            w,
-            "    let th_{b} = th_{pn} + {};",
-            rust_code(self.angle, model)
-        );
+        let _ = writeln!(w, "    let th_{b} = th_{pn} + {};", rust(self.angle, model));
         if n.velocity {
             let _ = writeln!(w, "    let qd_{b} = __u[{k}];");
         }

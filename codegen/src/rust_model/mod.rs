@@ -54,10 +54,6 @@ pub struct Stats {
     pub ops_jacobian: usize,
 }
 
-/// Local names of the leaves: the declared names of parameters, inputs, coordinates
-/// and speeds (distinct by the declaration's rules), and for the names the generator
-/// makes up (accelerations `q_ddot`, muscle forces `F_m`) the first of `x`, `x_`,
-/// `x__`, ... that no declared name takes, so no leaf ever shadows another.
 /// What every part of the generated module needs: the model, its lowered graph and
 /// outputs, sizes, and the mass matrix and forcing bodies several parts share.
 pub(super) struct Ctx<'a> {

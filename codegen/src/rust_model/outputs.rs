@@ -82,7 +82,7 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
             let _ = writeln!(
                 w,
                 "    let v: f64 = {};\n    if !(v.is_finite() && {test}) {{\n        return Err(ModelError::InvalidParameter {{ what: {:?}.to_string(), value: v, requirement: {req:?}, params: {:?}.to_string() }});\n    }}",
-                crate::recursive::rust_expr(e, model),
+                crate::recursive::rust_top(e, model),
                 format!("the {what} of segment `{}`", seg.name),
                 used.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ")
             );
