@@ -61,12 +61,18 @@ pub fn time_per_call(mut f: impl FnMut(), repeats: usize, min_batch: Duration) -
     means[means.len() / 2]
 }
 
-/// A non-trivial state of an n-link chain: angles 0.3 rad, speeds 0.5 rad/s.
+/// A non-trivial state of an n-link chain: angles 0.3 rad, speeds 0.5 rad/s (a unit
+/// quaternion keeps its declared initial value).
 pub fn bench_state(model: &dyn Model) -> Vec<f64> {
-    let n = model.n_coordinates();
+    let (n, nv) = (model.n_coordinates(), model.n_speeds());
     let mut x = model.default_state();
-    x[..n].fill(0.3);
-    x[n..2 * n].fill(0.5);
+    let quaternions = model.quaternions();
+    for (k, v) in x[..n].iter_mut().enumerate() {
+        if !quaternions.iter().any(|&s| (s..s + 4).contains(&k)) {
+            *v = 0.3;
+        }
+    }
+    x[n..n + nv].fill(0.5);
     x
 }
 
@@ -76,7 +82,7 @@ pub fn measure(model: &dyn Model, n: usize, repeats: usize, min_batch: Duration)
     let inputs = vec![0.1; model.input_names().len()];
     let nx = model.n_states();
     let mut dx = vec![0.0; nx];
-    let mut qdd = vec![0.0; model.n_coordinates()];
+    let mut qdd = vec![0.0; model.n_speeds()];
     let mut jac = nalgebra::DMatrix::zeros(nx, nx);
     let has_jac = model.jacobian(0.0, &x, &inputs, &mut jac).unwrap_or(false);
     let acc = time_per_call(

@@ -6,12 +6,14 @@
 //! {"params": {"m2": 5.0}, "states": [{"q": [1.0, 1.0], "u": [0.0, 10.0], "inputs": [0.0, 0.0]}]}
 //! ```
 //! `params` is optional (missing parameters keep their defaults), `inputs` is optional
-//! per state (zeros).  Models with states beyond `[q, u]` take them from an optional
-//! `extra` array (default: the declared initial values).
+//! per state (zeros).  `q` has the model's `nq` coordinates and `u` its `nv` speeds
+//! (fewer than the coordinates by one per unit quaternion of a ball or free joint).
+//! Models with states beyond `[q, u]` take them from an optional `extra` array
+//! (default: the declared initial values).
 //!
-//! Output: `{"model", "coordinates", "results": [{"mass_matrix", "forcing",
-//! "accelerations", "kinetic_energy", "potential_energy"}]}`, one result per state,
-//! computed through the [`Model`] trait.
+//! Output: `{"model", "coordinates", "speeds", "results": [{"mass_matrix" (nv x nv),
+//! "forcing", "accelerations" (u'), "kinetic_energy", "potential_energy"}]}`, one
+//! result per state, computed through the [`Model`] trait.
 
 use crate::runtime::{Model, ModelError};
 use crate::setup::{apply_params, model_by_name, SetupError};
@@ -45,6 +47,10 @@ pub struct StateInput {
 pub struct DynamicsResponse {
     pub model: String,
     pub coordinates: Vec<String>,
+    /// the speeds `u` (the coordinates' rates, or a ball or free joint's declared
+    /// angular and linear velocities)
+    #[serde(default)]
+    pub speeds: Vec<String>,
     pub results: Vec<DynamicsResult>,
 }
 
@@ -122,6 +128,9 @@ pub fn evaluate(
         return Err(DynamicsError::NoStates);
     }
     let n = model.n_coordinates();
+    let nv = model.n_speeds();
+    // where the speeds end and the extra states begin
+    let ne = n + nv;
     let nx = model.n_states();
     let state_names = model.state_names();
     let input_names = model.input_names();
@@ -141,14 +150,14 @@ pub fn evaluate(
     };
 
     let mut results = Vec::with_capacity(states.len());
-    let mut mass = DMatrix::zeros(n, n);
+    let mut mass = DMatrix::zeros(nv, nv);
     let mut dx = vec![0.0; nx];
     for (index, s) in states.iter().enumerate() {
         if s.q.len() != n {
             return Err(length(index, "q", n, s.q.len(), &state_names[..n]));
         }
-        if s.u.len() != n {
-            return Err(length(index, "u", n, s.u.len(), &state_names[n..2 * n]));
+        if s.u.len() != nv {
+            return Err(length(index, "u", nv, s.u.len(), &state_names[n..ne]));
         }
         let inputs = s.inputs.clone().unwrap_or_else(|| vec![0.0; n_inputs]);
         if inputs.len() != n_inputs {
@@ -164,22 +173,16 @@ pub fn evaluate(
         x.extend_from_slice(&s.q);
         x.extend_from_slice(&s.u);
         match &s.extra {
-            Some(e) if e.len() != nx - 2 * n => {
-                return Err(length(
-                    index,
-                    "extra",
-                    nx - 2 * n,
-                    e.len(),
-                    &state_names[2 * n..],
-                ))
+            Some(e) if e.len() != nx - ne => {
+                return Err(length(index, "extra", nx - ne, e.len(), &state_names[ne..]))
             }
             Some(e) => x.extend_from_slice(e),
-            None => x.extend_from_slice(&default_state[2 * n..]),
+            None => x.extend_from_slice(&default_state[ne..]),
         }
         for (field, values, names) in [
             ("q", &x[..n], &state_names[..n]),
-            ("u", &x[n..2 * n], &state_names[n..2 * n]),
-            ("extra", &x[2 * n..], &state_names[2 * n..]),
+            ("u", &x[n..ne], &state_names[n..ne]),
+            ("extra", &x[ne..], &state_names[ne..]),
             ("inputs", &inputs[..], &input_names[..]),
         ] {
             let bad: Vec<&str> = values
@@ -198,7 +201,7 @@ pub fn evaluate(
         }
         let model_err = |cause| DynamicsError::Model { index, cause };
         model.mass_matrix(&x, &mut mass).map_err(model_err)?;
-        let mut forcing = vec![0.0; n];
+        let mut forcing = vec![0.0; nv];
         model
             .forcing(&x, &inputs, &mut forcing)
             .map_err(model_err)?;
@@ -206,11 +209,11 @@ pub fn evaluate(
             .state_derivative(0.0, &x, &inputs, &mut dx)
             .map_err(model_err)?;
         let result = DynamicsResult {
-            mass_matrix: (0..n)
-                .map(|r| (0..n).map(|c| mass[(r, c)]).collect())
+            mass_matrix: (0..nv)
+                .map(|r| (0..nv).map(|c| mass[(r, c)]).collect())
                 .collect(),
             forcing,
-            accelerations: dx[n..2 * n].to_vec(),
+            accelerations: dx[n..ne].to_vec(),
             kinetic_energy: model.kinetic_energy(&x).map_err(model_err)?,
             potential_energy: model.potential_energy(&x).map_err(model_err)?,
         };
@@ -248,6 +251,7 @@ pub fn evaluate(
     Ok(DynamicsResponse {
         model: model.name().to_string(),
         coordinates: state_names[..n].to_vec(),
+        speeds: state_names[n..ne].to_vec(),
         results,
     })
 }

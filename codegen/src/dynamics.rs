@@ -228,6 +228,10 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             stops,
             applied,
             momentum,
+            coordinate_rates: Vec::new(),
+            rates_dq: Vec::new(),
+            rates_du: Vec::new(),
+            orientations: Vec::new(),
         },
         tau: taus,
     }

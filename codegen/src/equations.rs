@@ -16,8 +16,8 @@ fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_
             Leaf::Param(i) => model.params[*i].name.clone(),
             Leaf::Input(i) => model.inputs[*i].name.clone(),
             Leaf::Coord(i) => model.coordinates[*i].clone(),
-            Leaf::Speed(i) => format!("{}_dot", model.coordinates[*i]),
-            Leaf::Accel(i) => format!("{}_ddot", model.coordinates[*i]),
+            Leaf::Speed(i) => model.speeds[*i].clone(),
+            Leaf::Accel(i) => acceleration_name(&model.speeds[*i]),
             Leaf::Pi => "pi".into(),
             Leaf::Time => "t".into(),
             Leaf::MuscleForce(i) => format!("F_{}", model.muscles[*i].name),
@@ -29,8 +29,16 @@ fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_
     }
 }
 
+/// The name of a speed's rate: `q_ddot` for `q_dot`, `wx_dot` for a declared `wx`.
+fn acceleration_name(speed: &str) -> String {
+    match speed.strip_suffix("_dot") {
+        Some(c) => format!("{c}_ddot"),
+        None => format!("{speed}_dot"),
+    }
+}
+
 fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, String)>) {
-    let n = model.coordinates.len();
+    let n = model.speeds.len();
     let mut ids = Vec::new();
     let mut labels = Vec::new();
     // large models have no symbolic M and f (the recursions compute them)
@@ -47,6 +55,12 @@ fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, Strin
     for j in 0..n_mf {
         ids.push(roots.forcing[j]);
         labels.push((format!("f[{}]", j + 1), format!("f_{{{}}}", j + 1)));
+    }
+    // the kinematic equations q' = N(q) u, where they are not q' = u
+    for (k, &id) in roots.coordinate_rates.iter().enumerate() {
+        let c = &model.coordinates[k];
+        ids.push(id);
+        labels.push((format!("{c}'"), format!("\\dot{{{}}}", latex_name(c))));
     }
     // muscle-tendon lengths and moment arms -dL/dq (their forces enter f through these)
     for (i, mu) in model.muscles.iter().enumerate() {
@@ -85,12 +99,22 @@ pub fn render(
     let mut text = String::new();
     let mut tex = String::new();
     let _ = writeln!(text, "Model `{}`: {}", model.name, model.title);
-    let _ = writeln!(
-        text,
-        "Derived with {method}. Coordinates q = ({}), speeds u = q'.",
-        model.coordinates.join(", ")
-    );
-    let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
+    if model.minimal_coordinates() {
+        let _ = writeln!(
+            text,
+            "Derived with {method}. Coordinates q = ({}), speeds u = q'.",
+            model.coordinates.join(", ")
+        );
+        let _ = writeln!(text, "Equations of motion: M(q) q'' = f(q, q', inputs)\n");
+    } else {
+        let _ = writeln!(
+            text,
+            "Derived with {method}. Coordinates q = ({}), speeds u = ({}); the unit quaternions'\nrates follow from the angular velocities: q' = N(q) u (listed below).",
+            model.coordinates.join(", "),
+            model.speeds.join(", ")
+        );
+        let _ = writeln!(text, "Equations of motion: M(q) u' = f(q, u, inputs)\n");
+    }
     if roots.recursive_only() {
         let _ = writeln!(
             text,

@@ -166,7 +166,8 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         _ => rust_model::generate(model, &lw, &roots, source),
     };
     let seconds_main = t0.elapsed().as_secs_f64();
-    if n <= CROSS_CHECK_MAX_COORDS {
+    // Lagrange's equations need minimal coordinates (no quaternions)
+    if n <= CROSS_CHECK_MAX_COORDS && model.minimal_coordinates() {
         let other = match model.method {
             ir::Method::Kane => ir::Method::Lagrange,
             ir::Method::Lagrange => ir::Method::Kane,

@@ -41,6 +41,9 @@ pub fn generalized_forces(
                     *qj = qj.clone() + w * t.clone();
                 }
             }
+            LoadKind::JointLoads { .. } => {
+                unreachable!("the declaration allows multi-axis joint loads in spatial models only")
+            }
             LoadKind::JointForce { joint, force } => {
                 // the pair does work F * (relative displacement along the slider) = F dq_k
                 // (the declaration checks that the joint slides)

@@ -137,7 +137,7 @@ impl<'t> Lowerer<'t> {
                 let (y, x) = (self.lower(y), self.lower(x));
                 self.dag.intern(Node::Call(Fun::Atan2, vec![y, x]))
             }
-            None => {
+            None | Some(Rule::Invariant) => {
                 let e = q.expr.clone();
                 self.lower(&e)
             }

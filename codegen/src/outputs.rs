@@ -52,6 +52,16 @@ pub struct Outputs<T> {
     /// the whole system's linear momentum, then its angular momentum about the ground
     /// origin, ground components: `[px, py, Hz]` (planar) or `[px, py, pz, Hx, Hy, Hz]`
     pub momentum: Vec<T>,
+    /// models with quaternions: the kinematic equations `q' = N(q) u` (nq), and with a
+    /// Jacobian their partials with respect to `q` (nq x nq) and `u` (nq x nv); empty
+    /// where `q' = u`
+    pub coordinate_rates: Vec<T>,
+    pub rates_dq: Vec<Vec<T>>,
+    pub rates_du: Vec<Vec<T>>,
+    /// spatial models, per segment: its orientation as the unit quaternion
+    /// `[w, x, y, z]` of its frame in the ground frame, then its angular velocity
+    /// `[wx, wy, wz]` in its own frame's components
+    pub orientations: Vec<(String, Vec<T>)>,
 }
 
 impl<T> Outputs<T> {
@@ -83,6 +93,14 @@ impl<T> Outputs<T> {
         let applied = self.applied.iter().map(&mut *f).collect();
         // last, so that adding it left the numbering of the others as it was
         let momentum = self.momentum.iter().map(&mut *f).collect();
+        let coordinate_rates = self.coordinate_rates.iter().map(&mut *f).collect();
+        let rates_dq = mat(&self.rates_dq, f);
+        let rates_du = mat(&self.rates_du, f);
+        let orientations = self
+            .orientations
+            .iter()
+            .map(|(name, o)| (name.clone(), o.iter().map(&mut *f).collect()))
+            .collect();
         Outputs {
             mass,
             forcing,
@@ -99,6 +117,10 @@ impl<T> Outputs<T> {
             stops,
             applied,
             momentum,
+            coordinate_rates,
+            rates_dq,
+            rates_du,
+            orientations,
         }
     }
 }

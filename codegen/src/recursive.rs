@@ -106,7 +106,7 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
     );
     let _ = writeln!(w, "/// [`accelerations_dense`] up to rounding.");
     let _ = writeln!(w, "{attrs}");
-    let _ = writeln!(w, "pub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> Result<SVector<f64, NQ>, ModelError> {{");
+    let _ = writeln!(w, "pub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> Result<SVector<f64, NV>, ModelError> {{");
     let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
     // applied generalized forces (the loads' virtual work), declared coordinates
     let targets: Vec<String> = (0..n).map(|k| format!("__tau[{k}]")).collect();
@@ -116,7 +116,7 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         w,
         "    // --- applied generalized forces of the loads (virtual work)"
     );
-    let _ = writeln!(w, "    let mut __tau = [0.0f64; NQ];");
+    let _ = writeln!(w, "    let mut __tau = [0.0f64; NV];");
     w.push_str(&tb);
     let gx = rust(&model.gravity[0], model);
     let gy = rust(&model.gravity[1], model);
@@ -186,7 +186,7 @@ pub fn emit(model: &ir::Model, lw: &Lowerer, roots: &Roots, attrs: &str) -> Opti
         "    // --- outward: accelerations, the base accelerating at -g"
     );
     let _ = writeln!(w, "    let a_g = [0.0, -({gx}), -({gy})];");
-    let _ = writeln!(w, "    let mut __qdd = SVector::<f64, NQ>::zeros();");
+    let _ = writeln!(w, "    let mut __qdd = SVector::<f64, NV>::zeros();");
     for &j in &order {
         let b = name(j);
         let pn = parent_name(j);
@@ -383,7 +383,7 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
     let _ = writeln!(w, "{attrs}");
     let _ = writeln!(
         w,
-        "pub fn mass_matrix_recursive(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{"
+        "pub fn mass_matrix_recursive(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {{"
     );
     let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
     outward(&mut w, model, &order, false);
@@ -425,7 +425,7 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
         }
     };
     let _ = writeln!(w, "    // --- declared coordinates: M = T^T M_J T");
-    let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();");
+    let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NV, NV>::zeros();");
     let n = model.coordinates.len();
     // the joints each declared speed drives (T's nonzero entries by column: one or two
     // per column), so that the sums below visit only those
@@ -489,7 +489,7 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
         "/// projected on the joint axes, then `T^T` to the declared coordinates."
     );
     let _ = writeln!(w, "{attrs}");
-    let _ = writeln!(w, "pub fn bias_forces_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> SVector<f64, NQ> {{");
+    let _ = writeln!(w, "pub fn bias_forces_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> SVector<f64, NV> {{");
     let _ = writeln!(w, "    use ::biomotion_runtime::spatial::*;");
     outward(&mut w, model, &order, true);
     let _ = writeln!(
@@ -514,7 +514,7 @@ pub fn emit_mass_forcing(model: &ir::Model, attrs: &str) -> Option<String> {
         }
         let _ = writeln!(w, "    let tauJ_{j} = dot(&S_{b}, &f_{b});");
     }
-    let _ = writeln!(w, "    let mut __b = SVector::<f64, NQ>::zeros();");
+    let _ = writeln!(w, "    let mut __b = SVector::<f64, NV>::zeros();");
     for k in 0..n {
         let sum = transpose_apply(&t, k, &|j| format!("tauJ_{j}"));
         let _ = writeln!(w, "    __b[{k}] = {sum};");

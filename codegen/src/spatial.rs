@@ -124,11 +124,17 @@ fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut tape = Tape::new("bm");
     let mut sy = Symbols::new(model, &mut tape);
-    let n = model.coordinates.len();
+    // speeds (nv) index the equations; coordinates (nq) only the Jacobian's dq part
+    let n = model.speeds.len();
+    let nq = model.coordinates.len();
     let dt = sy.dt();
 
     // --- frames outward along the tree -------------------------------------------------
     let mut frames: Vec<Option<Frame3>> = (0..model.segments.len()).map(|_| None).collect();
+    // each segment's orientation as a quaternion, composed along the tree (an output)
+    let mut quats: Vec<[Atom; 4]> = (0..model.segments.len())
+        .map(|_| joints::quaternion_identity())
+        .collect();
     for j in model.topological_joints() {
         let jt = &model.joints[j];
         let seg = &model.segments[jt.child].name;
@@ -142,8 +148,14 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             None => &ground,
         };
         let q: Vec<Atom> = jt.coords.iter().map(|&c| sy.q[c].clone()).collect();
-        let u: Vec<Atom> = jt.coords.iter().map(|&c| sy.u[c].clone()).collect();
-        let pl = joints::model(jt).place_spatial(seg, &q, &u, &sy, &mut tape);
+        let u: Vec<Atom> = jt.speeds.iter().map(|&s| sy.u[s].clone()).collect();
+        let jm = joints::model(jt);
+        let pl = jm.place_spatial(seg, &q, &u, &sy, &mut tape);
+        let qj = jm.quaternion(seg, &q, &sy, &mut tape);
+        quats[jt.child] = match jt.parent {
+            Some(p) => joints::quaternion_product(&quats[p], &qj),
+            None => qj,
+        };
         let at = vec3(&jt.at, &sy, &mut tape);
         let r_raw = matmul(&parent.r, &pl.rotation);
         let r: M3 = std::array::from_fn(|i| {
@@ -217,14 +229,26 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 // the pair's power is T times the joint's own rate, its speed
                 let t = sy.expr(torque, &mut tape);
                 let t = tape.define(&load.name, t);
-                let k = model.joints[*joint].coords[0];
+                let k = model.joints[*joint].speeds[0];
                 q_loads[k] = q_loads[k].clone() + t;
             }
             LoadKind::JointForce { joint, force } => {
                 let f = sy.expr(force, &mut tape);
                 let f = tape.define(&load.name, f);
-                let k = model.joints[*joint].coords[0];
+                let k = model.joints[*joint].speeds[0];
                 q_loads[k] = q_loads[k].clone() + f;
+            }
+            LoadKind::JointLoads {
+                joint: _,
+                speeds,
+                values,
+            } => {
+                // the pair's power is the sum of each value times its speed
+                for (i, (&k, v)) in speeds.iter().zip(values).enumerate() {
+                    let t = sy.expr(v, &mut tape);
+                    let t = tape.define(&format!("{}_{}", load.name, i + 1), t);
+                    q_loads[k] = q_loads[k].clone() + t;
+                }
             }
             LoadKind::Force {
                 segment,
@@ -385,7 +409,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             }
             let tau = tape.define(&format!("tau_{}", j + 1), tau);
             taus.push(tau.clone());
-            dtau_dq.push((0..n).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
+            dtau_dq.push((0..nq).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
             dtau_du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
         }
     }
@@ -395,6 +419,33 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .map(|(_, e)| sy.expr(e, &mut tape))
         .collect();
     let points = crate::outputs::named_points(model, &sy.points);
+    let orientations = model
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(b, seg)| {
+            let qb: Vec<Atom> = quats[b]
+                .iter()
+                .zip(["qw", "qx", "qy", "qz"])
+                .map(|(e, c)| tape.define(&format!("{c}_{}", seg.name), e.clone()))
+                .collect();
+            (
+                seg.name.clone(),
+                qb.into_iter().chain(frames[b].omega.clone()).collect(),
+            )
+        })
+        .collect();
+    // the kinematic equations, where they are not q' = u
+    let (mut coordinate_rates, mut rates_dq, mut rates_du) = (Vec::new(), Vec::new(), Vec::new());
+    if !model.minimal_coordinates() {
+        coordinate_rates = sy.qdot.clone();
+        if opts.jacobian {
+            for r in &coordinate_rates {
+                rates_dq.push((0..nq).map(|l| tape.derive(r, &sy.d_q(l))).collect());
+                rates_du.push((0..n).map(|l| tape.derive(r, &sy.d_u(l))).collect());
+            }
+        }
+    }
     Dynamics {
         tape,
         symbols: sy,
@@ -414,6 +465,10 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             stops,
             applied,
             momentum,
+            coordinate_rates,
+            rates_dq,
+            rates_du,
+            orientations,
         },
         tau: taus,
     }

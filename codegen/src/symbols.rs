@@ -11,9 +11,15 @@ use symbolica::function;
 pub struct Symbols {
     pub params: Vec<Atom>,
     pub inputs: Vec<Atom>,
+    /// coordinates (nq)
     pub q: Vec<Atom>,
+    /// speeds (nv)
     pub u: Vec<Atom>,
+    /// accelerations `u'` (nv)
     pub a: Vec<Atom>,
+    /// the kinematic equations `q' = N(q) u` (nq): the speed itself, or a
+    /// quaternion's rate from the angular velocity
+    pub qdot: Vec<Atom>,
     pub pi: Atom,
     pub time: Atom,
     /// muscle forces, inputs of the rigid-body equations
@@ -28,6 +34,25 @@ pub struct Symbols {
 impl Symbols {
     pub fn new(model: &ir::Model, tape: &mut Tape) -> Symbols {
         let n = model.coordinates.len();
+        let nv = model.speeds.len();
+        let q: Vec<Atom> = (0..n)
+            .map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i)))
+            .collect();
+        let u: Vec<Atom> = (0..nv)
+            .map(|i| tape.leaf(&format!("s{i}"), Leaf::Speed(i)))
+            .collect();
+        let mut qdot = vec![Atom::num(0); n];
+        for j in &model.joints {
+            let jq: Vec<Atom> = j.coords.iter().map(|&c| q[c].clone()).collect();
+            let ju: Vec<Atom> = j.speeds.iter().map(|&s| u[s].clone()).collect();
+            for (&c, r) in j
+                .coords
+                .iter()
+                .zip(crate::joints::model(j).coordinate_rates(&jq, &ju))
+            {
+                qdot[c] = r;
+            }
+        }
         Symbols {
             params: (0..model.params.len())
                 .map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i)))
@@ -35,13 +60,10 @@ impl Symbols {
             inputs: (0..model.inputs.len())
                 .map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i)))
                 .collect(),
-            q: (0..n)
-                .map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i)))
-                .collect(),
-            u: (0..n)
-                .map(|i| tape.leaf(&format!("s{i}"), Leaf::Speed(i)))
-                .collect(),
-            a: (0..n)
+            q,
+            u,
+            qdot,
+            a: (0..nv)
                 .map(|i| tape.leaf(&format!("a{i}"), Leaf::Accel(i)))
                 .collect(),
             pi: tape.leaf("pi", Leaf::Pi),
@@ -62,13 +84,13 @@ impl Symbols {
             .expect("leaf atom is a symbol")
     }
 
-    /// The full time derivative: q' = u, u' = a (the acceleration symbols).
+    /// The full time derivative: q' = N(q) u, u' = a (the acceleration symbols).
     pub fn dt_full(&self) -> Dir {
         let mut seeds: HashMap<Symbol, Atom> = self
             .q
             .iter()
-            .zip(&self.u)
-            .map(|(q, u)| (Self::sym(q), u.clone()))
+            .zip(&self.qdot)
+            .map(|(q, qd)| (Self::sym(q), qd.clone()))
             .collect();
         for (u, a) in self.u.iter().zip(&self.a) {
             seeds.insert(Self::sym(u), a.clone());
@@ -76,21 +98,23 @@ impl Symbols {
         Dir {
             key: "T".into(),
             seeds,
+            along_motion: true,
         }
     }
 
-    /// d/dt at the velocity level: q' = u, u' = 0 (what is left is the
+    /// d/dt at the velocity level: q' = N(q) u, u' = 0 (what is left is the
     /// velocity-product part of an acceleration).
     pub fn dt(&self) -> Dir {
         let seeds: HashMap<Symbol, Atom> = self
             .q
             .iter()
-            .zip(&self.u)
-            .map(|(q, u)| (Self::sym(q), u.clone()))
+            .zip(&self.qdot)
+            .map(|(q, qd)| (Self::sym(q), qd.clone()))
             .collect();
         Dir {
             key: "t".into(),
             seeds,
+            along_motion: true,
         }
     }
 
@@ -99,6 +123,7 @@ impl Symbols {
         Dir {
             key: format!("q{k}"),
             seeds: HashMap::from([(Self::sym(&self.q[k]), Atom::num(1))]),
+            along_motion: false,
         }
     }
 
@@ -107,6 +132,7 @@ impl Symbols {
         Dir {
             key: format!("u{k}"),
             seeds: HashMap::from([(Self::sym(&self.u[k]), Atom::num(1))]),
+            along_motion: false,
         }
     }
 

@@ -28,6 +28,10 @@ pub enum Rule {
     Constant,
     /// atan2(y, x)
     Atan2 { y: Atom, x: Atom },
+    /// a quantity the motion keeps constant (a quaternion's squared length, which
+    /// `q' = q (x) [0, omega] / 2` keeps for any `q`): zero derivative along time,
+    /// the definition's derivative in every other direction
+    Invariant,
 }
 
 #[derive(Clone)]
@@ -43,6 +47,8 @@ pub struct Quantity {
 pub struct Dir {
     pub key: String,
     pub seeds: HashMap<Symbol, Atom>,
+    /// a time derivative along the motion (where [`Rule::Invariant`] quantities stay)
+    pub along_motion: bool,
 }
 
 pub struct Tape {
@@ -87,6 +93,11 @@ impl Tape {
             return expr;
         }
         self.push(name, expr, None)
+    }
+
+    /// Name `expr` as a quantity the motion keeps constant ([`Rule::Invariant`]).
+    pub fn invariant(&mut self, name: &str, expr: Atom) -> Atom {
+        self.push(name, expr, Some(Rule::Invariant))
     }
 
     fn push(&mut self, name: &str, expr: Atom, rule: Option<Rule>) -> Atom {
@@ -199,6 +210,8 @@ impl Tape {
             Some(Rule::Sin { angle, cos }) => cos.clone() * self.derive(angle, dir),
             Some(Rule::Abs { arg, sign }) => sign.clone() * self.derive(arg, dir),
             Some(Rule::Constant) => Atom::num(0),
+            Some(Rule::Invariant) if dir.along_motion => Atom::num(0),
+            Some(Rule::Invariant) => self.derive(&q.expr, dir),
             Some(Rule::Atan2 { y, x }) => {
                 let dy = self.derive(y, dir);
                 let dx = self.derive(x, dir);

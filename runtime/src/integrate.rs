@@ -326,7 +326,7 @@ pub fn simulate(
                 &mut progress,
             )?,
             SolverKind::SemiImplicitEuler => run_fixed(
-                &mut SemiImplicitEuler::new(dim, system.n_coordinates()),
+                &mut SemiImplicitEuler::new(dim, system.n_coordinates(), system.n_speeds()),
                 &counted,
                 &mut run,
                 x0,
@@ -394,6 +394,9 @@ pub fn validate_options(
             state: NamedState::new(&system.state_names(), x0),
         });
     }
+    if let Err(why) = system.check_manifold(x0) {
+        return bad(format!("initial state: {why}"));
+    }
     if !t0.is_finite() || !opts.t_end.is_finite() || opts.t_end < t0 {
         return bad(format!(
             "need finite t0 <= t_end, got t0 = {t0}, t_end = {}",
@@ -436,7 +439,9 @@ pub fn validate_options(
     } else if !(opts.step > 0.0 && opts.step.is_finite()) {
         return bad(format!("step must be positive, got {}", opts.step));
     }
-    if solver == SolverKind::SemiImplicitEuler && 2 * system.n_coordinates() > system.dim() {
+    if solver == SolverKind::SemiImplicitEuler
+        && system.n_coordinates() + system.n_speeds() > system.dim()
+    {
         return bad(format!(
             "semi-implicit Euler needs 2 n_coordinates <= dim, got n = {}, dim = {}",
             system.n_coordinates(),
@@ -516,6 +521,7 @@ fn run_fixed(
             let cause = run.non_finite(t_new, &x_new);
             return Err(run.fail(k, t, h_k, &x, cause));
         }
+        system.project(&mut x_new);
         std::mem::swap(&mut x, &mut x_new);
         t_now = t_new;
         last_step = h_k;
@@ -619,6 +625,11 @@ fn run_adaptive(
             let cause = run.non_finite(t_new, &x);
             return Err(run.fail(steps, t, acc.h, &x_prev, cause));
         }
+        // the next step starts from the projected state; its first stage stays the
+        // FSAL derivative of the unprojected one: the accelerations do not depend on
+        // a quaternion's length (the rotation is that of q / |q|), and the quaternion
+        // rates differ by the drift, which is within the step's local error
+        system.project(&mut x);
         run.record_step(acc.h);
         last_step = acc.h;
         h = acc.h_next;
@@ -632,6 +643,7 @@ fn run_adaptive(
                         run.emit(t_out, &x)?;
                     } else if t_out < t_new {
                         dp.dense_output(t_out, &mut dense);
+                        system.project(&mut dense);
                         run.emit(t_out, &dense)?;
                     } else {
                         break;

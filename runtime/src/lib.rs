@@ -22,6 +22,7 @@ pub mod ldlt;
 pub mod model;
 pub mod muscle;
 pub mod optimize;
+pub mod quaternion;
 pub mod solver;
 pub mod spatial;
 pub mod step_halving;

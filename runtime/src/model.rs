@@ -2,8 +2,9 @@
 //!
 //! Split in the spirit of Pinocchio: a model value holds the immutable description
 //! (its parameter values); solvers keep their own mutable workspaces.  The state
-//! vector is always laid out as `[q (n_coordinates), u = q' (n_coordinates), extra...]`
-//! so that second-order schemes (semi-implicit Euler) can find positions and speeds.
+//! vector is always laid out as `[q (n_coordinates), u (n_speeds), extra...]` so that
+//! second-order schemes (semi-implicit Euler) can find positions and speeds; `q' = u`
+//! except for unit quaternions (ball and free joints), whose rates are `N(q) u`.
 
 use crate::error::ModelError;
 use nalgebra::DMatrix;
@@ -37,11 +38,30 @@ pub trait Model: Send + Sync {
     fn name(&self) -> &'static str;
     /// One-line description.
     fn title(&self) -> &'static str;
-    /// Number of generalized coordinates `q` (equal to the number of speeds `u`).
+    /// Number of generalized coordinates `q`.
     fn n_coordinates(&self) -> usize;
-    /// Length of the state vector (`2 * n_coordinates` plus any extra states).
+    /// Number of generalized speeds `u` (the coordinates less one per quaternion).
+    fn n_speeds(&self) -> usize {
+        self.n_coordinates()
+    }
+    /// Where each unit quaternion `[w, x, y, z]` starts in `q` (ball and free joints).
+    fn quaternions(&self) -> Vec<usize> {
+        Vec::new()
+    }
+    /// The kinematic equations `q' = N(q) u` at state `x` (the first `n_coordinates`
+    /// entries of the state derivative, without the dynamics).
+    fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {
+        let mut dx = vec![0.0; self.n_states()];
+        // the dynamics are not needed, but a model gives its rates with them by default
+        self.state_derivative(0.0, x, &vec![0.0; self.input_names().len()], &mut dx)?;
+        let n = self.n_coordinates();
+        qd[..n].copy_from_slice(&dx[..n]);
+        Ok(())
+    }
+    /// Length of the state vector (`n_coordinates + n_speeds` plus any extra states).
     fn n_states(&self) -> usize;
-    /// State names: coordinates, then speeds as `NAME_dot`, then extra states.
+    /// State names: coordinates, then speeds (`NAME_dot`, or a ball or free joint's
+    /// declared names), then extra states.
     fn state_names(&self) -> Vec<String>;
     /// For each coordinate: is it an angle (radians) rather than a length (metres)?
     fn coordinate_is_angle(&self) -> Vec<bool>;
@@ -76,8 +96,8 @@ pub trait Model: Send + Sync {
     fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {
         let mut dx = vec![0.0; self.n_states()];
         self.state_derivative(0.0, x, inputs, &mut dx)?;
-        let n = self.n_coordinates();
-        qdd[..n].copy_from_slice(&dx[n..2 * n]);
+        let (nq, nv) = (self.n_coordinates(), self.n_speeds());
+        qdd[..nv].copy_from_slice(&dx[nq..nq + nv]);
         Ok(())
     }
 
@@ -95,7 +115,7 @@ pub trait Model: Send + Sync {
     fn outputs(&self, t: f64, x: &[f64], inputs: &[f64], out: &mut [f64])
         -> Result<(), ModelError>;
 
-    /// Mass matrix `M(q)` (row-major, n_coordinates^2 entries).
+    /// Mass matrix `M(q)` (`n_speeds x n_speeds`).
     fn mass_matrix(&self, x: &[f64], out: &mut DMatrix<f64>) -> Result<(), ModelError>;
     /// Forcing vector `f(q, u, inputs)` of `M q'' = f`.
     fn forcing(&self, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError>;

@@ -14,15 +14,40 @@ use std::cell::Cell;
 
 /// A first-order ODE system `x' = f(t, x)` of dimension [`OdeSystem::dim`].
 ///
-/// Second-order structure: `x[0..n]` are positions and `x[n..2n]` their speeds
-/// (`n = n_coordinates()`), so `f(t, x)[0..n] == x[n..2n]`; everything after `2n` is
-/// first-order.  Semi-implicit Euler relies on this layout; other solvers ignore it.
+/// Second-order structure: `x[0..nq]` are positions and `x[nq..nq + nv]` speeds
+/// (`nq = n_coordinates()`, `nv = n_speeds()`), with `f(t, x)[0..nq] = N(q) u`
+/// ([`OdeSystem::coordinate_rates`]: `u` itself unless some coordinates are unit
+/// quaternions); everything after is first-order.  Semi-implicit Euler relies on this
+/// layout; other solvers ignore it.
 pub trait OdeSystem {
     /// Length of the state vector.
     fn dim(&self) -> usize;
-    /// Number of position coordinates `n` (0 = a purely first-order system).
+    /// Number of position coordinates `nq` (0 = a purely first-order system).
     fn n_coordinates(&self) -> usize {
         0
+    }
+    /// Number of speeds `nv` (as many as the coordinates unless some are quaternions).
+    fn n_speeds(&self) -> usize {
+        self.n_coordinates()
+    }
+    /// The coordinates' rates `q' = N(q) u` at state `x` (length `nq`).
+    fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {
+        let (nq, nv) = (self.n_coordinates(), self.n_speeds());
+        debug_assert_eq!(
+            nq, nv,
+            "a system with quaternions gives its coordinate rates"
+        );
+        qd[..nq].copy_from_slice(&x[nq..nq + nv]);
+        Ok(())
+    }
+    /// Brings an accepted state back onto the manifold the equations keep but a
+    /// numerical step leaves by its truncation error (unit quaternions); the driver
+    /// calls it after every accepted step.  Nothing to do by default.
+    fn project(&self, _x: &mut [f64]) {}
+    /// Whether a state a run starts from lies on that manifold (a unit quaternion to
+    /// 1e-9): the reason when it does not.
+    fn check_manifold(&self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
     }
     /// `dx = f(t, x)`; `x` and `dx` have length [`OdeSystem::dim`].
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError>;
@@ -297,6 +322,32 @@ impl OdeSystem for ModelSystem<'_> {
     fn n_coordinates(&self) -> usize {
         self.model.n_coordinates()
     }
+    fn n_speeds(&self) -> usize {
+        self.model.n_speeds()
+    }
+    fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {
+        self.model.coordinate_rates(x, qd)
+    }
+    fn project(&self, x: &mut [f64]) {
+        for k in self.model.quaternions() {
+            crate::quaternion::normalize_quaternion(&mut x[k..k + 4]);
+        }
+    }
+    fn check_manifold(&self, x: &[f64]) -> Result<(), String> {
+        let names = self.model.state_names();
+        for k in self.model.quaternions() {
+            let e = crate::quaternion::norm_error(&x[k..k + 4]);
+            if !(e.abs() <= 1e-9) {
+                return Err(format!(
+                    "the quaternion [{}] = {:?} has length {}, not 1; a rotation by angle a about the unit axis [x, y, z] is [cos(a/2), x sin(a/2), y sin(a/2), z sin(a/2)]",
+                    names[k..k + 4].join(", "),
+                    &x[k..k + 4],
+                    1.0 + e
+                ));
+            }
+        }
+        Ok(())
+    }
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         self.with_inputs(t, x, |u| self.model.state_derivative(t, x, u, dx))
     }
@@ -346,6 +397,18 @@ impl OdeSystem for Counted<'_> {
     }
     fn n_coordinates(&self) -> usize {
         self.inner.n_coordinates()
+    }
+    fn n_speeds(&self) -> usize {
+        self.inner.n_speeds()
+    }
+    fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {
+        self.inner.coordinate_rates(x, qd)
+    }
+    fn project(&self, x: &mut [f64]) {
+        self.inner.project(x)
+    }
+    fn check_manifold(&self, x: &[f64]) -> Result<(), String> {
+        self.inner.check_manifold(x)
     }
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
         self.rhs_calls.set(self.rhs_calls.get() + 1);

@@ -27,6 +27,8 @@ pub struct Scope<'a> {
     pub params: &'a [String],
     pub inputs: &'a [String],
     pub coords: &'a [String],
+    /// the speeds' names (`COORD_dot`, or a ball or free joint's declared speeds)
+    pub speeds: &'a [String],
     /// segments with their named points (for `SEGMENT.POINT.x` in loads and stops)
     pub segments: &'a [(String, Vec<String>)],
     /// the model's dimension: 2 (planar) or 3 (spatial)
@@ -38,12 +40,13 @@ impl Scope<'_> {
         params: &[],
         inputs: &[],
         coords: &[],
+        speeds: &[],
         segments: &[],
         dim: 2,
     };
 
     fn speeds(&self) -> Vec<String> {
-        self.coords.iter().map(|c| format!("{c}_dot")).collect()
+        self.speeds.to_vec()
     }
 }
 
@@ -320,11 +323,23 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
     } else if let Some(i) = pos(scope.coords, &name) {
         Some((ir::Expr::Coord(i), "a coordinate"))
     } else {
-        name.strip_suffix("_dot")
-            .and_then(|c| pos(scope.coords, c))
-            .map(|i| (ir::Expr::Speed(i), "a speed"))
+        pos(scope.speeds, &name).map(|i| (ir::Expr::Speed(i), "a speed"))
     };
     let place = ctx.place;
+    if found.is_none() {
+        if let Some(c) = name
+            .strip_suffix("_dot")
+            .filter(|c| scope.coords.contains(&c.to_string()))
+        {
+            return Err(Error::new(
+                id.span(),
+                format!(
+                    "`{c}` is a quaternion coordinate, whose rate is not a speed (it follows from the angular velocity); use the speeds ({})",
+                    scope.speeds.join(", ")
+                ),
+            ));
+        }
+    }
     let msg = match (ctx.allowed, found) {
         (Allowed::Loads, Some((e, _))) => return Ok(e),
         (Allowed::Stop, Some((e, _))) if !matches!(e, ir::Expr::Input(_)) => return Ok(e),
@@ -443,11 +458,13 @@ mod tests {
         let params = ["m".to_string(), "l".to_string()];
         let inputs = ["F".to_string()];
         let coords = ["x".to_string(), "phi".to_string()];
+        let speeds = ["x_dot".to_string(), "phi_dot".to_string()];
         let segments = [("arm".to_string(), vec!["hand".to_string()])];
         let scope = Scope {
             params: &params,
             inputs: &inputs,
             coords: &coords,
+            speeds: &speeds,
             segments: &segments,
             dim: 2,
         };

@@ -266,6 +266,16 @@ pub enum JointKind {
     /// spatial: three angles about the axes of a sequence (`zyx`, ...), each in the frame
     /// the rotations before it leave (intrinsic, body-fixed angles)
     Gimbal { sequence: String, axes: Vec<Vector> },
+    /// spatial: a spherical joint; coordinates the unit quaternion `[w, x, y, z]` of the
+    /// child frame in the parent frame, speeds the child's angular velocity relative to
+    /// the parent in child-frame components (MuJoCo's convention)
+    Ball,
+    /// spatial: six degrees of freedom; coordinates the child origin's position in the
+    /// parent frame, then the quaternion; speeds the origin's velocity in parent-frame
+    /// components, then the angular velocity in child-frame components (MuJoCo's)
+    Free,
+    /// the child fixed to the parent: no coordinates
+    Weld,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -279,6 +289,20 @@ pub struct Joint {
     pub at: Vector,
     /// indices into `Model::coordinates`, in the kind's order
     pub coords: Vec<usize>,
+    /// indices into `Model::speeds`, in the kind's order (as many as `coords` except for
+    /// the quaternion coordinates of ball and free joints)
+    pub speeds: Vec<usize>,
+}
+
+impl Joint {
+    /// Where the joint's unit quaternion starts among its coordinates, if it has one.
+    pub fn quaternion_offset(&self) -> Option<usize> {
+        match self.kind {
+            JointKind::Ball => Some(0),
+            JointKind::Free => Some(3),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -297,6 +321,16 @@ pub enum LoadKind {
     JointTorque { joint: usize, torque: Expr },
     /// force along a prismatic joint on its child, reaction on its parent
     JointForce { joint: usize, force: Expr },
+    /// spatial multi-axis joints: generalized forces along some of the joint's speeds
+    /// (`speeds`, indices into `Model::speeds`), on the child with the reaction on the
+    /// parent: a universal or gimbal joint's torque about each axis, a ball or free
+    /// joint's torque in child-frame components, a free joint's force in parent-frame
+    /// components at the child's origin
+    JointLoads {
+        joint: usize,
+        speeds: Vec<usize>,
+        values: Vec<Expr>,
+    },
     /// force applied at `point` (segment frame) of `segment`, components in `frame`
     Force {
         segment: usize,
@@ -423,30 +457,46 @@ pub struct Model {
     pub segments: Vec<Segment>,
     /// in declaration order; joint i need not carry segment i
     pub joints: Vec<Joint>,
-    /// generalized coordinate names, in joint declaration order
+    /// generalized coordinate names `q`, in joint declaration order
     pub coordinates: Vec<String>,
+    /// generalized speed names `u`, in joint declaration order: `COORD_dot` for a
+    /// coordinate whose rate is its speed, the declared names for ball and free joints
+    /// (whose quaternion rates follow from the angular velocity, `q' = N(q) u`)
+    pub speeds: Vec<String>,
     pub inputs: Vec<Input>,
     pub loads: Vec<Load>,
     pub muscles: Vec<Muscle>,
     /// named stop conditions: the run ends when the expression becomes >= 0
     pub stops: Vec<(String, Expr)>,
-    /// initial `[q..., u..., muscle states...]`
+    /// initial `[q (nq)..., u (nv)..., muscle states...]`
     pub initial: Vec<f64>,
     pub simulate: Simulate,
 }
 
 impl Model {
-    /// State names in the order of `initial`: the coordinates, then their speeds
-    /// `NAME_dot`, then each muscle's states.
+    /// State names in the order of `initial`: the coordinates, then the speeds, then
+    /// each muscle's states.
     pub fn state_names(&self) -> Vec<String> {
-        let speeds = self.coordinates.iter().map(|c| format!("{c}_dot"));
         let muscles = self.muscles.iter().flat_map(|m| m.state_names());
         self.coordinates
             .iter()
+            .chain(&self.speeds)
             .cloned()
-            .chain(speeds)
             .chain(muscles)
             .collect()
+    }
+
+    /// Where each unit quaternion starts in `q` (ball and free joints), in joint order.
+    pub fn quaternions(&self) -> Vec<usize> {
+        self.joints
+            .iter()
+            .filter_map(|j| j.quaternion_offset().map(|k| j.coords[k]))
+            .collect()
+    }
+
+    /// Whether every coordinate's rate is its speed (`q' = u`, no quaternions).
+    pub fn minimal_coordinates(&self) -> bool {
+        self.coordinates.len() == self.speeds.len()
     }
 
     /// Parameter default values, indexed like `Expr::Param`.

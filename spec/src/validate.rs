@@ -315,6 +315,9 @@ enum Kind {
     Planar,
     Universal,
     Gimbal,
+    Ball,
+    Free,
+    Weld,
 }
 
 impl Kind {
@@ -323,8 +326,23 @@ impl Kind {
         match self {
             Kind::Universal => "[a, b]",
             Kind::Gimbal => "[a, b, c]",
+            Kind::Ball => "[qw, qx, qy, qz]",
+            Kind::Free => "[x, y, z, qw, qx, qy, qz]",
             _ => "[x, y, theta]",
         }
+    }
+
+    /// How its `speeds` are written (the kinds whose speeds are not coordinate rates).
+    fn speeds_form(self) -> &'static str {
+        match self {
+            Kind::Free => "[vx, vy, vz, wx, wy, wz]",
+            _ => "[wx, wy, wz]",
+        }
+    }
+
+    /// Whether the kind has a unit quaternion among its coordinates.
+    fn has_quaternion(self) -> bool {
+        matches!(self, Kind::Ball | Kind::Free)
     }
 
     fn name(self) -> &'static str {
@@ -334,6 +352,9 @@ impl Kind {
             Kind::Planar => "planar",
             Kind::Universal => "universal",
             Kind::Gimbal => "gimbal",
+            Kind::Ball => "ball",
+            Kind::Free => "free",
+            Kind::Weld => "weld",
         }
     }
     fn fields(self) -> &'static [&'static str] {
@@ -343,6 +364,8 @@ impl Kind {
             Kind::Planar => &["parent", "child", "at", "coordinates"],
             Kind::Universal => &["parent", "child", "at", "coordinates", "axes"],
             Kind::Gimbal => &["parent", "child", "at", "coordinates", "sequence"],
+            Kind::Ball | Kind::Free => &["parent", "child", "at", "coordinates", "speeds"],
+            Kind::Weld => &["parent", "child", "at"],
         }
     }
 }
@@ -368,6 +391,7 @@ struct Jnt<'a> {
     child_expr: Option<&'a Expr>,
     fields: HashMap<&'static str, &'a Expr>,
     coords: Vec<usize>,
+    speeds: Vec<usize>,
 }
 
 pub fn check(m: &raw::Model) -> Result<ir::Model> {
@@ -558,6 +582,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
 
     // ---- joints: kinds, fields, parent/child, coordinates
     let mut coords: Vec<String> = Vec::new();
+    let mut speeds: Vec<String> = Vec::new();
     let mut jnts: Vec<Jnt> = Vec::new();
     let mut parents_children_ok = true;
     // some joint's coordinates could not be read: unknown names in `initial` are then not reported
@@ -584,8 +609,20 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "planar" => Some(Kind::Planar),
             "universal" => Some(Kind::Universal),
             "gimbal" => Some(Kind::Gimbal),
+            "ball" => Some(Kind::Ball),
+            "free" => Some(Kind::Free),
+            "weld" => Some(Kind::Weld),
             other => {
-                const KINDS: [&str; 5] = ["revolute", "prismatic", "planar", "universal", "gimbal"];
+                const KINDS: [&str; 8] = [
+                    "revolute",
+                    "prismatic",
+                    "planar",
+                    "universal",
+                    "gimbal",
+                    "ball",
+                    "free",
+                    "weld",
+                ];
                 d.push(err(
                     j.kind.span(),
                     format!(
@@ -606,6 +643,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             child_expr: None,
             fields: HashMap::new(),
             coords: Vec::new(),
+            speeds: Vec::new(),
         };
         const ALL_FIELDS: &[&str] = &[
             "parent",
@@ -618,6 +656,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "axis",
             "axes",
             "sequence",
+            "speeds",
         ];
         // `coordinates` on a revolute joint (or the reverse) is reported once, as the wrong field
         let mut misnamed_coords = false;
@@ -638,6 +677,17 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     (Some(Kind::Gimbal), "coordinate") => {
                         misnamed_coords = true;
                         "; gimbal joints have three: `coordinates: [a, b, c]`".to_string()
+                    }
+                    (Some(k @ (Kind::Ball | Kind::Free)), "coordinate") => {
+                        misnamed_coords = true;
+                        format!(
+                            "; {kname} joints have a quaternion: `coordinates: {}, speeds: {}`",
+                            k.coordinates_form(),
+                            k.speeds_form()
+                        )
+                    }
+                    (Some(Kind::Weld), "coordinate" | "coordinates") => {
+                        "; a weld joint has no coordinates".to_string()
                     }
                     (Some(_), "coordinates") => {
                         misnamed_coords = true;
@@ -693,19 +743,30 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 }
             }
         }
-        // coordinates
-        let mut declare_coord = |d: &mut Diag, id: &Ident, coords: &mut Vec<String>| {
+        // coordinates, and their speeds: `COORD_dot`, except for a quaternion's
+        // coordinates, whose joint declares its speeds
+        let mut declare_coord = |d: &mut Diag,
+                                 id: &Ident,
+                                 coords: &mut Vec<String>,
+                                 speeds: &mut Vec<String>,
+                                 rate_is_speed: bool|
+         -> (usize, Option<usize>) {
             let c = id.to_string();
             // a clash is reported, but the coordinate is kept so that its uses
             // do not raise follow-up errors (the model is rejected anyway)
-            if ns.declare(d, id, &c, "coordinate", Some(&jname)) {
+            if ns.declare(d, id, &c, "coordinate", Some(&jname)) && rate_is_speed {
                 ns.declare(d, id, &format!("{c}_dot"), "speed", Some(&jname));
             }
-            coords.push(c);
-            Some(coords.len() - 1)
+            coords.push(c.clone());
+            let speed = rate_is_speed.then(|| {
+                speeds.push(format!("{c}_dot"));
+                speeds.len() - 1
+            });
+            (coords.len() - 1, speed)
         };
         match kind {
             _ if misnamed_coords => coords_incomplete = true,
+            Some(Kind::Weld) => {}
             Some(Kind::Revolute | Kind::Prismatic) => match jnt.fields.get("coordinate") {
                 None => {
                     coords_incomplete = true;
@@ -715,31 +776,97 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     ))
                 }
                 Some(e) => match d.ok(ident(e, "a coordinate name")) {
-                    Some(id) => jnt.coords.extend(declare_coord(&mut d, id, &mut coords)),
+                    Some(id) => {
+                        let (c, s) = declare_coord(&mut d, id, &mut coords, &mut speeds, true);
+                        jnt.coords.push(c);
+                        jnt.speeds.extend(s);
+                    }
                     None => coords_incomplete = true,
                 },
             },
-            Some(k @ (Kind::Planar | Kind::Universal | Kind::Gimbal)) => match jnt
-                .fields
-                .get("coordinates")
-            {
+            Some(k @ (Kind::Planar | Kind::Universal | Kind::Gimbal | Kind::Ball | Kind::Free)) => {
+                match jnt.fields.get("coordinates") {
+                    None => {
+                        coords_incomplete = true;
+                        d.push(err(
+                            j.name.span(),
+                            format!(
+                                "{} joint `{jname}` has no `coordinates`; add `coordinates: {}`",
+                                k.name(),
+                                k.coordinates_form()
+                            ),
+                        ))
+                    }
+                    Some(e) => match strip(e) {
+                        Expr::Array(a)
+                            if a.elems.len() == k.coordinates_form().split(',').count() =>
+                        {
+                            // ball and free joints declare their speeds (`speeds`)
+                            let rate_is_speed = !k.has_quaternion();
+                            for el in &a.elems {
+                                match d.ok(ident(el, "a coordinate name")) {
+                                    Some(id) => {
+                                        let (c, s) = declare_coord(
+                                            &mut d,
+                                            id,
+                                            &mut coords,
+                                            &mut speeds,
+                                            rate_is_speed,
+                                        );
+                                        jnt.coords.push(c);
+                                        jnt.speeds.extend(s);
+                                    }
+                                    None => coords_incomplete = true,
+                                }
+                            }
+                        }
+                        _ => {
+                            coords_incomplete = true;
+                            let count = k.coordinates_form().split(',').count();
+                            d.push(Error::new_spanned(
+                            e,
+                            format!(
+                                "expected {} coordinate names: `coordinates: {}`{}",
+                                ["", "one", "two", "three", "four", "five", "six", "seven"][count],
+                                k.coordinates_form(),
+                                if k.has_quaternion() {
+                                    " (a unit quaternion [w, x, y, z] of the child frame in the parent frame)"
+                                } else {
+                                    ""
+                                }
+                            ),
+                        ))
+                        }
+                    },
+                }
+            }
+            None => coords_incomplete = true,
+        }
+        if let Some(k @ (Kind::Ball | Kind::Free)) = kind {
+            // a free joint's speeds: the origin's velocity, then the angular velocity
+            let n_declared = k.speeds_form().split(',').count();
+            let form = k.speeds_form();
+            match jnt.fields.get("speeds") {
                 None => {
                     coords_incomplete = true;
                     d.push(err(
                         j.name.span(),
                         format!(
-                            "{} joint `{jname}` has no `coordinates`; add `coordinates: {}`",
+                            "{} joint `{jname}` has no `speeds`; add `speeds: {form}` (the child's angular velocity relative to the parent, in child-frame components{})",
                             k.name(),
-                            k.coordinates_form()
+                            if k == Kind::Free { ", after the origin's velocity in parent-frame components" } else { "" }
                         ),
                     ))
                 }
                 Some(e) => match strip(e) {
-                    Expr::Array(a) if a.elems.len() == k.coordinates_form().split(',').count() => {
+                    Expr::Array(a) if a.elems.len() == n_declared => {
                         for el in &a.elems {
-                            match d.ok(ident(el, "a coordinate name")) {
+                            match d.ok(ident(el, "a speed name")) {
                                 Some(id) => {
-                                    jnt.coords.extend(declare_coord(&mut d, id, &mut coords))
+                                    let sname = id.to_string();
+                                    ns.declare(&mut d, id, &sname, "speed", Some(&jname));
+                                    speeds.push(sname);
+                                    jnt.speeds.push(speeds.len() - 1);
                                 }
                                 None => coords_incomplete = true,
                             }
@@ -749,16 +876,11 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                         coords_incomplete = true;
                         d.push(Error::new_spanned(
                             e,
-                            format!(
-                                "expected {} coordinate names: `coordinates: {}`",
-                                if k == Kind::Universal { "two" } else { "three" },
-                                k.coordinates_form()
-                            ),
+                            format!("expected {n_declared} speed names: `speeds: {form}`"),
                         ))
                     }
                 },
-            },
-            None => coords_incomplete = true,
+            }
         }
         jnts.push(jnt);
     }
@@ -776,6 +898,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         params: &param_names,
         inputs: &input_names,
         coords: &coords,
+        speeds: &speeds,
         segments: &seg_point_names,
         dim,
     };
@@ -953,7 +1076,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 None
             }
             Some(Kind::Planar) => Some(ir::JointKind::Planar),
-            Some(k @ (Kind::Universal | Kind::Gimbal)) if dim == 2 => {
+            Some(k @ (Kind::Universal | Kind::Gimbal | Kind::Ball | Kind::Free | Kind::Weld))
+                if dim == 2 =>
+            {
                 d.push(err(
                     j.ident.span(),
                     format!(
@@ -985,6 +1110,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     ir::JointKind::Gimbal { sequence, axes }
                 })
             }
+            Some(Kind::Ball) => Some(ir::JointKind::Ball),
+            Some(Kind::Free) => Some(ir::JointKind::Free),
+            Some(Kind::Weld) => Some(ir::JointKind::Weld),
             None => None,
         };
         if let (Some(kind), Some(parent), Some(child), Some(at)) = (kind, j.parent, j.child, at) {
@@ -995,6 +1123,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 child,
                 at,
                 coords: j.coords.clone(),
+                speeds: j.speeds.clone(),
             });
         }
     }
@@ -1024,6 +1153,22 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             }
         },
     };
+
+    // Lagrange's equations are written for minimal coordinates
+    if let (ir::Method::Lagrange, Some(f)) = (method, &m.method) {
+        if let Some(j) = jnts
+            .iter()
+            .find(|j| j.kind.is_some_and(Kind::has_quaternion))
+        {
+            d.push(Error::new_spanned(
+                &f.value,
+                format!(
+                    "`method: lagrange` needs minimal coordinates, but joint `{}` has a quaternion (four coordinates for three speeds); use `method: kane`",
+                    j.name
+                ),
+            ));
+        }
+    }
 
     // ---- loads
     let mut loads = Vec::new();
@@ -1086,18 +1231,24 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     }
 
     // ---- initial state, simulation settings
+    let quaternions: Vec<usize> = jnts
+        .iter()
+        .filter(|j| j.kind.is_some_and(Kind::has_quaternion) && j.coords.len() >= 4)
+        .map(|j| j.coords[j.coords.len() - 4])
+        .collect();
     let mut initial = settings::initial(
         &mut d,
         &m.initial,
         &scope,
         &muscle_states,
+        &quaternions,
         coords_incomplete,
     );
     // a contractile-element length not given starts with the SEE just slack
     // (Listing 3's `L_CE(0) = L_m(0) - L_slack`); activations start at 0
     let n = coords.len();
     let pdef: Vec<f64> = params.iter().map(|p| p.default).collect();
-    let mut k = 2 * n;
+    let mut k = n + speeds.len();
     for mu in &muscles {
         for (j, _) in mu.state_names().iter().enumerate() {
             if k < initial.len() && initial[k].is_nan() {
@@ -1167,6 +1318,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         segments,
         joints,
         coordinates: coords,
+        speeds,
         inputs,
         loads,
         muscles,

@@ -16,7 +16,7 @@ pub fn run(_: Args) -> Result<()> {
             let s = m.default_settings();
             Ok([
                 name.to_string(),
-                m.n_coordinates().to_string(),
+                m.n_speeds().to_string(),
                 s.solver.to_string(),
                 format!("{}", s.step),
                 format!("{}", s.t_end),
@@ -24,14 +24,7 @@ pub fn run(_: Args) -> Result<()> {
             ])
         })
         .collect::<Result<Vec<_>>>()?;
-    let header = [
-        "MODEL",
-        "COORDS",
-        "SOLVER",
-        "STEP [s]",
-        "T_END [s]",
-        "TITLE",
-    ];
+    let header = ["MODEL", "DOF", "SOLVER", "STEP [s]", "T_END [s]", "TITLE"];
     let mut widths = header.map(str::len);
     for row in &rows {
         for (w, cell) in widths.iter_mut().zip(row) {

@@ -3,10 +3,14 @@
 //! dynamics, the recursive algorithms and the emitter iterate over joints and never
 //! match on the kind.  A new kind is one file here plus its grammar in `linkage-spec`.
 
+mod ball;
+mod free;
 mod planar;
 mod prismatic;
+mod quaternion;
 mod revolute;
 mod rotations;
+mod weld;
 
 use crate::frames::FVec;
 use crate::kinematics::{Frame, V2};
@@ -82,6 +86,17 @@ pub trait JointModel {
         sy: &Symbols,
         tape: &mut Tape,
     ) -> (Atom, V2);
+    /// The kinematic equations `q' = N(q) u` of the joint's coordinates, from its
+    /// coordinates `q` and speeds `u`: the speeds themselves unless the kind says
+    /// otherwise (quaternions).
+    fn coordinate_rates(&self, _q: &[Atom], u: &[Atom]) -> Vec<Atom> {
+        u.to_vec()
+    }
+    /// Spatial models: the child frame's orientation in the parent frame as a unit
+    /// quaternion `[w, x, y, z]` (an output; the dynamics use the rotation matrix).
+    fn quaternion(&self, _name: &str, _q: &[Atom], _sy: &Symbols, _tape: &mut Tape) -> [Atom; 4] {
+        quaternion::identity()
+    }
     /// Which of the joint's coordinates (in declaration order) are angles.
     fn angle_coordinates(&self) -> Vec<bool>;
     /// How the child's angle follows from the coordinates.
@@ -162,6 +177,8 @@ pub(crate) fn successive_rotations(
     }
 }
 
+pub(crate) use quaternion::{identity as quaternion_identity, product as quaternion_product};
+
 /// The identity rotation.
 pub(crate) fn identity3() -> [[Atom; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| Atom::num(i64::from(i == j))))
@@ -186,5 +203,8 @@ pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
             kind: "gimbal",
             axes,
         }),
+        ir::JointKind::Ball => Box::new(ball::Ball),
+        ir::JointKind::Free => Box::new(free::Free),
+        ir::JointKind::Weld => Box::new(weld::Weld),
     }
 }

@@ -37,6 +37,11 @@ impl JointModel for Revolute<'_> {
         }
     }
 
+    fn quaternion(&self, name: &str, q: &[Atom], sy: &Symbols, tape: &mut Tape) -> [Atom; 4] {
+        let a = super::unit3(self.axis, sy, tape);
+        super::quaternion::about_axis(name, &a, &q[0], tape)
+    }
+
     fn place(
         &self,
         parent: &Frame,

@@ -36,6 +36,16 @@ impl JointModel for Rotations<'_> {
         super::successive_rotations(name, &axes, q, u, tape)
     }
 
+    fn quaternion(&self, name: &str, q: &[Atom], sy: &Symbols, tape: &mut Tape) -> [Atom; 4] {
+        let mut out = super::quaternion::identity();
+        for (i, a) in self.axes.iter().enumerate() {
+            let a = super::unit3(a, sy, tape);
+            let qi = super::quaternion::about_axis(&format!("{name}_{}", i + 1), &a, &q[i], tape);
+            out = super::quaternion::product(&out, &qi);
+        }
+        out
+    }
+
     fn place(
         &self,
         _parent: &Frame,

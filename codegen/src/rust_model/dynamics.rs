@@ -25,30 +25,30 @@ pub(super) fn dynamics(w: &mut String, cx: &Ctx) {
         // too large for the symbolic forms: the recursions, unrolled for the tree
         large_mass_forcing(w, model, lw, roots, attrs);
     } else {
-        let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f`.\n{attrs}\npub fn mass_matrix(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{");
+        let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f`.\n{attrs}\npub fn mass_matrix(__p: &Params, __q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {{");
         let _ = writeln!(
             w,
-            "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n{m_body}    __m\n}}\n"
+            "    let mut __m = SMatrix::<f64, NV, NV>::zeros();\n{m_body}    __m\n}}\n"
         );
         let _ = writeln!(
             w,
-            "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity, velocity-product{} terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> SVector<f64, NQ> {{",
+            "/// Forcing vector `f(q, u, inputs)` of `M q'' = f` (applied, gravity, velocity-product{} terms).\n{attrs}\npub fn forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}) -> SVector<f64, NV> {{",
             if has_m { " and muscle" } else { "" }
         );
         let _ = writeln!(
             w,
-            "    let mut __f = SVector::<f64, NQ>::zeros();\n{f_body}    __f\n}}\n"
+            "    let mut __f = SVector::<f64, NV>::zeros();\n{f_body}    __f\n}}\n"
         );
         let _ = writeln!(
             w,
-            "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{fmp}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{"
+            "/// Mass matrix and forcing together, sharing their subexpressions.\n{attrs}\npub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{"
         );
-        let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n    let mut __f = SVector::<f64, NQ>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
+        let _ = writeln!(w, "    let mut __m = SMatrix::<f64, NV, NV>::zeros();\n    let mut __f = SVector::<f64, NV>::zeros();\n{mf_body}    (__m, __f)\n}}\n");
     }
     let _ = writeln!(
         w,
         r#"/// Generalized accelerations `q''` by `L D L^T` factorisation of `M` (no symbolic inverse).
-pub fn accelerations_dense(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NQ>, ModelError> {{
+pub fn accelerations_dense(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]{fm_a}) -> Result<SVector<f64, NV>, ModelError> {{
     let (m, f) = mass_matrix_and_forcing(p, q, u, inputs{fm_c});
     match ::biomotion_runtime::ldlt::Ldlt::factor(&m) {{
         Some(c) => Ok(c.solve(&f)),
@@ -57,9 +57,9 @@ pub fn accelerations_dense(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f
 }}
 
 /// Positions and speeds `(q, u)` of a state `[q, u, ..]`.
-pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
+pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NV]) {{
     let mut q = [0.0; NQ];
-    let mut u = [0.0; NQ];
+    let mut u = [0.0; NV];
     q.copy_from_slice(&x[..NQ]);
     u.copy_from_slice(&x[NQ..NX]);
     (q, u)
@@ -97,27 +97,50 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NQ]) {{
     }
     let _ = writeln!(
         w,
-        "/// How [`accelerations`] computes `q''`: {chosen} ({why}).\npub const FORMULATION: &str = {chosen:?};\n\n/// Generalized accelerations `q''` (the {chosen} form: {why}).\npub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]{}) -> Result<SVector<f64, NQ>, ModelError> {{\n    accelerations_{chosen}(p, q, u, inputs{})\n}}\n",
+        "/// How [`accelerations`] computes `q''`: {chosen} ({why}).\npub const FORMULATION: &str = {chosen:?};\n\n/// Generalized accelerations `q''` (the {chosen} form: {why}).\npub fn accelerations(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]{}) -> Result<SVector<f64, NV>, ModelError> {{\n    accelerations_{chosen}(p, q, u, inputs{})\n}}\n",
         if has_m { ", fm: &[f64; NM]" } else { "" },
         if has_m { ", fm" } else { "" },
     );
+    let rates = coordinate_rates(w, cx);
     if has_m {
         muscles::muscle_functions(w, model, lw, roots, muscle_idx);
     } else {
+        let (doc, qd) = if rates {
+            ("q' = N(q) u", "coordinate_rates(p, &q, &u)")
+        } else {
+            ("q' = u", "u")
+        };
         let _ = writeln!(
             w,
-            r#"/// First-order state derivative (chapter eqs. 9-11): `[q' = u, u' = q'']`.
+            r#"/// First-order state derivative (chapter eqs. 9-11): `[{doc}, u' = accelerations]`.
 pub fn state_derivative(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<[f64; NX], ModelError> {{
     let (q, u) = split_state(x);
     let a = accelerations(p, &q, &u, inputs)?;
     let mut dx = [0.0; NX];
-    dx[..NQ].copy_from_slice(&u);
+    dx[..NQ].copy_from_slice(&{qd});
     dx[NQ..].copy_from_slice(a.as_slice());
     Ok(dx)
 }}
 "#
         );
     }
+}
+
+/// `coordinate_rates`, the kinematic equations `q' = N(q) u`, for models whose
+/// coordinates include quaternions; returns whether it was emitted.
+fn coordinate_rates(w: &mut String, cx: &Ctx) -> bool {
+    let roots = cx.roots;
+    if roots.coordinate_rates.is_empty() {
+        return false;
+    }
+    let targets: Vec<String> = (0..cx.n).map(|k| format!("__qd[{k}]")).collect();
+    let (b, _) = body(cx.lw, cx.model, &roots.coordinate_rates, &targets);
+    let _ = writeln!(
+        w,
+        "/// The kinematic equations `q' = N(q) u`: a coordinate's rate is its speed, a\n/// quaternion's is `q (x) [0, omega] / 2` (omega in the child frame).\n{}\npub fn coordinate_rates(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [f64; NQ] {{\n    let mut __qd = [0.0; NQ];\n{b}    __qd\n}}\n",
+        cx.attrs
+    );
+    true
 }
 
 /// `mass_matrix`, `forcing` and `mass_matrix_and_forcing` of a model too large for
@@ -133,8 +156,8 @@ fn large_mass_forcing(w: &mut String, model: &ir::Model, lw: &Lowerer, roots: &R
     w.push_str(&recursions);
     let targets: Vec<String> = (0..n).map(|k| format!("__f[{k}]")).collect();
     let (applied, _) = body(lw, model, &roots.applied, &targets);
-    let _ = writeln!(w, "/// Generalized forces of the loads (virtual work), without gravity.\n{attrs}\npub fn applied_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]) -> SVector<f64, NQ> {{\n    let mut __f = SVector::<f64, NQ>::zeros();\n{applied}    __f\n}}\n");
-    let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f` ({n} coordinates: by the composite-rigid-body algorithm).\npub fn mass_matrix(p: &Params, q: &[f64; NQ]) -> SMatrix<f64, NQ, NQ> {{\n    mass_matrix_recursive(p, q)\n}}\n");
-    let _ = writeln!(w, "/// Forcing vector `f(q, u, inputs)` of `M q'' = f`: the loads' generalized forces less\n/// the gravity and velocity-product terms (recursive Newton-Euler).\npub fn forcing(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]) -> SVector<f64, NQ> {{\n    applied_forces(p, q, u, inputs) - bias_forces_recursive(p, q, u)\n}}\n");
-    let _ = writeln!(w, "/// Mass matrix and forcing together.\npub fn mass_matrix_and_forcing(p: &Params, q: &[f64; NQ], u: &[f64; NQ], inputs: &[f64; NI]) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n    (mass_matrix(p, q), forcing(p, q, u, inputs))\n}}\n");
+    let _ = writeln!(w, "/// Generalized forces of the loads (virtual work), without gravity.\n{attrs}\npub fn applied_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    let mut __f = SVector::<f64, NV>::zeros();\n{applied}    __f\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f` ({n} coordinates: by the composite-rigid-body algorithm).\npub fn mass_matrix(p: &Params, q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {{\n    mass_matrix_recursive(p, q)\n}}\n");
+    let _ = writeln!(w, "/// Forcing vector `f(q, u, inputs)` of `M q'' = f`: the loads' generalized forces less\n/// the gravity and velocity-product terms (recursive Newton-Euler).\npub fn forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    applied_forces(p, q, u, inputs) - bias_forces_recursive(p, q, u)\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix and forcing together.\npub fn mass_matrix_and_forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{\n    (mass_matrix(p, q), forcing(p, q, u, inputs))\n}}\n");
 }

@@ -67,7 +67,18 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
     );
     let _ = writeln!(
         w,
-        "/// Length of the rigid-body state `[q, u]`.\npub const NX: usize = {nx};"
+        "/// Number of generalized speeds (fewer than the coordinates by one per quaternion).\npub const NV: usize = {};",
+        cx.nv
+    );
+    let quats = model.quaternions();
+    let _ = writeln!(
+        w,
+        "/// Where each unit quaternion `[w, x, y, z]` starts among the coordinates.\npub const QUATERNIONS: [usize; {}] = {quats:?};",
+        quats.len()
+    );
+    let _ = writeln!(
+        w,
+        "/// Length of the rigid-body state `[q (NQ), u (NV)]`.\npub const NX: usize = {nx};"
     );
     let _ = writeln!(
         w,

@@ -39,6 +39,10 @@ pub(crate) fn momentum_names(model: &ir::Model) -> &'static [&'static str] {
     }
 }
 
+/// The names of a segment's orientation outputs (spatial models): the quaternion of
+/// its frame in the ground frame, then its angular velocity in its own components.
+pub(crate) const ORIENTATION_COMPONENTS: [&str; 7] = ["qw", "qx", "qy", "qz", "wx", "wy", "wz"];
+
 /// The names of a point's components: position, then velocity.
 pub(crate) fn point_components(model: &ir::Model) -> &'static [&'static str] {
     if model.dim == 3 {
@@ -60,7 +64,10 @@ pub(super) struct Ctx<'a> {
     pub model: &'a ir::Model,
     pub lw: &'a Lowerer<'a>,
     pub roots: &'a Roots,
+    /// coordinates (nq)
     pub n: usize,
+    /// speeds
+    pub nv: usize,
     pub nx: usize,
     pub ni: usize,
     pub npt: usize,
@@ -111,7 +118,7 @@ pub fn cross_check_module(
     roots: &Roots,
     method: ir::Method,
 ) -> String {
-    let n = model.coordinates.len();
+    let n = model.speeds.len();
     let mut m_roots = Vec::new();
     let mut targets = Vec::new();
     for j in 0..n {
@@ -128,7 +135,7 @@ pub fn cross_check_module(
         ir::Method::Lagrange => "lagrange",
     };
     format!(
-        "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ], __inputs: &[f64; NI]{}) -> (SMatrix<f64, NQ, NQ>, SVector<f64, NQ>) {{\n        let mut __m = SMatrix::<f64, NQ, NQ>::zeros();\n        let mut __f = SVector::<f64, NQ>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
+        "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{}) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{\n        let mut __m = SMatrix::<f64, NV, NV>::zeros();\n        let mut __f = SVector::<f64, NV>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
         e.ops,
         fm_param(model),
         b.lines().map(|l| format!("    {l}\n")).collect::<String>()
@@ -138,7 +145,8 @@ pub fn cross_check_module(
 /// The generated module of one model, and its operation counts.
 pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) -> (String, Stats) {
     let n = model.coordinates.len();
-    let nx = 2 * n;
+    let nv = model.speeds.len();
+    let nx = n + nv;
     let ni = model.inputs.len();
     let npt = roots.points.len();
     let has_jac = !roots.dtau_dq.is_empty();
@@ -167,7 +175,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
 
     let coords = model.coordinates.clone();
     let mut states = coords.clone();
-    states.extend(coords.iter().map(|c| format!("{c}_dot")));
+    states.extend(model.speeds.iter().cloned());
     // muscle states after [q, u]: each muscle's L_CE, then A with activation dynamics
     let mut muscle_idx = Vec::new();
     for mu in &model.muscles {
@@ -188,6 +196,11 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
     outputs.push("kinetic_energy".into());
     outputs.push("potential_energy".into());
     outputs.extend(momentum_names(model).iter().map(|s| s.to_string()));
+    for (seg, _) in &roots.orientations {
+        for c in ORIENTATION_COMPONENTS {
+            outputs.push(format!("{seg}_{c}"));
+        }
+    }
     for mu in &model.muscles {
         let px = &mu.prefix;
         for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {
@@ -207,6 +220,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
         lw,
         roots,
         n,
+        nv,
         nx,
         ni,
         npt,

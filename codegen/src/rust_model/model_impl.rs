@@ -33,6 +33,14 @@ impl ::biomotion_runtime::Model for Model {{
     fn name(&self) -> &'static str {{ NAME }}
     fn title(&self) -> &'static str {{ TITLE }}
     fn n_coordinates(&self) -> usize {{ NQ }}
+    fn n_speeds(&self) -> usize {{ NV }}
+    fn quaternions(&self) -> Vec<usize> {{ QUATERNIONS.to_vec() }}
+    fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {{
+        let x = state_of(x)?;
+        let (q, u) = split_state(&x);
+        {rates}
+        Ok(())
+    }}
     fn n_states(&self) -> usize {{ NS }}
     fn state_names(&self) -> Vec<String> {{ STATE_NAMES.iter().map(|s| s.to_string()).collect() }}
     fn coordinate_is_angle(&self) -> Vec<bool> {{ COORDINATE_IS_ANGLE.to_vec() }}
@@ -70,12 +78,18 @@ impl ::biomotion_runtime::Model for Model {{
         out[{pd} * NPT + 1] = potential_energy(&self.params, &q);
         let h = momentum(&self.params, &q, &u);
         out[{pd} * NPT + 2..{pd} * NPT + 2 + h.len()].copy_from_slice(&h);
-        {muscle_outputs}Ok(())
+        let mut k = {pd} * NPT + 2 + h.len();
+        for o in orientations(&self.params, &q, &u) {{
+            out[k..k + 7].copy_from_slice(&o);
+            k += 7;
+        }}
+        {muscle_outputs}let _ = k;
+        Ok(())
     }}
     fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), ModelError> {{
         let (q, _) = split_state(&state_of(x)?);
         let m = mass_matrix(&self.params, &q);
-        out.resize_mut(NQ, NQ, 0.0);
+        out.resize_mut(NV, NV, 0.0);
         out.copy_from(&m);
         Ok(())
     }}
@@ -84,7 +98,7 @@ impl ::biomotion_runtime::Model for Model {{
         let (q, u) = split_state(&x);
         let inputs = inputs_of(inputs)?;
         {forcing_fm}let f = forcing(&self.params, &q, &u, &inputs{fma});
-        out[..NQ].copy_from_slice(f.as_slice());
+        out[..NV].copy_from_slice(f.as_slice());
         Ok(())
     }}
     fn kinetic_energy(&self, x: &[f64]) -> Result<f64, ModelError> {{
@@ -117,14 +131,19 @@ impl ::biomotion_runtime::Model for Model {{
             ""
         },
         pd = 2 * cx.model.dim,
+        rates = if cx.roots.coordinate_rates.is_empty() {
+            "let _ = q;\n        qd[..NQ].copy_from_slice(&u);"
+        } else {
+            "qd[..NQ].copy_from_slice(&coordinate_rates(&self.params, &q, &u));"
+        },
         time_arg = if has_m { "_t, " } else { "" },
         acc_impl = if has_m {
             ""
         } else {
-            "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NQ].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
+            "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NV].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
         },
         muscle_outputs = if has_m {
-            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let mut k = 4 * NPT + 5;\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
         } else {
             ""
         },

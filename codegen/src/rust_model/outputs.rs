@@ -13,7 +13,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let pd = 2 * model.dim;
     let (kb, _) = body(lw, model, &[roots.kinetic], &["__t".to_string()]);
     let (vb, _) = body(lw, model, &[roots.potential], &["__v".to_string()]);
-    let _ = writeln!(w, "/// Kinetic energy.\n{attrs}\npub fn kinetic_energy(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> f64 {{\n    let __t;\n{kb}    __t\n}}\n");
+    let _ = writeln!(w, "/// Kinetic energy.\n{attrs}\npub fn kinetic_energy(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> f64 {{\n    let __t;\n{kb}    __t\n}}\n");
     let _ = writeln!(w, "/// Potential energy of gravity (zero at the ground origin).\n{attrs}\npub fn potential_energy(__p: &Params, __q: &[f64; NQ]) -> f64 {{\n    let __v;\n{vb}    __v\n}}\n");
     let mut pr = Vec::new();
     let mut pt = Vec::new();
@@ -26,7 +26,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let (pb, _) = body(lw, model, &pr, &pt);
     let _ = writeln!(
         w,
-        "/// Position and velocity `[{}]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [[f64; {pd}]; NPT] {{\n    let mut __out = [[0.0; {pd}]; NPT];\n{pb}    __out\n}}\n",
+        "/// Position and velocity `[{}]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; {pd}]; NPT] {{\n    let mut __out = [[0.0; {pd}]; NPT];\n{pb}    __out\n}}\n",
         super::point_components(model).join(", "),
     );
 
@@ -44,8 +44,30 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let nh = roots.momentum.len();
     let targets: Vec<String> = (0..nh).map(|i| format!("__h[{i}]")).collect();
     let (hb, _) = body(lw, model, &roots.momentum, &targets);
-    let _ = writeln!(w, "/// Linear momentum, then angular momentum about the ground origin, of the whole\n/// system in ground components: `[{}]`.\n{attrs}\npub fn momentum(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nh}] {{\n    let mut __h = [0.0; {nh}];\n{hb}    __h\n}}\n", super::momentum_names(model).join(", "));
-    let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NQ]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
+    let _ = writeln!(w, "/// Linear momentum, then angular momentum about the ground origin, of the whole\n/// system in ground components: `[{}]`.\n{attrs}\npub fn momentum(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [f64; {nh}] {{\n    let mut __h = [0.0; {nh}];\n{hb}    __h\n}}\n", super::momentum_names(model).join(", "));
+    let nb = roots.orientations.len();
+    let mut orr = Vec::new();
+    let mut ort = Vec::new();
+    for (i, (_, ids)) in roots.orientations.iter().enumerate() {
+        for (c, id) in ids.iter().enumerate() {
+            orr.push(*id);
+            ort.push(format!("__o[{i}][{c}]"));
+        }
+    }
+    let (ob, _) = body(lw, model, &orr, &ort);
+    let _ = writeln!(
+        w,
+        "/// Each segment's orientation, the unit quaternion `[w, x, y, z]` of its frame in the
+/// ground frame, then its angular velocity `[wx, wy, wz]` in its own frame (spatial
+/// models; none in planar ones).
+{attrs}
+pub fn orientations(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; 7]; {nb}] {{
+    let mut __o = [[0.0; 7]; {nb}];
+{ob}    __o
+}}
+"
+    );
+    let _ = writeln!(w, "/// Values of the stop conditions; a run ends when one becomes >= 0.\n{attrs}\npub fn stop_values(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [f64; {nstop}] {{\n    let mut __s = [0.0; {nstop}];\n{sb}    __s\n}}\n");
 }
 
 /// `check_params`: the declaration's rules on masses and inertias, and each muscle's

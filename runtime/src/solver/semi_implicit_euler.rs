@@ -4,6 +4,7 @@
 //! a      = f(t, x_old)[n..2n]          accelerations from the OLD state
 //! u_new  = u_old + h a                 speeds first
 //! q_new  = q_old + h u_new             positions with the NEW speeds
+//!                                      (N(q_old) u_new for quaternions)
 //! e_new  = e_old + h f(t, x_old)[2n..] extra first-order states: forward Euler
 //! ```
 //!
@@ -16,23 +17,28 @@ use super::FixedStepper;
 use crate::error::StepFailure;
 use crate::system::OdeSystem;
 
-/// Semi-implicit Euler for the layout `[q (n), u (n), extra...]`.
+/// Semi-implicit Euler for the layout `[q (nq), u (nv), extra...]`.
 #[derive(Debug, Clone)]
 pub struct SemiImplicitEuler {
-    n: usize,
+    nq: usize,
+    nv: usize,
     dx: Vec<f64>,
+    qd: Vec<f64>,
 }
 
 impl SemiImplicitEuler {
-    /// `n` is the number of coordinates; `dim >= 2 n`.
-    pub fn new(dim: usize, n: usize) -> Self {
+    /// `nq` coordinates and `nv` speeds (equal unless some coordinates are
+    /// quaternions); `dim >= nq + nv`.
+    pub fn new(dim: usize, nq: usize, nv: usize) -> Self {
         assert!(
-            2 * n <= dim,
-            "state of length {dim} cannot hold {n} coordinates and speeds"
+            nq + nv <= dim,
+            "state of length {dim} cannot hold {nq} coordinates and {nv} speeds"
         );
         SemiImplicitEuler {
-            n,
+            nq,
+            nv,
             dx: vec![0.0; dim],
+            qd: vec![0.0; nq],
         }
     }
 }
@@ -45,19 +51,27 @@ impl FixedStepper for SemiImplicitEuler {
         h: f64,
         x: &mut [f64],
     ) -> Result<(), StepFailure> {
-        let n = self.n;
+        let (nq, nv) = (self.nq, self.nv);
         // All derivatives from the old state, before anything is updated.
         system.rhs(t, x, &mut self.dx)?;
         // Speeds first.
-        for i in n..2 * n {
+        for i in nq..nq + nv {
             x[i] += h * self.dx[i];
         }
-        // Positions with the new speeds (dx[0..n] = old speeds is not used).
-        for i in 0..n {
-            x[i] += h * x[n + i];
+        if nq == nv {
+            // Positions with the new speeds (dx[0..n] = old speeds is not used).
+            for i in 0..nq {
+                x[i] += h * x[nq + i];
+            }
+        } else {
+            // q' = N(q_old) u_new: quaternions turn with the new angular velocity
+            system.coordinate_rates(x, &mut self.qd)?;
+            for i in 0..nq {
+                x[i] += h * self.qd[i];
+            }
         }
         // Extra first-order states with the old derivative.
-        for i in 2 * n..x.len() {
+        for i in nq + nv..x.len() {
             x[i] += h * self.dx[i];
         }
         Ok(())

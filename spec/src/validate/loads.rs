@@ -14,7 +14,8 @@ pub(super) struct Env<'a> {
 }
 
 const LOAD_FORMS: &str = "joint_torque(JOINT, EXPR), joint_force(JOINT, EXPR), \
-                          force(SEGMENT.POINT, [EXPR, EXPR], FRAME) or torque(SEGMENT, EXPR)";
+                          force(SEGMENT.POINT, [EXPR, EXPR], FRAME) or torque(SEGMENT, EXPR); \
+                          a multi-axis joint takes a list, `joint_torque(JOINT, [EXPR, ..])`";
 
 pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
     let ctx = Ctx {
@@ -81,6 +82,56 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
                     ),
                 ));
             };
+            // multi-axis joints: a list, one entry per rotational (translational) speed
+            let multi = match (env.jnts[ji].kind, f.as_str()) {
+                (Some(Kind::Universal), "joint_torque") => {
+                    Some((0..2, "two torques, about each axis"))
+                }
+                (Some(Kind::Gimbal), "joint_torque") => {
+                    Some((0..3, "three torques, about each axis"))
+                }
+                (Some(Kind::Ball), "joint_torque") => {
+                    Some((0..3, "the torque's three child-frame components"))
+                }
+                (Some(Kind::Free), "joint_torque") => {
+                    Some((3..6, "the torque's three child-frame components"))
+                }
+                (Some(Kind::Free), "joint_force") => Some((
+                    0..3,
+                    "the force's three parent-frame components, at the child's origin",
+                )),
+                _ => None,
+            };
+            if let Some((range, what)) = multi {
+                let jnt = &env.jnts[ji];
+                let want = range.len();
+                let values = match strip(args[1]) {
+                    Expr::Array(a) if a.elems.len() == want => a
+                        .elems
+                        .iter()
+                        .map(|e| expr::convert(e, scope, ctx))
+                        .collect::<Result<Vec<_>>>()?,
+                    _ => {
+                        return Err(Error::new_spanned(
+                            args[1],
+                            format!(
+                                "`{f}` on {} joint `{jname}` takes a list of {what}: `{f}({jname}, [{}])`",
+                                jnt.kind.map_or("", Kind::name),
+                                vec!["EXPR"; want].join(", ")
+                            ),
+                        ))
+                    }
+                };
+                let Some(speeds) = jnt.speeds.get(range) else {
+                    // its speeds could not be read; that error is reported already
+                    return Err(err(id.span(), format!("joint `{jname}` has no speeds")));
+                };
+                return Ok(ir::LoadKind::JointLoads {
+                    joint: ji,
+                    speeds: speeds.to_vec(),
+                    values,
+                });
+            }
             let (want, hint) = if f == "joint_torque" {
                 (
                     Kind::Revolute,

@@ -9,25 +9,33 @@ use syn::Error;
 
 /// The initial state `[q.., u.., extra..]`; unknown states are not reported when
 /// some joint's coordinates could not be read (`coords_incomplete`).  Entries of
-/// `extra` (muscle states) not given are NaN, for the caller to default.
+/// `extra` (muscle states) not given are NaN, for the caller to default.  A unit
+/// quaternion starting at coordinate `k` of `quaternions` starts as the identity
+/// `[1, 0, 0, 0]`; one given must have unit length.
 pub(super) fn initial(
     d: &mut Diag,
     block: &Option<Block<Field>>,
     scope: &Scope,
     extra: &[String],
+    quaternions: &[usize],
     coords_incomplete: bool,
 ) -> Vec<f64> {
     let coords = scope.coords;
-    let n = coords.len();
-    let mut initial = vec![0.0; 2 * n];
+    let n = coords.len() + scope.speeds.len();
+    let mut initial = vec![0.0; n];
+    for &k in quaternions {
+        initial[k] = 1.0;
+    }
     initial.extend(extra.iter().map(|_| f64::NAN));
     let mut init_unique = Unique::default();
     let state_names: Vec<String> = coords
         .iter()
+        .chain(scope.speeds)
+        .chain(extra)
         .cloned()
-        .chain(coords.iter().map(|c| format!("{c}_dot")))
-        .chain(extra.iter().cloned())
         .collect();
+    // where each given value was written, for the quaternion check
+    let mut given = vec![None; state_names.len()];
     for Field { key, value } in entries(block) {
         let k = key.to_string();
         let Some(i) = state_names.iter().position(|s| *s == k) else {
@@ -53,6 +61,24 @@ pub(super) fn initial(
         }
         if let Some(v) = d.ok(expr::constant(value, scope, "an initial value")) {
             initial[i] = v;
+            given[i] = Some(key.span());
+        }
+    }
+    for &k in quaternions {
+        let norm = initial[k..k + 4].iter().map(|v| v * v).sum::<f64>().sqrt();
+        if (norm - 1.0).abs() > 1e-9 {
+            if let Some(span) = given[k..k + 4].iter().flatten().next() {
+                d.push(err(
+                    *span,
+                    format!(
+                        "the initial quaternion `[{}]` has length {norm:.12}, not 1; a rotation by \
+                         angle `a` about the unit axis `[x, y, z]` is `[cos(a / 2), x * sin(a / 2), \
+                         y * sin(a / 2), z * sin(a / 2)]` (coordinates not given are 0, `{}` 1)",
+                        coords[k..k + 4].join(", "),
+                        coords[k]
+                    ),
+                ));
+            }
         }
     }
     initial
