@@ -13,6 +13,8 @@ use biomotion::runtime::{jacobian_mismatch, Inputs, Model, ModelSystem};
 mod expression_inertia;
 #[path = "models/gimbal_universal.rs"]
 mod gimbal_universal;
+#[path = "models/joint_frames.rs"]
+mod joint_frames;
 #[path = "models/name_collisions.rs"]
 mod name_collisions;
 #[path = "models/no_parameters.rs"]
@@ -140,6 +142,127 @@ fn universal_and_gimbal_joints_equal_mujoco() {
                 (dx[5 + i] - acc[i]).abs() < 1e-9 * acc[i].abs().max(1.0),
                 "case {c}: qdd[{i}]"
             );
+        }
+        jacobian_holds(&m, &x);
+    }
+}
+
+/// The rotation of a unit quaternion `[w, x, y, z]` applied to `v`.
+fn rotate(q: &[f64], v: &[f64]) -> [f64; 3] {
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    let r = [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ];
+    std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
+}
+
+#[test]
+fn joint_frames_on_both_sides_and_a_weld_equal_mujoco() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/spatial/joint_frames.json"
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let floats = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let coms = [
+        ("base", [0.1, 0.02, -0.05]),
+        ("arm", [0.0, 0.05, -0.2]),
+        ("tool", [0.05, -0.02, 0.01]),
+        ("head", [0.03, 0.0, -0.1]),
+    ];
+    for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
+        let mut m = joint_frames::Model::default();
+        for (k, v) in case["params"].as_object().unwrap() {
+            m.set_param(k, v.as_f64().unwrap()).unwrap();
+        }
+        assert_eq!((m.n_coordinates(), m.n_speeds()), (7, 6));
+        let x: Vec<f64> = floats(&case["q"])
+            .into_iter()
+            .chain(floats(&case["u"]))
+            .collect();
+        let inputs = floats(&case["inputs"]);
+        let mut mass = nalgebra::DMatrix::zeros(6, 6);
+        m.mass_matrix(&x, &mut mass).unwrap();
+        let want: Vec<Vec<f64>> = case["mass_matrix"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(floats)
+            .collect();
+        let mut f = vec![0.0; 6];
+        m.forcing(&x, &inputs, &mut f).unwrap();
+        let mut dx = vec![0.0; 13];
+        m.state_derivative(0.0, &x, &inputs, &mut dx).unwrap();
+        let (bias, acc) = (floats(&case["bias"]), floats(&case["accelerations"]));
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(
+                    (mass[(i, j)] - want[i][j]).abs() < 1e-10,
+                    "case {c}: M[{i}][{j}] {} vs {}",
+                    mass[(i, j)],
+                    want[i][j]
+                );
+            }
+            assert!(
+                (f[i] - (inputs[i] - bias[i])).abs() < 1e-10,
+                "case {c}: f[{i}] {} vs {}",
+                f[i],
+                inputs[i] - bias[i]
+            );
+            assert!(
+                (dx[7 + i] - acc[i]).abs() < 1e-9 * acc[i].abs().max(1.0),
+                "case {c}: u'[{i}] {} vs {}",
+                dx[7 + i],
+                acc[i]
+            );
+        }
+        // each segment's orientation (up to the quaternion's sign) and centre of mass
+        let names = m.output_names();
+        let mut out = vec![0.0; names.len()];
+        m.outputs(0.0, &x, &inputs, &mut out).unwrap();
+        let get = |n: &str| out[names.iter().position(|x| x == n).unwrap()];
+        for (seg, com) in coms {
+            let fr = &case["frames"][seg];
+            let (origin, quat) = (floats(&fr["origin"]), floats(&fr["quat"]));
+            let ours: Vec<f64> = ["qw", "qx", "qy", "qz"]
+                .iter()
+                .map(|k| get(&format!("{seg}_{k}")))
+                .collect();
+            let dot: f64 = ours.iter().zip(&quat).map(|(a, b)| a * b).sum();
+            assert!(
+                (dot.abs() - 1.0).abs() < 1e-12,
+                "case {c}: {seg} orientation {ours:?} vs {quat:?}"
+            );
+            let rc = rotate(&quat, &com);
+            for (i, k) in ["x", "y", "z"].iter().enumerate() {
+                let want = origin[i] + rc[i];
+                let got = get(&format!("{seg}_com_{k}"));
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "case {c}: {seg} com {k} {got} vs {want}"
+                );
+            }
         }
         jacobian_holds(&m, &x);
     }

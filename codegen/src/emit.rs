@@ -263,6 +263,22 @@ impl Printer<'_> {
         }
     }
 
+    /// The receiver of a method call (`x.cos()`): a number literal needs its type in
+    /// Rust (`0.4_f64.cos()`), else inference cannot pick `f64`.
+    fn receiver(&mut self, id: NodeId) -> String {
+        match (self.syntax, self.dag.node(id).clone()) {
+            (Syntax::Rust, Node::Num(b)) if self.named(id).is_none() => {
+                let v = f64::from_bits(b);
+                if v < 0.0 {
+                    format!("(-{}_f64)", self.number(-v))
+                } else {
+                    format!("{}_f64", self.number(v))
+                }
+            }
+            _ => self.expr(id, Prec::Atom, false),
+        }
+    }
+
     fn named(&self, id: NodeId) -> Option<String> {
         if matches!(self.dag.node(id), Node::Leaf(_)) || self.is_local.contains(&id) {
             let n = self.names[&id].clone();
@@ -324,7 +340,7 @@ impl Printer<'_> {
             Node::Powi(b, e) => self.power(b, e),
             Node::Powf(b, e) => {
                 self.ops += 1;
-                let base = self.expr(b, Prec::Atom, false);
+                let base = self.receiver(b);
                 match self.dag.as_num(e) {
                     Some(v) if v == 0.5 => match self.syntax {
                         Syntax::Rust => (format!("{base}.sqrt()"), Prec::Atom),
@@ -351,12 +367,12 @@ impl Printer<'_> {
                 self.ops += 1;
                 match (self.syntax, f) {
                     (Syntax::Rust, Fun::Atan2) => {
-                        let y = self.expr(args[0], Prec::Atom, false);
+                        let y = self.receiver(args[0]);
                         let x = self.expr(args[1], Prec::Top, false);
                         (format!("{y}.atan2({x})"), Prec::Atom)
                     }
                     (Syntax::Rust, _) => {
-                        let a = self.expr(args[0], Prec::Atom, false);
+                        let a = self.receiver(args[0]);
                         (format!("{a}.{}()", f.rust_method()), Prec::Atom)
                     }
                     (Syntax::Text, _) => {
@@ -383,7 +399,11 @@ impl Printer<'_> {
     }
 
     fn power(&mut self, b: NodeId, e: i32) -> (String, Prec) {
-        let base = self.expr(b, Prec::Atom, false);
+        let base = if self.syntax == Syntax::Rust {
+            self.receiver(b)
+        } else {
+            self.expr(b, Prec::Atom, false)
+        };
         let n = e.unsigned_abs();
         let pos = match self.syntax {
             Syntax::Rust => {

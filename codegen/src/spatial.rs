@@ -69,6 +69,21 @@ pub(crate) fn matmul(a: &M3, b: &M3) -> M3 {
     })
 }
 
+fn transpose(r: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|k| r[k][i].clone()))
+}
+
+impl Frame3 {
+    /// The body's angular velocity in the components of a joint frame fixed in it
+    /// (`R_P^T omega`), or in its own with no joint frame.
+    fn omega_in(&self, joint_frame: &Option<(M3, [Atom; 4])>) -> V3 {
+        match joint_frame {
+            Some((rp, _)) => mul_t(rp, &self.omega),
+            None => self.omega.clone(),
+        }
+    }
+}
+
 fn is_zero3(v: &V3) -> bool {
     v.iter().all(|x| x.is_zero())
 }
@@ -151,23 +166,64 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         let u: Vec<Atom> = jt.speeds.iter().map(|&s| sy.u[s].clone()).collect();
         let jm = joints::model(jt);
         let pl = jm.place_spatial(seg, &q, &u, &sy, &mut tape);
-        let qj = jm.quaternion(seg, &q, &sy, &mut tape);
-        quats[jt.child] = match jt.parent {
-            Some(p) => joints::quaternion_product(&quats[p], &qj),
-            None => qj,
-        };
+        // the child's orientation: parent (x) in_parent (x) joint (x) in_child^-1
+        quats[jt.child] = jm.quaternion(seg, &q, &sy, &mut tape);
         let at = vec3(&jt.at, &sy, &mut tape);
-        let r_raw = matmul(&parent.r, &pl.rotation);
+        // the joint frame in the parent (P) and in the child (C): the child's frame is
+        // R_p R_P R_j (R_C)^T, its origin o_p + R_p (at + R_P offset) - R_b c
+        let in_parent = joints::fixed_orientation(
+            &format!("{}_in_parent", jt.name),
+            &jt.orientation,
+            &sy,
+            &mut tape,
+        );
+        let in_child = joints::fixed_orientation(
+            &format!("{}_in_child", jt.name),
+            &jt.child_orientation,
+            &sy,
+            &mut tape,
+        );
+        let child_at = vec3(&jt.child_at, &sy, &mut tape);
+        let mut rel = pl.rotation.clone();
+        let mut offset = pl.offset.clone();
+        let mut omega_rel = add(
+            &mul_t(&pl.rotation, &parent.omega_in(&in_parent)),
+            &pl.omega,
+        );
+        if let Some((rp, qp)) = &in_parent {
+            rel = matmul(rp, &rel);
+            offset = mul(rp, &offset);
+            quats[jt.child] = joints::quaternion_product(qp, &quats[jt.child]);
+        }
+        if let Some((rc, qc)) = &in_child {
+            rel = matmul(&rel, &transpose(rc));
+            omega_rel = mul(rc, &omega_rel);
+            let conj = [
+                qc[0].clone(),
+                -qc[1].clone(),
+                -qc[2].clone(),
+                -qc[3].clone(),
+            ];
+            quats[jt.child] = joints::quaternion_product(&quats[jt.child], &conj);
+        }
+        if let Some(p) = jt.parent {
+            quats[jt.child] = joints::quaternion_product(&quats[p], &quats[jt.child]);
+        }
+        let r_raw = matmul(&parent.r, &rel);
         let r: M3 = std::array::from_fn(|i| {
             std::array::from_fn(|k| {
                 tape.define(&format!("R{}{}_{seg}", i + 1, k + 1), r_raw[i][k].clone())
             })
         });
-        let o_raw = add(&parent.origin, &mul(&parent.r, &add(&at, &pl.offset)));
+        let mut o_raw = add(&parent.origin, &mul(&parent.r, &add(&at, &offset)));
+        if !is_zero3(&child_at) {
+            let rc_g = mul(&r, &child_at);
+            o_raw = std::array::from_fn(|i| o_raw[i].clone() - rc_g[i].clone());
+        }
         let origin: V3 = std::array::from_fn(|i| {
             tape.define(&format!("{}_{seg}", ["x", "y", "z"][i]), o_raw[i].clone())
         });
-        let w_raw = add(&mul_t(&pl.rotation, &parent.omega), &pl.omega);
+        let w_raw = omega_rel;
         let omega: V3 = std::array::from_fn(|i| {
             tape.define(&format!("w{}_{seg}", ["x", "y", "z"][i]), w_raw[i].clone())
         });

@@ -278,6 +278,16 @@ pub enum JointKind {
     Weld,
 }
 
+/// A fixed orientation of a joint frame in a segment's frame (spatial models).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Orientation {
+    /// body-fixed rotations about x, then the turned y, then the twice turned z
+    /// (OpenSim's `orientation_in_parent`): `R = Rx(a) Ry(b) Rz(c)`
+    BodyFixedXyz(Vec<Expr>),
+    /// a rotation by `angle` about `axis` (normalised by the generator)
+    AxisAngle { axis: Vector, angle: Expr },
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     pub name: String,
@@ -287,6 +297,14 @@ pub struct Joint {
     pub child: usize,
     /// location on the parent, parent frame (a named point is resolved to its position)
     pub at: Vector,
+    /// spatial models: the joint frame's orientation in the parent frame (`None` =
+    /// the parent's axes); the joint's axes, directions and speeds are in this frame
+    pub orientation: Option<Orientation>,
+    /// spatial models: where the joint frame is on the child (child frame; zero = the
+    /// child's origin) and its orientation there (OpenSim's `location` and
+    /// `orientation` of the child frame)
+    pub child_at: Vector,
+    pub child_orientation: Option<Orientation>,
     /// indices into `Model::coordinates`, in the kind's order
     pub coords: Vec<usize>,
     /// indices into `Model::speeds`, in the kind's order (as many as `coords` except for

@@ -5,6 +5,7 @@
 //! only repeat an earlier error (a segment "without a joint" because the joint
 //! naming it had a typo) are skipped.
 
+mod frames;
 mod inertia;
 mod loads;
 mod muscles;
@@ -289,7 +290,10 @@ fn model_dim(m: &raw::Model) -> usize {
     }
     for j in entries(&m.joints) {
         for f in &j.fields {
-            if matches!(f.key.to_string().as_str(), "at" | "direction" | "axis") {
+            if matches!(
+                f.key.to_string().as_str(),
+                "at" | "direction" | "axis" | "child_at"
+            ) {
                 count(&f.value, false);
             }
         }
@@ -359,13 +363,67 @@ impl Kind {
     }
     fn fields(self) -> &'static [&'static str] {
         match self {
-            Kind::Revolute => &["parent", "child", "at", "coordinate", "angle", "axis"],
-            Kind::Prismatic => &["parent", "child", "at", "coordinate", "direction", "angle"],
+            Kind::Revolute => &[
+                "parent",
+                "child",
+                "at",
+                "coordinate",
+                "angle",
+                "axis",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
+            Kind::Prismatic => &[
+                "parent",
+                "child",
+                "at",
+                "coordinate",
+                "direction",
+                "angle",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
             Kind::Planar => &["parent", "child", "at", "coordinates"],
-            Kind::Universal => &["parent", "child", "at", "coordinates", "axes"],
-            Kind::Gimbal => &["parent", "child", "at", "coordinates", "sequence"],
-            Kind::Ball | Kind::Free => &["parent", "child", "at", "coordinates", "speeds"],
-            Kind::Weld => &["parent", "child", "at"],
+            Kind::Universal => &[
+                "parent",
+                "child",
+                "at",
+                "coordinates",
+                "axes",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
+            Kind::Gimbal => &[
+                "parent",
+                "child",
+                "at",
+                "coordinates",
+                "sequence",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
+            Kind::Ball | Kind::Free => &[
+                "parent",
+                "child",
+                "at",
+                "coordinates",
+                "speeds",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
+            Kind::Weld => &[
+                "parent",
+                "child",
+                "at",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
         }
     }
 }
@@ -657,6 +715,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "axes",
             "sequence",
             "speeds",
+            "orientation",
+            "child_at",
+            "child_orientation",
         ];
         // `coordinates` on a revolute joint (or the reverse) is reported once, as the wrong field
         let mut misnamed_coords = false;
@@ -1115,13 +1176,24 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             Some(Kind::Weld) => Some(ir::JointKind::Weld),
             None => None,
         };
-        if let (Some(kind), Some(parent), Some(child), Some(at)) = (kind, j.parent, j.child, at) {
+        let frames = frames::joint_frames(&mut d, j, &segs, &seg_points, &scope, &params);
+        if let (
+            Some(kind),
+            Some(parent),
+            Some(child),
+            Some(at),
+            Some((orientation, child_at, child_orientation)),
+        ) = (kind, j.parent, j.child, at, frames)
+        {
             joints.push(ir::Joint {
                 name: j.name.clone(),
                 kind,
                 parent,
                 child,
                 at,
+                orientation,
+                child_at,
+                child_orientation,
                 coords: j.coords.clone(),
                 speeds: j.speeds.clone(),
             });

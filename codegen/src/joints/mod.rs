@@ -208,3 +208,36 @@ pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
         ir::JointKind::Weld => Box::new(weld::Weld),
     }
 }
+
+/// A joint frame's fixed orientation (`ir::Orientation`) as a rotation matrix (the
+/// joint frame's components to the segment's) and a quaternion; `None` = the
+/// segment's own axes.
+pub(crate) fn fixed_orientation(
+    name: &str,
+    o: &Option<ir::Orientation>,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Option<([[Atom; 3]; 3], [Atom; 4])> {
+    let (axes, angles): (Vec<[Atom; 3]>, Vec<Atom>) = match o.as_ref()? {
+        ir::Orientation::BodyFixedXyz(a) => (
+            (0..3)
+                .map(|i| std::array::from_fn(|k| Atom::num(i64::from(i == k))))
+                .collect(),
+            a.iter().map(|e| sy.expr(e, tape)).collect(),
+        ),
+        ir::Orientation::AxisAngle { axis, angle } => {
+            (vec![unit3(axis, sy, tape)], vec![sy.expr(angle, tape)])
+        }
+    };
+    let mut r = identity3();
+    let mut q = quaternion::identity();
+    for (i, (a, angle)) in axes.iter().zip(&angles).enumerate() {
+        let (c, s) = tape.trig(&format!("{name}_{}", i + 1), angle);
+        r = crate::spatial::matmul(&r, &axis_rotation(a, &c, &s));
+        q = quaternion::product(
+            &q,
+            &quaternion::about_axis(&format!("{name}_{}", i + 1), a, angle, tape),
+        );
+    }
+    Some((r, q))
+}
