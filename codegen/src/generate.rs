@@ -22,10 +22,16 @@ pub struct Generated {
 
 /// Models up to this many coordinates also get their fully substituted equations.
 pub const EXPANDED_MAX_COORDS: usize = 3;
-/// Above this many coordinates the symbolic Jacobian is not derived (the runtime
-/// then uses finite differences): its partials grow as n^2 (inverse_dynamics.rs), the
-/// solve with the mass matrix as n^3, and the generated code's compile time with both.
-pub const JACOBIAN_MAX_COORDS: usize = 20;
+/// Above this many degrees of freedom the symbolic Jacobian is not derived (the
+/// runtime then uses finite differences): its partials grow as n^2
+/// (inverse_dynamics.rs), the solve with the mass matrix as n^3, and the generated
+/// code's compile time with both.  24 covers the 21 speeds of `gait3d` (1.8 s to
+/// derive, 4.8 MB of code).
+pub const JACOBIAN_MAX_COORDS: usize = 24;
+/// Trees of revolute and prismatic joints with more degrees of freedom than this get
+/// their mass matrix and forcing from the recursions alone (`recursive.rs`), not the
+/// symbolic forms, whose code grows as n^3 and more.
+pub const RECURSIVE_ONLY_ABOVE: usize = 20;
 /// Up to this many coordinates the model is derived both with vectors kept in their
 /// frames ([`crate::frames`], which folds `cos^2 + sin^2` and angle differences) and
 /// with ground components, and the form with fewer operations is kept.  Frame parts
@@ -130,10 +136,12 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
 
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let t0 = Instant::now();
-    let n = model.coordinates.len();
+    // the size that matters is the degrees of freedom (speeds; a quaternion's four
+    // coordinates are three of them)
+    let n = model.speeds.len();
     // above the Jacobian's limit the dense forms cost more than they are worth: the
     // mass matrix and forcing come from the recursions (code size n^2, not n^3 or more)
-    let large = n > JACOBIAN_MAX_COORDS && crate::recursive::supported(model);
+    let large = n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model);
     let frames = !large
         && model.dim == 2
         && n <= FRAME_ALGEBRA_MAX_COORDS
@@ -143,7 +151,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         method: model.method,
         // with muscles the state derivative also goes through the runtime's muscle
         // elements, whose partials are not symbolic: the runtime differences instead
-        jacobian: n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
+        jacobian: !large && n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
         mass_forcing: !large,
     };
     let d = dynamics::derive(model, &opts);

@@ -35,6 +35,14 @@ impl Symbols {
     pub fn new(model: &ir::Model, tape: &mut Tape) -> Symbols {
         let n = model.coordinates.len();
         let nv = model.speeds.len();
+        // created in this order (parameters, inputs, coordinates, speeds, ...), which
+        // fixes Symbolica's term order and so the generated code
+        let params: Vec<Atom> = (0..model.params.len())
+            .map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i)))
+            .collect();
+        let inputs: Vec<Atom> = (0..model.inputs.len())
+            .map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i)))
+            .collect();
         let q: Vec<Atom> = (0..n)
             .map(|i| tape.leaf(&format!("c{i}"), Leaf::Coord(i)))
             .collect();
@@ -54,12 +62,8 @@ impl Symbols {
             }
         }
         Symbols {
-            params: (0..model.params.len())
-                .map(|i| tape.leaf(&format!("p{i}"), Leaf::Param(i)))
-                .collect(),
-            inputs: (0..model.inputs.len())
-                .map(|i| tape.leaf(&format!("i{i}"), Leaf::Input(i)))
-                .collect(),
+            params,
+            inputs,
             q,
             u,
             qdot,
