@@ -51,6 +51,7 @@ fn derive(model: &Model, method: Method, frames: bool) -> Dynamics {
             jacobian: false,
             frames,
             mass_forcing: true,
+            recursive: false,
         },
     )
 }
@@ -139,6 +140,7 @@ fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
             jacobian: true,
             frames: false,
             mass_forcing: true,
+            recursive: false,
         },
     );
     let n = model.coordinates.len();

@@ -54,6 +54,8 @@ pub struct Options {
     /// derive the symbolic mass matrix and forcing (false for models too large for
     /// them: the generated code then uses the recursions of `recursive.rs`)
     pub mass_forcing: bool,
+    /// spatial models: derive the articulated-body algorithm too
+    pub recursive: bool,
 }
 
 pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
@@ -232,6 +234,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rates_dq: Vec::new(),
             rates_du: Vec::new(),
             orientations: Vec::new(),
+            accelerations: Vec::new(),
         },
         tau: taus,
     }

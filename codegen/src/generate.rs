@@ -113,6 +113,7 @@ fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
             jacobian: false,
             frames,
             mass_forcing: true,
+            recursive: false,
         },
     );
     let (lw, roots) = lower_best(&d, &|a| a.clone());
@@ -153,6 +154,9 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         // elements, whose partials are not symbolic: the runtime differences instead
         jacobian: !large && n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
         mass_forcing: !large,
+        // spatial models: the articulated-body algorithm as well; the emitter keeps
+        // whichever form of the accelerations costs fewer operations
+        recursive: model.dim == 3,
     };
     let d = dynamics::derive(model, &opts);
     let (lw, roots) = lower_best(&d, &|a| a.clone());
@@ -187,6 +191,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
                 jacobian: false,
                 frames,
                 mass_forcing: true,
+                recursive: false,
             },
         );
         let mut l2 = Lowerer::new(&d2.tape);

@@ -62,6 +62,9 @@ pub struct Outputs<T> {
     /// `[w, x, y, z]` of its frame in the ground frame, then its angular velocity
     /// `[wx, wy, wz]` in its own frame's components
     pub orientations: Vec<(String, Vec<T>)>,
+    /// spatial models: the speeds' rates `u'` by the articulated-body algorithm
+    /// (`spatial_recursive.rs`), the recursive form; empty when not derived
+    pub accelerations: Vec<T>,
 }
 
 impl<T> Outputs<T> {
@@ -101,6 +104,7 @@ impl<T> Outputs<T> {
             .iter()
             .map(|(name, o)| (name.clone(), o.iter().map(&mut *f).collect()))
             .collect();
+        let accelerations = self.accelerations.iter().map(&mut *f).collect();
         Outputs {
             mass,
             forcing,
@@ -121,6 +125,7 @@ impl<T> Outputs<T> {
             rates_dq,
             rates_du,
             orientations,
+            accelerations,
         }
     }
 }

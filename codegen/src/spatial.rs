@@ -150,6 +150,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut quats: Vec<[Atom; 4]> = (0..model.segments.len())
         .map(|_| joints::quaternion_identity())
         .collect();
+    // each body on its joint, for the articulated-body algorithm
+    let mut placed: Vec<Option<(M3, V3, V3)>> = (0..model.segments.len()).map(|_| None).collect();
     for j in model.topological_joints() {
         let jt = &model.joints[j];
         let seg = &model.segments[jt.child].name;
@@ -215,11 +217,18 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 tape.define(&format!("R{}{}_{seg}", i + 1, k + 1), r_raw[i][k].clone())
             })
         });
-        let mut o_raw = add(&parent.origin, &mul(&parent.r, &add(&at, &offset)));
+        // the child origin from the parent origin, parent components
+        let mut from_parent = add(&at, &offset);
         if !is_zero3(&child_at) {
-            let rc_g = mul(&r, &child_at);
-            o_raw = std::array::from_fn(|i| o_raw[i].clone() - rc_g[i].clone());
+            let rc = mul(&rel, &child_at);
+            from_parent = std::array::from_fn(|i| from_parent[i].clone() - rc[i].clone());
         }
+        let o_raw = add(&parent.origin, &mul(&parent.r, &from_parent));
+        let omega_joint = match &in_child {
+            Some((rc, _)) => mul(rc, &pl.omega),
+            None => pl.omega.clone(),
+        };
+        placed[jt.child] = Some((rel.clone(), from_parent, omega_joint));
         let origin: V3 = std::array::from_fn(|i| {
             tape.define(&format!("{}_{seg}", ["x", "y", "z"][i]), o_raw[i].clone())
         });
@@ -455,6 +464,40 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
     };
 
+    // --- the articulated-body algorithm (the recursive form) ------------------------------
+    let accelerations = if opts.recursive {
+        let seg_joint = model.segment_joint();
+        let links: Vec<crate::spatial_recursive::Link> = model
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(b, _)| {
+                let (rel, r, omega_rel) = placed[b].clone().expect("every segment placed");
+                crate::spatial_recursive::Link {
+                    parent: model.joints[seg_joint[b]].parent,
+                    rel,
+                    r,
+                    omega_rel,
+                    speeds: model.joints[seg_joint[b]].speeds.clone(),
+                    mass: masses[b].clone(),
+                    com: vec3(&model.segments[b].com, &sy, &mut tape),
+                    inertia: inertias[b].clone(),
+                }
+            })
+            .collect();
+        let order: Vec<usize> = model
+            .topological_joints()
+            .into_iter()
+            .map(|j| model.joints[j].child)
+            .collect();
+        let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+        crate::spatial_recursive::accelerations(
+            &links, &order, &names, &applied, &g, &sy, &mut tape,
+        )
+    } else {
+        Vec::new()
+    };
+
     // --- the Jacobian's partials from tau = M a - f --------------------------------------
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
     if opts.jacobian {
@@ -525,6 +568,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rates_dq,
             rates_du,
             orientations,
+            accelerations,
         },
         tau: taus,
     }

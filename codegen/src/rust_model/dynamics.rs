@@ -69,20 +69,33 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NV]) {{
         fm_c = if has_m { ", fm" } else { "" },
     );
     // --- the recursive form, and which one `accelerations` uses ---------------------------
-    let recursive = crate::recursive::emit(
-        model,
-        lw,
-        roots,
-        "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]",
-    );
     let (_, applied) = body(
         lw,
         model,
         &roots.applied,
-        &(0..n).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>(),
+        &(0..cx.nv).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>(),
     );
     let dense_cost = crate::recursive::predicted_dense_ops(model, mf.ops);
-    let rec_cost = crate::recursive::predicted_ops(model, applied.ops);
+    let (recursive, rec_cost) = if roots.accelerations.is_empty() {
+        (
+            crate::recursive::emit(
+                model,
+                lw,
+                roots,
+                "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]",
+            ),
+            crate::recursive::predicted_ops(model, applied.ops),
+        )
+    } else {
+        // spatial: the articulated-body algorithm unrolled on the tape
+        let targets: Vec<String> = (0..cx.nv).map(|k| format!("__a[{k}]")).collect();
+        let (b, e) = body(lw, model, &roots.accelerations, &targets);
+        let text = format!(
+            "/// Generalized accelerations `u'` by the articulated-body algorithm, unrolled for\n/// this tree (spatial vectors in each body's frame; `spatial_recursive.rs` of the\n/// generator).  Equal to [`accelerations_dense`] up to rounding.\n{}\npub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> Result<SVector<f64, NV>, ModelError> {{\n    let mut __a = SVector::<f64, NV>::zeros();\n{b}    if __a.iter().all(|v| v.is_finite()) {{\n        Ok(__a)\n    }} else {{\n        Err(ModelError::SingularMassMatrix {{ q: __q.to_vec() }})\n    }}\n}}\n",
+            "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]"
+        );
+        (Some(text), e.ops + e.ops / 4)
+    };
     let (chosen, why) = match (model.simulate.formulation.as_str(), recursive.is_some()) {
         (_, true) if roots.recursive_only() => ("recursive", format!("{n} coordinates: too many for the symbolic mass matrix, which would cost more to build and run than the recursion")),
         ("dense", _) => ("dense", "declared `formulation: dense`".to_string()),
