@@ -53,10 +53,52 @@ macro_rules! jacobian_per_model {
     })*};
 }
 
+/// Spatial models (quaternions among the coordinates in some): at
+/// `biomotion::bench::bench_state` (angles 0.3 rad, speeds 0.5, quaternions as declared).
+macro_rules! spatial_per_model {
+    ($c:expr, [$($m:ident),*], [$($j:ident),*]) => {
+        $({
+            use models::$m::*;
+            let p = Params::default();
+            let x = biomotion::bench::bench_state(&Model::default());
+            let (mut q, mut u) = ([0.0; NQ], [0.0; NV]);
+            q.copy_from_slice(&x[..NQ]);
+            u.copy_from_slice(&x[NQ..NX]);
+            let inputs = [0.1; NI];
+            $c.benchmark_group("accelerations").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+                b.iter(|| accelerations(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+            });
+            $c.benchmark_group("accelerations_dense").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+                b.iter(|| accelerations_dense(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+            });
+            $c.benchmark_group("accelerations_recursive").bench_function(BenchmarkId::from_parameter(stringify!($m)), |b| {
+                b.iter(|| accelerations_recursive(black_box(&p), black_box(&q), black_box(&u), black_box(&inputs)))
+            });
+        })*
+        $({
+            use models::$j::*;
+            let p = Params::default();
+            let x = biomotion::bench::bench_state(&Model::default());
+            let mut xs = [0.0; NX];
+            xs.copy_from_slice(&x[..NX]);
+            let inputs = [0.1; NI];
+            $c.benchmark_group("jacobian").bench_function(BenchmarkId::from_parameter(stringify!($j)), |b| {
+                b.iter(|| jacobian(black_box(&p), black_box(&xs), black_box(&inputs)))
+            });
+        })*
+    };
+}
+
 fn dynamics(c: &mut Criterion) {
     per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20, nlink50);
     // no generated Jacobian above 20 coordinates
     jacobian_per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20);
+    // spatial: no generated Jacobian above 24 degrees of freedom (chain3d_30)
+    spatial_per_model!(
+        c,
+        [chain3d_6, chain3d_12, chain3d_30, top, free_body3d, gait3d],
+        [chain3d_6, chain3d_12, top, free_body3d, gait3d]
+    );
 }
 
 fn simulation(c: &mut Criterion) {

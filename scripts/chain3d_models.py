@@ -13,7 +13,7 @@ Izz{i} = 0.055 + 0.001 (i - 1), g = 9.81.
 
 Run from the project root: python3 scripts/chain3d_models.py
 """
-SIZES = [1, 2, 3, 4, 6, 12]
+SIZES = (1, 2, 3, 4, 6, 12, 30)
 AXES = {"z": "[0.0, 0.0, 1.0]", "y": "[0.0, 1.0, 0.0]", "x": "[1.0, 0.0, 0.0]"}
 
 

@@ -15,7 +15,11 @@ use std::time::{Duration, Instant};
 pub const SIZES: [usize; 8] = [1, 2, 3, 5, 8, 10, 20, 50];
 
 /// Lengths of the spatial chains (`chain3d_N`) in the table.
-pub const SPATIAL_SIZES: [usize; 6] = [1, 2, 3, 4, 6, 12];
+pub const SPATIAL_SIZES: [usize; 7] = [1, 2, 3, 4, 6, 12, 30];
+
+/// The other spatial models in the table (ball and free joints, the branched tree),
+/// with their degrees of freedom.
+pub const SPATIAL_MODELS: [(&str, usize); 3] = [("top", 3), ("free_body3d", 6), ("gait3d", 21)];
 
 /// One row of the table.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -126,8 +130,10 @@ pub fn measure(model: &dyn Model, n: usize, repeats: usize, min_batch: Duration)
 pub fn table(repeats: usize, min_batch: Duration) -> Vec<BenchRow> {
     let planar = SIZES.iter().map(|&n| (n, format!("nlink{n}")));
     let spatial = SPATIAL_SIZES.iter().map(|&n| (n, format!("chain3d_{n}")));
+    let others = SPATIAL_MODELS.iter().map(|&(m, n)| (n, m.to_string()));
     planar
         .chain(spatial)
+        .chain(others)
         .filter_map(|(n, name)| crate::models::by_name(&name).map(|m| (n, m)))
         .map(|(n, m)| measure(m.as_ref(), n, repeats, min_batch))
         .collect()

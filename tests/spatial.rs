@@ -48,7 +48,7 @@ fn model_with(name: &str, params: &serde_json::Map<String, Value>) -> Box<dyn Mo
 
 #[test]
 fn chains_equal_pinocchio_at_random_states_and_parameters() {
-    for n in [1, 2, 3, 4, 6, 12] {
+    for n in [1, 2, 3, 4, 6, 12, 30] {
         let name = format!("chain3d_{n}");
         let fx = fixture(&name);
         for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
@@ -171,4 +171,39 @@ fn kane_and_lagrange_agree_in_the_generated_code() {
     assert_eq!(c4::cross_check::METHOD, "lagrange");
     let e = (m1 - m2).abs().max().max((f1 - f2).abs().max());
     assert!(e < 1e-12, "Kane and Lagrange differ by {e:e}");
+}
+
+/// The articulated-body algorithm (`accelerations_recursive`) against the `L D L^T`
+/// solve of the symbolic mass matrix and forcing (`accelerations_dense`), whichever
+/// of the two `accelerations` uses, at the fixtures' states.
+#[test]
+fn the_recursive_and_dense_accelerations_agree_for_every_joint_kind() {
+    macro_rules! check {
+        ($m:ident, $fixture:expr) => {{
+            use biomotion::models::$m as g;
+            let fx = fixture($fixture);
+            for case in fx["cases"].as_array().unwrap() {
+                let mut p = g::Params::default();
+                for (k, v) in case["params"].as_object().unwrap() {
+                    p.set(k, v.as_f64().unwrap()).unwrap();
+                }
+                let q: [f64; g::NQ] = floats(&case["q"]).try_into().unwrap();
+                let u: [f64; g::NV] = floats(&case["u"]).try_into().unwrap();
+                let i: [f64; g::NI] = floats(&case["inputs"]).try_into().unwrap();
+                let a = g::accelerations_dense(&p, &q, &u, &i).unwrap();
+                let b = g::accelerations_recursive(&p, &q, &u, &i).unwrap();
+                let e = rel(b.as_slice(), a.as_slice());
+                assert!(
+                    e < 1e-11,
+                    "{}: recursive and dense differ by {e:e}",
+                    $fixture
+                );
+            }
+        }};
+    }
+    check!(chain3d_3, "chain3d_3");
+    check!(chain3d_12, "chain3d_12");
+    check!(top, "top");
+    check!(free_body3d, "free_body3d");
+    check!(gait3d, "gait3d");
 }

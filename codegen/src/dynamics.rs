@@ -235,6 +235,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rates_du: Vec::new(),
             orientations: Vec::new(),
             accelerations: Vec::new(),
+            inverse_dynamics: Vec::new(),
         },
         tau: taus,
     }

@@ -142,7 +142,13 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let n = model.speeds.len();
     // above the Jacobian's limit the dense forms cost more than they are worth: the
     // mass matrix and forcing come from the recursions (code size n^2, not n^3 or more)
-    let large = n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model);
+    // (spatial models: the articulated-body algorithm and recursive Newton-Euler cover
+    // every tree, above the Jacobian's limit)
+    let large = if model.dim == 3 {
+        n > JACOBIAN_MAX_COORDS && model.muscles.is_empty()
+    } else {
+        n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model)
+    };
     let frames = !large
         && model.dim == 2
         && n <= FRAME_ALGEBRA_MAX_COORDS

@@ -65,6 +65,10 @@ pub struct Outputs<T> {
     /// spatial models: the speeds' rates `u'` by the articulated-body algorithm
     /// (`spatial_recursive.rs`), the recursive form; empty when not derived
     pub accelerations: Vec<T>,
+    /// spatial models: the recursive Newton-Euler generalized forces `M a + b(q, u)`
+    /// (gravity, not the loads), for the mass matrix and forcing of models too large
+    /// for the symbolic forms
+    pub inverse_dynamics: Vec<T>,
 }
 
 impl<T> Outputs<T> {
@@ -105,6 +109,7 @@ impl<T> Outputs<T> {
             .map(|(name, o)| (name.clone(), o.iter().map(&mut *f).collect()))
             .collect();
         let accelerations = self.accelerations.iter().map(&mut *f).collect();
+        let inverse_dynamics = self.inverse_dynamics.iter().map(&mut *f).collect();
         Outputs {
             mass,
             forcing,
@@ -126,6 +131,7 @@ impl<T> Outputs<T> {
             rates_du,
             orientations,
             accelerations,
+            inverse_dynamics,
         }
     }
 }
@@ -135,5 +141,11 @@ impl Outputs<NodeId> {
     /// recursions of `recursive.rs` compute instead.
     pub fn recursive_only(&self) -> bool {
         self.mass.is_empty() && !self.applied.is_empty()
+    }
+
+    /// A spatial model too large for the symbolic forms: its mass matrix and forcing
+    /// come from the recursive inverse dynamics.
+    pub fn spatial_recursive_only(&self) -> bool {
+        self.recursive_only() && !self.inverse_dynamics.is_empty()
     }
 }

@@ -211,6 +211,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         if let Some(p) = jt.parent {
             quats[jt.child] = joints::quaternion_product(&quats[p], &quats[jt.child]);
         }
+        // named here, so that the composition along a chain stays a chain of products
+        let mut k = 0;
+        quats[jt.child] = quats[jt.child].clone().map(|e| {
+            let d = tape.define(&format!("{}_{seg}", ["qw", "qx", "qy", "qz"][k]), e);
+            k += 1;
+            d
+        });
         let r_raw = matmul(&parent.r, &rel);
         let r: M3 = std::array::from_fn(|i| {
             std::array::from_fn(|k| {
@@ -402,8 +409,49 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let momentum: Vec<Atom> = lin.into_iter().chain(ang).collect();
     let potential = tape.define("potential_energy", potential);
 
+    // --- the articulated-body algorithm (the recursive form) ------------------------------
+    let (accelerations, inverse_dynamics) = if opts.recursive {
+        let seg_joint = model.segment_joint();
+        let links: Vec<crate::spatial_recursive::Link> = model
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(b, _)| {
+                let (rel, r, omega_rel) = placed[b].clone().expect("every segment placed");
+                crate::spatial_recursive::Link {
+                    parent: model.joints[seg_joint[b]].parent,
+                    rel,
+                    r,
+                    omega_rel,
+                    speeds: model.joints[seg_joint[b]].speeds.clone(),
+                    mass: masses[b].clone(),
+                    com: vec3(&model.segments[b].com, &sy, &mut tape),
+                    inertia: inertias[b].clone(),
+                }
+            })
+            .collect();
+        let order: Vec<usize> = model
+            .topological_joints()
+            .into_iter()
+            .map(|j| model.joints[j].child)
+            .collect();
+        let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+        let ob = crate::spatial_recursive::outward(&links, &order, &names, &sy, &mut tape);
+        let udot = crate::spatial_recursive::accelerations(
+            &links, &ob, &order, &names, &applied, &g, &mut tape,
+        );
+        let tau = crate::spatial_recursive::inverse_dynamics(
+            &links, &ob, &order, &names, &sy.a, &g, &mut tape,
+        );
+        (udot, tau)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+
     // --- equations of motion -----------------------------------------------------------
     let (mass, forcing) = match opts.method {
+        // too large for the symbolic forms: the recursions give M and f
+        _ if !opts.mass_forcing => (Vec::new(), Vec::new()),
         Method::Lagrange => {
             lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)
         }
@@ -464,53 +512,45 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
     };
 
-    // --- the articulated-body algorithm (the recursive form) ------------------------------
-    let accelerations = if opts.recursive {
-        let seg_joint = model.segment_joint();
-        let links: Vec<crate::spatial_recursive::Link> = model
-            .segments
-            .iter()
-            .enumerate()
-            .map(|(b, _)| {
-                let (rel, r, omega_rel) = placed[b].clone().expect("every segment placed");
-                crate::spatial_recursive::Link {
-                    parent: model.joints[seg_joint[b]].parent,
-                    rel,
-                    r,
-                    omega_rel,
-                    speeds: model.joints[seg_joint[b]].speeds.clone(),
-                    mass: masses[b].clone(),
-                    com: vec3(&model.segments[b].com, &sy, &mut tape),
-                    inertia: inertias[b].clone(),
-                }
-            })
-            .collect();
-        let order: Vec<usize> = model
-            .topological_joints()
-            .into_iter()
-            .map(|j| model.joints[j].child)
-            .collect();
-        let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
-        crate::spatial_recursive::accelerations(
-            &links, &order, &names, &applied, &g, &sy, &mut tape,
-        )
-    } else {
-        Vec::new()
-    };
-
     // --- the Jacobian's partials from tau = M a - f --------------------------------------
+    // --- the Jacobian's partials: of the recursive inverse dynamics (tau = RNEA - Q),
+    // and for small models also of M a - f, the generator keeping the smaller --------
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
+    let mut dtau_dense = None;
     if opts.jacobian {
-        for j in 0..n {
+        let dense_tau = |j: usize, tape: &mut Tape| {
             let mut tau = -forcing[j].clone();
             for k in 0..n {
                 tau = tau + mass[j][k].clone() * sy.a[k].clone();
             }
-            let tau = tape.define(&format!("tau_{}", j + 1), tau);
-            taus.push(tau.clone());
-            dtau_dq.push((0..nq).map(|l| tape.derive(&tau, &sy.d_q(l))).collect());
-            dtau_du.push((0..n).map(|l| tape.derive(&tau, &sy.d_u(l))).collect());
+            tape.define(&format!("tau_{}", j + 1), tau)
+        };
+        let partials = |taus: &[Atom], tape: &mut Tape| -> (Vec<Vec<Atom>>, Vec<Vec<Atom>>) {
+            let dq = taus
+                .iter()
+                .map(|t| (0..nq).map(|l| tape.derive(t, &sy.d_q(l))).collect())
+                .collect();
+            let du = taus
+                .iter()
+                .map(|t| (0..n).map(|l| tape.derive(t, &sy.d_u(l))).collect())
+                .collect();
+            (dq, du)
+        };
+        if inverse_dynamics.is_empty() {
+            taus = (0..n).map(|j| dense_tau(j, &mut tape)).collect();
+        } else {
+            taus = (0..n)
+                .map(|j| {
+                    let e = inverse_dynamics[j].clone() - applied[j].clone();
+                    tape.define(&format!("tau_rnea_{}", j + 1), e)
+                })
+                .collect();
+            if n <= 6 && !mass.is_empty() {
+                let dense: Vec<Atom> = (0..n).map(|j| dense_tau(j, &mut tape)).collect();
+                dtau_dense = Some(partials(&dense, &mut tape));
+            }
         }
+        (dtau_dq, dtau_du) = partials(&taus, &mut tape);
     }
     let stops = model
         .stops
@@ -523,11 +563,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .iter()
         .enumerate()
         .map(|(b, seg)| {
-            let qb: Vec<Atom> = quats[b]
-                .iter()
-                .zip(["qw", "qx", "qy", "qz"])
-                .map(|(e, c)| tape.define(&format!("{c}_{}", seg.name), e.clone()))
-                .collect();
+            let qb: Vec<Atom> = quats[b].to_vec();
             (
                 seg.name.clone(),
                 qb.into_iter().chain(frames[b].omega.clone()).collect(),
@@ -556,7 +592,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             points,
             dtau_dq,
             dtau_du,
-            dtau_dense: None,
+            dtau_dense,
             muscle_lengths: Vec::new(),
             excitations: Vec::new(),
             moment_arms: Vec::new(),
@@ -569,6 +605,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rates_du,
             orientations,
             accelerations,
+            inverse_dynamics,
         },
         tau: taus,
     }

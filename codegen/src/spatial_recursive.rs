@@ -188,7 +188,7 @@ fn name_m6(tape: &mut Tape, name: &str, m: M6) -> M6 {
 
 /// Per body: its transform, motion subspace (one column per speed), velocity, bias
 /// acceleration `c`, spatial inertia and bias force, built outward.
-struct Outward {
+pub struct Outward {
     x: M6,
     s: Vec<V6>,
     v: V6,
@@ -197,7 +197,7 @@ struct Outward {
     bias: V6,
 }
 
-fn outward(
+pub fn outward(
     links: &[Link],
     order: &[usize],
     names: &[String],
@@ -331,16 +331,16 @@ fn solve_small(tape: &mut Tape, name: &str, d: &[Vec<Atom>], b: &[Vec<Atom>]) ->
 
 /// The articulated-body algorithm: the speeds' rates `u'` from the generalized forces
 /// `tau` (the loads' virtual work, per speed) and gravity `g` (ground components).
+#[allow(clippy::too_many_arguments)]
 pub fn accelerations(
     links: &[Link],
+    ob: &[Outward],
     order: &[usize],
     names: &[String],
     tau: &[Atom],
     g: &V3,
-    sy: &Symbols,
     tape: &mut Tape,
 ) -> Vec<Atom> {
-    let ob = outward(links, order, names, sy, tape);
     let n = links.len();
     // articulated inertias and bias forces, handed inward
     let mut ia: Vec<M6> = ob.iter().map(|o| o.inertia.clone()).collect();
@@ -486,7 +486,7 @@ pub fn accelerations(
         let mut a = a1.clone();
         for (jj, &sp) in links[b].speeds.iter().enumerate() {
             let e = j.dinv_u[jj].clone() - dot6(&j.dinv_ut[jj], &a1);
-            let e = tape.define(&format!("{}_dot_{name}", sy_speed_name(jj)), e);
+            let e = tape.define(&format!("u{}_dot_{name}", jj + 1), e);
             udot[sp] = e.clone();
             for i in 0..6 {
                 if !o.s[jj][i].is_zero() {
@@ -500,6 +500,64 @@ pub fn accelerations(
     udot
 }
 
-fn sy_speed_name(j: usize) -> String {
-    format!("u{}", j + 1)
+/// Recursive Newton-Euler: the generalized forces `tau = M(q) a + b(q, u)` (gravity
+/// `g` included, loads not) that give the speeds the rates `a`.
+pub fn inverse_dynamics(
+    links: &[Link],
+    ob: &[Outward],
+    order: &[usize],
+    names: &[String],
+    a: &[Atom],
+    g: &V3,
+    tape: &mut Tape,
+) -> Vec<Atom> {
+    let n = links.len();
+    let a0: V6 = [
+        Atom::num(0),
+        Atom::num(0),
+        Atom::num(0),
+        -g[0].clone(),
+        -g[1].clone(),
+        -g[2].clone(),
+    ];
+    // outward: a_b = X a_p + S a_J + c; f_b = I a_b + v x* I v
+    let mut acc: Vec<Option<V6>> = (0..n).map(|_| None).collect();
+    let mut force: Vec<V6> = (0..n).map(|_| zero6()).collect();
+    for &b in order {
+        let name = &names[b];
+        let o = &ob[b];
+        let ap = match links[b].parent {
+            Some(p) => acc[p].clone().expect("parents first"),
+            None => a0.clone(),
+        };
+        let xa = mul6(&o.x, &ap);
+        let mut ab: V6 = std::array::from_fn(|i| xa[i].clone() + o.c[i].clone());
+        for (j, &sp) in links[b].speeds.iter().enumerate() {
+            for i in 0..6 {
+                if !o.s[j][i].is_zero() {
+                    ab[i] = ab[i].clone() + o.s[j][i].clone() * a[sp].clone();
+                }
+            }
+        }
+        let ab = name6(tape, &format!("aid_{name}"), ab);
+        let ia = mul6(&o.inertia, &ab);
+        force[b] = std::array::from_fn(|i| ia[i].clone() + o.bias[i].clone());
+        acc[b] = Some(ab);
+    }
+    // inward: tau_J = S^T f, f_p += X^T f
+    let mut tau = vec![Atom::num(0); a.len()];
+    for &b in order.iter().rev() {
+        let name = &names[b];
+        let f = name6(tape, &format!("fid_{name}"), force[b].clone());
+        for (j, &sp) in links[b].speeds.iter().enumerate() {
+            tau[sp] = tape.define(&format!("tau{}_{name}", j + 1), dot6(&ob[b].s[j], &f));
+        }
+        if let Some(p) = links[b].parent {
+            let xf = mul6_t(&ob[b].x, &f);
+            for i in 0..6 {
+                force[p][i] = force[p][i].clone() + xf[i].clone();
+            }
+        }
+    }
+    tau
 }

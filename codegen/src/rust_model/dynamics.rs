@@ -21,7 +21,10 @@ pub(super) fn dynamics(w: &mut String, cx: &Ctx) {
     let mf_body = &cx.mf_body;
     let mf = &cx.mf;
     let muscle_idx = &cx.muscle_idx;
-    if roots.recursive_only() {
+    if roots.spatial_recursive_only() {
+        // too large for the symbolic forms: the recursive inverse dynamics
+        spatial_mass_forcing(w, model, lw, roots, attrs);
+    } else if roots.recursive_only() {
         // too large for the symbolic forms: the recursions, unrolled for the tree
         large_mass_forcing(w, model, lw, roots, attrs);
     } else {
@@ -73,7 +76,9 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NV]) {{
         lw,
         model,
         &roots.applied,
-        &(0..cx.nv).map(|k| format!("__tau[{k}]")).collect::<Vec<_>>(),
+        &(0..cx.nv)
+            .map(|k| format!("__tau[{k}]"))
+            .collect::<Vec<_>>(),
     );
     let dense_cost = crate::recursive::predicted_dense_ops(model, mf.ops);
     let (recursive, rec_cost) = if roots.accelerations.is_empty() {
@@ -172,5 +177,32 @@ fn large_mass_forcing(w: &mut String, model: &ir::Model, lw: &Lowerer, roots: &R
     let _ = writeln!(w, "/// Generalized forces of the loads (virtual work), without gravity.\n{attrs}\npub fn applied_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    let mut __f = SVector::<f64, NV>::zeros();\n{applied}    __f\n}}\n");
     let _ = writeln!(w, "/// Mass matrix `M(q)` of `M q'' = f` ({n} coordinates: by the composite-rigid-body algorithm).\npub fn mass_matrix(p: &Params, q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {{\n    mass_matrix_recursive(p, q)\n}}\n");
     let _ = writeln!(w, "/// Forcing vector `f(q, u, inputs)` of `M q'' = f`: the loads' generalized forces less\n/// the gravity and velocity-product terms (recursive Newton-Euler).\npub fn forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    applied_forces(p, q, u, inputs) - bias_forces_recursive(p, q, u)\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix and forcing together.\npub fn mass_matrix_and_forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{\n    (mass_matrix(p, q), forcing(p, q, u, inputs))\n}}\n");
+}
+
+/// `mass_matrix`, `forcing` and `mass_matrix_and_forcing` of a spatial model too large
+/// for the symbolic forms, from the recursive Newton-Euler inverse dynamics
+/// `tau(q, u, a) = M(q) a + b(q, u)`: `M e_k = tau(q, 0, e_k) - tau(q, 0, 0)`, and
+/// `f = Q - tau(q, u, 0)`.
+fn spatial_mass_forcing(
+    w: &mut String,
+    model: &ir::Model,
+    lw: &Lowerer,
+    roots: &Roots,
+    attrs: &str,
+) {
+    let nv = model.speeds.len();
+    let targets: Vec<String> = (0..nv).map(|k| format!("__tau[{k}]")).collect();
+    let (id, _) = body(lw, model, &roots.inverse_dynamics, &targets);
+    let _ = writeln!(w, "/// The generalized forces `M(q) a + b(q, u)` that give the speeds the rates `a`\n/// (recursive Newton-Euler, unrolled for this tree; gravity included, loads not).\n{attrs}\npub fn inverse_dynamics(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV]) -> SVector<f64, NV> {{\n    let mut __tau = SVector::<f64, NV>::zeros();\n{id}    __tau\n}}\n");
+    let (applied, _) = body(
+        lw,
+        model,
+        &roots.applied,
+        &(0..nv).map(|k| format!("__f[{k}]")).collect::<Vec<_>>(),
+    );
+    let _ = writeln!(w, "/// Generalized forces of the loads (virtual work), without gravity.\n{attrs}\npub fn applied_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    let mut __f = SVector::<f64, NV>::zeros();\n{applied}    __f\n}}\n");
+    let _ = writeln!(w, "/// Mass matrix `M(q)` ({nv} speeds: column by column from the recursive inverse dynamics).\npub fn mass_matrix(p: &Params, q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {{\n    let zero = [0.0; NV];\n    let b = inverse_dynamics(p, q, &zero, &zero);\n    let mut m = SMatrix::<f64, NV, NV>::zeros();\n    for k in 0..NV {{\n        let mut e = [0.0; NV];\n        e[k] = 1.0;\n        m.set_column(k, &(inverse_dynamics(p, q, &zero, &e) - b));\n    }}\n    m\n}}\n");
+    let _ = writeln!(w, "/// Forcing vector `f(q, u, inputs)` of `M u' = f`: the loads' generalized forces less\n/// the gravity and velocity-product terms (recursive Newton-Euler at `u' = 0`).\npub fn forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> SVector<f64, NV> {{\n    applied_forces(p, q, u, inputs) - inverse_dynamics(p, q, u, &[0.0; NV])\n}}\n");
     let _ = writeln!(w, "/// Mass matrix and forcing together.\npub fn mass_matrix_and_forcing(p: &Params, q: &[f64; NQ], u: &[f64; NV], inputs: &[f64; NI]) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{\n    (mass_matrix(p, q), forcing(p, q, u, inputs))\n}}\n");
 }
