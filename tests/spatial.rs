@@ -207,3 +207,20 @@ fn the_recursive_and_dense_accelerations_agree_for_every_joint_kind() {
     check!(free_body3d, "free_body3d");
     check!(gait3d, "gait3d");
 }
+
+#[test]
+fn a_parameter_that_makes_an_inertia_tensor_impossible_is_refused() {
+    let mut m = models::by_name("chain3d_2").unwrap();
+    m.check_params().unwrap();
+    // Ixx1 + Iyy1 = 0.06 < Izz1: no body has these principal moments
+    m.set_param("Izz1", 0.1).unwrap();
+    let e = m.check_params().unwrap_err().to_string();
+    assert!(
+        e.contains("link1") && e.contains("triangle inequality") && e.contains("`Izz1`"),
+        "{e}"
+    );
+    m.set_param("Izz1", 0.055).unwrap();
+    m.check_params().unwrap();
+    m.set_param("Ixx1", -0.01).unwrap();
+    assert!(m.check_params().is_err());
+}

@@ -115,7 +115,13 @@ pub fn render(
         );
         let _ = writeln!(text, "Equations of motion: M(q) u' = f(q, u, inputs)\n");
     }
-    if roots.recursive_only() {
+    if roots.spatial_recursive_only() {
+        let _ = writeln!(
+            text,
+            "u' is computed by the articulated-body algorithm, M and f by recursive Newton-Euler\n({} degrees of freedom: too many to expand symbolically); see the generated module.\n",
+            model.speeds.len()
+        );
+    } else if roots.recursive_only() {
         let _ = writeln!(
             text,
             "M and f are computed by the composite-rigid-body and recursive Newton-Euler algorithms\n({} coordinates: too many to expand symbolically); see the generated module.\n",

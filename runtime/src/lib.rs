@@ -16,6 +16,7 @@
 
 pub mod csv_sink;
 pub mod error;
+pub mod inertia;
 pub mod input_table;
 pub mod integrate;
 pub mod ldlt;

@@ -144,11 +144,16 @@ fn split_locals(s: &mut String, e: &Emitted, names: &dyn Fn(&Leaf) -> String) {
         leaf_names.len(),
         leaf_names.join(", ")
     );
-    let _ = writeln!(s, "    let mut __w = vec![0.0f64; {slots}];");
+    // fixed-size arrays on the stack: constant indices into them need no bounds checks
+    let _ = writeln!(s, "    let mut __w = [0.0f64; {slots}];");
     for p in 0..parts {
         let range = p * SPLIT_LOCALS..((p + 1) * SPLIT_LOCALS).min(n);
         let _ = writeln!(s, "    #[inline(never)]");
-        let _ = writeln!(s, "    fn __part{p}(__l: &[f64], __w: &mut [f64]) {{");
+        let _ = writeln!(
+            s,
+            "    fn __part{p}(__l: &[f64; {}], __w: &mut [f64; {slots}]) {{",
+            leaf_names.len()
+        );
         for (k, name) in leaf_names.iter().enumerate() {
             let _ = writeln!(s, "        let {name} = __l[{k}];");
         }

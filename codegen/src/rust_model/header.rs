@@ -30,7 +30,13 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
         "// Derived with {method}; coordinates: {}.",
         coords.join(", ")
     );
-    if roots.recursive_only() {
+    if roots.spatial_recursive_only() {
+        let _ = writeln!(
+            w,
+            "// Accelerations by the articulated-body algorithm, mass matrix and forcing by recursive Newton-Euler ({} degrees of freedom).",
+            cx.nv
+        );
+    } else if roots.recursive_only() {
         let _ = writeln!(
             w,
             "// Mass matrix and forcing by the composite-rigid-body and recursive Newton-Euler algorithms ({n} coordinates)."

@@ -110,6 +110,36 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
             );
         }
     }
+    // spatial: the whole tensor (positive semi-definite, triangle inequality)
+    if model.dim == 3 {
+        for seg in &model.segments {
+            let mut used = Vec::new();
+            for e in &seg.inertia {
+                e.visit_params(&mut |i| used.push(model.params[i].name.clone()));
+            }
+            used.sort();
+            used.dedup();
+            if used.is_empty() {
+                continue; // literals, checked at compile time
+            }
+            let entries: Vec<String> = (0..6)
+                .map(|k| match seg.inertia.get(k) {
+                    Some(e) => crate::recursive::rust_top(e, model),
+                    None => "0.0".to_string(),
+                })
+                .collect();
+            let _ = writeln!(
+                w,
+                "    ::biomotion_runtime::inertia::check_tensor({:?}, [{}], {:?})?;",
+                seg.name,
+                entries.join(", "),
+                used.iter()
+                    .map(|u| format!("`{u}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
     if !model.muscles.is_empty() {
         let _ = writeln!(w, "    for (m, a) in muscle_elements(__p).iter() {{\n        m.validate()?;\n        a.validate()?;\n    }}");
     }
