@@ -11,13 +11,9 @@ use biomotion::runtime::{
 use nalgebra::DMatrix;
 use serde_json::Value;
 
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+mod common;
+
+use common::fixtures::{floats, state};
 
 fn cases() -> Vec<Value> {
     let path = concat!(
@@ -35,13 +31,6 @@ fn model_with(case: &Value) -> Box<dyn Model> {
     }
     m.check_params().unwrap();
     m
-}
-
-fn state(case: &Value) -> Vec<f64> {
-    floats(&case["q"])
-        .into_iter()
-        .chain(floats(&case["u"]))
-        .collect()
 }
 
 #[test]

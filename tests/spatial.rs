@@ -3,48 +3,15 @@
 //! fixtures were made, `scripts/fixtures/spatial_references.py`) at random states and
 //! parameters; the generated Jacobian equals finite differences; energy is conserved.
 
+mod common;
+
+use common::fixtures::{fixture, floats, model_with, rel};
+
 use biomotion::models;
 use biomotion::runtime::{
     jacobian_mismatch, simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
 };
 use nalgebra::DMatrix;
-use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!(
-        "{}/tests/fixtures/spatial/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON")
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-/// Largest difference relative to the largest entry of the reference (at least 1).
-fn rel(ours: &[f64], theirs: &[f64]) -> f64 {
-    assert_eq!(ours.len(), theirs.len());
-    let scale = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    ours.iter()
-        .zip(theirs)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
-        / scale
-}
-
-fn model_with(name: &str, params: &serde_json::Map<String, Value>) -> Box<dyn Model> {
-    let mut m = models::by_name(name).unwrap_or_else(|| panic!("model {name}"));
-    for (k, v) in params {
-        m.set_param(k, v.as_f64().unwrap()).unwrap();
-    }
-    m.check_params().unwrap();
-    m
-}
 
 #[test]
 fn chains_equal_pinocchio_at_random_states_and_parameters() {

@@ -269,6 +269,18 @@ pub fn outward(
         .collect()
 }
 
+/// The ground's acceleration that stands for gravity: `[0; -g]`.
+fn base_acceleration(g: &V3) -> V6 {
+    [
+        Atom::num(0),
+        Atom::num(0),
+        Atom::num(0),
+        -g[0].clone(),
+        -g[1].clone(),
+        -g[2].clone(),
+    ]
+}
+
 /// `D^-1 B` for the small symmetric positive-definite `D` (one entry per speed of a
 /// joint) by `L D L^T` on the tape; `b` holds the right-hand sides as columns.
 fn solve_small(tape: &mut Tape, name: &str, d: &[Vec<Atom>], b: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
@@ -459,14 +471,7 @@ pub fn accelerations(
         });
     }
     // outward: a' = X a_p + c, u' = D^-1 u - D^-1 U^T a', a = a' + S u'
-    let a0: V6 = [
-        Atom::num(0),
-        Atom::num(0),
-        Atom::num(0),
-        -g[0].clone(),
-        -g[1].clone(),
-        -g[2].clone(),
-    ];
+    let a0 = base_acceleration(g);
     let mut acc: Vec<Option<V6>> = (0..n).map(|_| None).collect();
     let mut udot = vec![Atom::num(0); tau.len()];
     for &b in order {
@@ -512,14 +517,7 @@ pub fn inverse_dynamics(
     tape: &mut Tape,
 ) -> Vec<Atom> {
     let n = links.len();
-    let a0: V6 = [
-        Atom::num(0),
-        Atom::num(0),
-        Atom::num(0),
-        -g[0].clone(),
-        -g[1].clone(),
-        -g[2].clone(),
-    ];
+    let a0 = base_acceleration(g);
     // outward: a_b = X a_p + S a_J + c; f_b = I a_b + v x* I v
     let mut acc: Vec<Option<V6>> = (0..n).map(|_| None).collect();
     let mut force: Vec<V6> = (0..n).map(|_| zero6()).collect();

@@ -2,17 +2,18 @@
 //! the unit quaternion of the child frame in the parent frame, speeds the relative
 //! angular velocity in child-frame components (no singular orientation).
 
-use super::{quaternion, DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
-use crate::frames::FVec;
-use crate::kinematics::{Frame, V2};
+use super::{quaternion, JointModel, SpatialPlacement};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir;
 use symbolica::atom::Atom;
 
 pub struct Ball;
 
 impl JointModel for Ball {
+    fn kind(&self) -> &'static str {
+        "ball"
+    }
+
     fn place_spatial(
         &self,
         name: &str,
@@ -36,36 +37,8 @@ impl JointModel for Ball {
         quaternion::rates(q, u).to_vec()
     }
 
-    fn place(
-        &self,
-        _parent: &Frame,
-        _at_g: &V2,
-        _q: &[Atom],
-        _origin_f: &mut FVec,
-        _sy: &Symbols,
-        _tape: &mut Tape,
-    ) -> (Atom, V2) {
-        unreachable!("the declaration allows ball joints in spatial models only")
-    }
-
     fn angle_coordinates(&self) -> Vec<bool> {
         // a quaternion's components are neither angles nor lengths: plain numbers
         vec![false; 4]
-    }
-
-    fn rotation(&self) -> Rotation {
-        Rotation::Relative
-    }
-
-    fn project(&self, _coords: &[usize], _dof: &mut dyn DofForces) {
-        unreachable!("spatial models differentiate tau = M a - f instead")
-    }
-
-    fn recursive(&self) -> bool {
-        false
-    }
-
-    fn emit_outward(&self, _w: &mut String, _n: &OutwardNames, _model: &ir::Model) {
-        unreachable!("the recursive algorithms do not cover ball joints")
     }
 }

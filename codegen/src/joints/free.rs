@@ -3,17 +3,18 @@
 //! velocity in parent-frame components, then the angular velocity in child-frame
 //! components (MuJoCo's convention).
 
-use super::{quaternion, DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
-use crate::frames::FVec;
-use crate::kinematics::{Frame, V2};
+use super::{quaternion, JointModel, SpatialPlacement};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir;
 use symbolica::atom::Atom;
 
 pub struct Free;
 
 impl JointModel for Free {
+    fn kind(&self) -> &'static str {
+        "free"
+    }
+
     fn place_spatial(
         &self,
         name: &str,
@@ -39,35 +40,7 @@ impl JointModel for Free {
         r
     }
 
-    fn place(
-        &self,
-        _parent: &Frame,
-        _at_g: &V2,
-        _q: &[Atom],
-        _origin_f: &mut FVec,
-        _sy: &Symbols,
-        _tape: &mut Tape,
-    ) -> (Atom, V2) {
-        unreachable!("the declaration allows free joints in spatial models only")
-    }
-
     fn angle_coordinates(&self) -> Vec<bool> {
         vec![false; 7]
-    }
-
-    fn rotation(&self) -> Rotation {
-        Rotation::Relative
-    }
-
-    fn project(&self, _coords: &[usize], _dof: &mut dyn DofForces) {
-        unreachable!("spatial models differentiate tau = M a - f instead")
-    }
-
-    fn recursive(&self) -> bool {
-        false
-    }
-
-    fn emit_outward(&self, _w: &mut String, _n: &OutwardNames, _model: &ir::Model) {
-        unreachable!("the recursive algorithms do not cover free joints")
     }
 }

@@ -62,8 +62,12 @@ pub struct SpatialPlacement {
     pub omega: [Atom; 3],
 }
 
-/// A joint kind as the generator sees it.
+/// A joint kind as the generator sees it.  The planar stages' methods (`place`,
+/// `rotation`, `project`, the recursive outward pass) have defaults for the kinds the
+/// declaration allows in spatial models only, which never reach them.
 pub trait JointModel {
+    /// The kind's name in the declaration (for messages).
+    fn kind(&self) -> &'static str;
     /// Spatial models: the child frame from the joint's coordinates `q` and speeds `u`
     /// (`name` names the quantities).
     fn place_spatial(
@@ -79,13 +83,18 @@ pub trait JointModel {
     /// coordinates `q`; adds the origin's frame-fixed parts to `origin_f`.
     fn place(
         &self,
-        parent: &Frame,
-        at_g: &V2,
-        q: &[Atom],
-        origin_f: &mut FVec,
-        sy: &Symbols,
-        tape: &mut Tape,
-    ) -> (Atom, V2);
+        _parent: &Frame,
+        _at_g: &V2,
+        _q: &[Atom],
+        _origin_f: &mut FVec,
+        _sy: &Symbols,
+        _tape: &mut Tape,
+    ) -> (Atom, V2) {
+        unreachable!(
+            "the declaration allows {} joints in spatial models only",
+            self.kind()
+        )
+    }
     /// The kinematic equations `q' = N(q) u` of the joint's coordinates, from its
     /// coordinates `q` and speeds `u`: the speeds themselves unless the kind says
     /// otherwise (quaternions).
@@ -99,16 +108,29 @@ pub trait JointModel {
     }
     /// Which of the joint's coordinates (in declaration order) are angles.
     fn angle_coordinates(&self) -> Vec<bool>;
-    /// How the child's angle follows from the coordinates.
-    fn rotation(&self) -> Rotation;
+    /// How the child's angle follows from the coordinates (planar models).
+    fn rotation(&self) -> Rotation {
+        Rotation::Relative
+    }
     /// Hands the subtree's force and moment to the joint's degrees of freedom
-    /// (`coords`: the joint's declared coordinates).
-    fn project(&self, coords: &[usize], dof: &mut dyn DofForces);
-    /// Whether the recursive algorithms (one degree of freedom per joint) cover it.
-    fn recursive(&self) -> bool;
-    /// The outward pass of the recursive algorithms for this body (only when
+    /// (`coords`: the joint's declared coordinates; planar models, whose inverse
+    /// dynamics are built this way; spatial ones differentiate the recursions).
+    fn project(&self, _coords: &[usize], _dof: &mut dyn DofForces) {
+        unreachable!(
+            "the planar inverse dynamics do not meet {} joints",
+            self.kind()
+        )
+    }
+    /// Whether the planar recursive algorithms (one degree of freedom per joint) cover
+    /// it.
+    fn recursive(&self) -> bool {
+        false
+    }
+    /// The outward pass of the planar recursive algorithms for this body (only when
     /// [`JointModel::recursive`]).
-    fn emit_outward(&self, w: &mut String, names: &OutwardNames, model: &ir::Model);
+    fn emit_outward(&self, _w: &mut String, _names: &OutwardNames, _model: &ir::Model) {
+        unreachable!("the planar recursions do not cover {} joints", self.kind())
+    }
 }
 
 /// `v / |v|` of a declared vector (an axis or a direction).

@@ -13,6 +13,10 @@ use symbolica::atom::Atom;
 pub struct Planar;
 
 impl JointModel for Planar {
+    fn kind(&self) -> &'static str {
+        "planar"
+    }
+
     fn place_spatial(
         &self,
         _name: &str,

@@ -17,6 +17,10 @@ pub struct Prismatic<'a> {
 }
 
 impl JointModel for Prismatic<'_> {
+    fn kind(&self) -> &'static str {
+        "prismatic"
+    }
+
     /// A slide by `q` along the unit direction, without rotation.
     fn place_spatial(
         &self,

@@ -17,6 +17,10 @@ pub struct Revolute<'a> {
 }
 
 impl JointModel for Revolute<'_> {
+    fn kind(&self) -> &'static str {
+        "revolute"
+    }
+
     /// Rotation by `q` about the unit axis `a` (Rodrigues): `R = c I + s [a]x + (1 - c) a a^T`;
     /// `a` is the same in both frames, so the relative angular velocity is `a u`.
     fn place_spatial(

@@ -4,9 +4,7 @@
 //! (`zyx`: about the parent's z, then the turned y, then the twice turned x), for users
 //! who want angles, singular where the middle angle lines the first and last axes up.
 
-use super::{DofForces, JointModel, OutwardNames, Rotation, SpatialPlacement};
-use crate::frames::FVec;
-use crate::kinematics::{Frame, V2};
+use super::{JointModel, SpatialPlacement};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use linkage_spec::ir;
@@ -20,6 +18,10 @@ pub struct Rotations<'a> {
 }
 
 impl JointModel for Rotations<'_> {
+    fn kind(&self) -> &'static str {
+        self.kind
+    }
+
     fn place_spatial(
         &self,
         name: &str,
@@ -46,38 +48,7 @@ impl JointModel for Rotations<'_> {
         out
     }
 
-    fn place(
-        &self,
-        _parent: &Frame,
-        _at_g: &V2,
-        _q: &[Atom],
-        _origin_f: &mut FVec,
-        _sy: &Symbols,
-        _tape: &mut Tape,
-    ) -> (Atom, V2) {
-        unreachable!(
-            "the declaration allows {} joints in spatial models only",
-            self.kind
-        )
-    }
-
     fn angle_coordinates(&self) -> Vec<bool> {
         vec![true; self.axes.len()]
-    }
-
-    fn rotation(&self) -> Rotation {
-        Rotation::Relative
-    }
-
-    fn project(&self, _coords: &[usize], _dof: &mut dyn DofForces) {
-        unreachable!("spatial models differentiate tau = M a - f instead")
-    }
-
-    fn recursive(&self) -> bool {
-        false
-    }
-
-    fn emit_outward(&self, _w: &mut String, _n: &OutwardNames, _model: &ir::Model) {
-        unreachable!("the recursive algorithms do not cover {} joints", self.kind)
     }
 }
