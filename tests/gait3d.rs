@@ -8,12 +8,11 @@ use biomotion::models;
 use biomotion::runtime::{
     jacobian_mismatch, simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
 };
-use nalgebra::DMatrix;
 use serde_json::Value;
 
 mod common;
 
-use common::fixtures::{floats, state};
+use common::fixtures::{assert_equals_reference, floats, state};
 
 fn cases() -> Vec<Value> {
     let path = concat!(
@@ -41,45 +40,7 @@ fn gait3d_equals_mujoco_at_random_states_and_parameters() {
         let m = model_with(case);
         assert_eq!((m.n_coordinates(), m.n_speeds()), (25, 21));
         assert_eq!(m.quaternions(), vec![3, 7, 11, 18]);
-        let x = state(case);
-        let inputs = floats(&case["inputs"]);
-        let mut mass = DMatrix::zeros(21, 21);
-        m.mass_matrix(&x, &mut mass).unwrap();
-        let want: Vec<Vec<f64>> = case["mass_matrix"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(floats)
-            .collect();
-        let scale = want.iter().flatten().fold(1.0f64, |a, b| a.max(b.abs()));
-        for i in 0..21 {
-            for j in 0..21 {
-                let e = (mass[(i, j)] - want[i][j]).abs() / scale;
-                assert!(
-                    e < 1e-10,
-                    "case {c}: M[{i}][{j}] {} vs {}",
-                    mass[(i, j)],
-                    want[i][j]
-                );
-            }
-        }
-        let mut f = vec![0.0; 21];
-        m.forcing(&x, &inputs, &mut f).unwrap();
-        let (gen, bias) = (floats(&case["generalized_inputs"]), floats(&case["bias"]));
-        let want_f: Vec<f64> = gen.iter().zip(&bias).map(|(g, b)| g - b).collect();
-        let fs = want_f.iter().fold(1.0f64, |a, b| a.max(b.abs()));
-        for i in 0..21 {
-            let e = (f[i] - want_f[i]).abs() / fs;
-            assert!(e < 1e-10, "case {c}: f[{i}] {} vs {}", f[i], want_f[i]);
-        }
-        let mut dx = vec![0.0; 46];
-        m.state_derivative(0.0, &x, &inputs, &mut dx).unwrap();
-        let acc = floats(&case["accelerations"]);
-        let s = acc.iter().fold(1.0f64, |a, b| a.max(b.abs()));
-        for i in 0..21 {
-            let e = (dx[25 + i] - acc[i]).abs() / s;
-            assert!(e < 1e-10, "case {c}: u'[{i}] {} vs {}", dx[25 + i], acc[i]);
-        }
+        assert_equals_reference(m.as_ref(), case, &format!("gait3d case {c}"), 1e-10);
     }
 }
 

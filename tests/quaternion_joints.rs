@@ -8,13 +8,12 @@
 
 mod common;
 
-use common::fixtures::{fixture, floats, model_with, rel};
+use common::fixtures::{assert_equals_reference, fixture, floats, model_with, rel};
 
 use biomotion::models;
 use biomotion::runtime::{
     jacobian_mismatch, simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
 };
-use nalgebra::DMatrix;
 
 /// `a (x) b` of quaternions `[w, x, y, z]`.
 fn qmul(a: &[f64], b: &[f64]) -> [f64; 4] {
@@ -48,42 +47,12 @@ fn top_and_free_body_equal_mujoco_at_random_states_and_parameters() {
             let m = model_with(name, case["params"].as_object().unwrap());
             assert_eq!((m.n_coordinates(), m.n_speeds()), (nq, nv));
             assert_eq!(m.quaternions(), vec![quat]);
-            let (q, u, tau) = (
-                floats(&case["q"]),
-                floats(&case["u"]),
-                floats(&case["inputs"]),
-            );
-            let x: Vec<f64> = q.iter().chain(&u).copied().collect();
-            let mut mass = DMatrix::zeros(nv, nv);
-            m.mass_matrix(&x, &mut mass).unwrap();
-            let want_m: Vec<f64> = case["mass_matrix"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .flat_map(floats)
-                .collect();
-            let ours_m: Vec<f64> = (0..nv)
-                .flat_map(|r| (0..nv).map(move |k| (r, k)))
-                .map(|(r, k)| mass[(r, k)])
-                .collect();
-            let e = rel(&ours_m, &want_m);
-            assert!(e < 1e-10, "{name} case {c}: mass matrix off by {e:e}");
             // the inputs are MuJoCo's generalized forces: a ball joint's torque in
             // the child frame; a free joint's force in the ground frame, then its
             // torque in the body frame
-            let mut f = vec![0.0; nv];
-            m.forcing(&x, &tau, &mut f).unwrap();
-            let want_f: Vec<f64> = tau
-                .iter()
-                .zip(floats(&case["bias"]))
-                .map(|(t, b)| t - b)
-                .collect();
-            let e = rel(&f, &want_f);
-            assert!(e < 1e-10, "{name} case {c}: forcing off by {e:e}");
-            let mut dx = vec![0.0; nq + nv];
-            m.state_derivative(0.0, &x, &tau, &mut dx).unwrap();
-            let e = rel(&dx[nq..], &floats(&case["accelerations"]));
-            assert!(e < 1e-10, "{name} case {c}: accelerations off by {e:e}");
+            let what = format!("{name} case {c}");
+            let dx = assert_equals_reference(m.as_ref(), case, &what, 1e-10);
+            let (q, u) = (floats(&case["q"]), floats(&case["u"]));
             // q' = q (x) [0, omega] / 2 for the quaternion (omega in the child frame),
             // the velocity itself for a free joint's position
             let qq = &q[quat..quat + 4];

@@ -5,13 +5,12 @@
 
 mod common;
 
-use common::fixtures::{fixture, floats, model_with, rel};
+use common::fixtures::{assert_equals_reference, fixture, floats, model_with, rel};
 
 use biomotion::models;
 use biomotion::runtime::{
-    jacobian_mismatch, simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
+    jacobian_mismatch, simulate, Inputs, ModelSystem, SolverKind, SolverOptions, Trajectory,
 };
-use nalgebra::DMatrix;
 
 #[test]
 fn chains_equal_pinocchio_at_random_states_and_parameters() {
@@ -20,40 +19,9 @@ fn chains_equal_pinocchio_at_random_states_and_parameters() {
         let fx = fixture(&name);
         for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
             let m = model_with(&name, case["params"].as_object().unwrap());
-            let (q, u, tau) = (
-                floats(&case["q"]),
-                floats(&case["u"]),
-                floats(&case["inputs"]),
-            );
-            let x: Vec<f64> = q.iter().chain(&u).copied().collect();
-            let mut mass = DMatrix::zeros(n, n);
-            m.mass_matrix(&x, &mut mass).unwrap();
-            let want_m: Vec<f64> = case["mass_matrix"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .flat_map(floats)
-                .collect();
-            let ours_m: Vec<f64> = (0..n)
-                .flat_map(|r| (0..n).map(move |k| (r, k)))
-                .map(|(r, k)| mass[(r, k)])
-                .collect();
-            let e = rel(&ours_m, &want_m);
-            assert!(e < 1e-10, "{name} case {c}: mass matrix off by {e:e}");
             // f = inputs - (C u + g)
-            let mut f = vec![0.0; n];
-            m.forcing(&x, &tau, &mut f).unwrap();
-            let want_f: Vec<f64> = tau
-                .iter()
-                .zip(floats(&case["bias"]))
-                .map(|(t, b)| t - b)
-                .collect();
-            let e = rel(&f, &want_f);
-            assert!(e < 1e-10, "{name} case {c}: forcing off by {e:e}");
-            let mut dx = vec![0.0; 2 * n];
-            m.state_derivative(0.0, &x, &tau, &mut dx).unwrap();
-            let e = rel(&dx[n..], &floats(&case["accelerations"]));
-            assert!(e < 1e-10, "{name} case {c}: accelerations off by {e:e}");
+            let dx = assert_equals_reference(m.as_ref(), case, &format!("{name} case {c}"), 1e-10);
+            let u = floats(&case["u"]);
             assert_eq!(&dx[..n], &u[..]);
         }
     }
