@@ -6,5 +6,12 @@
 mod cli;
 
 fn main() -> std::process::ExitCode {
+    // A closed pipe (`biomotion list | head`) ends the program quietly, as it does any
+    // Unix filter, instead of a panic in `println!` (Rust ignores SIGPIPE by default).
+    #[cfg(unix)]
+    // SAFETY: restoring a signal's default disposition before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     cli::main()
 }

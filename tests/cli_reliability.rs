@@ -323,3 +323,26 @@ fn inputs_over_time_from_a_table() {
     ]));
     assert!(e.contains("M_elbo") && e.contains("M_elbow"), "{e}");
 }
+
+#[test]
+fn a_reader_that_closes_the_pipe_early_gets_no_panic() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    // `biomotion equations gait3d | head -1`: far more output than a pipe buffer holds
+    let mut child = Command::new(common::cli::BIN)
+        .args(["equations", "gait3d"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.contains("gait3d"), "{first}");
+    // the reader is gone; the writer must end without a panic
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(out.status.code(), Some(101), "{err}");
+}
