@@ -254,6 +254,14 @@ fn joint_frames_on_both_sides_and_a_weld_equal_mujoco() {
                 (dot.abs() - 1.0).abs() < 1e-12,
                 "case {c}: {seg} orientation {ours:?} vs {quat:?}"
             );
+            for (i, k) in ["x", "y", "z"].iter().enumerate() {
+                let got = get(&format!("{seg}_{k}"));
+                assert!(
+                    (got - origin[i]).abs() < 1e-12,
+                    "case {c}: {seg} origin {k} {got} vs {}",
+                    origin[i]
+                );
+            }
             let rc = rotate(&quat, &com);
             for (i, k) in ["x", "y", "z"].iter().enumerate() {
                 let want = origin[i] + rc[i];

@@ -58,9 +58,9 @@ pub struct Outputs<T> {
     pub coordinate_rates: Vec<T>,
     pub rates_dq: Vec<Vec<T>>,
     pub rates_du: Vec<Vec<T>>,
-    /// spatial models, per segment: its orientation as the unit quaternion
-    /// `[w, x, y, z]` of its frame in the ground frame, then its angular velocity
-    /// `[wx, wy, wz]` in its own frame's components
+    /// spatial models, per segment: its frame's origin `[x, y, z]` in the ground frame,
+    /// its orientation as the unit quaternion `[w, x, y, z]` of its frame in the ground
+    /// frame, then its angular velocity `[wx, wy, wz]` in its own frame's components
     pub orientations: Vec<(String, Vec<T>)>,
     /// spatial models: the speeds' rates `u'` by the articulated-body algorithm
     /// (`spatial_recursive.rs`), the recursive form; empty when not derived

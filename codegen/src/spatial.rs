@@ -566,7 +566,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             let qb: Vec<Atom> = quats[b].to_vec();
             (
                 seg.name.clone(),
-                qb.into_iter().chain(frames[b].omega.clone()).collect(),
+                frames[b]
+                    .origin
+                    .iter()
+                    .cloned()
+                    .chain(qb)
+                    .chain(frames[b].omega.clone())
+                    .collect(),
             )
         })
         .collect();

@@ -39,9 +39,11 @@ pub(crate) fn momentum_names(model: &ir::Model) -> &'static [&'static str] {
     }
 }
 
-/// The names of a segment's orientation outputs (spatial models): the quaternion of
-/// its frame in the ground frame, then its angular velocity in its own components.
-pub(crate) const ORIENTATION_COMPONENTS: [&str; 7] = ["qw", "qx", "qy", "qz", "wx", "wy", "wz"];
+/// The names of a segment's frame outputs (spatial models): its origin in the ground
+/// frame, the quaternion of its frame in the ground frame, then its angular velocity in
+/// its own components.
+pub(crate) const ORIENTATION_COMPONENTS: [&str; 10] =
+    ["x", "y", "z", "qw", "qx", "qy", "qz", "wx", "wy", "wz"];
 
 /// The names of a point's components: position, then velocity.
 pub(crate) fn point_components(model: &ir::Model) -> &'static [&'static str] {

@@ -80,8 +80,8 @@ impl ::biomotion_runtime::Model for Model {{
         out[{pd} * NPT + 2..{pd} * NPT + 2 + h.len()].copy_from_slice(&h);
         let mut k = {pd} * NPT + 2 + h.len();
         for o in orientations(&self.params, &q, &u) {{
-            out[k..k + 7].copy_from_slice(&o);
-            k += 7;
+            out[k..k + 10].copy_from_slice(&o);
+            k += 10;
         }}
         {muscle_outputs}let _ = k;
         Ok(())

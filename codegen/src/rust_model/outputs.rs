@@ -61,8 +61,8 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
 /// ground frame, then its angular velocity `[wx, wy, wz]` in its own frame (spatial
 /// models; none in planar ones).
 {attrs}
-pub fn orientations(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; 7]; {nb}] {{
-    let mut __o = [[0.0; 7]; {nb}];
+pub fn orientations(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; 10]; {nb}] {{
+    let mut __o = [[0.0; 10]; {nb}];
 {ob}    __o
 }}
 "
