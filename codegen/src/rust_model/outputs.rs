@@ -57,9 +57,9 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let (ob, _) = body(lw, model, &orr, &ort);
     let _ = writeln!(
         w,
-        "/// Each segment's orientation, the unit quaternion `[w, x, y, z]` of its frame in the
-/// ground frame, then its angular velocity `[wx, wy, wz]` in its own frame (spatial
-/// models; none in planar ones).
+        "/// Each segment's frame: its origin `[x, y, z]` in the ground frame, the unit
+/// quaternion `[w, x, y, z]` of its frame in the ground frame, then its angular
+/// velocity `[wx, wy, wz]` in its own frame (spatial models; none in planar ones).
 {attrs}
 pub fn orientations(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; 10]; {nb}] {{
     let mut __o = [[0.0; 10]; {nb}];
