@@ -346,3 +346,38 @@ fn a_reader_that_closes_the_pipe_early_gets_no_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_ne!(out.status.code(), Some(101), "{err}");
 }
+
+#[test]
+fn dynamics_takes_nq_coordinates_and_nv_speeds_of_a_ball_joint() {
+    let dir = scratch("dynamics-ball");
+    let json = dir.join("s.json");
+    // the top tilted 0.3 rad about x, spinning about its axis
+    let (c, s_) = (0.15f64.cos(), 0.15f64.sin());
+    std::fs::write(
+        &json,
+        format!(r#"{{"states": [{{"q": [{c}, {s_}, 0, 0], "u": [0, 0, 60]}}]}}"#),
+    )
+    .unwrap();
+    let out = success(&run(&["dynamics", "top", "--input", s(&json)]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["coordinates"].as_array().unwrap().len(), 4);
+    assert_eq!(v["speeds"], serde_json::json!(["wx", "wy", "wz"]));
+    let r = &v["results"][0];
+    let m = r["mass_matrix"].as_array().unwrap();
+    assert_eq!(m.len(), 3);
+    // about the tip: Ixx + m d^2 = 0.004 + 0.01; about the axis Izz = 0.006
+    assert!((m[0][0].as_f64().unwrap() - 0.014).abs() < 1e-12, "{m:?}");
+    assert!((m[2][2].as_f64().unwrap() - 0.006).abs() < 1e-12, "{m:?}");
+    assert_eq!(r["accelerations"].as_array().unwrap().len(), 3);
+    // four speeds, as if the quaternion's rates were speeds: an error naming the speeds
+    std::fs::write(
+        &json,
+        r#"{"states": [{"q": [1, 0, 0, 0], "u": [0, 0, 0, 0]}]}"#,
+    )
+    .unwrap();
+    let e = failure(&run(&["dynamics", "top", "--input", s(&json)]));
+    assert!(
+        e.contains("u") && e.contains("3") && e.contains("wx, wy, wz"),
+        "{e}"
+    );
+}
