@@ -447,6 +447,10 @@ fn equations_compare_hand_prints_both_and_a_tiny_difference() {
     );
     let latex = success(&run(&["equations", "arm", "--latex"]));
     assert!(latex.contains("\\begin{aligned}"), "{latex}");
+    // a multi-letter name is set upright once (it was wrapped twice)
+    let latex = success(&run(&["equations", "cart_pole", "--latex"]));
+    assert!(latex.contains("\\mathrm{mc}"), "{latex}");
+    assert!(!latex.contains("\\mathrm{\\mathrm"), "{latex}");
 }
 
 #[test]

@@ -10,7 +10,8 @@ use crate::rust_model::Roots;
 use linkage_spec::ir;
 use std::fmt::Write;
 
-fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_ {
+/// A leaf's declared name (the emitter turns it into LaTeX where it writes LaTeX).
+fn leaf_name(model: &ir::Model, _syntax: Syntax) -> impl Fn(&Leaf) -> String + '_ {
     move |l| {
         let n = match l {
             Leaf::Param(i) => model.params[*i].name.clone(),
@@ -22,10 +23,7 @@ fn leaf_name(model: &ir::Model, syntax: Syntax) -> impl Fn(&Leaf) -> String + '_
             Leaf::Time => "t".into(),
             Leaf::MuscleForce(i) => format!("F_{}", model.muscles[*i].name),
         };
-        match syntax {
-            Syntax::Latex => latex_name(&n),
-            _ => n,
-        }
+        n
     }
 }
 
