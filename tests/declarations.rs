@@ -19,6 +19,8 @@ mod joint_frames;
 mod name_collisions;
 #[path = "models/no_parameters.rs"]
 mod no_parameters;
+#[path = "models/point_distance.rs"]
+mod point_distance;
 #[path = "models/point_kinematics.rs"]
 mod point_kinematics;
 #[path = "models/symmetric_top.rs"]
@@ -81,6 +83,72 @@ fn loads_and_stops_use_point_kinematics() {
         assert!((dx[1] - expected).abs() < 1e-12, "{} vs {expected}", dx[1]);
         jacobian_holds(&m, &x);
     }
+}
+
+#[test]
+fn distances_between_points_in_loads_and_stops() {
+    use biomotion::runtime::{simulate, SolverKind, SolverOptions, Trajectory};
+    let m = point_distance::Model::default();
+    let (l1, l2, k, l0, dmax) = (0.6, 0.5, 40.0, 0.3, 1.0);
+    // the spring's ends and their velocities, by hand
+    let ends = |x: &[f64]| {
+        let (a, b, ad, bd) = (x[0], x[1], x[2], x[3]);
+        let mid = [l1 / 2.0 * a.cos(), l1 / 2.0 * a.sin()];
+        let vmid = [-l1 / 2.0 * a.sin() * ad, l1 / 2.0 * a.cos() * ad];
+        let tip = [
+            l1 * a.cos() + l2 * (a + b).cos(),
+            l1 * a.sin() + l2 * (a + b).sin(),
+        ];
+        let vtip = [
+            -l1 * a.sin() * ad - l2 * (a + b).sin() * (ad + bd),
+            l1 * a.cos() * ad + l2 * (a + b).cos() * (ad + bd),
+        ];
+        let d = [tip[0] - mid[0], tip[1] - mid[1]];
+        let dv = [vtip[0] - vmid[0], vtip[1] - vmid[1]];
+        let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        (len, (d[0] * dv[0] + d[1] * dv[1]) / len)
+    };
+    for x in [
+        [-0.5, 1.2, 0.3, -2.0],
+        [1.0, -2.2, -1.5, 0.7],
+        [2.8, 0.4, 2.0, 3.0],
+    ] {
+        let (len, rate) = ends(&x);
+        let mut s = [0.0; 2];
+        m.stop_values(&x, &mut s).unwrap();
+        assert!((s[0] - (len - dmax)).abs() < 1e-12, "{s:?} {len}");
+        assert!((s[1] - (-rate - 10.0)).abs() < 1e-12, "{s:?} {rate}");
+        jacobian_holds(&m, &x);
+    }
+    // the spring stores 1/2 k (d - L0)^2: with it, the energy is kept
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let x0 = m.default_state();
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::Rk4,
+        &x0,
+        0.0,
+        &SolverOptions::new(2.5e-4, 2.0),
+        &mut traj,
+    )
+    .unwrap();
+    let energy = |x: &[f64]| {
+        let (len, _) = ends(x);
+        m.kinetic_energy(x).unwrap() + m.potential_energy(x).unwrap() + 0.5 * k * (len - l0).powi(2)
+    };
+    let e0 = energy(&x0);
+    let spring0 = 0.5 * k * (ends(&x0).0 - l0).powi(2);
+    assert!(spring0 > 0.1, "the spring is loaded: {spring0}");
+    let drift = traj
+        .states
+        .iter()
+        .map(|x| (energy(x) - e0).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        drift < 1e-8 * e0.abs().max(spring0),
+        "energy drift {drift:e}"
+    );
 }
 
 #[test]

@@ -357,8 +357,8 @@ pub fn accelerations(
     // articulated inertias and bias forces, handed inward
     let mut ia: Vec<M6> = ob.iter().map(|o| o.inertia.clone()).collect();
     let mut pa: Vec<V6> = ob.iter().map(|o| o.bias.clone()).collect();
+    // what the outward pass needs of each joint: D^-1 U^T and D^-1 u
     struct Joint {
-        u_mat: Vec<V6>,
         dinv_ut: Vec<V6>,
         dinv_u: Vec<Atom>,
     }
@@ -464,11 +464,7 @@ pub fn accelerations(
                 pa[p][r] = pa[p][r].clone() + xp[r].clone();
             }
         }
-        joint[b] = Some(Joint {
-            u_mat,
-            dinv_ut,
-            dinv_u,
-        });
+        joint[b] = Some(Joint { dinv_ut, dinv_u });
     }
     // outward: a' = X a_p + c, u' = D^-1 u - D^-1 U^T a', a = a' + S u'
     let a0 = base_acceleration(g);
@@ -499,7 +495,6 @@ pub fn accelerations(
                 }
             }
         }
-        let _ = &j.u_mat;
         acc[b] = Some(name6(tape, &format!("a_{name}"), a));
     }
     udot

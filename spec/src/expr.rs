@@ -106,6 +106,9 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
                 ));
             };
             let name = fname.to_string();
+            if name == "distance" || name == "distance_rate" {
+                return distance(call, &name, scope, ctx);
+            }
             let Some(f) = Func::from_name(&name) else {
                 let all: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
                 return Err(Error::new(
@@ -189,9 +192,20 @@ fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             format!("unknown point quantity `{comp_name}`{z}; {usage}"),
         ));
     };
-    let syn::Expr::Field(inner) = strip_parens(&f.base) else {
+    let (segment, point) = point_ref(&f.base, scope, usage)?;
+    Ok(ir::Expr::Point {
+        segment,
+        point,
+        component,
+    })
+}
+
+/// `SEGMENT.POINT` (or `SEGMENT.com`): the segment and the point (`None` = the centre of
+/// mass); `usage` ends the messages.
+fn point_ref(e: &Expr, scope: &Scope, usage: &str) -> Result<(usize, Option<usize>)> {
+    let syn::Expr::Field(inner) = strip_parens(e) else {
         return Err(Error::new_spanned(
-            &f.base,
+            e,
             format!("expected `SEGMENT.POINT`; {usage}"),
         ));
     };
@@ -234,10 +248,67 @@ fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             }
         }
     };
-    Ok(ir::Expr::Point {
+    Ok((segment, point))
+}
+
+/// `distance(A, B)` and `distance_rate(A, B)` of two named points (`SEGMENT.POINT`):
+/// `|p_A - p_B|` and its time derivative `(p_A - p_B) . (v_A - v_B) / |p_A - p_B|`,
+/// written out in the points' ground components.
+fn distance(call: &syn::ExprCall, name: &str, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
+    let usage = format!(
+        "write `{name}(SEGMENT.POINT, SEGMENT.POINT)` (`SEGMENT.com` for a centre of mass)"
+    );
+    if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
+        return Err(Error::new_spanned(
+            call,
+            format!(
+                "`{name}` of points may be used in loads and stop conditions, not in {}",
+                ctx.place
+            ),
+        ));
+    }
+    if call.args.len() != 2 {
+        return Err(Error::new_spanned(
+            call,
+            format!("`{name}` takes two points: {usage}"),
+        ));
+    }
+    let a = point_ref(&call.args[0], scope, &usage)?;
+    let b = point_ref(&call.args[1], scope, &usage)?;
+    use ir::PointComponent as C;
+    let (pos, vel): (&[C], &[C]) = if scope.dim == 3 {
+        (&[C::X, C::Y, C::Z], &[C::Vx, C::Vy, C::Vz])
+    } else {
+        (&[C::X, C::Y], &[C::Vx, C::Vy])
+    };
+    let at = |(segment, point): (usize, Option<usize>), component| ir::Expr::Point {
         segment,
         point,
         component,
+    };
+    let diff = |c: C| ir::Expr::Sub(Box::new(at(a, c)), Box::new(at(b, c)));
+    let sum = |terms: Vec<ir::Expr>| {
+        terms
+            .into_iter()
+            .reduce(|x, y| ir::Expr::Add(Box::new(x), Box::new(y)))
+            .expect("two or three components")
+    };
+    let length = ir::Expr::Call(
+        Func::Sqrt,
+        vec![sum(pos
+            .iter()
+            .map(|&c| ir::Expr::Mul(Box::new(diff(c)), Box::new(diff(c))))
+            .collect())],
+    );
+    Ok(if name == "distance" {
+        length
+    } else {
+        let dot = sum(pos
+            .iter()
+            .zip(vel)
+            .map(|(&p, &v)| ir::Expr::Mul(Box::new(diff(p)), Box::new(diff(v))))
+            .collect());
+        ir::Expr::Div(Box::new(dot), Box::new(length))
     })
 }
 
