@@ -8,10 +8,13 @@
 //! `gamma`, `alpha_rem` being the velocity-product parts of the accelerations.
 //!
 //! Frames are built outward along the tree from the joint models
-//! ([`crate::joints::JointModel::place_spatial`]): `R_b = R_p R_j(q)` (child components
-//! to ground), `o_b = o_p + R_p (at + offset)`, `omega_b = R_j^T omega_p + omega_rel`.
-//! The Jacobian differentiates `tau = M a - f` (the 6-D recursion of the planar
-//! `inverse_dynamics.rs` is not written for spatial models yet).
+//! ([`crate::joints::JointModel::place_spatial`]) and the joint frames in parent (P) and
+//! child (C): `R_b = R_p R_P R_j(q) R_C^T` (child components to ground),
+//! `o_b = o_p + R_p (at + R_P offset) - R_b c`, and the body-fixed angular velocity
+//! `omega_b = R_C (R_j^T R_P^T omega_p + omega_rel)`.  The placed bodies go to
+//! [`crate::spatial_recursive`] for the articulated-body algorithm and the recursive
+//! inverse dynamics, whose partials give the Jacobian (`M a - f`'s too, up to 6 speeds,
+//! the smaller kept); above 24 degrees of freedom there is no symbolic `M`.
 
 use crate::dynamics::{Dynamics, Options};
 use crate::outputs::Outputs;
@@ -32,7 +35,7 @@ fn dot(a: &V3, b: &V3) -> Atom {
     a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone() + a[2].clone() * b[2].clone()
 }
 
-fn cross(a: &V3, b: &V3) -> V3 {
+pub(crate) fn cross(a: &[Atom], b: &[Atom]) -> V3 {
     [
         a[1].clone() * b[2].clone() - a[2].clone() * b[1].clone(),
         a[2].clone() * b[0].clone() - a[0].clone() * b[2].clone(),
@@ -69,7 +72,7 @@ pub(crate) fn matmul(a: &M3, b: &M3) -> M3 {
     })
 }
 
-fn transpose(r: &M3) -> M3 {
+pub(crate) fn transpose(r: &M3) -> M3 {
     std::array::from_fn(|i| std::array::from_fn(|k| r[k][i].clone()))
 }
 
@@ -200,13 +203,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         if let Some((rc, qc)) = &in_child {
             rel = matmul(&rel, &transpose(rc));
             omega_rel = mul(rc, &omega_rel);
-            let conj = [
-                qc[0].clone(),
-                -qc[1].clone(),
-                -qc[2].clone(),
-                -qc[3].clone(),
-            ];
-            quats[jt.child] = joints::quaternion_product(&quats[jt.child], &conj);
+            quats[jt.child] =
+                joints::quaternion_product(&quats[jt.child], &joints::quaternion_conjugate(qc));
         }
         if let Some(p) = jt.parent {
             quats[jt.child] = joints::quaternion_product(&quats[p], &quats[jt.child]);
@@ -297,18 +295,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
     for load in &model.loads {
         match &load.kind {
-            LoadKind::JointTorque { joint, torque } => {
-                // the pair's power is T times the joint's own rate, its speed
-                let t = sy.expr(torque, &mut tape);
+            LoadKind::JointTorque { joint, torque: v }
+            | LoadKind::JointForce { joint, force: v } => {
+                // the pair's power is the value times the joint's own rate, its speed
+                let t = sy.expr(v, &mut tape);
                 let t = tape.define(&load.name, t);
                 let k = model.joints[*joint].speeds[0];
                 q_loads[k] = q_loads[k].clone() + t;
-            }
-            LoadKind::JointForce { joint, force } => {
-                let f = sy.expr(force, &mut tape);
-                let f = tape.define(&load.name, f);
-                let k = model.joints[*joint].speeds[0];
-                q_loads[k] = q_loads[k].clone() + f;
             }
             LoadKind::JointLoads {
                 joint: _,

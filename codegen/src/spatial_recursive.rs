@@ -14,6 +14,7 @@
 //!
 //! Featherstone, Rigid Body Dynamics Algorithms (2008), tables 5.1 and 7.1.
 
+use crate::spatial::{cross, transpose};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use symbolica::atom::Atom;
@@ -45,14 +46,6 @@ fn zero6() -> V6 {
     std::array::from_fn(|_| Atom::num(0))
 }
 
-fn cross(a: &[Atom], b: &[Atom]) -> V3 {
-    [
-        a[1].clone() * b[2].clone() - a[2].clone() * b[1].clone(),
-        a[2].clone() * b[0].clone() - a[0].clone() * b[2].clone(),
-        a[0].clone() * b[1].clone() - a[1].clone() * b[0].clone(),
-    ]
-}
-
 fn name6(tape: &mut Tape, name: &str, v: V6) -> V6 {
     let parts = ["wx", "wy", "wz", "vx", "vy", "vz"];
     let mut i = 0;
@@ -76,7 +69,7 @@ fn dot6(a: &[Atom], b: &[Atom]) -> Atom {
 /// The joint transform `X` (parent coordinates to child) of a link.
 fn transform(l: &Link) -> M6 {
     // E = rel^T; the lower-left block -E r~
-    let e: M3 = std::array::from_fn(|i| std::array::from_fn(|k| l.rel[k][i].clone()));
+    let e = transpose(&l.rel);
     let rx: M3 = [
         [Atom::num(0), -l.r[2].clone(), l.r[1].clone()],
         [l.r[2].clone(), Atom::num(0), -l.r[0].clone()],
@@ -343,7 +336,6 @@ fn solve_small(tape: &mut Tape, name: &str, d: &[Vec<Atom>], b: &[Vec<Atom>]) ->
 
 /// The articulated-body algorithm: the speeds' rates `u'` from the generalized forces
 /// `tau` (the loads' virtual work, per speed) and gravity `g` (ground components).
-#[allow(clippy::too_many_arguments)]
 pub fn accelerations(
     links: &[Link],
     ob: &[Outward],

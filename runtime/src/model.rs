@@ -51,11 +51,16 @@ pub trait Model: Send + Sync {
     /// The kinematic equations `q' = N(q) u` at state `x` (the first `n_coordinates`
     /// entries of the state derivative, without the dynamics).
     fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {
+        let (nq, nv) = (self.n_coordinates(), self.n_speeds());
+        if nq == nv {
+            qd[..nq].copy_from_slice(&x[nq..2 * nq]);
+            return Ok(());
+        }
+        // a model with quaternions that does not give its rates: they are the first
+        // entries of its state derivative (the dynamics are computed for nothing)
         let mut dx = vec![0.0; self.n_states()];
-        // the dynamics are not needed, but a model gives its rates with them by default
         self.state_derivative(0.0, x, &vec![0.0; self.input_names().len()], &mut dx)?;
-        let n = self.n_coordinates();
-        qd[..n].copy_from_slice(&dx[..n]);
+        qd[..nq].copy_from_slice(&dx[..nq]);
         Ok(())
     }
     /// Length of the state vector (`n_coordinates + n_speeds` plus any extra states).

@@ -205,6 +205,9 @@ pub struct ModelSystem<'a> {
     model: &'a dyn Model,
     inputs: Inputs<'a>,
     n_inputs: usize,
+    /// where the model's unit quaternions start in `q` (asked once: the driver
+    /// renormalises them after every step)
+    quaternions: Vec<usize>,
 }
 
 impl<'a> ModelSystem<'a> {
@@ -243,6 +246,7 @@ impl<'a> ModelSystem<'a> {
             model,
             inputs,
             n_inputs,
+            quaternions: model.quaternions(),
         })
     }
 
@@ -329,13 +333,13 @@ impl OdeSystem for ModelSystem<'_> {
         self.model.coordinate_rates(x, qd)
     }
     fn project(&self, x: &mut [f64]) {
-        for k in self.model.quaternions() {
+        for &k in &self.quaternions {
             crate::quaternion::normalize_quaternion(&mut x[k..k + 4]);
         }
     }
     fn check_manifold(&self, x: &[f64]) -> Result<(), String> {
         let names = self.model.state_names();
-        for k in self.model.quaternions() {
+        for &k in &self.quaternions {
             let e = crate::quaternion::norm_error(&x[k..k + 4]);
             if !(e.abs() <= 1e-9) {
                 return Err(format!(

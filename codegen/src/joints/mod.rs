@@ -199,7 +199,10 @@ pub(crate) fn successive_rotations(
     }
 }
 
-pub(crate) use quaternion::{identity as quaternion_identity, product as quaternion_product};
+pub(crate) use quaternion::{
+    conjugate as quaternion_conjugate, identity as quaternion_identity,
+    product as quaternion_product,
+};
 
 /// The identity rotation.
 pub(crate) fn identity3() -> [[Atom; 3]; 3] {

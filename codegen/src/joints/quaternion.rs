@@ -66,6 +66,11 @@ pub(crate) fn product(a: &[Atom; 4], b: &[Atom; 4]) -> [Atom; 4] {
     ]
 }
 
+/// The inverse rotation of a unit quaternion: `[w, -x, -y, -z]`.
+pub(crate) fn conjugate(q: &[Atom; 4]) -> [Atom; 4] {
+    [q[0].clone(), -q[1].clone(), -q[2].clone(), -q[3].clone()]
+}
+
 /// The identity rotation.
 pub(crate) fn identity() -> [Atom; 4] {
     [Atom::num(1), Atom::num(0), Atom::num(0), Atom::num(0)]
