@@ -44,10 +44,6 @@ impl Scope<'_> {
         segments: &[],
         dim: 2,
     };
-
-    fn speeds(&self) -> Vec<String> {
-        self.speeds.to_vec()
-    }
 }
 
 /// Where an expression stands: what it may use and how to name the place in messages.
@@ -420,12 +416,11 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             )
         }
         (Allowed::Stop, None) => {
-            let speeds = scope.speeds();
             let known: Vec<&str> = scope
                 .params
                 .iter()
                 .chain(scope.coords)
-                .chain(&speeds)
+                .chain(scope.speeds)
                 .map(String::as_str)
                 .collect();
             format!(
@@ -487,13 +482,12 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             suggestion(&name, scope.params.iter().map(String::as_str))
         ),
         (Allowed::Loads, None) => {
-            let speeds = scope.speeds();
             let mut known = Vec::new();
             for (what, names) in [
                 ("parameters", scope.params),
                 ("inputs", scope.inputs),
                 ("coordinates", scope.coords),
-                ("speeds", &speeds[..]),
+                ("speeds", scope.speeds),
             ] {
                 if !names.is_empty() {
                     known.push(format!("{what} {}", list(names)));
@@ -504,7 +498,7 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
                 .iter()
                 .chain(scope.inputs)
                 .chain(scope.coords)
-                .chain(&speeds)
+                .chain(scope.speeds)
                 .map(String::as_str);
             format!(
                 "unknown name `{name}` in {place}; known names are: {}{}",
