@@ -1,7 +1,8 @@
 //! Spatial (3-D) models against independent engines and invariants: `chain3d_N`'s mass
 //! matrix, forcing and accelerations equal Pinocchio's (checked against MuJoCo when the
 //! fixtures were made, `scripts/fixtures/spatial_references.py`) at random states and
-//! parameters; the generated Jacobian equals finite differences; energy is conserved.
+//! parameters; the generated Jacobian equals Pinocchio's analytical derivatives of the
+//! articulated-body algorithm and finite differences; energy is conserved.
 
 mod common;
 
@@ -27,9 +28,42 @@ fn chains_equal_pinocchio_at_random_states_and_parameters() {
     }
 }
 
+/// The Jacobian's lower block `d u'/d [q, u]` against Pinocchio's analytical ABA
+/// derivatives at every fixture case, for both forms of the partials (forward mode
+/// below 6 links, the analytical derivatives of `spatial_derivatives.rs` from 6 on).
+#[test]
+fn the_jacobian_equals_pinocchios_aba_derivatives() {
+    for n in [1, 2, 3, 4, 6, 12, 30] {
+        let name = format!("chain3d_{n}");
+        let fx = fixture(&name);
+        for (c, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
+            let m = model_with(&name, case["params"].as_object().unwrap());
+            let x = common::fixtures::state(case);
+            let mut jac = nalgebra::DMatrix::zeros(2 * n, 2 * n);
+            assert!(m
+                .jacobian(0.0, &x, &floats(&case["inputs"]), &mut jac)
+                .unwrap());
+            for (block, key) in [(0, "daccel_dq"), (n, "daccel_du")] {
+                let theirs: Vec<f64> = case[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .flat_map(floats)
+                    .collect();
+                let ours: Vec<f64> = (0..n)
+                    .flat_map(|i| (0..n).map(move |k| (i, k)))
+                    .map(|(i, k)| jac[(n + i, block + k)])
+                    .collect();
+                let err = rel(&ours, &theirs);
+                assert!(err < 1e-9, "{name} case {c} {key}: {err:e}");
+            }
+        }
+    }
+}
+
 #[test]
 fn the_generated_jacobian_equals_finite_differences() {
-    for n in [2, 3, 6, 12] {
+    for n in [2, 3, 6, 12, 30] {
         let name = format!("chain3d_{n}");
         let fx = fixture(&name);
         let case = &fx["cases"].as_array().unwrap()[4];

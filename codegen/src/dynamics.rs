@@ -236,6 +236,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             orientations: Vec::new(),
             accelerations: Vec::new(),
             inverse_dynamics: Vec::new(),
+            rnea_terms: Vec::new(),
+            applied_dq: Vec::new(),
+            applied_du: Vec::new(),
         },
         tau: taus,
     }

@@ -43,6 +43,50 @@ pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
 fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> Roots {
     let mut r = d.out.map(&mut |a| lw.lower(&map(a)));
+    let ops = |lw: &Lowerer, ids: Vec<u32>| {
+        crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
+    };
+    if !r.rnea_terms.is_empty() && !r.dtau_dq.is_empty() {
+        // both forms of the partials (small trees): keep the one that costs less, the
+        // analytical one's pair products (`36 nv^2` multiply-adds in the runtime)
+        // counted as one operation each
+        let nv = r.rnea_terms.len();
+        let analytic = ops(
+            lw,
+            r.rnea_terms
+                .iter()
+                .chain(&r.applied_dq)
+                .chain(&r.applied_du)
+                .flatten()
+                .copied()
+                .collect(),
+        ) + 36 * nv * nv;
+        let forward = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
+            ops(
+                lw,
+                r.mass
+                    .iter()
+                    .chain(dq)
+                    .chain(du)
+                    .flatten()
+                    .copied()
+                    .collect(),
+            )
+        };
+        let mut forward_ops = forward(&r.dtau_dq, &r.dtau_du);
+        if let Some((dq, du)) = &r.dtau_dense {
+            forward_ops = forward_ops.min(forward(dq, du));
+        }
+        if analytic < forward_ops {
+            r.dtau_dq.clear();
+            r.dtau_du.clear();
+            r.dtau_dense = None;
+        } else {
+            r.rnea_terms.clear();
+            r.applied_dq.clear();
+            r.applied_du.clear();
+        }
+    }
     if let Some((dq, du)) = r.dtau_dense.take() {
         // keep whichever form of the partials the emitted Jacobian computes faster
         let ops = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
@@ -158,7 +202,10 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         method: model.method,
         // with muscles the state derivative also goes through the runtime's muscle
         // elements, whose partials are not symbolic: the runtime differences instead
-        jacobian: !large && n <= JACOBIAN_MAX_COORDS && model.muscles.is_empty(),
+        // (spatial trees: the analytical derivatives have no size limit, the
+        // forward-mode partials stop at JACOBIAN_MAX_COORDS, spatial.rs)
+        jacobian: model.muscles.is_empty()
+            && (model.dim == 3 || (!large && n <= JACOBIAN_MAX_COORDS)),
         mass_forcing: !large,
         // spatial models: the articulated-body algorithm as well; the emitter keeps
         // whichever form of the accelerations costs fewer operations

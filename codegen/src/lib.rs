@@ -17,6 +17,7 @@ pub mod lower;
 pub mod outputs;
 pub mod recursive;
 pub mod spatial;
+pub mod spatial_derivatives;
 pub mod spatial_recursive;
 pub mod symbols;
 pub mod tape;

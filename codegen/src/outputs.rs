@@ -69,6 +69,15 @@ pub struct Outputs<T> {
     /// (gravity, not the loads), for the mass matrix and forcing of models too large
     /// for the symbolic forms
     pub inverse_dynamics: Vec<T>,
+    /// trees where they hold (`spatial_derivatives.rs`): per speed, the terms of the
+    /// analytical derivatives of the inverse dynamics, from which the runtime assembles
+    /// the mass matrix, `d tau/d q` and `d tau/d u`; empty otherwise (then `dtau_dq` and
+    /// `dtau_du` hold the partials)
+    pub rnea_terms: Vec<Vec<T>>,
+    /// with `rnea_terms`: the partials of the loads' generalized forces `-dQ/dq` and
+    /// `-dQ/du` (nv x nq, nv x nv), which `tau = RNEA - Q` adds
+    pub applied_dq: Vec<Vec<T>>,
+    pub applied_du: Vec<Vec<T>>,
 }
 
 impl<T> Outputs<T> {
@@ -110,6 +119,9 @@ impl<T> Outputs<T> {
             .collect();
         let accelerations = self.accelerations.iter().map(&mut *f).collect();
         let inverse_dynamics = self.inverse_dynamics.iter().map(&mut *f).collect();
+        let rnea_terms = mat(&self.rnea_terms, f);
+        let applied_dq = mat(&self.applied_dq, f);
+        let applied_du = mat(&self.applied_du, f);
         Outputs {
             mass,
             forcing,
@@ -132,7 +144,15 @@ impl<T> Outputs<T> {
             orientations,
             accelerations,
             inverse_dynamics,
+            rnea_terms,
+            applied_dq,
+            applied_du,
         }
+    }
+
+    /// Whether the model has a symbolic Jacobian (by either form of the partials).
+    pub fn has_jacobian(&self) -> bool {
+        !self.dtau_dq.is_empty() || !self.rnea_terms.is_empty()
     }
 }
 

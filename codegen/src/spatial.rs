@@ -403,6 +403,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let potential = tape.define("potential_energy", potential);
 
     // --- the articulated-body algorithm (the recursive form) ------------------------------
+    let mut recursion = None;
     let (accelerations, inverse_dynamics) = if opts.recursive {
         let seg_joint = model.segment_joint();
         let links: Vec<crate::spatial_recursive::Link> = model
@@ -436,6 +437,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         let tau = crate::spatial_recursive::inverse_dynamics(
             &links, &ob, &order, &names, &sy.a, &g, &mut tape,
         );
+        recursion = Some((links, ob, order, names));
         (udot, tau)
     } else {
         (Vec::new(), Vec::new())
@@ -510,7 +512,29 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // and for small models also of M a - f, the generator keeping the smaller --------
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
     let mut dtau_dense = None;
-    if opts.jacobian {
+    let (mut rnea_terms, mut applied_dq, mut applied_du) = (Vec::new(), Vec::new(), Vec::new());
+    // the analytical derivatives where they hold (spatial_derivatives.rs); above the
+    // forward-mode partials' size they are the only symbolic Jacobian
+    let analytic = opts.jacobian
+        && recursion.as_ref().is_some_and(|(_, ob, _, _)| {
+            crate::spatial_derivatives::applies(model.minimal_coordinates(), ob, &sy, &mut tape)
+        });
+    if analytic {
+        let (links, ob, order, names) = recursion.as_ref().expect("recursion derived");
+        rnea_terms =
+            crate::spatial_derivatives::terms(links, ob, order, names, &sy, &g, n, &mut tape);
+        for q in &applied {
+            applied_dq.push((0..nq).map(|l| -tape.derive(q, &sy.d_q(l))).collect());
+            applied_du.push((0..n).map(|l| -tape.derive(q, &sy.d_u(l))).collect());
+        }
+    }
+    let forward_mode = opts.jacobian
+        && if analytic {
+            n <= crate::dynamics::JACOBIAN_BOTH_MAX_COORDS
+        } else {
+            n <= crate::generate::JACOBIAN_MAX_COORDS
+        };
+    if forward_mode {
         let dense_tau = |j: usize, tape: &mut Tape| {
             let mut tau = -forcing[j].clone();
             for k in 0..n {
@@ -605,6 +629,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             orientations,
             accelerations,
             inverse_dynamics,
+            rnea_terms,
+            applied_dq,
+            applied_du,
         },
         tau: taus,
     }

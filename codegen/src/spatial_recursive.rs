@@ -56,7 +56,7 @@ fn name6(tape: &mut Tape, name: &str, v: V6) -> V6 {
     })
 }
 
-fn dot6(a: &[Atom], b: &[Atom]) -> Atom {
+pub(crate) fn dot6(a: &[Atom], b: &[Atom]) -> Atom {
     let mut s = Atom::num(0);
     for (x, y) in a.iter().zip(b) {
         if !x.is_zero() && !y.is_zero() {
@@ -104,7 +104,7 @@ fn mul6_t(m: &M6, v: &[Atom]) -> V6 {
 }
 
 /// `v x_m w` (motion cross motion).
-fn cross_m(v: &[Atom], w: &[Atom]) -> V6 {
+pub(crate) fn cross_m(v: &[Atom], w: &[Atom]) -> V6 {
     let a = cross(&v[..3], &w[..3]);
     let b = cross(&v[..3], &w[3..]);
     let c = cross(&v[3..], &w[..3]);
@@ -119,7 +119,7 @@ fn cross_m(v: &[Atom], w: &[Atom]) -> V6 {
 }
 
 /// `v x* f` (motion cross force).
-fn cross_f(v: &[Atom], f: &[Atom]) -> V6 {
+pub(crate) fn cross_f(v: &[Atom], f: &[Atom]) -> V6 {
     let a = cross(&v[..3], &f[..3]);
     let b = cross(&v[3..], &f[3..]);
     let c = cross(&v[..3], &f[3..]);
@@ -188,6 +188,13 @@ pub struct Outward {
     c: V6,
     inertia: M6,
     bias: V6,
+}
+
+impl Outward {
+    /// The joint's motion subspace in the body's coordinates, a column per speed.
+    pub fn subspace(&self) -> &[V6] {
+        &self.s
+    }
 }
 
 pub fn outward(

@@ -79,6 +79,56 @@ impl<const N: usize> Ldlt<N> {
         }
     }
 
+    /// Overwrite `b` (`N` rows of `C` right-hand sides each, row by row) with
+    /// `M^-1 b`.  Each substitution keeps a block of a row's entries in registers
+    /// while it subtracts the multiples of the rows solved before it: `C` independent
+    /// lanes, where one column's solve is a chain of dependent operations.  On x86-64
+    /// with AVX2 and FMA (detected at run time, so the binary runs on any x86-64) the
+    /// same loops are compiled for those registers with fused multiply-adds, which
+    /// round once where the portable loops round twice.
+    pub fn solve_rows<const C: usize>(&self, b: &mut [[f64; C]; N]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: both features are present, checked on the line above.
+            unsafe { self.solve_rows_fma(b) };
+            return;
+        }
+        self.solve_rows_with::<C, false>(b);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn solve_rows_fma<const C: usize>(&self, b: &mut [[f64; C]; N]) {
+        self.solve_rows_with::<C, true>(b);
+    }
+
+    #[inline(always)]
+    fn solve_rows_with<const C: usize, const FMA: bool>(&self, b: &mut [[f64; C]; N]) {
+        // forward: y_i = b_i - sum_{k<i} L_ik y_k
+        for i in 1..N {
+            let (done, rest) = b.split_at_mut(i);
+            block_update::<C, FMA>(&mut rest[0], done.iter().zip(self.l[i].iter()));
+        }
+        for (row, &d) in b.iter_mut().zip(&self.inv_d) {
+            for v in row.iter_mut() {
+                *v *= d;
+            }
+        }
+        // backward: x_k = z_k - sum_{i>k} L_ik x_i, i from the last down
+        for k in (0..N.saturating_sub(1)).rev() {
+            let (head, solved) = b.split_at_mut(k + 1);
+            let l = &self.l;
+            block_update::<C, FMA>(
+                &mut head[k],
+                solved
+                    .iter()
+                    .enumerate()
+                    .rev()
+                    .map(|(o, x)| (x, &l[k + 1 + o][k])),
+            );
+        }
+    }
+
     /// `X` with `M X = B`, column by column in place (columns are contiguous).
     pub fn solve_matrix<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
         let mut x = *b;
@@ -87,6 +137,55 @@ impl<const N: usize> Ldlt<N> {
         }
         x
     }
+}
+
+/// `row -= sum l * src` over the pairs `(src, l)` in their order, blocks of entries
+/// at a time held in registers (fixed widths, so the blocks stay out of memory).
+#[inline(always)]
+fn block_update<'a, const C: usize, const FMA: bool>(
+    row: &mut [f64; C],
+    terms: impl Iterator<Item = (&'a [f64; C], &'a f64)> + Clone,
+) {
+    let mut c = 0;
+    while c + 16 <= C {
+        block::<C, 16, FMA>(row, c, terms.clone());
+        c += 16;
+    }
+    if c + 8 <= C {
+        block::<C, 8, FMA>(row, c, terms.clone());
+        c += 8;
+    }
+    if c + 4 <= C {
+        block::<C, 4, FMA>(row, c, terms.clone());
+        c += 4;
+    }
+    while c < C {
+        block::<C, 1, FMA>(row, c, terms.clone());
+        c += 1;
+    }
+}
+
+#[inline(always)]
+fn block<'a, const C: usize, const W: usize, const FMA: bool>(
+    row: &mut [f64; C],
+    c: usize,
+    terms: impl Iterator<Item = (&'a [f64; C], &'a f64)>,
+) {
+    let mut acc: [f64; W] = row[c..c + W].try_into().expect("block inside the row");
+    for (src, &l) in terms {
+        if l == 0.0 {
+            continue;
+        }
+        let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
+        for w in 0..W {
+            acc[w] = if FMA {
+                (-l).mul_add(x[w], acc[w])
+            } else {
+                acc[w] - l * x[w]
+            };
+        }
+    }
+    row[c..c + W].copy_from_slice(&acc);
 }
 
 #[cfg(test)]
@@ -137,6 +236,29 @@ mod tests {
         assert!(Ldlt::factor(&singular).is_none());
         let nan = SMatrix::<f64, 2, 2>::new(f64::NAN, 0.0, 0.0, 1.0);
         assert!(Ldlt::factor(&nan).is_none());
+    }
+
+    #[test]
+    fn solves_rows_of_right_hand_sides_like_columns() {
+        let mut seed = 11u64;
+        let m = spd::<7>(&mut seed);
+        let f = Ldlt::factor(&m).unwrap();
+        let mut rows = [[0.0; 5]; 7];
+        for (i, row) in rows.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = ((i * 5 + c) as f64).sin();
+            }
+        }
+        let b = SMatrix::<f64, 7, 5>::from_fn(|i, c| rows[i][c]);
+        let mut portable = rows;
+        f.solve_rows(&mut rows);
+        let x = SMatrix::<f64, 7, 5>::from_fn(|i, c| rows[i][c]);
+        assert!((m * x - b).norm() < 1e-10 * b.norm());
+        assert!((x - f.solve_matrix(&b)).norm() < 1e-12 * x.norm());
+        // without fused multiply-adds: the one-column solve's numbers, to the bit
+        f.solve_rows_with::<5, false>(&mut portable);
+        let xp = SMatrix::<f64, 7, 5>::from_fn(|i, c| portable[i][c]);
+        assert_eq!(xp, f.solve_matrix(&b));
     }
 
     #[test]

@@ -7,6 +7,10 @@
 //! - [`solver`]: one file per method, [`SolverKind`], [`SolverOptions`].
 //! - [`integrate`]: the driver [`simulate`], sample sinks, stop events.
 //! - [`ldlt`]: `M x = f` for the mass matrix by `L D L^T` (no square roots).
+//! - [`rnea_derivatives`]: the pair products of the analytical inverse-dynamics
+//!   derivatives (mass matrix, `d tau/d q`, `d tau/d u`) from generated per-speed terms.
+//! - [`state_jacobian`]: the Jacobian of a generated model's state derivative from
+//!   its inverse-dynamics partials (`-M^-1 d tau/d x`).
 //! - [`mod@step_halving`]: the chapter's accuracy check (rerun with `h/2`).
 //! - [`csv_sink`]: CSV output flushed row by row.
 //! - [`optimize`]: Nelder–Mead (Matlab's `fmins`) and simulated annealing over argmin.
@@ -24,8 +28,10 @@ pub mod model;
 pub mod muscle;
 pub mod optimize;
 pub mod quaternion;
+pub mod rnea_derivatives;
 pub mod solver;
 pub mod spatial;
+pub mod state_jacobian;
 pub mod step_halving;
 pub mod system;
 pub mod test_problems;

@@ -2,6 +2,7 @@
 
 use super::{body, Ctx};
 use crate::dag::NodeId;
+use linkage_spec::ir;
 use std::fmt::Write;
 
 /// `inverse_dynamics_partials` and `jacobian` (models with a symbolic Jacobian); returns its operations.
@@ -14,19 +15,21 @@ pub(super) fn jacobian(w: &mut String, cx: &Ctx) -> usize {
     let m_roots = &cx.m_roots;
     let m_targets = &cx.m_targets;
     let mut ops_jac = 0;
-    if has_jac {
+    if has_jac && !roots.rnea_terms.is_empty() {
+        ops_jac = analytic_partials(w, cx);
+    } else if has_jac {
         let mut jr = Vec::new();
         let mut jt = Vec::new();
         for (j, row) in roots.dtau_dq.iter().enumerate() {
             for (l, &id) in row.iter().enumerate() {
                 jr.push(id);
-                jt.push(format!("__dq[({j}, {l})]"));
+                jt.push(format!("__rows[{j}][{l}]"));
             }
         }
         for (j, row) in roots.dtau_du.iter().enumerate() {
             for (l, &id) in row.iter().enumerate() {
                 jr.push(id);
-                jt.push(format!("__du[({j}, {l})]"));
+                jt.push(format!("__rows[{j}][NQ + {l}]"));
             }
         }
         let all: Vec<NodeId> = m_roots.iter().copied().chain(jr).collect();
@@ -35,12 +38,10 @@ pub(super) fn jacobian(w: &mut String, cx: &Ctx) -> usize {
         ops_jac = je.ops;
         let _ = writeln!(
             w,
-            "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f(q, u)`\n/// with respect to `q` and `u`, at acceleration `a` (derived symbolically).\n{attrs}\npub fn inverse_dynamics_partials(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]) -> (SMatrix<f64, NV, NV>, SMatrix<f64, NV, NQ>, SMatrix<f64, NV, NV>) {{"
+            "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f(q, u)`\n/// with respect to `q` and `u`, at acceleration `a` (derived symbolically), into `__m`\n/// and the rows of `__rows` (`d tau_i/d q`, then `d tau_i/d u`).\n{attrs}\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI], __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n{jb}}}\n"
         );
-        let _ = writeln!(
-            w,
-            "    let mut __m = SMatrix::<f64, NV, NV>::zeros();\n    let mut __dq = SMatrix::<f64, NV, NQ>::zeros();\n    let mut __du = SMatrix::<f64, NV, NV>::zeros();\n{jb}    (__m, __dq, __du)\n}}\n"
-        );
+    }
+    if has_jac {
         let _ = writeln!(
             w,
             r#"/// Jacobian of the state derivative with respect to the state: with `q'' = M^-1 f`,
@@ -50,33 +51,28 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
     let a = accelerations(p, &q, &u, inputs)?;
     let mut a_arr = [0.0; NV];
     a_arr.copy_from_slice(a.as_slice());
-    let (m, dq, du) = inverse_dynamics_partials(p, &q, &u, &a_arr, inputs);
-    let chol = ::biomotion_runtime::ldlt::Ldlt::factor(&m).ok_or_else(|| ModelError::SingularMassMatrix {{ q: q.to_vec() }})?;
-    let mut jac = SMatrix::<f64, NX, NX>::zeros();
+    let mut m = SMatrix::<f64, NV, NV>::zeros();
+    let mut rows = [[0.0; NX]; NV];
+    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &mut m, &mut rows);
     {kinematic}
-    jac.fixed_view_mut::<NV, NQ>(NQ, 0).copy_from(&dq);
-    jac.fixed_view_mut::<NV, NV>(NQ, NQ).copy_from(&du);
-    // the lower half of each (column-major, so contiguous) column becomes -M^-1 of itself
-    for col in jac.as_mut_slice().chunks_exact_mut(NX) {{
-        let lower = &mut col[NQ..];
-        chol.solve_in_place(lower);
-        for v in lower.iter_mut() {{
-            *v = -*v;
-        }}
-    }}
-    Ok(jac)
+}}
+
+/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f(q, u)`
+/// with respect to `q` and `u`, at acceleration `a`.
+pub fn inverse_dynamics_partials(p: &Params, q: &[f64; NQ], u: &[f64; NV], a: &[f64; NV], inputs: &[f64; NI]) -> (SMatrix<f64, NV, NV>, SMatrix<f64, NV, NQ>, SMatrix<f64, NV, NV>) {{
+    let mut m = SMatrix::<f64, NV, NV>::zeros();
+    let mut rows = [[0.0; NX]; NV];
+    inverse_dynamics_partials_rows(p, q, u, a, inputs, &mut m, &mut rows);
+    let dq = SMatrix::<f64, NV, NQ>::from_fn(|i, c| rows[i][c]);
+    let du = SMatrix::<f64, NV, NV>::from_fn(|i, c| rows[i][NQ + c]);
+    (m, dq, du)
 }}
 "#,
             kinematic = if roots.coordinate_rates.is_empty() {
-                "// q' = u
-    for i in 0..NQ {
-        jac[(i, NQ + i)] = 1.0;
-    }"
+                "::biomotion_runtime::state_jacobian::state_jacobian(&q, &m, &mut rows, None)"
             } else {
-                "// q' = N(q) u
-    let (rq, ru) = coordinate_rates_partials(p, &q, &u);
-    jac.fixed_view_mut::<NQ, NQ>(0, 0).copy_from(&rq);
-    jac.fixed_view_mut::<NQ, NV>(0, NQ).copy_from(&ru);"
+                "let (rq, ru) = coordinate_rates_partials(p, &q, &u);
+    ::biomotion_runtime::state_jacobian::state_jacobian(&q, &m, &mut rows, Some((&rq, &ru)))"
             }
         );
         if !roots.coordinate_rates.is_empty() {
@@ -99,4 +95,101 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
         }
     }
     ops_jac
+}
+
+/// For each pair of speeds `(i, j)`: 1 where `j`'s joint is `i`'s or one of its
+/// ancestors, 2 where `i`'s joint is an ancestor of `j`'s, 0 where neither (other
+/// branches) -- which formula of the analytical derivatives gives the entry.
+fn speed_tree(model: &ir::Model) -> Vec<Vec<u8>> {
+    let nv = model.speeds.len();
+    let seg_joint = model.segment_joint();
+    let mut joint_of = vec![0; nv];
+    for (j, joint) in model.joints.iter().enumerate() {
+        for &s in &joint.speeds {
+            joint_of[s] = j;
+        }
+    }
+    // is joint a an ancestor of joint b, or b itself
+    let supports = |a: usize, b: usize| {
+        let mut k = Some(b);
+        while let Some(j) = k {
+            if j == a {
+                return true;
+            }
+            k = model.joints[j].parent.map(|p| seg_joint[p]);
+        }
+        false
+    };
+    (0..nv)
+        .map(|i| {
+            (0..nv)
+                .map(|j| {
+                    let (ji, jj) = (joint_of[i], joint_of[j]);
+                    if supports(jj, ji) {
+                        1
+                    } else if supports(ji, jj) {
+                        2
+                    } else {
+                        0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `inverse_dynamics_partials` from the analytical derivatives' per-speed terms
+/// (`spatial_derivatives.rs`), assembled by the runtime; returns its operations.
+fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
+    let (model, lw, roots, attrs) = (cx.model, cx.lw, cx.roots, cx.attrs);
+    let mut ids = Vec::new();
+    let mut targets = Vec::new();
+    for (sp, col) in roots.rnea_terms.iter().enumerate() {
+        for (c, &id) in col.iter().enumerate() {
+            ids.push(id);
+            targets.push(format!("__rt[{c}][{sp}]"));
+        }
+    }
+    for (offset, m) in [("", &roots.applied_dq), ("NQ + ", &roots.applied_du)] {
+        for (j, row) in m.iter().enumerate() {
+            for (l, &id) in row.iter().enumerate() {
+                ids.push(id);
+                targets.push(format!("__rows[{j}][{offset}{l}]"));
+            }
+        }
+    }
+    let (b, e) = body(lw, model, &ids, &targets);
+    let tree = speed_tree(model);
+    // every joint's speeds after its ancestors'
+    let ordered = (0..tree.len()).all(|i| {
+        (0..tree.len()).all(|j| match tree[i][j] {
+            1 => j <= i,
+            2 => j > i,
+            _ => true,
+        })
+    });
+    let tree: Vec<String> = tree
+        .iter()
+        .map(|row| {
+            let r: Vec<String> = row.iter().map(|x| x.to_string()).collect();
+            format!("    [{}],", r.join(", "))
+        })
+        .collect();
+    let k = crate::spatial_derivatives::RNEA_TERMS;
+    let layout: Vec<String> = crate::spatial_derivatives::TERMS
+        .iter()
+        .map(|(name, len)| format!("{name} ({len})"))
+        .collect();
+    let _ = writeln!(
+        w,
+        "/// Which formula gives each pair of speeds' entry of the analytical derivatives: 1\n/// where the column's joint is the row's or an ancestor of it, 2 where the row's joint\n/// is an ancestor of the column's, 0 for other branches.\npub const SPEED_TREE: [[u8; NV]; NV] = [\n{}\n];\n",
+        tree.join("\n")
+    );
+    let _ = writeln!(
+        w,
+        "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f`\n/// with respect to `q` and `u`, at acceleration `a`: the analytical derivatives of\n/// recursive Newton-Euler (Carpentier and Mansard 2018), {k} terms per speed in ground\n/// coordinates ({}), which the runtime pairs up, plus the loads' own partials.\n{attrs}\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI], __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n    const _: () = assert!(::biomotion_runtime::rnea_derivatives::RNEA_TERMS == {k});\n    let mut __rt = [[0.0; NV]; {k}];\n{b}    ::biomotion_runtime::rnea_derivatives::assemble(&__rt, &SPEED_TREE, {ordered}, __m, __rows);\n}}\n",
+        layout.join(", "),
+        ordered = ordered,
+    );
+    e.ops
 }

@@ -151,7 +151,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
     let nx = n + nv;
     let ni = model.inputs.len();
     let npt = roots.points.len();
-    let has_jac = !roots.dtau_dq.is_empty();
+    let has_jac = roots.has_jacobian();
     let nm = model.muscles.len();
     let has_m = nm > 0;
     let fmp = fm_param(model);

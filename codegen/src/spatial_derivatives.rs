@@ -1,0 +1,474 @@
+//! The analytical partial derivatives of the recursive inverse dynamics (Carpentier
+//! and Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018),
+//! written on the tape as per-speed terms, from which the runtime assembles
+//! `d tau/d q`, `d tau/d u` and the mass matrix with one dot product per pair of speeds
+//! (`biomotion_runtime::rnea_derivatives`).
+//!
+//! Everything is in ground coordinates (Plücker, at the ground origin, angular part
+//! first), where moving the coordinate of joint `j` turns the whole subtree of `j` about
+//! the joint's axis `S_j`: each quantity of the subtree turns with it (a cross product
+//! with `S_j`) except what flows in from the parent, the parent's velocity `v_p` and
+//! acceleration `a_p` (gravity included).  So, with `Y_i` and `F_i` the composite
+//! inertia and force of the subtree of joint `i`,
+//! - `j` an ancestor of `i` (or `i` itself): `d tau_i/d q_j = S_i . (Y_i psi''_j + B_i psi'_j)`
+//!   with `psi'_j = v_p x S_j`, `psi''_j = a_p x S_j + v_p x psi'_j`;
+//! - `i` an ancestor of `j`: `d tau_i/d q_j = S_i . (S_j x* F_j + Y_j psi''_j + B_j psi'_j)`;
+//! - the same for `u` with `(v_p + v_j) x S_j` for `psi''` and `S_j` for `psi'`;
+//! - `M_ij = S_i . Y_i S_j` (`j` an ancestor of `i`).
+//!
+//! `B` is the composite of each body's `B x = -Y (v x x) + x x* (Y v) + v x* (Y x)`, the
+//! change of its inertial force with its velocity; in ground coordinates it reads
+//! `B = [T 0; -2 p~ 0]` with `T = w~ I - I w~ - (n h^T + h n^T - 2 (h . n) 1) - L~`
+//! (`I` the rotational inertia about the origin, `h = m c`, `[L; p] = Y v`, `v = [w; n]`),
+//! so it acts on angular parts only and the sum over a subtree is three composites: the
+//! symmetric part of `T`, `L` and `p`.
+//!
+//! This holds where moving a joint's coordinate moves its child rigidly along the
+//! joint's motion subspace: coordinates that are the speeds' integrals (`q' = u`) and
+//! motion subspaces fixed in the child (revolute, prismatic).  [`applies`] tells;
+//! other trees keep the forward-mode partials of the unrolled recursion.
+
+use crate::spatial::cross;
+use crate::spatial_recursive::{cross_f, cross_m, dot6, Link, Outward, V6};
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use symbolica::atom::Atom;
+
+type V3 = [Atom; 3];
+type M3 = [[Atom; 3]; 3];
+
+/// The per-speed terms, in the order the generated code stores them (a column of
+/// `RNEA_TERMS` numbers per speed) and the runtime reads them.
+pub const TERMS: [(&str, usize); 8] = [
+    ("S", 6),
+    ("YS", 6),
+    ("BS", 3),
+    ("psi_dd", 6),
+    ("psi_d", 3),
+    ("psi_u", 6),
+    ("G_q", 6),
+    ("G_u", 6),
+];
+
+/// Numbers per speed.
+pub const RNEA_TERMS: usize = 42;
+
+/// Whether the analytical derivatives hold for these links: every coordinate is a
+/// speed's integral and every motion subspace is fixed in its child (its derivative
+/// along each coordinate is exactly zero).
+pub fn applies(minimal: bool, ob: &[Outward], sy: &Symbols, tape: &mut Tape) -> bool {
+    if !minimal {
+        return false;
+    }
+    let nq = sy.q.len();
+    for o in ob {
+        for s in o.subspace() {
+            for e in s {
+                for k in 0..nq {
+                    if !tape.derive(e, &sy.d_q(k)).is_zero() {
+                        return false;
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+fn add3(a: &V3, b: &V3) -> V3 {
+    std::array::from_fn(|i| a[i].clone() + b[i].clone())
+}
+
+fn mul3(r: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| (0..3).fold(Atom::num(0), |s, k| s + r[i][k].clone() * v[k].clone()))
+}
+
+fn dot3(a: &[Atom], b: &[Atom]) -> Atom {
+    dot6(a, b)
+}
+
+fn name_n<const N: usize>(tape: &mut Tape, name: &str, v: [Atom; N]) -> [Atom; N] {
+    let mut i = 0;
+    v.map(|e| {
+        i += 1;
+        tape.define(&format!("{name}{i}"), e)
+    })
+}
+
+/// A rigid-body inertia about the ground origin: mass, first moment `h = m c` and the
+/// rotational inertia `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` about the origin.
+#[derive(Clone)]
+struct Inertia0 {
+    m: Atom,
+    h: V3,
+    i: [Atom; 6],
+}
+
+impl Inertia0 {
+    fn rot(&self) -> M3 {
+        let i = &self.i;
+        [
+            [i[0].clone(), i[3].clone(), i[4].clone()],
+            [i[3].clone(), i[1].clone(), i[5].clone()],
+            [i[4].clone(), i[5].clone(), i[2].clone()],
+        ]
+    }
+
+    /// `Y x` for a motion `x = [w; n]`: `[I w + h x n; m n - h x w]`.
+    fn apply(&self, x: &[Atom]) -> V6 {
+        let iw = mul3(&self.rot(), &[x[0].clone(), x[1].clone(), x[2].clone()]);
+        let hn = cross(&self.h, &x[3..]);
+        let hw = cross(&self.h, &x[..3]);
+        [
+            iw[0].clone() + hn[0].clone(),
+            iw[1].clone() + hn[1].clone(),
+            iw[2].clone() + hn[2].clone(),
+            self.m.clone() * x[3].clone() - hw[0].clone(),
+            self.m.clone() * x[4].clone() - hw[1].clone(),
+            self.m.clone() * x[5].clone() - hw[2].clone(),
+        ]
+    }
+
+    fn add(&self, o: &Inertia0) -> Inertia0 {
+        Inertia0 {
+            m: self.m.clone() + o.m.clone(),
+            h: add3(&self.h, &o.h),
+            i: std::array::from_fn(|k| self.i[k].clone() + o.i[k].clone()),
+        }
+    }
+
+    fn named(self, tape: &mut Tape, name: &str) -> Inertia0 {
+        Inertia0 {
+            m: tape.define(&format!("m0_{name}"), self.m),
+            h: name_n(tape, &format!("h0_{name}_"), self.h),
+            i: name_n(tape, &format!("I0_{name}_"), self.i),
+        }
+    }
+}
+
+/// The composite velocity-change operator of a subtree, `B = [T 0; -2 p~ 0]` with
+/// `T = sym - L~` (`sym` symmetric, `[Txx, Tyy, Tzz, Txy, Txz, Tyz]`).
+#[derive(Clone)]
+struct Velocity0 {
+    sym: [Atom; 6],
+    l: V3,
+    p: V3,
+}
+
+impl Velocity0 {
+    fn sym(&self) -> M3 {
+        let s = &self.sym;
+        [
+            [s[0].clone(), s[3].clone(), s[4].clone()],
+            [s[3].clone(), s[1].clone(), s[5].clone()],
+            [s[4].clone(), s[5].clone(), s[2].clone()],
+        ]
+    }
+
+    /// `B x = [T w_x; -2 p x w_x]`.
+    fn apply(&self, x: &[Atom]) -> V6 {
+        let w: V3 = [x[0].clone(), x[1].clone(), x[2].clone()];
+        let sw = mul3(&self.sym(), &w);
+        let lw = cross(&self.l, &w);
+        let pw = cross(&self.p, &w);
+        [
+            sw[0].clone() - lw[0].clone(),
+            sw[1].clone() - lw[1].clone(),
+            sw[2].clone() - lw[2].clone(),
+            Atom::num(-2) * pw[0].clone(),
+            Atom::num(-2) * pw[1].clone(),
+            Atom::num(-2) * pw[2].clone(),
+        ]
+    }
+
+    /// The angular part of `B^T x`: `T^T x_w + 2 p x x_n` (its linear part is zero).
+    fn apply_t(&self, x: &[Atom]) -> V3 {
+        let w: V3 = [x[0].clone(), x[1].clone(), x[2].clone()];
+        let sw = mul3(&self.sym(), &w);
+        let lw = cross(&self.l, &w);
+        let pn = cross(&self.p, &x[3..]);
+        std::array::from_fn(|i| sw[i].clone() + lw[i].clone() + Atom::num(2) * pn[i].clone())
+    }
+
+    fn add(&self, o: &Velocity0) -> Velocity0 {
+        Velocity0 {
+            sym: std::array::from_fn(|k| self.sym[k].clone() + o.sym[k].clone()),
+            l: add3(&self.l, &o.l),
+            p: add3(&self.p, &o.p),
+        }
+    }
+
+    fn named(self, tape: &mut Tape, name: &str) -> Velocity0 {
+        Velocity0 {
+            sym: name_n(tape, &format!("Bs_{name}_"), self.sym),
+            l: name_n(tape, &format!("Bl_{name}_"), self.l),
+            p: name_n(tape, &format!("Bp_{name}_"), self.p),
+        }
+    }
+}
+
+/// A body's own `B` from its inertia `y` about the origin, velocity `v = [w; n]` and
+/// momentum `[L; p] = Y v`.
+fn velocity_operator(y: &Inertia0, v: &V6, mom: &V6) -> Velocity0 {
+    let w: V3 = [v[0].clone(), v[1].clone(), v[2].clone()];
+    let n: V3 = [v[3].clone(), v[4].clone(), v[5].clone()];
+    let i = y.rot();
+    // w~ I - I w~ (symmetric): entry (a, b) = sum_k eps(a, ., k) ... written out
+    let wx: M3 = [
+        [Atom::num(0), -w[2].clone(), w[1].clone()],
+        [w[2].clone(), Atom::num(0), -w[0].clone()],
+        [-w[1].clone(), w[0].clone(), Atom::num(0)],
+    ];
+    let comm = |a: usize, b: usize| -> Atom {
+        (0..3).fold(Atom::num(0), |s, k| {
+            s + wx[a][k].clone() * i[k][b].clone() - i[a][k].clone() * wx[k][b].clone()
+        })
+    };
+    let hn = dot3(&y.h, &n);
+    let outer = |a: usize, b: usize| -> Atom {
+        let mut e = n[a].clone() * y.h[b].clone() + y.h[a].clone() * n[b].clone();
+        if a == b {
+            e = e - Atom::num(2) * hn.clone();
+        }
+        e
+    };
+    let idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+    Velocity0 {
+        sym: idx.map(|(a, b)| comm(a, b) - outer(a, b)),
+        l: [mom[0].clone(), mom[1].clone(), mom[2].clone()],
+        p: [mom[3].clone(), mom[4].clone(), mom[5].clone()],
+    }
+}
+
+/// A motion in a body's coordinates at its origin, in ground coordinates at the ground
+/// origin: `[R w; R n + o x R w]`.
+fn to_ground(r: &M3, o: &V3, x: &[Atom]) -> V6 {
+    let w = mul3(r, &[x[0].clone(), x[1].clone(), x[2].clone()]);
+    let n = mul3(r, &[x[3].clone(), x[4].clone(), x[5].clone()]);
+    let ow = cross(o, &w);
+    [
+        w[0].clone(),
+        w[1].clone(),
+        w[2].clone(),
+        n[0].clone() + ow[0].clone(),
+        n[1].clone() + ow[1].clone(),
+        n[2].clone() + ow[2].clone(),
+    ]
+}
+
+fn add6(a: &V6, b: &V6) -> V6 {
+    std::array::from_fn(|i| a[i].clone() + b[i].clone())
+}
+
+/// The per-speed terms (`RNEA_TERMS` each, in [`TERMS`] order) of the inverse dynamics
+/// at the speeds' rates `a`, gravity `g` in ground components.
+#[allow(clippy::too_many_arguments)]
+pub fn terms(
+    links: &[Link],
+    ob: &[Outward],
+    order: &[usize],
+    names: &[String],
+    sy: &Symbols,
+    g: &V3,
+    nv: usize,
+    tape: &mut Tape,
+) -> Vec<Vec<Atom>> {
+    let n = links.len();
+    let zero3 = || -> V3 { std::array::from_fn(|_| Atom::num(0)) };
+    let zero6 = || -> V6 { std::array::from_fn(|_| Atom::num(0)) };
+    let a0: V6 = [
+        Atom::num(0),
+        Atom::num(0),
+        Atom::num(0),
+        -g[0].clone(),
+        -g[1].clone(),
+        -g[2].clone(),
+    ];
+    let eye: M3 =
+        std::array::from_fn(|i| std::array::from_fn(|k| Atom::num(if i == k { 1 } else { 0 })));
+    // --- outward: frames, motion subspaces, velocities, accelerations, inertias -------
+    struct Body {
+        r: M3,
+        o: V3,
+        s: Vec<V6>,
+        v: V6,
+        a: V6,
+        y: Inertia0,
+        f: V6,
+        b: Velocity0,
+    }
+    let mut bodies: Vec<Option<Body>> = (0..n).map(|_| None).collect();
+    for &b in order {
+        let l = &links[b];
+        let name = &names[b];
+        let (rp, op, vp, ap) = match l.parent {
+            Some(p) => {
+                let pb = bodies[p].as_ref().expect("parents first");
+                (pb.r.clone(), pb.o.clone(), pb.v.clone(), pb.a.clone())
+            }
+            None => (eye.clone(), zero3(), zero6(), a0.clone()),
+        };
+        let r: M3 = {
+            let m: M3 = std::array::from_fn(|i| {
+                std::array::from_fn(|k| {
+                    (0..3).fold(Atom::num(0), |s, j| {
+                        s + rp[i][j].clone() * l.rel[j][k].clone()
+                    })
+                })
+            });
+            std::array::from_fn(|i| name_n(tape, &format!("R0{}_{name}_", i + 1), m[i].clone()))
+        };
+        let o = name_n(tape, &format!("o0_{name}_"), add3(&op, &mul3(&rp, &l.r)));
+        let s: Vec<V6> = ob[b]
+            .subspace()
+            .iter()
+            .enumerate()
+            .map(|(j, sl)| name_n(tape, &format!("S0{}_{name}_", j + 1), to_ground(&r, &o, sl)))
+            .collect();
+        let mut v = vp.clone();
+        for (j, &sp) in l.speeds.iter().enumerate() {
+            v = add6(&v, &s[j].clone().map(|e| e * sy.u[sp].clone()));
+        }
+        let v = name_n(tape, &format!("v0_{name}_"), v);
+        // a = a_p + sum S a_s + v x S u_s (each S moves with the body)
+        let mut a = ap.clone();
+        for (j, &sp) in l.speeds.iter().enumerate() {
+            let vs = cross_m(&v, &s[j]);
+            a = std::array::from_fn(|i| {
+                a[i].clone() + s[j][i].clone() * sy.a[sp].clone() + vs[i].clone() * sy.u[sp].clone()
+            });
+        }
+        let a = name_n(tape, &format!("a0_{name}_"), a);
+        // inertia about the ground origin
+        let c = add3(&o, &mul3(&r, &l.com));
+        let c = name_n(tape, &format!("c0_{name}_"), c);
+        let ic: M3 = [
+            [
+                l.inertia[0].clone(),
+                l.inertia[3].clone(),
+                l.inertia[4].clone(),
+            ],
+            [
+                l.inertia[3].clone(),
+                l.inertia[1].clone(),
+                l.inertia[5].clone(),
+            ],
+            [
+                l.inertia[4].clone(),
+                l.inertia[5].clone(),
+                l.inertia[2].clone(),
+            ],
+        ];
+        let cc = dot3(&c, &c);
+        let idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+        let rot = idx.map(|(p, q)| {
+            // (R I_c R^T)_pq + m (|c|^2 delta_pq - c_p c_q)
+            let mut e = Atom::num(0);
+            for j in 0..3 {
+                for k in 0..3 {
+                    if !ic[j][k].is_zero() && !r[p][j].is_zero() && !r[q][k].is_zero() {
+                        e = e + r[p][j].clone() * ic[j][k].clone() * r[q][k].clone();
+                    }
+                }
+            }
+            let mut par = -(c[p].clone() * c[q].clone());
+            if p == q {
+                par = par + cc.clone();
+            }
+            e + l.mass.clone() * par
+        });
+        let y = Inertia0 {
+            m: l.mass.clone(),
+            h: c.clone().map(|e| l.mass.clone() * e),
+            i: rot,
+        }
+        .named(tape, name);
+        let mom = name_n(tape, &format!("hm0_{name}_"), y.apply(&v));
+        let ya = y.apply(&a);
+        let vh = cross_f(&v, &mom);
+        let f = add6(&ya, &vh);
+        let b_own = velocity_operator(&y, &v, &mom);
+        bodies[b] = Some(Body {
+            r,
+            o,
+            s,
+            v,
+            a,
+            y,
+            f,
+            b: b_own,
+        });
+    }
+    // --- inward: composites of each subtree -------------------------------------------
+    let mut yc: Vec<Option<Inertia0>> = (0..n).map(|_| None).collect();
+    let mut fc: Vec<V6> = (0..n)
+        .map(|b| bodies[b].as_ref().expect("placed").f.clone())
+        .collect();
+    let mut bc: Vec<Option<Velocity0>> = (0..n).map(|_| None).collect();
+    let mut y_acc: Vec<Inertia0> = (0..n)
+        .map(|b| bodies[b].as_ref().unwrap().y.clone())
+        .collect();
+    let mut b_acc: Vec<Velocity0> = (0..n)
+        .map(|b| bodies[b].as_ref().unwrap().b.clone())
+        .collect();
+    for &b in order.iter().rev() {
+        let name = &names[b];
+        let y = y_acc[b].clone().named(tape, &format!("c_{name}"));
+        let bb = b_acc[b].clone().named(tape, &format!("c_{name}"));
+        let f = name_n(tape, &format!("F0_{name}_"), fc[b].clone());
+        if let Some(p) = links[b].parent {
+            y_acc[p] = y_acc[p].add(&y);
+            b_acc[p] = b_acc[p].add(&bb);
+            fc[p] = add6(&fc[p], &f);
+        }
+        fc[b] = f;
+        yc[b] = Some(y);
+        bc[b] = Some(bb);
+    }
+    // --- per speed -------------------------------------------------------------------
+    let mut out = vec![Vec::new(); nv];
+    for &b in order {
+        let l = &links[b];
+        let name = &names[b];
+        let body = bodies[b].as_ref().unwrap();
+        let (vp, ap) = match l.parent {
+            Some(p) => {
+                let pb = bodies[p].as_ref().unwrap();
+                (pb.v.clone(), pb.a.clone())
+            }
+            None => (zero6(), a0.clone()),
+        };
+        let y = yc[b].as_ref().unwrap();
+        let bb = bc[b].as_ref().unwrap();
+        for (j, &sp) in l.speeds.iter().enumerate() {
+            let tag = format!("{}_{name}", j + 1);
+            let s = &body.s[j];
+            let ys = name_n(tape, &format!("YS{tag}_"), y.apply(s));
+            let bs = name_n(tape, &format!("BS{tag}_"), bb.apply_t(s));
+            let psi_d = name_n(tape, &format!("psid{tag}_"), cross_m(&vp, s));
+            let axs = cross_m(&ap, s);
+            let vpsi = cross_m(&vp, &psi_d);
+            let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));
+            let psi_u = name_n(
+                tape,
+                &format!("psiu{tag}_"),
+                cross_m(&add6(&vp, &body.v), s),
+            );
+            let sf = cross_f(s, &fc[b]);
+            let g_q = add6(&add6(&sf, &y.apply(&psi_dd)), &bb.apply(&psi_d));
+            let g_u = add6(&y.apply(&psi_u), &bb.apply(s));
+            let mut col: Vec<Atom> = Vec::with_capacity(RNEA_TERMS);
+            col.extend(s.iter().cloned());
+            col.extend(ys);
+            col.extend(bs);
+            col.extend(psi_dd);
+            col.extend(psi_d[..3].iter().cloned());
+            col.extend(psi_u);
+            col.extend(g_q);
+            col.extend(g_u);
+            debug_assert_eq!(col.len(), RNEA_TERMS);
+            out[sp] = col;
+        }
+    }
+    out
+}
