@@ -178,8 +178,28 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- inverse-dynamics derivatives for the Jacobian ---------------------------------
     // tau = M a - f, built recursively (inverse_dynamics.rs) so that its 2n
     // derivatives cost O(n^2) rather than the O(n^3) of differentiating M a - f
+    // planar trees of relative revolute and prismatic joints: the analytical
+    // derivatives of the spatial recursion, on the model lifted to three dimensions
+    // (embed.rs); their zeros out of the plane fold away
+    let (mut rnea_terms, mut applied_dq, mut applied_du) = (Vec::new(), Vec::new(), Vec::new());
+    if opts.jacobian && n >= crate::spatial_derivatives::MIN_SPEEDS {
+        if let Some(lifted) = crate::embed::spatial(model) {
+            let (links, ob, order, names) = crate::spatial::recursion(&lifted, &sy, &mut tape);
+            if crate::spatial_derivatives::applies(true, &ob, &sy, &mut tape) {
+                let g: [Atom; 3] = std::array::from_fn(|i| sy.expr(&lifted.gravity[i], &mut tape));
+                rnea_terms = crate::spatial_derivatives::terms(
+                    &links, &ob, &order, &names, &sy, &g, n, &mut tape,
+                );
+                for q in &applied {
+                    applied_dq.push((0..n).map(|l| -tape.derive(q, &sy.d_q(l))).collect());
+                    applied_du.push((0..n).map(|l| -tape.derive(q, &sy.d_u(l))).collect());
+                }
+            }
+        }
+    }
+    let forward_mode = opts.jacobian && (rnea_terms.is_empty() || n <= JACOBIAN_BOTH_MAX_COORDS);
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
-    if opts.jacobian {
+    if forward_mode {
         let inertial = inverse_dynamics::inertial_forces(model, &kin, &sy, &mut tape);
         for (j, t) in inertial.into_iter().enumerate() {
             let tau = t - applied[j].clone();
@@ -190,7 +210,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
     }
     let mut dtau_dense = None;
-    if opts.jacobian && n <= JACOBIAN_BOTH_MAX_COORDS {
+    if forward_mode && n <= JACOBIAN_BOTH_MAX_COORDS {
         let (mut dq, mut du) = (Vec::new(), Vec::new());
         for j in 0..n {
             let mut tau = -forcing[j].clone();
@@ -236,9 +256,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             orientations: Vec::new(),
             accelerations: Vec::new(),
             inverse_dynamics: Vec::new(),
-            rnea_terms: Vec::new(),
-            applied_dq: Vec::new(),
-            applied_du: Vec::new(),
+            rnea_terms,
+            applied_dq,
+            applied_du,
         },
         tau: taus,
     }

@@ -5,6 +5,7 @@
 
 pub mod dag;
 pub mod dynamics;
+pub mod embed;
 pub mod emit;
 pub mod frames;
 pub mod inverse_dynamics;

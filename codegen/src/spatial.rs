@@ -139,14 +139,18 @@ fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
     ]
 }
 
-pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
-    let mut tape = Tape::new("bm");
-    let mut sy = Symbols::new(model, &mut tape);
-    // speeds (nv) index the equations; coordinates (nq) only the Jacobian's dq part
-    let n = model.speeds.len();
-    let nq = model.coordinates.len();
-    let dt = sy.dt();
+/// A body's rotation relative to its parent, its origin from the parent's (parent
+/// components) and the joint's angular velocity (child components): what the
+/// recursions need of it.
+type Placed = (M3, V3, V3);
 
+/// The segments' frames outward along the tree, their orientations as quaternions
+/// composed along it, and each body as placed on its joint.
+fn place_tree(
+    model: &ir::Model,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> (Vec<Frame3>, Vec<[Atom; 4]>, Vec<Option<Placed>>) {
     // --- frames outward along the tree -------------------------------------------------
     let mut frames: Vec<Option<Frame3>> = (0..model.segments.len()).map(|_| None).collect();
     // each segment's orientation as a quaternion, composed along the tree (an output)
@@ -170,25 +174,21 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         let q: Vec<Atom> = jt.coords.iter().map(|&c| sy.q[c].clone()).collect();
         let u: Vec<Atom> = jt.speeds.iter().map(|&s| sy.u[s].clone()).collect();
         let jm = joints::model(jt);
-        let pl = jm.place_spatial(seg, &q, &u, &sy, &mut tape);
+        let pl = jm.place_spatial(seg, &q, &u, sy, tape);
         // the child's orientation: parent (x) in_parent (x) joint (x) in_child^-1
-        quats[jt.child] = jm.quaternion(seg, &q, &sy, &mut tape);
-        let at = vec3(&jt.at, &sy, &mut tape);
+        quats[jt.child] = jm.quaternion(seg, &q, sy, tape);
+        let at = vec3(&jt.at, sy, tape);
         // the joint frame in the parent (P) and in the child (C): the child's frame is
         // R_p R_P R_j (R_C)^T, its origin o_p + R_p (at + R_P offset) - R_b c
-        let in_parent = joints::fixed_orientation(
-            &format!("{}_in_parent", jt.name),
-            &jt.orientation,
-            &sy,
-            &mut tape,
-        );
+        let in_parent =
+            joints::fixed_orientation(&format!("{}_in_parent", jt.name), &jt.orientation, sy, tape);
         let in_child = joints::fixed_orientation(
             &format!("{}_in_child", jt.name),
             &jt.child_orientation,
-            &sy,
-            &mut tape,
+            sy,
+            tape,
         );
-        let child_at = vec3(&jt.child_at, &sy, &mut tape);
+        let child_at = vec3(&jt.child_at, sy, tape);
         let mut rel = pl.rotation.clone();
         let mut offset = pl.offset.clone();
         let mut omega_rel = add(
@@ -247,6 +247,84 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .into_iter()
         .map(|f| f.expect("every segment has a joint"))
         .collect();
+    (frames, quats, placed)
+}
+
+/// The bodies of the recursions, each on its joint, the order outward and the names.
+fn links(
+    model: &ir::Model,
+    placed: &[Option<Placed>],
+    masses: &[Atom],
+    inertias: &[Vec<Atom>],
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> (Vec<crate::spatial_recursive::Link>, Vec<usize>, Vec<String>) {
+    let seg_joint = model.segment_joint();
+    let links: Vec<crate::spatial_recursive::Link> = model
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(b, _)| {
+            let (rel, r, omega_rel) = placed[b].clone().expect("every segment placed");
+            crate::spatial_recursive::Link {
+                parent: model.joints[seg_joint[b]].parent,
+                rel,
+                r,
+                omega_rel,
+                speeds: model.joints[seg_joint[b]].speeds.clone(),
+                mass: masses[b].clone(),
+                com: vec3(&model.segments[b].com, sy, tape),
+                inertia: inertias[b].clone(),
+            }
+        })
+        .collect();
+    let order: Vec<usize> = model
+        .topological_joints()
+        .into_iter()
+        .map(|j| model.joints[j].child)
+        .collect();
+    let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+    (links, order, names)
+}
+
+/// A model's bodies placed for the recursions, and the outward pass over them: what
+/// the analytical derivatives read (planar models, lifted by `embed.rs`, come here
+/// for their Jacobian's terms).
+pub fn recursion(
+    model: &ir::Model,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> (
+    Vec<crate::spatial_recursive::Link>,
+    Vec<crate::spatial_recursive::Outward>,
+    Vec<usize>,
+    Vec<String>,
+) {
+    let (_, _, placed) = place_tree(model, sy, tape);
+    let masses: Vec<Atom> = model
+        .segments
+        .iter()
+        .map(|s| sy.expr(&s.mass, tape))
+        .collect();
+    let inertias: Vec<Vec<Atom>> = model
+        .segments
+        .iter()
+        .map(|s| s.inertia.iter().map(|e| sy.expr(e, tape)).collect())
+        .collect();
+    let (links, order, names) = links(model, &placed, &masses, &inertias, sy, tape);
+    let ob = crate::spatial_recursive::outward(&links, &order, &names, sy, tape);
+    (links, ob, order, names)
+}
+
+pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
+    let mut tape = Tape::new("bm");
+    let mut sy = Symbols::new(model, &mut tape);
+    // speeds (nv) index the equations; coordinates (nq) only the Jacobian's dq part
+    let n = model.speeds.len();
+    let nq = model.coordinates.len();
+    let dt = sy.dt();
+
+    let (frames, quats, placed) = place_tree(model, &sy, &mut tape);
 
     // --- points, partial velocities and angular velocities ------------------------------
     let mut coms = Vec::new();
@@ -405,31 +483,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- the articulated-body algorithm (the recursive form) ------------------------------
     let mut recursion = None;
     let (accelerations, inverse_dynamics) = if opts.recursive {
-        let seg_joint = model.segment_joint();
-        let links: Vec<crate::spatial_recursive::Link> = model
-            .segments
-            .iter()
-            .enumerate()
-            .map(|(b, _)| {
-                let (rel, r, omega_rel) = placed[b].clone().expect("every segment placed");
-                crate::spatial_recursive::Link {
-                    parent: model.joints[seg_joint[b]].parent,
-                    rel,
-                    r,
-                    omega_rel,
-                    speeds: model.joints[seg_joint[b]].speeds.clone(),
-                    mass: masses[b].clone(),
-                    com: vec3(&model.segments[b].com, &sy, &mut tape),
-                    inertia: inertias[b].clone(),
-                }
-            })
-            .collect();
-        let order: Vec<usize> = model
-            .topological_joints()
-            .into_iter()
-            .map(|j| model.joints[j].child)
-            .collect();
-        let names: Vec<String> = model.segments.iter().map(|s| s.name.clone()).collect();
+        let (links, order, names) = links(model, &placed, &masses, &inertias, &sy, &mut tape);
         let ob = crate::spatial_recursive::outward(&links, &order, &names, &sy, &mut tape);
         let udot = crate::spatial_recursive::accelerations(
             &links, &ob, &order, &names, &applied, &g, &mut tape,
@@ -516,6 +570,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // the analytical derivatives where they hold (spatial_derivatives.rs); above the
     // forward-mode partials' size they are the only symbolic Jacobian
     let analytic = opts.jacobian
+        && n >= crate::spatial_derivatives::MIN_SPEEDS
         && recursion.as_ref().is_some_and(|(_, ob, _, _)| {
             crate::spatial_derivatives::applies(model.minimal_coordinates(), ob, &sy, &mut tape)
         });

@@ -53,6 +53,10 @@ pub const TERMS: [(&str, usize); 8] = [
 /// Numbers per speed.
 pub const RNEA_TERMS: usize = 42;
 
+/// Trees with fewer speeds keep the forward-mode partials alone: there they have
+/// fewer operations than the terms and their pairing (chain3d_1 to chain3d_4).
+pub const MIN_SPEEDS: usize = 4;
+
 /// Whether the analytical derivatives hold for these links: every coordinate is a
 /// speed's integral and every motion subspace is fixed in its child (its derivative
 /// along each coordinate is exactly zero).

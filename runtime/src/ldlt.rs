@@ -147,7 +147,11 @@ fn block_update<'a, const C: usize, const FMA: bool>(
     terms: impl Iterator<Item = (&'a [f64; C], &'a f64)> + Clone,
 ) {
     let mut c = 0;
-    while c + 16 <= C {
+    while c + 32 <= C {
+        block::<C, 32, FMA>(row, c, terms.clone());
+        c += 32;
+    }
+    if c + 16 <= C {
         block::<C, 16, FMA>(row, c, terms.clone());
         c += 16;
     }

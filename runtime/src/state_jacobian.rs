@@ -27,12 +27,8 @@ pub fn state_jacobian<const NQ: usize, const NV: usize, const NX: usize>(
         "state of {NX} for {NQ} coordinates and {NV} speeds"
     );
     let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
-    for row in rows.iter_mut() {
-        for v in row.iter_mut() {
-            *v = -*v;
-        }
-    }
-    // the lower block -M^-1 d tau/d x, solved along the contiguous rows
+    // the lower block -M^-1 d tau/d x, solved along the contiguous rows (and negated
+    // as it is copied out)
     chol.solve_rows(rows);
     let mut jac = SMatrix::<f64, NX, NX>::zeros();
     match rates {
@@ -51,7 +47,7 @@ pub fn state_jacobian<const NQ: usize, const NV: usize, const NX: usize>(
     for c in 0..NX {
         let col = &mut jac.as_mut_slice()[c * NX + NQ..(c + 1) * NX];
         for (v, row) in col.iter_mut().zip(rows.iter()) {
-            *v = row[c];
+            *v = -row[c];
         }
     }
     Ok(jac)

@@ -84,6 +84,31 @@ static Model chain3d(int n)
   return model;
 }
 
+// The planar chains nlinkN (scripts/nlink_models.py): every joint about z (the plane's
+// normal), joint i > 1 at [0.5, 0, 0] in segment i-1's frame, segment i of mass
+// 1 + 0.1 i, centre of mass [0.25, 0, 0], inertia m l^2 / 12 about z (and, to make a valid
+// spatial inertia, about x and y, which planar motion never reads), gravity [0, -9.81, 0].
+static Model nlink(int n)
+{
+  Model model;
+  model.gravity.linear(Eigen::Vector3d(0.0, -9.81, 0.0));
+  pinocchio::JointIndex parent = 0;
+  for (int i = 1; i <= n; ++i)
+  {
+    SE3 placement = SE3::Identity();
+    if (i > 1)
+      placement.translation() << 0.5, 0.0, 0.0;
+    const pinocchio::JointIndex j =
+      model.addJoint(parent, pinocchio::JointModelRZ(), placement, "joint" + std::to_string(i));
+    const double m = 1.0 + 0.1 * i, inertia = m * 0.25 / 12.0;
+    model.appendBodyToJoint(
+      j, Inertia(m, Eigen::Vector3d(0.25, 0.0, 0.0), Eigen::Vector3d::Constant(inertia).asDiagonal().toDenseMatrix()),
+      SE3::Identity());
+    parent = j;
+  }
+  return model;
+}
+
 struct State
 {
   VectorXd q, v, tau, a;
@@ -150,11 +175,16 @@ static void print_vec(const VectorXd & x)
 
 int main(int argc, char ** argv)
 {
+  // N: chain3d_N; pN: the planar nlinkN
   std::vector<int> sizes;
+  std::vector<bool> planar;
   for (int k = 1; k < argc; ++k)
-    sizes.push_back(std::atoi(argv[k]));
+  {
+    planar.push_back(argv[k][0] == 'p');
+    sizes.push_back(std::atoi(argv[k] + (argv[k][0] == 'p' ? 1 : 0)));
+  }
   if (sizes.empty())
-    sizes = {6, 12, 30};
+    sizes = {6, 12, 30, 10, 20}, planar = {false, false, false, true, true};
 
   std::printf("{\n  \"pinocchio\": \"%s\",\n  \"compiler\": \"g++ %s\",\n  \"flags\": \"%s\",\n",
               PINOCCHIO_VERSION, __VERSION__, BENCH_FLAGS);
@@ -163,7 +193,7 @@ int main(int argc, char ** argv)
   for (size_t r = 0; r < sizes.size(); ++r)
   {
     const int n = sizes[r];
-    const Model model = chain3d(n);
+    const Model model = planar[r] ? nlink(n) : chain3d(n);
     Data data(model);
     const auto states = random_states(model.nv, 64, 20240601u + n);
 
@@ -180,9 +210,9 @@ int main(int argc, char ** argv)
     const double rnea_ns = time_ns(states, [&](const State & s) {
       return pinocchio::rnea(model, data, s.q, s.v, s.a)[0];
     });
-    std::printf("    {\"model\": \"chain3d_%d\", \"nv\": %d, \"aba_ns\": %.1f, "
+    std::printf("    {\"model\": \"%s%d\", \"nv\": %d, \"aba_ns\": %.1f, "
                 "\"aba_derivatives_ns\": %.1f, \"crba_ns\": %.1f, \"rnea_ns\": %.1f}%s\n",
-                n, model.nv, aba_ns, abad_ns, crba_ns, rnea_ns, r + 1 < sizes.size() ? "," : "");
+                planar[r] ? "nlink" : "chain3d_", n, model.nv, aba_ns, abad_ns, crba_ns, rnea_ns, r + 1 < sizes.size() ? "," : "");
     std::fflush(stdout);
   }
   std::printf("  ],\n");

@@ -4,7 +4,7 @@
 # project's generated dynamics can be reported as ratios to Pinocchio.  See pinocchio_chains.cpp
 # for what is measured and the chain's conventions.
 #
-#   usage: scripts/bench/pinocchio_chains.sh [out.json] [N ...]    (defaults /tmp/pinocchio_chains.json, 6 12 30)
+#   usage: scripts/bench/pinocchio_chains.sh [out.json] [N ...]    (defaults /tmp/pinocchio_chains.json, 6 12 30 p10 p20; pN = the planar nlinkN)
 #   env:   VENV=/tmp/venv-sym  CXX=g++  BIN=/tmp/pinocchio_chains
 #
 # The venv comes from
