@@ -9,6 +9,8 @@
 use biomotion::linkage;
 use biomotion::runtime::{jacobian_mismatch, Inputs, Model, ModelSystem};
 
+#[path = "models/branched_tree.rs"]
+mod branched_tree;
 #[path = "models/expression_inertia.rs"]
 mod expression_inertia;
 #[path = "models/gimbal_universal.rs"]
@@ -19,6 +21,8 @@ mod joint_frames;
 mod name_collisions;
 #[path = "models/no_parameters.rs"]
 mod no_parameters;
+#[path = "models/planar_tree.rs"]
+mod planar_tree;
 #[path = "models/point_distance.rs"]
 mod point_distance;
 #[path = "models/point_kinematics.rs"]
@@ -408,5 +412,56 @@ fn the_heavy_top_keeps_its_energy_and_its_two_momenta() {
     assert!(
         phi_end > 0.5 * slow && phi_end < 1.5 * slow,
         "phi {phi_end} vs {slow}"
+    );
+}
+
+/// What the analytical derivatives' pairing reads of a tree: some pairs of speeds on
+/// other branches (0), and, with a joint declared before its parent's, an ancestor's
+/// speed after its descendant's (so the pairing cannot take the halves of each row).
+fn tree_has_branches_and_disorder<const N: usize>(tree: &[[u8; N]; N]) -> (bool, bool) {
+    let branches = tree.iter().flatten().any(|&r| r == 0);
+    let disorder = (0..N).any(|i| (i + 1..N).any(|j| tree[i][j] == 1));
+    (branches, disorder)
+}
+
+#[test]
+fn a_branched_spatial_tree_declared_out_of_order_has_the_analytical_jacobian() {
+    assert_eq!(
+        tree_has_branches_and_disorder(&branched_tree::SPEED_TREE),
+        (true, true)
+    );
+    let m = branched_tree::Model::default();
+    jacobian_holds(
+        &m,
+        &[
+            0.3, -0.4, 0.8, 0.2, -0.6, 0.05, 0.4, 1.0, -0.5, 0.7, 2.0, -1.2, 0.3, -0.8,
+        ],
+    );
+    jacobian_holds(
+        &m,
+        &[
+            -1.2, 2.0, -0.3, 1.1, 0.9, -0.1, -2.2, -0.4, 0.6, -1.5, 0.2, 0.8, -0.9, 1.7,
+        ],
+    );
+}
+
+#[test]
+fn a_branched_planar_tree_with_a_slider_has_the_analytical_jacobian() {
+    assert_eq!(
+        tree_has_branches_and_disorder(&planar_tree::SPEED_TREE),
+        (true, true)
+    );
+    let m = planar_tree::Model::default();
+    jacobian_holds(
+        &m,
+        &[
+            0.1, 0.4, -0.7, 1.1, 0.3, -0.2, 0.9, 0.5, -1.0, 0.8, 0.2, -0.6, 1.3, -0.4,
+        ],
+    );
+    jacobian_holds(
+        &m,
+        &[
+            -0.05, -1.4, 2.1, -0.3, -0.9, 1.6, -0.2, -0.7, 1.5, 0.4, -2.0, 0.1, 0.6, 1.1,
+        ],
     );
 }

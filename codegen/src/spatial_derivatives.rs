@@ -453,11 +453,17 @@ pub fn terms(
             let axs = cross_m(&ap, s);
             let vpsi = cross_m(&vp, &psi_d);
             let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));
-            let psi_u = name_n(
-                tape,
-                &format!("psiu{tag}_"),
-                cross_m(&add6(&vp, &body.v), s),
-            );
+            // (v_p + v_j) x S_j; with one speed v_j x S_j = v_p x S_j (S_j x S_j = 0),
+            // which the symbols cannot see through the named v_j: 2 psi'_j
+            let psi_u = if l.speeds.len() == 1 {
+                psi_d.clone().map(|e| Atom::num(2) * e)
+            } else {
+                name_n(
+                    tape,
+                    &format!("psiu{tag}_"),
+                    cross_m(&add6(&vp, &body.v), s),
+                )
+            };
             let sf = cross_f(s, &fc[b]);
             let g_q = add6(&add6(&sf, &y.apply(&psi_dd)), &bb.apply(&psi_d));
             let g_u = add6(&y.apply(&psi_u), &bb.apply(s));
