@@ -14,41 +14,45 @@ pub type RatePartials<'a, const NQ: usize, const NV: usize> =
 
 /// `d x'/d x` (`NX = NQ + NV`) from the mass matrix `m` and the inverse dynamics'
 /// partials at `q`, row `i` of `rows` holding `d tau_i/d q` then `d tau_i/d u` (they
-/// are overwritten); a mass matrix that is not positive definite is an error naming `q`.
-pub fn state_jacobian<const NQ: usize, const NV: usize, const NX: usize>(
+/// are overwritten), into `out` (`NX x NX`, column-major: a `DMatrix`'s or an
+/// `SMatrix`'s storage); a mass matrix that is not positive definite is an error
+/// naming `q`.
+pub fn state_jacobian_into<const NQ: usize, const NV: usize, const NX: usize>(
     q: &[f64; NQ],
     m: &SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
     rates: Option<RatePartials<'_, NQ, NV>>,
-) -> Result<SMatrix<f64, NX, NX>, ModelError> {
+    out: &mut [f64],
+) -> Result<(), ModelError> {
     assert_eq!(
         NX,
         NQ + NV,
         "state of {NX} for {NQ} coordinates and {NV} speeds"
     );
+    assert_eq!(out.len(), NX * NX, "a Jacobian of {NX} x {NX}");
     let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     // the lower block -M^-1 d tau/d x, solved along the contiguous rows (and negated
     // as it is copied out)
     chol.solve_rows(rows);
-    let mut jac = SMatrix::<f64, NX, NX>::zeros();
-    match rates {
-        // q' = N(q) u
-        Some((rq, ru)) => {
-            jac.fixed_view_mut::<NQ, NQ>(0, 0).copy_from(rq);
-            jac.fixed_view_mut::<NQ, NV>(0, NQ).copy_from(ru);
-        }
-        // q' = u
-        None => {
-            for i in 0..NQ.min(NV) {
-                jac[(i, NQ + i)] = 1.0;
+    for c in 0..NX {
+        let col = &mut out[c * NX..(c + 1) * NX];
+        // the kinematic rows: q' = N(q) u, or q' = u
+        match rates {
+            Some((rq, ru)) => {
+                for (r, v) in col[..NQ].iter_mut().enumerate() {
+                    *v = if c < NQ { rq[(r, c)] } else { ru[(r, c - NQ)] };
+                }
+            }
+            None => {
+                col[..NQ].fill(0.0);
+                if c >= NQ {
+                    col[c - NQ] = 1.0;
+                }
             }
         }
-    }
-    for c in 0..NX {
-        let col = &mut jac.as_mut_slice()[c * NX + NQ..(c + 1) * NX];
-        for (v, row) in col.iter_mut().zip(rows.iter()) {
+        for (v, row) in col[NQ..].iter_mut().zip(rows.iter()) {
             *v = -row[c];
         }
     }
-    Ok(jac)
+    Ok(())
 }

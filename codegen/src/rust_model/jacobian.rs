@@ -47,6 +47,13 @@ pub(super) fn jacobian(w: &mut String, cx: &Ctx) -> usize {
             r#"/// Jacobian of the state derivative with respect to the state: with `q'' = M^-1 f`,
 /// `d q''/d x = -M^-1 d tau/d x` at `a = q''`.
 pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix<f64, NX, NX>, ModelError> {{
+    let mut jac = SMatrix::<f64, NX, NX>::zeros();
+    jacobian_into(p, x, inputs, jac.as_mut_slice())?;
+    Ok(jac)
+}}
+
+/// [`jacobian`] into `out` (`NX x NX`, column-major).
+pub fn jacobian_into(p: &Params, x: &[f64; NX], inputs: &[f64; NI], out: &mut [f64]) -> Result<(), ModelError> {{
     let (q, u) = split_state(x);
     let a = accelerations(p, &q, &u, inputs)?;
     let mut a_arr = [0.0; NV];
@@ -69,10 +76,10 @@ pub fn inverse_dynamics_partials(p: &Params, q: &[f64; NQ], u: &[f64; NV], a: &[
 }}
 "#,
             kinematic = if roots.coordinate_rates.is_empty() {
-                "::biomotion_runtime::state_jacobian::state_jacobian(&q, &m, &mut rows, None)"
+                "::biomotion_runtime::state_jacobian::state_jacobian_into(&q, &m, &mut rows, None, out)"
             } else {
                 "let (rq, ru) = coordinate_rates_partials(p, &q, &u);
-    ::biomotion_runtime::state_jacobian::state_jacobian(&q, &m, &mut rows, Some((&rq, &ru)))"
+    ::biomotion_runtime::state_jacobian::state_jacobian_into(&q, &m, &mut rows, Some((&rq, &ru)), out)"
             }
         );
         if !roots.coordinate_rates.is_empty() {

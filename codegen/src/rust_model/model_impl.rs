@@ -9,7 +9,7 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
     let has_jac = cx.has_jac;
     let fma = cx.fma;
     let jac_impl = if has_jac {
-        "let j = jacobian(&self.params, &x, &i)?;\n        jac.resize_mut(NX, NX, 0.0);\n        for r in 0..NX {\n            for c in 0..NX {\n                jac[(r, c)] = j[(r, c)];\n            }\n        }\n        Ok(true)"
+        "jac.resize_mut(NX, NX, 0.0);\n        jacobian_into(&self.params, &x, &i, jac.as_mut_slice())?;\n        Ok(true)"
     } else {
         "let _ = (x, i, jac);\n        Ok(false)"
     };
