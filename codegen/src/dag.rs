@@ -124,4 +124,33 @@ impl Dag {
     pub fn name(&mut self, id: NodeId, name: &str) {
         self.names.entry(id).or_insert_with(|| name.to_string());
     }
+
+    /// The value of node `id` with the leaves' values from `leaf` (nodes are numbered
+    /// after their operands, so one pass up to `id` evaluates everything it reads).
+    pub fn eval(&self, id: NodeId, leaf: &dyn Fn(&Leaf) -> f64) -> f64 {
+        let mut v = vec![0.0; id as usize + 1];
+        for k in 0..=id as usize {
+            let x = |n: &NodeId| v[*n as usize];
+            v[k] = match &self.nodes[k] {
+                Node::Num(b) => f64::from_bits(*b),
+                Node::Leaf(l) => leaf(l),
+                Node::Add(xs) => xs.iter().map(x).sum(),
+                Node::Mul(xs) => xs.iter().map(x).product(),
+                Node::Powi(b, e) => x(b).powi(*e),
+                Node::Powf(b, e) => x(b).powf(x(e)),
+                Node::Call(f, a) => match f {
+                    Fun::Sin => x(&a[0]).sin(),
+                    Fun::Cos => x(&a[0]).cos(),
+                    Fun::Tan => x(&a[0]).tan(),
+                    Fun::Exp => x(&a[0]).exp(),
+                    Fun::Ln => x(&a[0]).ln(),
+                    Fun::Sqrt => x(&a[0]).sqrt(),
+                    Fun::Abs => x(&a[0]).abs(),
+                    Fun::Atan2 => x(&a[0]).atan2(x(&a[1])),
+                    Fun::Sign => x(&a[0]).signum(),
+                },
+            };
+        }
+        v[id as usize]
+    }
 }

@@ -84,58 +84,12 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut q_loads = loads::generalized_forces(model, &kin, &sy, &mut tape);
 
     // --- muscles: length, moment arms -dL/dq (virtual work, eqs. 25-27), Q += r F --------
-    let mut muscle_lengths = Vec::new();
-    let mut moment_arms = Vec::new();
-    let mut excitations = Vec::new();
-    let mut muscle_fields = Vec::new();
-    for (i, mu) in model.muscles.iter().enumerate() {
-        let l = sy.expr(&mu.length, &mut tape);
-        let l = tape.define(&format!("L_{}", mu.name), l);
-        let mut arms = Vec::new();
-        for k in 0..n {
-            let dl = tape.derive(&l, &sy.d_q(k));
-            let r = tape.define(&format!("r_{}_{}", mu.name, model.coordinates[k]), -dl);
-            q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
-            arms.push(r);
-        }
-        muscle_lengths.push(l);
-        moment_arms.push(arms);
-        excitations.push(sy.expr(&mu.excitation, &mut tape));
-        let mut ex = |e: &ir::Expr| sy.expr(e, &mut tape);
-        let zero = ir::Expr::Num(0.0);
-        let (pee_slack, pee_strain) = match &mu.pee {
-            Some([a, b]) => (a, b),
-            None => (&zero, &zero),
-        };
-        let (force_ratio, slope_ratio) = match &mu.eccentric {
-            ir::Eccentric::Hyperbola {
-                force_ratio,
-                slope_ratio,
-            } => (force_ratio, slope_ratio),
-            ir::Eccentric::Abort => (&zero, &zero),
-        };
-        let (t_act, t_deact) = match &mu.activation {
-            ir::Activation::Fixed => (&zero, &zero),
-            ir::Activation::Linear { t } => (t, t),
-            ir::Activation::He { t_act, t_deact } => (t_act, t_deact),
-        };
-        muscle_fields.push(vec![
-            ex(&mu.f_max),
-            ex(&mu.l_ce_opt),
-            ex(&mu.width),
-            ex(&mu.a_rel),
-            ex(&mu.b_rel),
-            ex(&mu.l_slack),
-            ex(&mu.see_strain),
-            ex(pee_slack),
-            ex(pee_strain),
-            ex(force_ratio),
-            ex(slope_ratio),
-            ex(t_act),
-            ex(t_deact),
-            ex(&mu.min_activation),
-        ]);
-    }
+    let crate::muscles::Muscles {
+        lengths: muscle_lengths,
+        moment_arms,
+        excitations,
+        fields: muscle_fields,
+    } = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
 
     let applied = q_loads.clone();
 

@@ -179,6 +179,33 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
     }
 }
 
+/// The model with each muscle's undeclared initial contractile-element length filled in
+/// as `L(q0) - l_slack` (the listings' rule), where the declaration could not evaluate
+/// `L` because it is the length of a path through points: here, from the derived
+/// length at the declared initial state and the parameters' defaults.
+fn initial_muscle_lengths(model: &ir::Model, lw: &Lowerer, roots: &Roots) -> ir::Model {
+    let mut out = model.clone();
+    let (nq, nv) = (model.coordinates.len(), model.speeds.len());
+    let params: Vec<f64> = model.params.iter().map(|p| p.default).collect();
+    let mut k = nq + nv;
+    for (i, mu) in model.muscles.iter().enumerate() {
+        if out.initial[k].is_nan() {
+            let init = &model.initial;
+            let leaf = |l: &crate::dag::Leaf| match l {
+                crate::dag::Leaf::Param(j) => params[*j],
+                crate::dag::Leaf::Coord(j) => init[*j],
+                crate::dag::Leaf::Speed(j) => init[nq + *j],
+                crate::dag::Leaf::Pi => std::f64::consts::PI,
+                _ => 0.0,
+            };
+            let l = lw.dag.eval(roots.muscle_lengths[i], &leaf);
+            out.initial[k] = l - mu.l_slack.eval(&params, &[], &[], &[]);
+        }
+        k += mu.state_names().len();
+    }
+    out
+}
+
 pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let t0 = Instant::now();
     // the size that matters is the degrees of freedom (speeds; a quaternion's four
@@ -213,10 +240,15 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     };
     let d = dynamics::derive(model, &opts);
     let (lw, roots) = lower_best(&d, &|a| a.clone());
+    let filled = initial_muscle_lengths(model, &lw, &roots);
+    let model = &filled;
     // small models: also the fully substituted, trig-reduced form; the generated
     // code uses whichever form needs fewer operations
+    // (not with muscle paths: the square roots of their pieces' lengths, substituted
+    // and expanded with the moment arms, grow past any memory)
+    let paths = model.muscles.iter().any(|m| m.length.uses_points());
     let expanded_form =
-        (n <= EXPANDED_MAX_COORDS).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
+        (n <= EXPANDED_MAX_COORDS && !paths).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
     let (text, latex) = equations::render(
         model,
         &lw,

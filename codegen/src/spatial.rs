@@ -438,6 +438,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             }
         }
     }
+    // --- muscles along their lengths or paths ------------------------------------------
+    let muscles = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
     let applied = q_loads.clone();
 
     // --- masses, inertias, gravity, energies -------------------------------------------
@@ -671,10 +673,10 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             dtau_dq,
             dtau_du,
             dtau_dense,
-            muscle_lengths: Vec::new(),
-            excitations: Vec::new(),
-            moment_arms: Vec::new(),
-            muscle_fields: Vec::new(),
+            muscle_lengths: muscles.lengths,
+            excitations: muscles.excitations,
+            moment_arms: muscles.moment_arms,
+            muscle_fields: muscles.fields,
             stops,
             applied,
             momentum,

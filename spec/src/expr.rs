@@ -198,7 +198,7 @@ fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
 
 /// `SEGMENT.POINT` (or `SEGMENT.com`): the segment and the point (`None` = the centre of
 /// mass); `usage` ends the messages.
-fn point_ref(e: &Expr, scope: &Scope, usage: &str) -> Result<(usize, Option<usize>)> {
+pub(crate) fn point_ref(e: &Expr, scope: &Scope, usage: &str) -> Result<(usize, Option<usize>)> {
     let syn::Expr::Field(inner) = strip_parens(e) else {
         return Err(Error::new_spanned(
             e,
@@ -271,8 +271,19 @@ fn distance(call: &syn::ExprCall, name: &str, scope: &Scope, ctx: Ctx) -> Result
     }
     let a = point_ref(&call.args[0], scope, &usage)?;
     let b = point_ref(&call.args[1], scope, &usage)?;
+    Ok(point_distance(a, b, scope.dim, name == "distance_rate"))
+}
+
+/// `|p_A - p_B|` of two points (segment, point or `None` for the centre of mass), or with
+/// `rate` its time derivative, in the points' ground components.
+pub(crate) fn point_distance(
+    a: (usize, Option<usize>),
+    b: (usize, Option<usize>),
+    dim: usize,
+    rate: bool,
+) -> ir::Expr {
     use ir::PointComponent as C;
-    let (pos, vel): (&[C], &[C]) = if scope.dim == 3 {
+    let (pos, vel): (&[C], &[C]) = if dim == 3 {
         (&[C::X, C::Y, C::Z], &[C::Vx, C::Vy, C::Vz])
     } else {
         (&[C::X, C::Y], &[C::Vx, C::Vy])
@@ -296,7 +307,7 @@ fn distance(call: &syn::ExprCall, name: &str, scope: &Scope, ctx: Ctx) -> Result
             .map(|&c| ir::Expr::Mul(Box::new(diff(c)), Box::new(diff(c))))
             .collect())],
     );
-    Ok(if name == "distance" {
+    if !rate {
         length
     } else {
         let dot = sum(pos
@@ -305,7 +316,7 @@ fn distance(call: &syn::ExprCall, name: &str, scope: &Scope, ctx: Ctx) -> Result
             .map(|(&p, &v)| ir::Expr::Mul(Box::new(diff(p)), Box::new(diff(v))))
             .collect());
         ir::Expr::Div(Box::new(dot), Box::new(length))
-    })
+    }
 }
 
 fn strip_parens(e: &Expr) -> &Expr {

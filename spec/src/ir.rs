@@ -185,6 +185,19 @@ impl Expr {
         }
     }
 
+    /// Whether the expression reads a point's kinematics (`distance`, a muscle path).
+    pub fn uses_points(&self) -> bool {
+        match self {
+            Expr::Point { .. } => true,
+            Expr::Neg(a) => a.uses_points(),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.uses_points() || b.uses_points()
+            }
+            Expr::Call(_, args) => args.iter().any(Expr::uses_points),
+            _ => false,
+        }
+    }
+
     /// [`Expr::eval`] at time `t`.
     pub fn eval_at(&self, t: f64, params: &[f64], inputs: &[f64], q: &[f64], u: &[f64]) -> f64 {
         let ev = |e: &Expr| e.eval_at(t, params, inputs, q, u);

@@ -1338,13 +1338,16 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     }
     let simulate = settings::simulate(&mut d, &m.simulate, &scope);
 
-    // ---- muscles act along lengths of planar models for now (the paths of issue 11
-    // bring them to spatial ones)
-    if dim == 3 {
+    // ---- muscles' moment arms are -dL/dq: minimal coordinates (a model with ball or
+    // free joints gets muscles with moment arms about its speeds)
+    if joints
+        .iter()
+        .any(|j| matches!(j.kind, ir::JointKind::Ball | ir::JointKind::Free))
+    {
         if let Some(b) = &m.muscles {
             d.push(err(
                 b.key.span(),
-                "muscles are available in planar models; spatial models get them with muscle paths",
+                "muscles need minimal coordinates: a model with ball or free joints cannot have muscles yet (use gimbal or universal joints)",
             ));
         }
     }

@@ -96,8 +96,9 @@ pub fn split_state(x: &[f64]) -> ([f64; NQ], [f64; NV]) {{
         let targets: Vec<String> = (0..cx.nv).map(|k| format!("__a[{k}]")).collect();
         let (b, e) = body(lw, model, &roots.accelerations, &targets);
         let text = format!(
-            "/// Generalized accelerations `u'` by the articulated-body algorithm, unrolled for\n/// this tree (spatial vectors in each body's frame; `spatial_recursive.rs` of the\n/// generator).  Equal to [`accelerations_dense`] up to rounding.\n{}\npub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> Result<SVector<f64, NV>, ModelError> {{\n    let mut __a = SVector::<f64, NV>::zeros();\n{b}    if __a.iter().all(|v| v.is_finite()) {{\n        Ok(__a)\n    }} else {{\n        Err(ModelError::SingularMassMatrix {{ q: __q.to_vec() }})\n    }}\n}}\n",
-            "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]"
+            "/// Generalized accelerations `u'` by the articulated-body algorithm, unrolled for\n/// this tree (spatial vectors in each body's frame; `spatial_recursive.rs` of the\n/// generator).  Equal to [`accelerations_dense`] up to rounding.\n{}\npub fn accelerations_recursive(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{}) -> Result<SVector<f64, NV>, ModelError> {{\n    let mut __a = SVector::<f64, NV>::zeros();\n{b}    if __a.iter().all(|v| v.is_finite()) {{\n        Ok(__a)\n    }} else {{\n        Err(ModelError::SingularMassMatrix {{ q: __q.to_vec() }})\n    }}\n}}\n",
+            "#[allow(non_snake_case, unused_variables, unused_mut, clippy::all)]",
+            cx.fmp
         );
         // a quarter more than its operations for the divisions and the serial passes:
         // a guess against the dense form's L D L^T estimate, not fitted like the planar one

@@ -1,8 +1,10 @@
-//! Muscles: `NAME: hill { length: EXPR, f_max: EXPR, .. }`.
+//! Muscles: `NAME: hill { length: EXPR | path: [POINTS], f_max: EXPR, .. }`.
 //!
-//! A muscle's length is an expression of parameters, inputs, coordinates and time
-//! (its moment arms `-dL/dq` are derived from it); its excitation one of
-//! parameters, inputs and time; every other field uses parameters only.
+//! A muscle's length is an expression of parameters, inputs, coordinates and time, or
+//! the length of its path: straight lines through named points of the segments, origin
+//! first, via points between, insertion last (its moment arms `-dL/dq` are derived from
+//! either); its excitation one of parameters, inputs and time; every other field uses
+//! parameters only.
 
 use super::{err, strip, Diag, Unique};
 use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
@@ -13,7 +15,13 @@ use syn::{Error, Expr, Result};
 
 /// Fields of a `hill` muscle: (name, required, default, what it is).
 const FIELDS: &[(&str, bool, Option<f64>, &str)] = &[
-    ("length", true, None, "muscle-tendon length"),
+    ("length", false, None, "muscle-tendon length (or `path`)"),
+    (
+        "path",
+        false,
+        None,
+        "the path's points, origin to insertion: [SEGMENT.POINT, ..] (or `length`)",
+    ),
     ("f_max", true, None, "maximal isometric force"),
     ("l_ce_opt", true, None, "optimal contractile-element length"),
     ("width", true, None, "force-length width (relative)"),
@@ -127,14 +135,31 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
             )),
         }
     };
-    let length = expr::convert(
-        given["length"],
-        scope,
-        Ctx {
-            allowed: Allowed::MuscleLength,
-            place: "a muscle's length",
-        },
-    )?;
+    let length = match (given.get("length"), given.get("path")) {
+        (Some(e), None) => expr::convert(
+            e,
+            scope,
+            Ctx {
+                allowed: Allowed::MuscleLength,
+                place: "a muscle's length",
+            },
+        )?,
+        (None, Some(e)) => path_length(e, scope)?,
+        (Some(_), Some(e)) => {
+            return Err(Error::new_spanned(
+                e,
+                format!("muscle `{name}` has both a `length` and a `path`; give one of them"),
+            ))
+        }
+        (None, None) => {
+            return Err(err(
+                m.name.span(),
+                format!(
+                    "muscle `{name}` has no `length` or `path`; write `path: [SEGMENT.POINT, SEGMENT.POINT, ..],` (origin to insertion) or `length: EXPR,`"
+                ),
+            ))
+        }
+    };
     let excitation = match given.get("excitation") {
         Some(e) => expr::convert(
             e,
@@ -185,6 +210,45 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
             format!("{prefix_name}_")
         },
     })
+}
+
+/// The length of a path `[A, B, ..]` of named points: the sum of the straight pieces'
+/// lengths between consecutive points.
+fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
+    let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last";
+    let Expr::Array(a) = strip(e) else {
+        return Err(Error::new_spanned(
+            e,
+            format!("a muscle's path is a list of points; {usage}"),
+        ));
+    };
+    if a.elems.len() < 2 {
+        return Err(Error::new_spanned(
+            e,
+            format!(
+                "a muscle's path needs at least two points (origin and insertion), found {}; {usage}",
+                a.elems.len()
+            ),
+        ));
+    }
+    let points = a
+        .elems
+        .iter()
+        .map(|p| expr::point_ref(p, scope, usage))
+        .collect::<Result<Vec<_>>>()?;
+    for (k, w) in points.windows(2).enumerate() {
+        if w[0] == w[1] {
+            return Err(Error::new_spanned(
+                &a.elems[k + 1],
+                "a path's consecutive points must differ (a piece of zero length has no direction)",
+            ));
+        }
+    }
+    Ok(points
+        .windows(2)
+        .map(|w| expr::point_distance(w[0], w[1], scope.dim, false))
+        .reduce(|x, y| ir::Expr::Add(Box::new(x), Box::new(y)))
+        .expect("at least one piece"))
 }
 
 /// `KIND` or `KIND(ARGS..)`: the kind's name and its argument expressions.

@@ -1,0 +1,84 @@
+//! Muscles acting along their lengths: each muscle-tendon length `L(q, t)` (an
+//! expression, or a path's length through points), its moment arms `-dL/dq_k` (virtual
+//! work, chapter eqs. 25-27) and the generalized forces `Q_k += r_k F` of its force,
+//! which the runtime's muscle elements compute from the state.  The same for planar and
+//! spatial models (whose coordinates are minimal: `q' = u`).
+
+use crate::symbols::Symbols;
+use crate::tape::Tape;
+use linkage_spec::ir;
+use symbolica::atom::Atom;
+
+pub struct Muscles {
+    pub lengths: Vec<Atom>,
+    /// per muscle, about each coordinate
+    pub moment_arms: Vec<Vec<Atom>>,
+    pub excitations: Vec<Atom>,
+    /// per muscle, the property values in [`crate::dynamics::MUSCLE_FIELDS`] order
+    pub fields: Vec<Vec<Atom>>,
+}
+
+/// Every muscle's length, moment arms, excitation and properties; adds the muscles'
+/// generalized forces to `q_loads`.
+pub fn derive(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [Atom]) -> Muscles {
+    let n = model.coordinates.len();
+    let mut muscle_lengths = Vec::new();
+    let mut moment_arms = Vec::new();
+    let mut excitations = Vec::new();
+    let mut muscle_fields = Vec::new();
+    for (i, mu) in model.muscles.iter().enumerate() {
+        let l = sy.expr(&mu.length, tape);
+        let l = tape.define(&format!("L_{}", mu.name), l);
+        let mut arms = Vec::new();
+        for k in 0..n {
+            let dl = tape.derive(&l, &sy.d_q(k));
+            let r = tape.define(&format!("r_{}_{}", mu.name, model.coordinates[k]), -dl);
+            q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
+            arms.push(r);
+        }
+        muscle_lengths.push(l);
+        moment_arms.push(arms);
+        excitations.push(sy.expr(&mu.excitation, tape));
+        let mut ex = |e: &ir::Expr| sy.expr(e, tape);
+        let zero = ir::Expr::Num(0.0);
+        let (pee_slack, pee_strain) = match &mu.pee {
+            Some([a, b]) => (a, b),
+            None => (&zero, &zero),
+        };
+        let (force_ratio, slope_ratio) = match &mu.eccentric {
+            ir::Eccentric::Hyperbola {
+                force_ratio,
+                slope_ratio,
+            } => (force_ratio, slope_ratio),
+            ir::Eccentric::Abort => (&zero, &zero),
+        };
+        let (t_act, t_deact) = match &mu.activation {
+            ir::Activation::Fixed => (&zero, &zero),
+            ir::Activation::Linear { t } => (t, t),
+            ir::Activation::He { t_act, t_deact } => (t_act, t_deact),
+        };
+        muscle_fields.push(vec![
+            ex(&mu.f_max),
+            ex(&mu.l_ce_opt),
+            ex(&mu.width),
+            ex(&mu.a_rel),
+            ex(&mu.b_rel),
+            ex(&mu.l_slack),
+            ex(&mu.see_strain),
+            ex(pee_slack),
+            ex(pee_strain),
+            ex(force_ratio),
+            ex(slope_ratio),
+            ex(t_act),
+            ex(t_deact),
+            ex(&mu.min_activation),
+        ]);
+    }
+
+    Muscles {
+        lengths: muscle_lengths,
+        moment_arms,
+        excitations,
+        fields: muscle_fields,
+    }
+}

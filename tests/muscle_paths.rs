@@ -1,0 +1,277 @@
+//! Muscles along paths of points (issue 11's first step): the generated length is the
+//! sum of the straight pieces' lengths, and its moment arms `-dL/dq` equal finite
+//! differences of it and the geometry of each piece that crosses a joint,
+//! `-u . (a x (P - J))` summed over the pieces' moving ends (unit direction `u` along
+//! the piece, joint axis `a` through the joint centre `J`), planar and spatial; the
+//! undeclared initial contractile-element length is `L(q0) - l_slack`; the spatial leg
+//! runs.
+
+#![allow(dead_code)]
+
+use biomotion::linkage;
+use biomotion::runtime::{
+    simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
+};
+use std::collections::HashMap;
+
+#[path = "models/muscle_path_planar.rs"]
+mod muscle_path_planar;
+#[path = "models/muscle_path_spatial.rs"]
+mod muscle_path_spatial;
+
+fn outputs(m: &dyn Model, x: &[f64]) -> HashMap<String, f64> {
+    let names = m.output_names();
+    let mut out = vec![0.0; names.len()];
+    m.outputs(0.0, x, &vec![0.0; m.input_names().len()], &mut out)
+        .unwrap();
+    names.into_iter().zip(out).collect()
+}
+
+fn point(o: &HashMap<String, f64>, name: &str, dim: usize) -> [f64; 3] {
+    let c = ["x", "y", "z"];
+    std::array::from_fn(|i| {
+        if i < dim {
+            o[&format!("{name}_{}", c[i])]
+        } else {
+            0.0
+        }
+    })
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let n = dot(a, a).sqrt();
+    [a[0] / n, a[1] / n, a[2] / n]
+}
+
+/// `v` turned by the unit quaternion `[w, x, y, z]`.
+fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let u = [q[1], q[2], q[3]];
+    let t = cross(u, v);
+    let t = [2.0 * t[0], 2.0 * t[1], 2.0 * t[2]];
+    let ut = cross(u, t);
+    [
+        v[0] + q[0] * t[0] + ut[0],
+        v[1] + q[0] * t[1] + ut[1],
+        v[2] + q[0] * t[2] + ut[2],
+    ]
+}
+
+/// A joint of the legs: its coordinate, centre (a point output, or the ground origin),
+/// axis in ground components, and the segments it moves.
+struct Joint {
+    coord: &'static str,
+    centre: [f64; 3],
+    axis: [f64; 3],
+    moves: &'static [&'static str],
+}
+
+/// The moment arm about `j` of the path through `points` (`SEGMENT_POINT` names) from
+/// the geometry alone.
+fn geometric_arm(o: &HashMap<String, f64>, points: &[&str], j: &Joint, dim: usize) -> f64 {
+    let p: Vec<[f64; 3]> = points.iter().map(|n| point(o, n, dim)).collect();
+    let moving = |n: &str| j.moves.iter().any(|s| n.starts_with(&format!("{s}_")));
+    let rate = |k: usize| {
+        if moving(points[k]) {
+            cross(j.axis, sub(p[k], j.centre))
+        } else {
+            [0.0; 3]
+        }
+    };
+    -(0..points.len() - 1)
+        .map(|k| dot(unit(sub(p[k + 1], p[k])), sub(rate(k + 1), rate(k))))
+        .sum::<f64>()
+}
+
+fn check_arms(m: &dyn Model, x: &[f64], muscles: &[(&str, &[&str])], joints: &[Joint], dim: usize) {
+    let o = outputs(m, x);
+    for (mu, path) in muscles {
+        let length = |x: &[f64]| outputs(m, x)[&format!("{mu}_L_m")];
+        // the length is the sum of the pieces
+        let pts: Vec<[f64; 3]> = path.iter().map(|n| point(&o, n, dim)).collect();
+        let sum: f64 = pts
+            .windows(2)
+            .map(|w| dot(sub(w[1], w[0]), sub(w[1], w[0])).sqrt())
+            .sum();
+        assert!(
+            (length(x) - sum).abs() < 1e-12,
+            "{mu}: length {} against {sum}",
+            length(x)
+        );
+        for (k, j) in joints.iter().enumerate() {
+            let arm = o[&format!("{mu}_moment_arm_{}", j.coord)];
+            let geometric = geometric_arm(&o, path, j, dim);
+            assert!(
+                (arm - geometric).abs() < 1e-12,
+                "{mu} about {}: {arm} against the geometry's {geometric}",
+                j.coord
+            );
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+            xp[k] += h;
+            xm[k] -= h;
+            let fd = -(length(&xp) - length(&xm)) / (2.0 * h);
+            assert!(
+                (arm - fd).abs() < 1e-7 * arm.abs().max(1e-3),
+                "{mu} about {}: {arm} against differences {fd}",
+                j.coord
+            );
+        }
+    }
+}
+
+#[test]
+fn planar_path_muscles_have_the_moment_arms_of_their_geometry() {
+    let m = muscle_path_planar::Model::default();
+    let muscles: [(&str, &[&str]); 3] = [
+        ("straight", &["thigh_front", "shank_tuberosity"]),
+        (
+            "vasti",
+            &["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
+        ),
+        ("hamstrings", &["pelvis_ham_origin", "shank_ham_insertion"]),
+    ];
+    for q in [[0.0, 0.3, -0.6], [0.4, -0.8, -1.9], [-0.3, 1.2, 0.2]] {
+        let mut x = m.default_state();
+        x[..3].copy_from_slice(&q);
+        let o = outputs(&m, &x);
+        let z = [0.0, 0.0, 1.0];
+        let joints = [
+            Joint {
+                coord: "q_p",
+                centre: [0.0; 3],
+                axis: z,
+                moves: &["pelvis", "thigh", "shank"],
+            },
+            Joint {
+                coord: "q_h",
+                centre: point(&o, "pelvis_hip", 2),
+                axis: z,
+                moves: &["thigh", "shank"],
+            },
+            Joint {
+                coord: "q_k",
+                centre: point(&o, "thigh_knee", 2),
+                axis: z,
+                moves: &["shank"],
+            },
+        ];
+        check_arms(&m, &x, &muscles, &joints, 2);
+        // a one-joint muscle has no moment arm about the joints it does not cross
+        assert!(o["straight_moment_arm_q_h"].abs() < 1e-12);
+        assert!(o["vasti_moment_arm_q_p"].abs() < 1e-12);
+    }
+}
+
+#[test]
+fn spatial_path_muscles_have_the_moment_arms_of_their_geometry() {
+    let m = muscle_path_spatial::Model::default();
+    let muscles: [(&str, &[&str]); 2] = [
+        (
+            "vasti",
+            &["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
+        ),
+        ("hamstrings", &["pelvis_ham_origin", "shank_ham_insertion"]),
+    ];
+    for q in [[0.0, 0.3, 0.6], [0.7, -0.5, 1.8], [-1.1, 1.0, 0.1]] {
+        let mut x = m.default_state();
+        x[..3].copy_from_slice(&q);
+        let o = outputs(&m, &x);
+        let quat = |s: &str| {
+            [
+                o[&format!("{s}_qw")],
+                o[&format!("{s}_qx")],
+                o[&format!("{s}_qy")],
+                o[&format!("{s}_qz")],
+            ]
+        };
+        let joints = [
+            Joint {
+                coord: "q_p",
+                centre: [0.0; 3],
+                axis: [0.0, 0.0, 1.0],
+                moves: &["pelvis", "thigh", "shank"],
+            },
+            Joint {
+                coord: "q_h",
+                centre: point(&o, "pelvis_hip", 3),
+                axis: rotate(quat("pelvis"), unit([0.0, 1.0, 0.2])),
+                moves: &["thigh", "shank"],
+            },
+            Joint {
+                coord: "q_k",
+                centre: point(&o, "thigh_knee", 3),
+                axis: rotate(quat("thigh"), unit([0.1, -1.0, 0.0])),
+                moves: &["shank"],
+            },
+        ];
+        check_arms(&m, &x, &muscles, &joints, 3);
+    }
+}
+
+#[test]
+fn the_initial_contractile_lengths_follow_the_paths() {
+    for (m, slacks) in [
+        (
+            Box::new(muscle_path_planar::Model::default()) as Box<dyn Model>,
+            [0.2, 0.25],
+        ),
+        (
+            Box::new(muscle_path_spatial::Model::default()),
+            [0.22, 0.41],
+        ),
+    ] {
+        let x0 = m.default_state();
+        let o = outputs(m.as_ref(), &x0);
+        let names = m.state_names();
+        for (mu, slack) in [("vasti", slacks[0]), ("hamstrings", slacks[1])] {
+            let k = names
+                .iter()
+                .position(|n| n == &format!("{mu}_L_CE"))
+                .unwrap();
+            let expected = o[&format!("{mu}_L_m")] - slack;
+            assert!(
+                (x0[k] - expected).abs() < 1e-12,
+                "{}: {mu} L_CE {} against L - l_slack {expected}",
+                m.name(),
+                x0[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_spatial_leg_with_muscles_runs() {
+    let m = muscle_path_spatial::Model::default();
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let x0 = m.default_state();
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::Rk4,
+        &x0,
+        0.0,
+        &SolverOptions::new(0.0002, 0.2),
+        &mut traj,
+    )
+    .unwrap();
+    let last = traj.states.last().unwrap();
+    assert!(last.iter().all(|v| v.is_finite()));
+    // the muscles pull: the knee and hip move away from where they started
+    assert!((last[1] - x0[1]).abs() > 1e-3 || (last[2] - x0[2]).abs() > 1e-3);
+}
