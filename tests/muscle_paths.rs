@@ -3,8 +3,9 @@
 //! differences of it and the geometry of each piece that crosses a joint,
 //! `-u . (a x (P - J))` summed over the pieces' moving ends (unit direction `u` along
 //! the piece, joint axis `a` through the joint centre `J`), planar and spatial; the
-//! undeclared initial contractile-element length is `L(q0) - l_slack`; the spatial leg
-//! runs.
+//! undeclared initial contractile-element length is `L(q0) - l_slack`; lengths and
+//! moment arms equal OpenSim's on the same legs (`scripts/fixtures/muscle_paths_opensim.py`,
+//! `tests/fixtures/muscles/`); the spatial leg runs.
 
 #![allow(dead_code)]
 
@@ -274,4 +275,57 @@ fn the_spatial_leg_with_muscles_runs() {
     assert!(last.iter().all(|v| v.is_finite()));
     // the muscles pull: the knee and hip move away from where they started
     assert!((last[1] - x0[1]).abs() > 1e-3 || (last[2] - x0[2]).abs() > 1e-3);
+}
+
+/// Lengths and moment arms against OpenSim's (GeometryPath::getLength, computeMomentArm)
+/// at the fixture's states, to 1e-9 m.
+fn equals_opensim(m: &dyn Model, name: &str) {
+    let path = format!(
+        "{}/tests/fixtures/muscles/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let coords: Vec<String> = fx["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap().to_string())
+        .collect();
+    let cases = fx["cases"].as_array().unwrap();
+    assert!(cases.len() >= 10);
+    let mut worst: f64 = 0.0;
+    for case in cases {
+        let mut x = m.default_state();
+        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
+            x[k] = q.as_f64().unwrap();
+        }
+        let o = outputs(m, &x);
+        for (mu, l) in case["lengths"].as_object().unwrap() {
+            let err = (o[&format!("{mu}_L_m")] - l.as_f64().unwrap()).abs();
+            worst = worst.max(err);
+            for (c, arm) in coords
+                .iter()
+                .zip(case["moment_arms"][mu].as_array().unwrap())
+            {
+                let ours = o[&format!("{mu}_moment_arm_{c}")];
+                let err = (ours - arm.as_f64().unwrap()).abs();
+                assert!(
+                    err < 1e-9,
+                    "{name} {mu} about {c}: {ours} against OpenSim's {arm}"
+                );
+                worst = worst.max(err);
+            }
+        }
+    }
+    assert!(worst < 1e-9, "{name}: worst difference {worst:e} m");
+}
+
+#[test]
+fn path_lengths_and_moment_arms_equal_opensims() {
+    equals_opensim(&muscle_path_planar::Model::default(), "muscle_path_planar");
+    equals_opensim(
+        &muscle_path_spatial::Model::default(),
+        "muscle_path_spatial",
+    );
 }
