@@ -651,3 +651,61 @@ fn every_chapter_model_simulates_with_its_listing_defaults() {
     let text = std::fs::read_to_string(dir.join("muscle_ramp.csv")).unwrap();
     assert!(text.lines().next().unwrap().split(',').any(|c| c == "F"));
 }
+
+/// `biomotion moment-arms`: the knee extension's constant moment arm `R_f` over the
+/// range and its length falling by `R_f` per radian, as CSV and a plot; a muscle or
+/// coordinate the model does not have is named with the ones it has.
+#[test]
+fn moment_arms_sweeps_a_coordinate() {
+    let dir = scratch("moment_arms");
+    let png = dir.join("arms.png");
+    let out = success(&run(&[
+        "moment-arms",
+        "knee_extension",
+        "--from",
+        "1.0",
+        "--to",
+        "3.0",
+        "--steps",
+        "5",
+        "--plot",
+        png.to_str().unwrap(),
+    ]));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "phi,vastus_L_m,vastus_moment_arm_phi");
+    assert_eq!(lines.len(), 6);
+    let rows: Vec<Vec<f64>> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    for (k, r) in rows.iter().enumerate() {
+        assert!((r[0] - (1.0 + 0.5 * k as f64)).abs() < 1e-12);
+        // L = L_90 - (phi - pi/2) R_f
+        assert!((r[1] - (0.31 - (r[0] - std::f64::consts::FRAC_PI_2) * 0.033)).abs() < 1e-12);
+        assert!((r[2] - 0.033).abs() < 1e-12);
+    }
+    let (w, h, _, _) = decode_png(&png);
+    assert!(w > 600 && h > 400);
+    let err = failure(&run(&[
+        "moment-arms",
+        "knee_extension",
+        "--muscle",
+        "soleus",
+    ]));
+    assert!(
+        err.contains("no muscle `soleus`; its muscles are: vastus"),
+        "{err}"
+    );
+    let err = failure(&run(&[
+        "moment-arms",
+        "knee_extension",
+        "--coordinate",
+        "psi",
+    ]));
+    assert!(
+        err.contains("no coordinate `psi`; its coordinates are: phi"),
+        "{err}"
+    );
+    let err = failure(&run(&["moment-arms", "arm"]));
+    assert!(err.contains("model `arm` has no muscles"), "{err}");
+}

@@ -329,3 +329,53 @@ fn path_lengths_and_moment_arms_equal_opensims() {
         "muscle_path_spatial",
     );
 }
+
+/// `biomotion moment-arms`' sweep: the moment arm at each value equals central
+/// differences of the swept lengths, for every muscle, and the sweep refuses what is
+/// not there.
+#[test]
+fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
+    use biomotion::moment_arms::{sweep, MomentArmError};
+    let m = muscle_path_spatial::Model::default();
+    let s = sweep(&m, None, "q_k", 0.0, 2.0, 201).unwrap();
+    assert_eq!(s.muscles, ["vasti", "hamstrings"]);
+    assert!(s.angle);
+    let h = s.values[1] - s.values[0];
+    for (mu, (l, r)) in s.muscles.iter().zip(s.lengths.iter().zip(&s.arms)) {
+        for i in 1..s.values.len() - 1 {
+            let fd = -(l[i + 1] - l[i - 1]) / (2.0 * h);
+            // central differences of a smooth length: an error of order h^2
+            assert!(
+                (r[i] - fd).abs() < 1e-5,
+                "{mu} at {}: {} against {fd}",
+                s.values[i],
+                r[i]
+            );
+        }
+    }
+    let mut csv = Vec::new();
+    s.write_csv(&mut csv).unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    assert!(text.starts_with(
+        "q_k,vasti_L_m,vasti_moment_arm_q_k,hamstrings_L_m,hamstrings_moment_arm_q_k\n"
+    ));
+    assert_eq!(text.lines().count(), 202);
+    let one = sweep(&m, Some("hamstrings"), "q_h", -1.0, 1.0, 3).unwrap();
+    assert_eq!(one.muscles, ["hamstrings"]);
+    assert!(matches!(
+        sweep(&m, Some("soleus"), "q_k", 0.0, 1.0, 3),
+        Err(MomentArmError::UnknownMuscle { .. })
+    ));
+    assert!(matches!(
+        sweep(&m, None, "q_ankle", 0.0, 1.0, 3),
+        Err(MomentArmError::UnknownCoordinate { .. })
+    ));
+    assert!(matches!(
+        sweep(&m, None, "q_k", 0.0, 1.0, 1),
+        Err(MomentArmError::Steps(1))
+    ));
+    assert!(matches!(
+        sweep(&m, None, "q_k", 0.0, f64::NAN, 3),
+        Err(MomentArmError::Range { .. })
+    ));
+}

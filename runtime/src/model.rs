@@ -158,6 +158,11 @@ pub trait Model: Send + Sync {
     fn stop_names(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Names of the declared muscles, in declaration order (their outputs and states
+    /// are prefixed `NAME_` when there are several).
+    fn muscle_names(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Values of the stop conditions at state `x`, in the order of
     /// [`Model::stop_names`]; a run ends when one becomes `>= 0`.
     fn stop_values(&self, _x: &[f64], _out: &mut [f64]) -> Result<(), ModelError> {

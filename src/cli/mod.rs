@@ -6,6 +6,7 @@ mod equations;
 mod experiment;
 mod javelin;
 mod list;
+mod moment_arms;
 mod plot;
 mod simulate;
 
@@ -30,6 +31,8 @@ enum Command {
     Equations(equations::Args),
     /// Evaluate mass matrix, forcing, accelerations and energies at states read from JSON.
     Dynamics(dynamics::Args),
+    /// Each muscle's length and moment arm as one coordinate sweeps a range (CSV, plot).
+    MomentArms(moment_arms::Args),
     /// Plot the coordinates from a CSV file written by `simulate`.
     Plot(plot::Args),
     /// Time the generated n-link dynamics on this machine (a table, or JSON with --json).
@@ -48,6 +51,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Equations(a) => equations::run(a),
         Command::Dynamics(a) => dynamics::run(a),
+        Command::MomentArms(a) => moment_arms::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Bench(a) => bench::run(a),

@@ -114,7 +114,7 @@ impl ::biomotion_runtime::Model for Model {{
     fn derive_seconds(&self) -> f64 {{ DERIVE_SECONDS }}
     fn op_count(&self) -> usize {{ OP_COUNT }}
     fn boxed_clone(&self) -> Box<dyn ::biomotion_runtime::Model> {{ Box::new(self.clone()) }}
-    fn stop_names(&self) -> Vec<String> {{ STOP_NAMES.iter().map(|s| s.to_string()).collect() }}
+    fn stop_names(&self) -> Vec<String> {{ STOP_NAMES.iter().map(|s| s.to_string()).collect() }}{muscle_names}
     fn stop_values(&self, x: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
         let (q, u) = split_state(&state_of(x)?);
         let s = stop_values(&self.params, &q, &u);
@@ -131,6 +131,20 @@ impl ::biomotion_runtime::Model for Model {{
             ""
         },
         pd = 2 * cx.model.dim,
+        muscle_names = if has_m {
+            let names: Vec<String> = cx
+                .model
+                .muscles
+                .iter()
+                .map(|m| format!("{:?}.to_string()", m.name))
+                .collect();
+            format!(
+                "\n    fn muscle_names(&self) -> Vec<String> {{ vec![{}] }}",
+                names.join(", ")
+            )
+        } else {
+            String::new()
+        },
         rates = if cx.roots.coordinate_rates.is_empty() {
             "let _ = q;\n        qd[..NQ].copy_from_slice(&u);"
         } else {
