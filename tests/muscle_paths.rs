@@ -99,7 +99,13 @@ fn geometric_arm(o: &HashMap<String, f64>, points: &[&str], j: &Joint, dim: usiz
         .sum::<f64>()
 }
 
-fn check_arms(m: &dyn Model, x: &[f64], muscles: &[(&str, &[&str])], joints: &[Joint], dim: usize) {
+fn check_arms(
+    m: &dyn Model,
+    x: &[f64],
+    muscles: &[(&str, Vec<&str>)],
+    joints: &[Joint],
+    dim: usize,
+) {
     let o = outputs(m, x);
     for (mu, path) in muscles {
         let length = |x: &[f64]| outputs(m, x)[&format!("{mu}_L_m")];
@@ -139,15 +145,25 @@ fn check_arms(m: &dyn Model, x: &[f64], muscles: &[(&str, &[&str])], joints: &[J
 #[test]
 fn planar_path_muscles_have_the_moment_arms_of_their_geometry() {
     let m = muscle_path_planar::Model::default();
-    let muscles: [(&str, &[&str]); 3] = [
-        ("straight", &["thigh_front", "shank_tuberosity"]),
-        (
-            "vasti",
-            &["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
-        ),
-        ("hamstrings", &["pelvis_ham_origin", "shank_ham_insertion"]),
-    ];
     for q in [[0.0, 0.3, -0.6], [0.4, -0.8, -1.9], [-0.3, 1.2, 0.2]] {
+        // the conditional via point is on the path while -1.5 <= q_k <= -0.2
+        let flexed: Vec<&str> = if (-1.5..=-0.2).contains(&q[2]) {
+            vec!["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"]
+        } else {
+            vec!["thigh_vas_origin", "shank_tuberosity"]
+        };
+        let muscles = [
+            ("straight", vec!["thigh_front", "shank_tuberosity"]),
+            (
+                "vasti",
+                vec!["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
+            ),
+            (
+                "hamstrings",
+                vec!["pelvis_ham_origin", "shank_ham_insertion"],
+            ),
+            ("vasti_flexed", flexed),
+        ];
         let mut x = m.default_state();
         x[..3].copy_from_slice(&q);
         let o = outputs(&m, &x);
@@ -182,14 +198,24 @@ fn planar_path_muscles_have_the_moment_arms_of_their_geometry() {
 #[test]
 fn spatial_path_muscles_have_the_moment_arms_of_their_geometry() {
     let m = muscle_path_spatial::Model::default();
-    let muscles: [(&str, &[&str]); 2] = [
-        (
-            "vasti",
-            &["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
-        ),
-        ("hamstrings", &["pelvis_ham_origin", "shank_ham_insertion"]),
-    ];
     for q in [[0.0, 0.3, 0.6], [0.7, -0.5, 1.8], [-1.1, 1.0, 0.1]] {
+        // the conditional via point is on the path while 0.2 <= q_k <= 1.5
+        let flexed: Vec<&str> = if (0.2..=1.5).contains(&q[2]) {
+            vec!["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"]
+        } else {
+            vec!["thigh_vas_origin", "shank_tuberosity"]
+        };
+        let muscles = [
+            (
+                "vasti",
+                vec!["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],
+            ),
+            (
+                "hamstrings",
+                vec!["pelvis_ham_origin", "shank_ham_insertion"],
+            ),
+            ("vasti_flexed", flexed),
+        ];
         let mut x = m.default_state();
         x[..3].copy_from_slice(&q);
         let o = outputs(&m, &x);
@@ -338,11 +364,15 @@ fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
     use biomotion::moment_arms::{sweep, MomentArmError};
     let m = muscle_path_spatial::Model::default();
     let s = sweep(&m, None, "q_k", 0.0, 2.0, 201).unwrap();
-    assert_eq!(s.muscles, ["vasti", "hamstrings"]);
+    assert_eq!(s.muscles, ["vasti", "hamstrings", "vasti_flexed"]);
     assert!(s.angle);
     let h = s.values[1] - s.values[0];
     for (mu, (l, r)) in s.muscles.iter().zip(s.lengths.iter().zip(&s.arms)) {
         for i in 1..s.values.len() - 1 {
+            // (not across the conditional point's switches at 0.2 and 1.5 rad)
+            if [0.2, 1.5].iter().any(|b| (s.values[i] - b).abs() < 2.0 * h) {
+                continue;
+            }
             let fd = -(l[i + 1] - l[i - 1]) / (2.0 * h);
             // central differences of a smooth length: an error of order h^2
             assert!(
@@ -357,7 +387,7 @@ fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
     s.write_csv(&mut csv).unwrap();
     let text = String::from_utf8(csv).unwrap();
     assert!(text.starts_with(
-        "q_k,vasti_L_m,vasti_moment_arm_q_k,hamstrings_L_m,hamstrings_moment_arm_q_k\n"
+        "q_k,vasti_L_m,vasti_moment_arm_q_k,hamstrings_L_m,hamstrings_moment_arm_q_k,vasti_flexed_L_m,"
     ));
     assert_eq!(text.lines().count(), 202);
     let one = sweep(&m, Some("hamstrings"), "q_h", -1.0, 1.0, 3).unwrap();

@@ -44,6 +44,7 @@ pub(crate) fn rust(e: &Expr, model: &ir::Model) -> String {
             Func::Pow => format!("{}.powf({})", r(&a[0]), r(&a[1])),
             Func::Min => format!("{}.min({})", r(&a[0]), r(&a[1])),
             Func::Max => format!("{}.max({})", r(&a[0]), r(&a[1])),
+            Func::Step => format!("(0.5 + 0.5 * {}.signum())", r(&a[0])),
             other => format!("{}.{}()", r(&a[0]), other.name()),
         },
     }

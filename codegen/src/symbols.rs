@@ -192,6 +192,8 @@ impl Symbols {
                         let d = tape.abs(a[0].clone() - a[1].clone());
                         (a[0].clone() + a[1].clone() + d) / Atom::num(2)
                     }
+                    // (1 + sign(x)) / 2: the sign's derivative is zero
+                    Func::Step => (Atom::num(1) + tape.sign(a[0].clone())) / Atom::num(2),
                 }
             }
         }

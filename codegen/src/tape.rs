@@ -145,13 +145,18 @@ impl Tape {
         (c, s)
     }
 
+    /// sign(arg) as a quantity of zero derivative (a switch).
+    pub fn sign(&mut self, arg: Atom) -> Atom {
+        self.push(
+            "sign",
+            function!(symbol!("bm_sign"), arg),
+            Some(Rule::Constant),
+        )
+    }
+
     /// |arg| as a quantity differentiated through sign(arg).
     pub fn abs(&mut self, arg: Atom) -> Atom {
-        let sign = self.push(
-            "sign",
-            function!(symbol!("bm_sign"), arg.clone()),
-            Some(Rule::Constant),
-        );
+        let sign = self.sign(arg.clone());
         self.push(
             "abs",
             function!(symbol!("bm_abs"), arg.clone()),

@@ -98,7 +98,7 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             let Some(fname) = single_ident(&call.func) else {
                 return Err(Error::new_spanned(
                     &call.func,
-                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow, min, max",
+                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow, min, max, step",
                 ));
             };
             let name = fname.to_string();

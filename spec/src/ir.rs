@@ -82,11 +82,13 @@ pub enum Func {
     Pow,
     Min,
     Max,
+    /// `step(x)`: 1 for `x >= 0`, 0 below (its derivative is zero: a switch)
+    Step,
 }
 
 impl Func {
     /// Every function, in the order the documentation lists them.
-    pub const ALL: [Func; 11] = [
+    pub const ALL: [Func; 12] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -98,6 +100,7 @@ impl Func {
         Func::Pow,
         Func::Min,
         Func::Max,
+        Func::Step,
     ];
 
     pub fn name(self) -> &'static str {
@@ -113,6 +116,7 @@ impl Func {
             Func::Pow => "pow",
             Func::Min => "min",
             Func::Max => "max",
+            Func::Step => "step",
         }
     }
     pub fn arity(self) -> usize {
@@ -134,6 +138,7 @@ impl Func {
             "pow" => Func::Pow,
             "min" => Func::Min,
             "max" => Func::Max,
+            "step" => Func::Step,
             _ => return None,
         })
     }
@@ -153,6 +158,8 @@ impl Func {
             Func::Pow => args[0].powf(args[1]),
             Func::Min => args[0].min(args[1]),
             Func::Max => args[0].max(args[1]),
+            // as the generated code computes it: (1 + sign(x)) / 2, sign(+0) = 1
+            Func::Step => 0.5 + 0.5 * args[0].signum(),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! A planar leg (pelvis on a revolute joint at the ground, thigh, shank) with muscles
 //! along paths of points: a one-joint muscle straight from the thigh to the shank, one
-//! over a via point on the thigh, and a biarticular one from the pelvis to the shank;
+//! over a via point on the thigh (and the same over it only while the knee is flexed: a
+//! conditional via point), and a biarticular one from the pelvis to the shank;
 //! `tests/muscle_paths.rs` holds their moment arms against the geometry.
 use crate::linkage;
 
@@ -26,6 +27,8 @@ linkage! {
         straight: hill { path: [thigh.front, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain }
         vasti: hill { path: [thigh.vas_origin, thigh.vas_via, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain, activation: he(0.02, 0.06), excitation: 0.5 }
         hamstrings: hill { path: [pelvis.ham_origin, shank.ham_insertion], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: 0.25, see_strain: strain }
+        // over the via point only while the knee is flexed beyond -0.2 rad
+        vasti_flexed: hill { path: [thigh.vas_origin, conditional(thigh.vas_via, q_k, -1.5, -0.2), shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain }
     }
     initial { q_h: 0.3, q_k: -0.6 }
     simulate { solver: rk4, step: 0.0002, t_end: 0.2 }

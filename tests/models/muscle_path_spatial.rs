@@ -1,7 +1,7 @@
 //! A spatial leg (pelvis on a revolute joint about the vertical at the ground, thigh on
 //! a revolute hip about an oblique axis, shank on a revolute knee about another) with
-//! muscles along paths of points in three dimensions: one over a via point, a
-//! biarticular one; `tests/muscle_paths.rs` holds their moment arms against the
+//! muscles along paths of points in three dimensions: one over a via point (and the same
+//! over it only while the knee is flexed: a conditional via point), a biarticular one; `tests/muscle_paths.rs` holds their moment arms against the
 //! geometry and runs it.
 use crate::linkage;
 
@@ -26,6 +26,8 @@ linkage! {
     muscles {
         vasti: hill { path: [thigh.vas_origin, thigh.vas_via, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, activation: he(0.02, 0.06), excitation: 0.5, eccentric: hyperbola }
         hamstrings: hill { path: [pelvis.ham_origin, shank.ham_insertion], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_h, see_strain: strain, activation: he(0.02, 0.06), excitation: 0.3, eccentric: hyperbola }
+        // over the via point only while the knee is flexed beyond 0.2 rad
+        vasti_flexed: hill { path: [thigh.vas_origin, conditional(thigh.vas_via, q_k, 0.2, 1.5), shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
     }
     initial { q_h: 0.3, q_k: 0.6 }
     simulate { solver: rk4, step: 0.0002, t_end: 0.2 }

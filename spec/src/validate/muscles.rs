@@ -212,8 +212,80 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
     })
 }
 
+/// A path point: a named point, and for a conditional one the coordinate and range
+/// over which it is active.
+struct PathPoint {
+    at: (usize, Option<usize>),
+    when: Option<(ir::Expr, ir::Expr, ir::Expr)>,
+}
+
+/// Most conditional points between two fixed ones (the length sums over every subset
+/// of them that can be active).
+const MAX_CONDITIONAL_RUN: usize = 3;
+
+fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
+    let Expr::Call(c) = strip(e) else {
+        return Ok(PathPoint {
+            at: expr::point_ref(e, scope, usage)?,
+            when: None,
+        });
+    };
+    let cusage = "write `conditional(SEGMENT.POINT, COORDINATE, FROM, TO)`: the point is on the path while FROM <= COORDINATE <= TO";
+    if single_ident(&c.func).map(|f| f.to_string()).as_deref() != Some("conditional") {
+        return Err(Error::new_spanned(
+            &c.func,
+            format!("a path point is `SEGMENT.POINT` or a conditional one; {cusage}"),
+        ));
+    }
+    if c.args.len() != 4 {
+        return Err(Error::new_spanned(
+            c,
+            format!("`conditional` takes four arguments; {cusage}"),
+        ));
+    }
+    let at = expr::point_ref(&c.args[0], scope, cusage)?;
+    let coord = match single_ident(&c.args[1]) {
+        Some(id) => match scope.coords.iter().position(|q| *q == id.to_string()) {
+            Some(i) => ir::Expr::Coord(i),
+            None => {
+                return Err(Error::new_spanned(
+                    &c.args[1],
+                    format!(
+                        "unknown coordinate `{id}`; coordinates are: {}{}",
+                        list(scope.coords),
+                        suggestion(&id.to_string(), scope.coords.iter().map(String::as_str))
+                    ),
+                ))
+            }
+        },
+        None => {
+            return Err(Error::new_spanned(
+                &c.args[1],
+                format!("expected a coordinate; {cusage}"),
+            ))
+        }
+    };
+    let bound = |e: &Expr| {
+        expr::convert(
+            e,
+            scope,
+            Ctx {
+                allowed: Allowed::Params,
+                place: "a conditional path point's range",
+            },
+        )
+    };
+    Ok(PathPoint {
+        at,
+        when: Some((coord, bound(&c.args[2])?, bound(&c.args[3])?)),
+    })
+}
+
 /// The length of a path `[A, B, ..]` of named points: the sum of the straight pieces'
-/// lengths between consecutive points.
+/// lengths between consecutive points.  A conditional point is on the path while its
+/// coordinate is in its range (`step` switches, whose derivative is zero): between two
+/// fixed points the length is the sum over which conditional points are on, each term
+/// weighted by its on/off indicators.
 fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
     let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last";
     let Expr::Array(a) = strip(e) else {
@@ -234,21 +306,96 @@ fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
     let points = a
         .elems
         .iter()
-        .map(|p| expr::point_ref(p, scope, usage))
+        .map(|p| path_point(p, scope, usage))
         .collect::<Result<Vec<_>>>()?;
+    for (k, p) in [
+        (0, &points[0]),
+        (points.len() - 1, &points[points.len() - 1]),
+    ] {
+        if p.when.is_some() {
+            return Err(Error::new_spanned(
+                &a.elems[k],
+                "a path's origin and insertion are fixed points; only via points can be conditional",
+            ));
+        }
+    }
     for (k, w) in points.windows(2).enumerate() {
-        if w[0] == w[1] {
+        if w[0].at == w[1].at {
             return Err(Error::new_spanned(
                 &a.elems[k + 1],
                 "a path's consecutive points must differ (a piece of zero length has no direction)",
             ));
         }
     }
-    Ok(points
-        .windows(2)
-        .map(|w| expr::point_distance(w[0], w[1], scope.dim, false))
-        .reduce(|x, y| ir::Expr::Add(Box::new(x), Box::new(y)))
-        .expect("at least one piece"))
+    let add = |x: ir::Expr, y: ir::Expr| ir::Expr::Add(Box::new(x), Box::new(y));
+    let mul = |x: ir::Expr, y: ir::Expr| ir::Expr::Mul(Box::new(x), Box::new(y));
+    let step = |x: ir::Expr| ir::Expr::Call(ir::Func::Step, vec![x]);
+    let sub = |x: ir::Expr, y: ir::Expr| ir::Expr::Sub(Box::new(x), Box::new(y));
+    let through = |pts: &[(usize, Option<usize>)]| {
+        pts.windows(2)
+            .map(|w| expr::point_distance(w[0], w[1], scope.dim, false))
+            .reduce(add)
+            .expect("at least one piece")
+    };
+    // the fixed points, and the conditional ones between each pair
+    let fixed: Vec<usize> = (0..points.len())
+        .filter(|&k| points[k].when.is_none())
+        .collect();
+    let mut total: Option<ir::Expr> = None;
+    for w in fixed.windows(2) {
+        let (from, to) = (w[0], w[1]);
+        let run: Vec<usize> = (from + 1..to).collect();
+        if run.len() > MAX_CONDITIONAL_RUN {
+            return Err(Error::new_spanned(
+                &a.elems[run[MAX_CONDITIONAL_RUN]],
+                format!("at most {MAX_CONDITIONAL_RUN} conditional points in a row between two fixed ones"),
+            ));
+        }
+        let stretch = if run.is_empty() {
+            through(&[points[from].at, points[to].at])
+        } else {
+            // on(c) = step(q - lo) step(hi - q)
+            let on: Vec<ir::Expr> = run
+                .iter()
+                .map(|&k| {
+                    let (q, lo, hi) = points[k].when.clone().expect("conditional");
+                    mul(step(sub(q.clone(), lo)), step(sub(hi, q)))
+                })
+                .collect();
+            (0..1usize << run.len())
+                .map(|mask| {
+                    let mut pts = vec![points[from].at];
+                    let mut weight: Option<ir::Expr> = None;
+                    for (b, &k) in run.iter().enumerate() {
+                        let w = if mask & (1 << b) != 0 {
+                            pts.push(points[k].at);
+                            on[b].clone()
+                        } else {
+                            sub(ir::Expr::Num(1.0), on[b].clone())
+                        };
+                        weight = Some(match weight {
+                            None => w,
+                            Some(x) => mul(x, w),
+                        });
+                    }
+                    pts.push(points[to].at);
+                    pts.dedup();
+                    let len = if pts.len() < 2 {
+                        ir::Expr::Num(0.0)
+                    } else {
+                        through(&pts)
+                    };
+                    mul(weight.expect("a conditional point"), len)
+                })
+                .reduce(add)
+                .expect("two subsets at least")
+        };
+        total = Some(match total {
+            None => stretch,
+            Some(t) => add(t, stretch),
+        });
+    }
+    Ok(total.expect("origin and insertion"))
 }
 
 /// `KIND` or `KIND(ARGS..)`: the kind's name and its argument expressions.
