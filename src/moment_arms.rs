@@ -24,6 +24,12 @@ pub enum MomentArmError {
         name: String,
         known: String,
     },
+    #[error("model `{model}` has no moment arms about `{name}` (with quaternion coordinates the arms are about the speeds: {speeds})")]
+    NoArm {
+        model: String,
+        name: String,
+        speeds: String,
+    },
     #[error("the sweep needs at least 2 steps, got {0}")]
     Steps(usize),
     #[error("the sweep's range must be finite, got {from} to {to}")]
@@ -98,20 +104,23 @@ pub fn sweep(
     if !(from.is_finite() && to.is_finite()) {
         return Err(MomentArmError::Range { from, to });
     }
-    let index = |name: String| {
-        names
-            .iter()
-            .position(|n| *n == name)
-            .expect("generated output")
-    };
+    let index = |name: String| names.iter().position(|n| *n == name);
     let l_idx: Vec<usize> = chosen
         .iter()
-        .map(|m| index(format!("{}L_m", prefix(m))))
+        .map(|m| index(format!("{}L_m", prefix(m))).expect("every muscle's length"))
         .collect();
-    let r_idx: Vec<usize> = chosen
+    let r_idx = chosen
         .iter()
         .map(|m| index(format!("{}moment_arm_{coordinate}", prefix(m))))
-        .collect();
+        .collect::<Option<Vec<usize>>>()
+        .ok_or_else(|| {
+            let nq = model.n_coordinates();
+            MomentArmError::NoArm {
+                model: model.name().into(),
+                name: coordinate.into(),
+                speeds: model.state_names()[nq..nq + model.n_speeds()].join(", "),
+            }
+        })?;
     let inputs = vec![0.0; model.input_names().len()];
     let mut x = model.default_state();
     let mut out = vec![0.0; names.len()];

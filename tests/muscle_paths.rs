@@ -15,6 +15,8 @@ use biomotion::runtime::{
 };
 use std::collections::HashMap;
 
+#[path = "models/muscle_ball_joint.rs"]
+mod muscle_ball_joint;
 #[path = "models/muscle_path_planar.rs"]
 mod muscle_path_planar;
 #[path = "models/muscle_path_spatial.rs"]
@@ -408,4 +410,114 @@ fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
         sweep(&m, None, "q_k", 0.0, f64::NAN, 3),
         Err(MomentArmError::Range { .. })
     ));
+}
+
+/// Over a ball joint the moment arms are about its speeds (the thigh's angular velocity
+/// in its own components): the geometry's `-u . (R e_k x (P - J))`, and `-sum r_k u_k`
+/// is the length's rate along the motion (central differences along `q' = N(q) u`);
+/// the leg runs with its quaternion kept unit length.
+#[test]
+fn muscles_over_a_ball_joint_have_moment_arms_about_its_speeds() {
+    let m = muscle_ball_joint::Model::default();
+    let muscles = [
+        (
+            "glute",
+            vec!["pelvis_glute_origin", "thigh_glute_insertion"],
+        ),
+        (
+            "hamstrings",
+            vec!["pelvis_ham_origin", "shank_ham_insertion"],
+        ),
+    ];
+    let speeds = ["wx", "wy", "wz"];
+    for (quat, qk, u) in [
+        (
+            [0.9, 0.3, 0.2, 0.2449489742783178],
+            0.5,
+            [0.4, -1.1, 0.7, 2.0],
+        ),
+        ([0.5, -0.5, 0.5, 0.5], 1.2, [-0.3, 0.2, 1.5, -0.8]),
+        (
+            [0.2, 0.9, -0.3, 0.2449489742783178],
+            -0.4,
+            [1.0, 0.5, -0.5, 0.3],
+        ),
+    ] {
+        let mut x = m.default_state();
+        x[..4].copy_from_slice(&quat);
+        x[4] = qk;
+        x[5..9].copy_from_slice(&u);
+        let o = outputs(&m, &x);
+        let q_thigh = [o["thigh_qw"], o["thigh_qx"], o["thigh_qy"], o["thigh_qz"]];
+        let hip = point(&o, "pelvis_hip", 3);
+        let mut joints: Vec<Joint> = (0..3)
+            .map(|k| {
+                let mut e = [0.0; 3];
+                e[k] = 1.0;
+                Joint {
+                    coord: speeds[k],
+                    centre: hip,
+                    axis: rotate(q_thigh, e),
+                    moves: &["thigh", "shank"],
+                }
+            })
+            .collect();
+        joints.push(Joint {
+            coord: "q_k",
+            centre: point(&o, "thigh_knee", 3),
+            axis: rotate(q_thigh, [0.0, 1.0, 0.0]),
+            moves: &["shank"],
+        });
+        let mut qd = vec![0.0; 5];
+        m.coordinate_rates(&x, &mut qd).unwrap();
+        for (mu, path) in &muscles {
+            let mut rate = 0.0;
+            for (j, uj) in joints.iter().zip(u) {
+                let arm = o[&format!("{mu}_moment_arm_{}", j.coord)];
+                let geometric = geometric_arm(&o, path, j, 3);
+                assert!(
+                    (arm - geometric).abs() < 1e-12,
+                    "{mu} about {}: {arm} against {geometric}",
+                    j.coord
+                );
+                rate -= arm * uj;
+            }
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            for k in 0..5 {
+                xp[k] += h * qd[k];
+                xm[k] -= h * qd[k];
+            }
+            let length = |x: &[f64]| outputs(&m, x)[&format!("{mu}_L_m")];
+            let fd = (length(&xp) - length(&xm)) / (2.0 * h);
+            assert!(
+                (rate - fd).abs() < 1e-8,
+                "{mu}: L' {rate} against differences {fd}"
+            );
+        }
+    }
+    // a sweep of a quaternion component has no moment arm to show: named, with the speeds
+    let err = biomotion::moment_arms::sweep(&m, None, "qx", 0.0, 0.5, 3).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("about the speeds: wx, wy, wz, q_k_dot"),
+        "{err}"
+    );
+    assert!(biomotion::moment_arms::sweep(&m, None, "q_k", 0.0, 1.0, 3).is_ok());
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let x0 = m.default_state();
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::Rk4,
+        &x0,
+        0.0,
+        &SolverOptions::new(0.0002, 0.2),
+        &mut traj,
+    )
+    .unwrap();
+    let last = traj.states.last().unwrap();
+    let norm: f64 = last[..4].iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!((norm - 1.0).abs() < 1e-12, "|q| = {norm}");
+    assert!(last.iter().all(|v| v.is_finite()));
 }

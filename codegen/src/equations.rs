@@ -67,10 +67,13 @@ fn entries(model: &ir::Model, roots: &Roots) -> (Vec<NodeId>, Vec<(String, Strin
             format!("L[{}]", mu.name),
             format!("L_{{\\mathrm{{{}}}}}", mu.name.replace('_', "\\_")),
         ));
-        for (k, c) in model.coordinates.iter().enumerate() {
+        // about the coordinates, or the speeds with quaternion coordinates (-dL'/du)
+        let about = crate::muscles::arm_names(model);
+        let rate = if model.minimal_coordinates() { "" } else { "'" };
+        for (k, c) in about.iter().enumerate() {
             ids.push(roots.moment_arms[i][k]);
             labels.push((
-                format!("moment_arm[{}, {c}] = -dL/d{c}", mu.name),
+                format!("moment_arm[{}, {c}] = -dL{rate}/d{c}", mu.name),
                 format!(
                     "r_{{\\mathrm{{{}}},{}}}",
                     mu.name.replace('_', "\\_"),

@@ -2,16 +2,33 @@
 //! expression, or a path's length through points), its moment arms `-dL/dq_k` (virtual
 //! work, chapter eqs. 25-27) and the generalized forces `Q_k += r_k F` of its force,
 //! which the runtime's muscle elements compute from the state.  The same for planar and
-//! spatial models (whose coordinates are minimal: `q' = u`).
+//! spatial models; with quaternion coordinates the arms are about the speeds,
+//! `-dL'/du_k` (the length's rate per unit speed), which is `-dL/dq_k` where `q' = u`.
 
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use linkage_spec::ir;
 use symbolica::atom::Atom;
 
+/// What each moment arm is about: the coordinates where `q' = u`, else the speeds,
+/// named by their coordinate where a speed is one's rate (`COORD_dot`).
+pub fn arm_names(model: &ir::Model) -> Vec<String> {
+    if model.minimal_coordinates() {
+        return model.coordinates.clone();
+    }
+    model
+        .speeds
+        .iter()
+        .map(|s| match s.strip_suffix("_dot") {
+            Some(c) if model.coordinates.iter().any(|q| q == c) => c.to_string(),
+            _ => s.clone(),
+        })
+        .collect()
+}
+
 pub struct Muscles {
     pub lengths: Vec<Atom>,
-    /// per muscle, about each coordinate
+    /// per muscle, about each speed: `-dL/dq_k` where `q' = u`, else `-dL'/du_k`
     pub moment_arms: Vec<Vec<Atom>>,
     pub excitations: Vec<Atom>,
     /// per muscle, the property values in [`crate::dynamics::MUSCLE_FIELDS`] order
@@ -30,11 +47,24 @@ pub fn derive(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [A
         let l = sy.expr(&mu.length, tape);
         let l = tape.define(&format!("L_{}", mu.name), l);
         let mut arms = Vec::new();
-        for k in 0..n {
-            let dl = tape.derive(&l, &sy.d_q(k));
-            let r = tape.define(&format!("r_{}_{}", mu.name, model.coordinates[k]), -dl);
-            q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
-            arms.push(r);
+        if model.minimal_coordinates() {
+            for k in 0..n {
+                let dl = tape.derive(&l, &sy.d_q(k));
+                let r = tape.define(&format!("r_{}_{}", mu.name, model.coordinates[k]), -dl);
+                q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
+                arms.push(r);
+            }
+        } else {
+            // quaternion coordinates: the arm about each speed, -dL'/du_k, from the
+            // length's rate L' = dL/dq N(q) u (its virtual power per unit force)
+            let rate = tape.derive(&l, &sy.dt());
+            let rate = tape.define(&format!("Ldot_{}", mu.name), rate);
+            for (k, about) in arm_names(model).iter().enumerate() {
+                let dl = tape.derive(&rate, &sy.d_u(k));
+                let r = tape.define(&format!("r_{}_{about}", mu.name), -dl);
+                q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
+                arms.push(r);
+            }
         }
         muscle_lengths.push(l);
         moment_arms.push(arms);

@@ -1338,20 +1338,6 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     }
     let simulate = settings::simulate(&mut d, &m.simulate, &scope);
 
-    // ---- muscles' moment arms are -dL/dq: minimal coordinates (a model with ball or
-    // free joints gets muscles with moment arms about its speeds)
-    if joints
-        .iter()
-        .any(|j| matches!(j.kind, ir::JointKind::Ball | ir::JointKind::Free))
-    {
-        if let Some(b) = &m.muscles {
-            d.push(err(
-                b.key.span(),
-                "muscles need minimal coordinates: a model with ball or free joints cannot have muscles yet (use gimbal or universal joints)",
-            ));
-        }
-    }
-
     // ---- size: what the generator can build (docs/linkage-dsl.md, "Size")
     if let Some(b) = &m.joints {
         let recursive = dim == 2

@@ -208,7 +208,8 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
         for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {
             outputs.push(format!("{px}{o}"));
         }
-        for c in &coords {
+        // about each coordinate, or each speed with quaternion coordinates
+        for c in &crate::muscles::arm_names(model) {
             outputs.push(format!("{px}moment_arm_{c}"));
         }
     }

@@ -157,7 +157,7 @@ impl ::biomotion_runtime::Model for Model {{
             "fn accelerations(&self, x: &[f64], inputs: &[f64], qdd: &mut [f64]) -> Result<(), ModelError> {\n        let (q, u) = split_state(&state_of(x)?);\n        let a = accelerations(&self.params, &q, &u, &inputs_of(inputs)?)?;\n        qdd[..NV].copy_from_slice(a.as_slice());\n        Ok(())\n    }"
         },
         muscle_outputs = if has_m {
-            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NQ].copy_from_slice(&arms[i]);\n            k += 6 + NQ;\n        }\n        "
+            "// per muscle: F, L_m, V_CE, F0, F_PEE, activation, then the moment arms\n        let ms = muscle_states(&self.params, _t, &x, &inputs_of(_inputs)?, EvalMode::Output)?;\n        let arms = moment_arms(_t, &self.params, &q, &inputs_of(_inputs)?);\n        let lm = muscle_lengths(_t, &self.params, &q, &inputs_of(_inputs)?);\n        for i in 0..NM {\n            out[k..k + 6].copy_from_slice(&[ms[i].force, lm[i], ms[i].v_ce, ms[i].f0, ms[i].f_pee, ms[i].activation]);\n            out[k + 6..k + 6 + NV].copy_from_slice(&arms[i]);\n            k += 6 + NV;\n        }\n        "
         } else {
             ""
         },

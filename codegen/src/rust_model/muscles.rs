@@ -16,7 +16,7 @@ pub(super) fn muscle_functions(
 ) {
     let attrs = "#[allow(non_snake_case, unused_variables, clippy::all)]";
     let nm = model.muscles.len();
-    let n = model.coordinates.len();
+    let n = model.speeds.len();
     let (lb, _) = body(
         lw,
         model,
@@ -33,7 +33,7 @@ pub(super) fn muscle_functions(
         }
     }
     let (rb, _) = body(lw, model, &ar, &at);
-    let _ = writeln!(w, "/// Moment arms `-dL/dq_k` of each muscle about each coordinate (eqs. 25-27, derived symbolically):\n/// metres for angles, dimensionless for lengths.\n{attrs}\npub fn moment_arms(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [[f64; NQ]; NM] {{\n    let mut __r = [[0.0; NQ]; NM];\n{rb}    __r\n}}\n");
+    let _ = writeln!(w, "/// Moment arms `-dL/dq_k` of each muscle about each coordinate (eqs. 25-27, derived symbolically;\n/// with quaternion coordinates about each speed, `-dL'/du_k`): metres for angles, dimensionless\n/// for lengths.\n{attrs}\npub fn moment_arms(__t: f64, __p: &Params, __q: &[f64; NQ], __inputs: &[f64; NI]) -> [[f64; NV]; NM] {{\n    let mut __r = [[0.0; NV]; NM];\n{rb}    __r\n}}\n");
     let (eb, _) = body(
         lw,
         model,
@@ -99,6 +99,11 @@ pub(super) fn muscle_functions(
             let _ = writeln!(rates, "    dx[{a}] = el[{i}].1.rate(e[{i}], x[{a}]);");
         }
     }
+    let kinematic = if roots.coordinate_rates.is_empty() {
+        "dx[..NQ].copy_from_slice(&u);"
+    } else {
+        "dx[..NQ].copy_from_slice(&coordinate_rates(p, &q, &u));"
+    };
     let _ = writeln!(
         w,
         r#"/// Each muscle's force elements evaluated at state `x` and time `t`: the force of the
@@ -126,7 +131,7 @@ pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -
     let e = excitations(t, p, inputs);
     let el = muscle_elements(p);
     let mut dx = [0.0; NS];
-    dx[..NQ].copy_from_slice(&u);
+    {kinematic}
     dx[NQ..NX].copy_from_slice(a.as_slice());
 {rates}    Ok(dx)
 }}
