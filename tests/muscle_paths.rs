@@ -156,6 +156,7 @@ fn planar_path_muscles_have_the_moment_arms_of_their_geometry() {
         };
         let muscles = [
             ("straight", vec!["thigh_front", "shank_tuberosity"]),
+            ("straight_expr", vec!["thigh_front", "shank_tuberosity"]),
             (
                 "vasti",
                 vec!["thigh_vas_origin", "thigh_vas_via", "shank_tuberosity"],

@@ -160,11 +160,14 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
 fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
     let usage =
         "write `SEGMENT.POINT.x` (or `.y`, `.z`, `.vx`, `.vy`, `.vz`; `SEGMENT.com.x` for the centre of mass)";
-    if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
+    if !matches!(
+        ctx.allowed,
+        Allowed::Loads | Allowed::Stop | Allowed::MuscleLength
+    ) {
         return Err(Error::new_spanned(
             f,
             format!(
-                "point kinematics may be used in loads and stop conditions, not in {}",
+                "point kinematics may be used in loads, stop conditions and muscle lengths, not in {}",
                 ctx.place
             ),
         ));
@@ -188,6 +191,14 @@ fn point(f: &syn::ExprField, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             format!("unknown point quantity `{comp_name}`{z}; {usage}"),
         ));
     };
+    if ctx.allowed == Allowed::MuscleLength && comp_name.starts_with('v') {
+        return Err(Error::new_spanned(
+            &f.member,
+            format!(
+                "a muscle's length depends on positions only (its moment arms are -dL/dq), not on `{comp_name}`"
+            ),
+        ));
+    }
     let (segment, point) = point_ref(&f.base, scope, usage)?;
     Ok(ir::Expr::Point {
         segment,
@@ -254,11 +265,17 @@ fn distance(call: &syn::ExprCall, name: &str, scope: &Scope, ctx: Ctx) -> Result
     let usage = format!(
         "write `{name}(SEGMENT.POINT, SEGMENT.POINT)` (`SEGMENT.com` for a centre of mass)"
     );
-    if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) {
+    let length_ok = ctx.allowed == Allowed::MuscleLength && name == "distance";
+    if !matches!(ctx.allowed, Allowed::Loads | Allowed::Stop) && !length_ok {
+        let also = if ctx.allowed == Allowed::MuscleLength {
+            " (a muscle's length may use `distance`, not its rate)"
+        } else {
+            ""
+        };
         return Err(Error::new_spanned(
             call,
             format!(
-                "`{name}` of points may be used in loads and stop conditions, not in {}",
+                "`{name}` of points may be used in loads and stop conditions, not in {}{also}",
                 ctx.place
             ),
         ));

@@ -27,6 +27,8 @@ linkage! {
         straight: hill { path: [thigh.front, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain }
         vasti: hill { path: [thigh.vas_origin, thigh.vas_via, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain, activation: he(0.02, 0.06), excitation: 0.5 }
         hamstrings: hill { path: [pelvis.ham_origin, shank.ham_insertion], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: 0.25, see_strain: strain }
+        // the straight muscle again, as an expression of a distance and a point's height
+        straight_expr: hill { length: distance(thigh.front, shank.tuberosity) + 0.0 * shank.tuberosity.y, f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain }
         // over the via point only while the knee is flexed beyond -0.2 rad
         vasti_flexed: hill { path: [thigh.vas_origin, conditional(thigh.vas_via, q_k, -1.5, -0.2), shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: l_slack, see_strain: strain }
     }
