@@ -21,6 +21,8 @@ mod muscle_ball_joint;
 mod muscle_path_planar;
 #[path = "models/muscle_path_spatial.rs"]
 mod muscle_path_spatial;
+#[path = "models/spline_lengths.rs"]
+mod spline_lengths;
 
 fn outputs(m: &dyn Model, x: &[f64]) -> HashMap<String, f64> {
     let names = m.output_names();
@@ -521,4 +523,46 @@ fn muscles_over_a_ball_joint_have_moment_arms_about_its_speeds() {
     let norm: f64 = last[..4].iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!((norm - 1.0).abs() < 1e-12, "|q| = {norm}");
     assert!(last.iter().all(|v| v.is_finite()));
+}
+
+/// `spline(q, [..], [..])` is OpenSim's SimmSpline: the lengths `1 + spline(q)` and their
+/// moment arms `-spline'(q)` (the generator's symbolic derivative) equal SimmSpline's
+/// `calcValue` and `calcDerivative` inside, at and outside the knots.
+#[test]
+fn splines_equal_opensims_simm_spline() {
+    let m = spline_lengths::Model::default();
+    let path = format!(
+        "{}/tests/fixtures/muscles/splines.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let splines = fx["splines"].as_object().unwrap();
+    assert_eq!(splines.len(), 6);
+    let mut worst: f64 = 0.0;
+    for (name, s) in splines {
+        let at = s["at"].as_array().unwrap();
+        for (k, q) in at.iter().enumerate() {
+            let q = q.as_f64().unwrap();
+            // (a knot's derivative is one-sided in SimmSpline; the pieces' slopes agree)
+            let mut x = m.default_state();
+            x[0] = q;
+            let o = outputs(&m, &x);
+            let value = s["value"][k].as_f64().unwrap();
+            let slope = s["derivative"][k].as_f64().unwrap();
+            let l = o[&format!("{name}_L_m")] - 1.0;
+            let r = o[&format!("{name}_moment_arm_q")];
+            assert!(
+                (l - value).abs() < 1e-12,
+                "{name} at {q}: {l} against {value}"
+            );
+            assert!(
+                (r + slope).abs() < 1e-10,
+                "{name}' at {q}: {} against {slope}",
+                -r
+            );
+            worst = worst.max((l - value).abs()).max((r + slope).abs());
+        }
+    }
+    assert!(worst < 1e-10, "worst {worst:e}");
 }

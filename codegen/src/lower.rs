@@ -166,10 +166,17 @@ impl<'t> Lowerer<'t> {
             AtomView::Num(n) => {
                 let x = match n.get_coeff_view() {
                     CoefficientView::Natural(num, den, _, _) => num as f64 / den as f64,
-                    _ => v
-                        .to_string()
-                        .parse::<f64>()
-                        .unwrap_or_else(|_| panic!("number {v} has no f64 form")),
+                    // a rational too large for i64 (e.g. a spline coefficient times a
+                    // power of two): its numerator over its denominator, each as f64
+                    _ => {
+                        let text = v.to_string();
+                        let parse = |t: &str| t.trim().parse::<f64>().ok();
+                        match text.split_once('/') {
+                            Some((a, b)) => parse(a).zip(parse(b)).map(|(a, b)| a / b),
+                            None => parse(&text),
+                        }
+                        .unwrap_or_else(|| panic!("number {v} has no f64 form"))
+                    }
                 };
                 self.dag.num(x)
             }

@@ -98,12 +98,15 @@ pub fn convert(e: &Expr, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             let Some(fname) = single_ident(&call.func) else {
                 return Err(Error::new_spanned(
                     &call.func,
-                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow, min, max, step",
+                    "expected a function name, one of: sin, cos, tan, exp, ln, sqrt, abs, atan2, pow, min, max, step, spline",
                 ));
             };
             let name = fname.to_string();
             if name == "distance" || name == "distance_rate" {
                 return distance(call, &name, scope, ctx);
+            }
+            if name == "spline" {
+                return spline(call, scope, ctx);
             }
             let Some(f) = Func::from_name(&name) else {
                 let all: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
@@ -256,6 +259,57 @@ pub(crate) fn point_ref(e: &Expr, scope: &Scope, usage: &str) -> Result<(usize, 
         }
     };
     Ok((segment, point))
+}
+
+/// `spline(x, [x0, x1, ..], [y0, y1, ..])`: OpenSim's `SimmSpline` through the knots
+/// (constant numbers, `x` strictly increasing, at least two), at `x` (`spline.rs`).
+fn spline(call: &syn::ExprCall, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
+    let usage = "write `spline(x, [x0, x1, ..], [y0, y1, ..])` with constant knots, x increasing";
+    if call.args.len() != 3 {
+        return Err(Error::new_spanned(
+            call,
+            format!("`spline` takes three arguments; {usage}"),
+        ));
+    }
+    let arg = convert(&call.args[0], scope, ctx)?;
+    let knots = |e: &Expr, what: &str| -> Result<Vec<f64>> {
+        let Expr::Array(a) = strip_parens(e) else {
+            return Err(Error::new_spanned(
+                e,
+                format!("expected the knots' {what} as a list; {usage}"),
+            ));
+        };
+        a.elems
+            .iter()
+            .map(|v| constant(v, scope, "a spline's knots"))
+            .collect()
+    };
+    let xs = knots(&call.args[1], "abscissae")?;
+    let ys = knots(&call.args[2], "values")?;
+    if xs.len() < 2 || xs.len() != ys.len() {
+        return Err(Error::new_spanned(
+            call,
+            format!(
+                "a spline needs two knots or more, as many values as abscissae (found {} and {}); {usage}",
+                xs.len(),
+                ys.len()
+            ),
+        ));
+    }
+    if let Some(k) = (1..xs.len()).find(|&k| xs[k] <= xs[k - 1]) {
+        let Expr::Array(a) = strip_parens(&call.args[1]) else {
+            unreachable!("read as a list above")
+        };
+        return Err(Error::new_spanned(
+            &a.elems[k],
+            format!(
+                "a spline's abscissae must increase: {} after {}",
+                xs[k],
+                xs[k - 1]
+            ),
+        ));
+    }
+    Ok(crate::spline::expression(arg, &xs, &ys))
 }
 
 /// `distance(A, B)` and `distance_rate(A, B)` of two named points (`SEGMENT.POINT`):

@@ -15,6 +15,7 @@ mod expr;
 mod find;
 mod names;
 mod parse;
+pub mod spline;
 mod validate;
 
 pub use find::{find_linkage, format_error};

@@ -1,0 +1,16 @@
+// a spline whose abscissae do not increase
+linkage_macro::linkage! {
+    name: spline_not_increasing,
+    gravity: [0.0, -9.81],
+    segments {
+        rod { mass: 1.0, inertia: 0.01, com: [0.2, 0.0] }
+    }
+    joints {
+        pin: revolute { parent: ground, child: rod, coordinate: q }
+    }
+    loads {
+        spring: joint_torque(pin, spline(q, [-1.0, 0.5, 0.2, 1.0], [0.0, 1.0, 2.0, 3.0])),
+    }
+}
+
+fn main() {}
