@@ -4,7 +4,8 @@
 //! `-u . (a x (P - J))` summed over the pieces' moving ends (unit direction `u` along
 //! the piece, joint axis `a` through the joint centre `J`), planar and spatial; the
 //! undeclared initial contractile-element length is `L(q0) - l_slack`; lengths and
-//! moment arms equal OpenSim's on the same legs (`scripts/fixtures/muscle_paths_opensim.py`,
+//! moment arms (with conditional and moving path points among them) equal OpenSim's on
+//! the same legs (`scripts/fixtures/muscle_paths_opensim.py`,
 //! `tests/fixtures/muscles/`); the spatial leg runs.
 
 #![allow(dead_code)]
@@ -369,7 +370,10 @@ fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
     use biomotion::moment_arms::{sweep, MomentArmError};
     let m = muscle_path_spatial::Model::default();
     let s = sweep(&m, None, "q_k", 0.0, 2.0, 201).unwrap();
-    assert_eq!(s.muscles, ["vasti", "hamstrings", "vasti_flexed"]);
+    assert_eq!(
+        s.muscles,
+        ["vasti", "hamstrings", "patellar", "vasti_flexed"]
+    );
     assert!(s.angle);
     let h = s.values[1] - s.values[0];
     for (mu, (l, r)) in s.muscles.iter().zip(s.lengths.iter().zip(&s.arms)) {
@@ -392,7 +396,7 @@ fn a_sweep_of_the_knee_gives_lengths_and_their_moment_arms() {
     s.write_csv(&mut csv).unwrap();
     let text = String::from_utf8(csv).unwrap();
     assert!(text.starts_with(
-        "q_k,vasti_L_m,vasti_moment_arm_q_k,hamstrings_L_m,hamstrings_moment_arm_q_k,vasti_flexed_L_m,"
+        "q_k,vasti_L_m,vasti_moment_arm_q_k,hamstrings_L_m,hamstrings_moment_arm_q_k,patellar_L_m,"
     ));
     assert_eq!(text.lines().count(), 202);
     let one = sweep(&m, Some("hamstrings"), "q_h", -1.0, 1.0, 3).unwrap();

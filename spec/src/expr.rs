@@ -20,6 +20,9 @@ pub enum Allowed {
     Excitation,
     /// parameters, coordinates and speeds (stop conditions)
     Stop,
+    /// parameters and coordinates (a named point's position: a point may move with a
+    /// joint angle, as OpenSim's moving path points do)
+    PointPosition,
 }
 
 /// The names declared in the model, in index order.
@@ -535,6 +538,25 @@ fn resolve(id: &Ident, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             }
             format!(
                 "unknown name `{name}` in {place}; known names are: {}, t{}",
+                known.join(", "),
+                suggestion(&name, known.iter().copied())
+            )
+        }
+        (Allowed::PointPosition, Some((e @ (ir::Expr::Param(_) | ir::Expr::Coord(_)), _))) => {
+            return Ok(e)
+        }
+        (Allowed::PointPosition, Some((_, what))) => {
+            format!("`{name}` is {what}, but {place} may use only parameters and coordinates")
+        }
+        (Allowed::PointPosition, None) => {
+            let known: Vec<&str> = scope
+                .params
+                .iter()
+                .chain(scope.coords)
+                .map(String::as_str)
+                .collect();
+            format!(
+                "unknown name `{name}` in {place}; known names are: {}{}",
                 known.join(", "),
                 suggestion(&name, known.iter().copied())
             )

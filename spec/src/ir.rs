@@ -192,6 +192,19 @@ impl Expr {
         }
     }
 
+    /// Whether the expression reads a coordinate.
+    pub fn uses_coordinates(&self) -> bool {
+        match self {
+            Expr::Coord(_) | Expr::Point { .. } => true,
+            Expr::Neg(a) => a.uses_coordinates(),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.uses_coordinates() || b.uses_coordinates()
+            }
+            Expr::Call(_, args) => args.iter().any(Expr::uses_coordinates),
+            _ => false,
+        }
+    }
+
     /// Whether the expression reads a point's kinematics (`distance`, a muscle path).
     pub fn uses_points(&self) -> bool {
         match self {
@@ -379,6 +392,20 @@ pub enum LoadKind {
     /// pure torque on a segment: `[T]` in a planar model, `[Tx, Ty, Tz]` in ground
     /// components in a spatial one
     Torque { segment: usize, torque: Vector },
+}
+
+impl LoadKind {
+    /// Every expression of the load.
+    pub fn exprs(&self) -> Vec<&Expr> {
+        match self {
+            LoadKind::JointTorque { torque: e, .. } | LoadKind::JointForce { force: e, .. } => {
+                vec![e]
+            }
+            LoadKind::JointLoads { values, .. } => values.iter().collect(),
+            LoadKind::Force { point, force, .. } => point.iter().chain(force).collect(),
+            LoadKind::Torque { torque, .. } => torque.iter().collect(),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -1002,7 +1002,14 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
         let mut points = Vec::new();
         let mut named = vec![("com".to_string(), com.clone())];
         for (_, pname, e) in &s.points {
-            let pos = d.ok(vec2(e, &scope, params_ctx("a point's position")));
+            let pos = d.ok(vec2(
+                e,
+                &scope,
+                Ctx {
+                    allowed: Allowed::PointPosition,
+                    place: "a point's position",
+                },
+            ));
             named.push((pname.clone(), pos.clone()));
             if let Some(pos) = pos {
                 points.push(ir::Point {
@@ -1036,7 +1043,18 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                         ));
                         None
                     }
-                    Some(Some(p)) => d.ok(resolve_point(pid, &segs[p], &seg_points[p])).flatten(),
+                    Some(Some(p)) => {
+                        match d.ok(resolve_point(pid, &segs[p], &seg_points[p])).flatten() {
+                            Some(v) if v.iter().any(ir::Expr::uses_coordinates) => {
+                                d.push(err(
+                                pid.span(),
+                                format!("point `{pid}` moves with a coordinate; a joint's location must be fixed in its parent (moving points are for muscle paths and loads)"),
+                            ));
+                                None
+                            }
+                            other => other,
+                        }
+                    }
                     None => None,
                 },
                 None if !matches!(strip(e), Expr::Array(_)) => {

@@ -1,4 +1,4 @@
-// segment geometry may only use parameters
+// a joint located at a point that moves with a coordinate (points may move; joint locations not)
 linkage_macro::linkage! {
     name: geometry_uses_coordinate,
     parameters { m1: 1.0 [kg], m2: 1.0 [kg], I: 0.01 [kg m^2], length: 0.3 [m] }
