@@ -244,9 +244,19 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     let model = &filled;
     // small models: also the fully substituted, trig-reduced form; the generated
     // code uses whichever form needs fewer operations
-    // (not with muscle paths: the square roots of their pieces' lengths, substituted
-    // and expanded with the moment arms, grow past any memory)
-    let paths = model.muscles.iter().any(|m| m.length.uses_points());
+    // (not with point kinematics in muscle paths, loads or stops: the square roots of
+    // distances and the splines, substituted and expanded with their derivatives, grow
+    // past any memory)
+    let paths = model.muscles.iter().any(|m| m.length.uses_points())
+        || model
+            .loads
+            .iter()
+            .any(|l| l.kind.exprs().iter().any(|e| e.uses_points()))
+        || model.stops.iter().any(|(_, e)| e.uses_points())
+        || model
+            .segments
+            .iter()
+            .any(|s| s.points.iter().any(|p| p.pos.iter().any(|e| e.uses_coordinates())));
     let expanded_form =
         (n <= EXPANDED_MAX_COORDS && !paths).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
     let (text, latex) = equations::render(
