@@ -253,10 +253,11 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
             .iter()
             .any(|l| l.kind.exprs().iter().any(|e| e.uses_points()))
         || model.stops.iter().any(|(_, e)| e.uses_points())
-        || model
-            .segments
-            .iter()
-            .any(|s| s.points.iter().any(|p| p.pos.iter().any(|e| e.uses_coordinates())));
+        || model.segments.iter().any(|s| {
+            s.points
+                .iter()
+                .any(|p| p.pos.iter().any(|e| e.uses_coordinates()))
+        });
     let expanded_form =
         (n <= EXPANDED_MAX_COORDS && !paths).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
     let (text, latex) = equations::render(

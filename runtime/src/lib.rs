@@ -16,10 +16,13 @@
 //! - [`optimize`]: Nelder–Mead (Matlab's `fmins`) and simulated annealing over argmin.
 //! - [`muscle`]: Hill-type muscle elements (SEE/PEE springs, force-length,
 //!   force-velocity with an eccentric branch, activation dynamics).
+//! - [`generated_model`]: `impl_model!`, the part of every generated model's `impl Model`
+//!   that is the same for all.
 //! - [`test_problems`]: problems with known solutions for tests.
 
 pub mod csv_sink;
 pub mod error;
+pub mod generated_model;
 pub mod inertia;
 pub mod input_table;
 pub mod integrate;

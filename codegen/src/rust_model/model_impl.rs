@@ -1,4 +1,5 @@
-//! `impl biomotion_runtime::Model` for the generated `Model`.
+//! `impl biomotion_runtime::Model` for the generated `Model`: the runtime's `impl_model!`
+//! with the methods that differ between models (the shared ones are the macro's).
 
 use super::Ctx;
 use std::fmt::Write;
@@ -15,47 +16,14 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
     };
     let _ = writeln!(
         w,
-        r#"/// The model with its parameter values, as the runtime sees it.
-#[derive(Clone, Debug, Default)]
-pub struct Model {{
-    pub params: Params,
-}}
-
-fn state_of(x: &[f64]) -> Result<[f64; NS], ModelError> {{
-    x.try_into().map_err(|_| ModelError::StateLength {{ model: NAME, expected: NS, got: x.len() }})
-}}
-
-fn inputs_of(i: &[f64]) -> Result<[f64; NI], ModelError> {{
-    i.try_into().map_err(|_| ModelError::InputLength {{ model: NAME, expected: NI, got: i.len() }})
-}}
-
-impl ::biomotion_runtime::Model for Model {{
-    fn name(&self) -> &'static str {{ NAME }}
-    fn title(&self) -> &'static str {{ TITLE }}
-    fn n_coordinates(&self) -> usize {{ NQ }}
-    fn n_speeds(&self) -> usize {{ NV }}
-    fn quaternions(&self) -> Vec<usize> {{ QUATERNIONS.to_vec() }}
+        r#"// the methods every model shares come from the runtime's `impl_model!`
+::biomotion_runtime::impl_model! {{
     fn coordinate_rates(&self, x: &[f64], qd: &mut [f64]) -> Result<(), ModelError> {{
         let x = state_of(x)?;
         let (q, u) = split_state(&x);
         {rates}
         Ok(())
     }}
-    fn n_states(&self) -> usize {{ NS }}
-    fn state_names(&self) -> Vec<String> {{ STATE_NAMES.iter().map(|s| s.to_string()).collect() }}
-    fn coordinate_is_angle(&self) -> Vec<bool> {{ COORDINATE_IS_ANGLE.to_vec() }}
-    fn input_names(&self) -> Vec<String> {{ INPUT_NAMES.iter().map(|s| s.to_string()).collect() }}
-    fn output_names(&self) -> Vec<String> {{ OUTPUT_NAMES.iter().map(|s| s.to_string()).collect() }}
-    fn params_info(&self) -> Vec<ParamInfo> {{ PARAMS.to_vec() }}
-    fn param(&self, name: &str) -> Result<f64, ModelError> {{
-        self.params.get(name).ok_or_else(|| ModelError::UnknownParameter {{
-            name: name.to_string(),
-            known: PARAMS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
-        }})
-    }}
-    fn set_param(&mut self, name: &str, value: f64) -> Result<(), ModelError> {{ self.params.set(name, value) }}
-    fn default_state(&self) -> Vec<f64> {{ DEFAULT_STATE.to_vec() }}
-    fn default_settings(&self) -> SimSettings {{ SETTINGS }}
     fn state_derivative(&self, _t: f64, x: &[f64], inputs: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {{
         let d = state_derivative(&self.params, {time_arg}&state_of(x)?, &inputs_of(inputs)?)?;
         dx[..NS].copy_from_slice(&d);
@@ -86,13 +54,6 @@ impl ::biomotion_runtime::Model for Model {{
         {muscle_outputs}let _ = k;
         Ok(())
     }}
-    fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), ModelError> {{
-        let (q, _) = split_state(&state_of(x)?);
-        let m = mass_matrix(&self.params, &q);
-        out.resize_mut(NV, NV, 0.0);
-        out.copy_from(&m);
-        Ok(())
-    }}
     fn forcing(&self, x: &[f64], inputs: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
         let x = state_of(x)?;
         let (q, u) = split_state(&x);
@@ -100,30 +61,7 @@ impl ::biomotion_runtime::Model for Model {{
         {forcing_fm}let f = forcing(&self.params, &q, &u, &inputs{fma});
         out[..NV].copy_from_slice(f.as_slice());
         Ok(())
-    }}
-    fn kinetic_energy(&self, x: &[f64]) -> Result<f64, ModelError> {{
-        let (q, u) = split_state(&state_of(x)?);
-        Ok(kinetic_energy(&self.params, &q, &u))
-    }}
-    fn potential_energy(&self, x: &[f64]) -> Result<f64, ModelError> {{
-        let (q, _) = split_state(&state_of(x)?);
-        Ok(potential_energy(&self.params, &q))
-    }}
-    fn equations_text(&self) -> &'static str {{ EQUATIONS_TEXT }}
-    fn equations_latex(&self) -> &'static str {{ EQUATIONS_LATEX }}
-    fn derive_seconds(&self) -> f64 {{ DERIVE_SECONDS }}
-    fn op_count(&self) -> usize {{ OP_COUNT }}
-    fn boxed_clone(&self) -> Box<dyn ::biomotion_runtime::Model> {{ Box::new(self.clone()) }}
-    fn stop_names(&self) -> Vec<String> {{ STOP_NAMES.iter().map(|s| s.to_string()).collect() }}{muscle_names}
-    fn stop_values(&self, x: &[f64], out: &mut [f64]) -> Result<(), ModelError> {{
-        let (q, u) = split_state(&state_of(x)?);
-        let s = stop_values(&self.params, &q, &u);
-        out[..s.len()].copy_from_slice(&s);
-        Ok(())
-    }}
-    fn check_params(&self) -> Result<(), ModelError> {{
-        check_params(&self.params)
-    }}{check_state}
+    }}{muscle_names}{check_state}
 }}"#,
         check_state = if has_m {
             "\n    fn check_state(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<(), ModelError> {\n        muscle_states(&self.params, t, &state_of(x)?, &inputs_of(inputs)?, EvalMode::Strict).map(|_| ())\n    }"
