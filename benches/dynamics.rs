@@ -91,13 +91,11 @@ macro_rules! spatial_per_model {
 
 fn dynamics(c: &mut Criterion) {
     per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20, nlink50);
-    // no generated Jacobian above 20 coordinates
-    jacobian_per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20);
-    // spatial: no generated Jacobian above 24 degrees of freedom (chain3d_30)
+    jacobian_per_model!(c, arm, nlink1, nlink2, nlink3, nlink5, nlink8, nlink10, nlink20, nlink50);
     spatial_per_model!(
         c,
         [chain3d_6, chain3d_12, chain3d_30, top, free_body3d, gait3d],
-        [chain3d_6, chain3d_12, top, free_body3d, gait3d]
+        [chain3d_6, chain3d_12, chain3d_30, top, free_body3d, gait3d]
     );
 }
 

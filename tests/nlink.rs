@@ -188,6 +188,8 @@ fn jacobian_matches_finite_differences() {
     let mut r = rng(16);
     let mut list = all();
     list.push(models::by_name("arm").unwrap());
+    // above the forward-mode partials' size, the analytical derivatives alone
+    list.push(models::by_name("nlink50").unwrap());
     for m in &list {
         let n = m.n_coordinates();
         for _ in 0..3 {

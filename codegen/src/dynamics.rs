@@ -151,7 +151,12 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             }
         }
     }
-    let forward_mode = opts.jacobian && (rnea_terms.is_empty() || n <= JACOBIAN_BOTH_MAX_COORDS);
+    let forward_mode = opts.jacobian
+        && if rnea_terms.is_empty() {
+            n <= crate::generate::JACOBIAN_MAX_COORDS
+        } else {
+            n <= JACOBIAN_BOTH_MAX_COORDS
+        };
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
     if forward_mode {
         let inertial = inverse_dynamics::inertial_forces(model, &kin, &sy, &mut tape);

@@ -229,10 +229,10 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         method: model.method,
         // with muscles the state derivative also goes through the runtime's muscle
         // elements, whose partials are not symbolic: the runtime differences instead
-        // (spatial trees: the analytical derivatives have no size limit, the
-        // forward-mode partials stop at JACOBIAN_MAX_COORDS, spatial.rs)
-        jacobian: model.muscles.is_empty()
-            && (model.dim == 3 || (!large && n <= JACOBIAN_MAX_COORDS)),
+        // (trees the analytical derivatives cover, spatial or planar lifted to 3-D,
+        // have no size limit; the forward-mode partials stop at JACOBIAN_MAX_COORDS,
+        // spatial.rs and dynamics.rs)
+        jacobian: model.muscles.is_empty(),
         mass_forcing: !large,
         // spatial models: the articulated-body algorithm as well; the emitter keeps
         // whichever form of the accelerations costs fewer operations
