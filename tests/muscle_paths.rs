@@ -16,6 +16,8 @@ use biomotion::runtime::{
 };
 use std::collections::HashMap;
 
+#[path = "models/ligament_chain.rs"]
+mod ligament_chain;
 #[path = "models/muscle_ball_joint.rs"]
 mod muscle_ball_joint;
 #[path = "models/muscle_path_planar.rs"]
@@ -569,4 +571,68 @@ fn splines_equal_opensims_simm_spline() {
         }
     }
     assert!(worst < 1e-10, "worst {worst:e}");
+}
+
+/// A ligament (`ligament([..], L0, k)`: tension `k (L - L0)^2` while stretched) is
+/// conservative: `T + V_g + k (L - L0)^3 / 3` stays constant under RK4 while it goes
+/// slack and taut, and the analytical Jacobian with its partials equals differences.
+#[test]
+fn a_ligament_keeps_the_energy_and_is_inside_the_jacobian() {
+    use biomotion::runtime::jacobian_mismatch;
+    let m = ligament_chain::Model::default();
+    let (k, l0) = (4000.0, 0.55);
+    let path = ["link1_anchor", "link3_via", "link4_end"];
+    let energy = |x: &[f64]| {
+        let o = outputs(&m, x);
+        let p: Vec<[f64; 3]> = path.iter().map(|n| point(&o, n, 3)).collect();
+        let l: f64 = p
+            .windows(2)
+            .map(|w| dot(sub(w[1], w[0]), sub(w[1], w[0])).sqrt())
+            .sum();
+        let stretch = (l - l0).max(0.0);
+        (
+            o["kinetic_energy"] + o["potential_energy"] + k * stretch.powi(3) / 3.0,
+            l,
+        )
+    };
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let x0 = m.default_state();
+    let worst = jacobian_mismatch(&sys, 0.0, &x0)
+        .unwrap()
+        .expect("a generated Jacobian");
+    assert!(worst < 1e-6, "Jacobian mismatch {worst:e}");
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::Rk4,
+        &x0,
+        0.0,
+        &SolverOptions::new(0.0002, 2.0),
+        &mut traj,
+    )
+    .unwrap();
+    let (e0, _) = energy(&x0);
+    let (mut slack, mut taut) = (false, false);
+    let mut drift: f64 = 0.0;
+    for x in &traj.states {
+        let (e, l) = energy(x);
+        drift = drift.max((e - e0).abs());
+        slack |= l < l0;
+        taut |= l > l0 + 0.01;
+    }
+    assert!(
+        slack && taut,
+        "the run should stretch the ligament and let it go slack"
+    );
+    assert!(
+        drift < 1e-6 * e0.abs().max(1.0),
+        "energy drift {drift:e} of {e0}"
+    );
+    let taut_state = traj
+        .states
+        .iter()
+        .find(|x| energy(x).1 > l0 + 0.01)
+        .unwrap();
+    let worst = jacobian_mismatch(&sys, 0.0, taut_state).unwrap().unwrap();
+    assert!(worst < 1e-6, "Jacobian mismatch while taut {worst:e}");
 }

@@ -84,6 +84,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut q_loads = loads::generalized_forces(model, &kin, &sy, &mut tape);
 
     // --- muscles: length, moment arms -dL/dq (virtual work, eqs. 25-27), Q += r F --------
+    crate::muscles::path_loads(model, &sy, &mut tape, &mut q_loads);
     let crate::muscles::Muscles {
         lengths: muscle_lengths,
         moment_arms,

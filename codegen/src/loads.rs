@@ -44,6 +44,8 @@ pub fn generalized_forces(
             LoadKind::JointLoads { .. } => {
                 unreachable!("the declaration allows multi-axis joint loads in spatial models only")
             }
+            // along their paths, with the muscles' (muscles.rs)
+            LoadKind::Path { .. } => {}
             LoadKind::JointForce { joint, force } => {
                 // the pair does work F * (relative displacement along the slider) = F dq_k
                 // (the declaration checks that the joint slides)

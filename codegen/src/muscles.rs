@@ -1,4 +1,4 @@
-//! Muscles acting along their lengths: each muscle-tendon length `L(q, t)` (an
+//! Muscles (and ligaments) acting along their lengths: each muscle-tendon length `L(q, t)` (an
 //! expression, or a path's length through points), its moment arms `-dL/dq_k` (virtual
 //! work, chapter eqs. 25-27) and the generalized forces `Q_k += r_k F` of its force,
 //! which the runtime's muscle elements compute from the state.  The same for planar and
@@ -26,6 +26,48 @@ pub fn arm_names(model: &ir::Model) -> Vec<String> {
         .collect()
 }
 
+/// The moment arms of a length `l` about each speed: `-dL/dq_k` where `q' = u`, else
+/// `-dL'/du_k` (the length's rate per unit speed).
+fn arms_of(model: &ir::Model, sy: &Symbols, tape: &mut Tape, name: &str, l: &Atom) -> Vec<Atom> {
+    if model.minimal_coordinates() {
+        (0..model.coordinates.len())
+            .map(|k| {
+                let dl = tape.derive(l, &sy.d_q(k));
+                tape.define(&format!("r_{name}_{}", model.coordinates[k]), -dl)
+            })
+            .collect()
+    } else {
+        let rate = tape.derive(l, &sy.dt());
+        let rate = tape.define(&format!("Ldot_{name}"), rate);
+        arm_names(model)
+            .iter()
+            .enumerate()
+            .map(|(k, about)| {
+                let dl = tape.derive(&rate, &sy.d_u(k));
+                tape.define(&format!("r_{name}_{about}"), -dl)
+            })
+            .collect()
+    }
+}
+
+/// The generalized forces of tensions along paths (ligaments): `Q_k += r_k T`.
+pub fn path_loads(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [Atom]) {
+    for load in &model.loads {
+        if let ir::LoadKind::Path { length, tension } = &load.kind {
+            let l = sy.expr(length, tape);
+            let l = tape.define(&format!("L_{}", load.name), l);
+            let t = sy.expr(tension, tape);
+            let t = tape.define(&format!("T_{}", load.name), t);
+            for (k, r) in arms_of(model, sy, tape, &load.name, &l)
+                .into_iter()
+                .enumerate()
+            {
+                q_loads[k] = q_loads[k].clone() + r * t.clone();
+            }
+        }
+    }
+}
+
 pub struct Muscles {
     pub lengths: Vec<Atom>,
     /// per muscle, about each speed: `-dL/dq_k` where `q' = u`, else `-dL'/du_k`
@@ -38,7 +80,6 @@ pub struct Muscles {
 /// Every muscle's length, moment arms, excitation and properties; adds the muscles'
 /// generalized forces to `q_loads`.
 pub fn derive(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [Atom]) -> Muscles {
-    let n = model.coordinates.len();
     let mut muscle_lengths = Vec::new();
     let mut moment_arms = Vec::new();
     let mut excitations = Vec::new();
@@ -46,25 +87,9 @@ pub fn derive(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [A
     for (i, mu) in model.muscles.iter().enumerate() {
         let l = sy.expr(&mu.length, tape);
         let l = tape.define(&format!("L_{}", mu.name), l);
-        let mut arms = Vec::new();
-        if model.minimal_coordinates() {
-            for k in 0..n {
-                let dl = tape.derive(&l, &sy.d_q(k));
-                let r = tape.define(&format!("r_{}_{}", mu.name, model.coordinates[k]), -dl);
-                q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
-                arms.push(r);
-            }
-        } else {
-            // quaternion coordinates: the arm about each speed, -dL'/du_k, from the
-            // length's rate L' = dL/dq N(q) u (its virtual power per unit force)
-            let rate = tape.derive(&l, &sy.dt());
-            let rate = tape.define(&format!("Ldot_{}", mu.name), rate);
-            for (k, about) in arm_names(model).iter().enumerate() {
-                let dl = tape.derive(&rate, &sy.d_u(k));
-                let r = tape.define(&format!("r_{}_{about}", mu.name), -dl);
-                q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
-                arms.push(r);
-            }
+        let arms = arms_of(model, sy, tape, &mu.name, &l);
+        for (k, r) in arms.iter().enumerate() {
+            q_loads[k] = q_loads[k].clone() + r.clone() * sy.muscle_force[i].clone();
         }
         muscle_lengths.push(l);
         moment_arms.push(arms);

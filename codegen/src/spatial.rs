@@ -422,6 +422,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                     *qj = qj.clone() + dot(&pk.partial[j], &fg);
                 }
             }
+            // along their paths, with the muscles' (muscles.rs)
+            LoadKind::Path { .. } => {}
             LoadKind::Torque { segment, torque } => {
                 // ground components, taken into the body's: W_j . R^T T
                 let tg = vec3(torque, &sy, &mut tape);
@@ -438,7 +440,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             }
         }
     }
-    // --- muscles along their lengths or paths ------------------------------------------
+    // --- ligaments and muscles along their lengths or paths ----------------------------
+    crate::muscles::path_loads(model, &sy, &mut tape, &mut q_loads);
     let muscles = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
     let applied = q_loads.clone();
 

@@ -392,6 +392,10 @@ pub enum LoadKind {
     /// pure torque on a segment: `[T]` in a planar model, `[Tx, Ty, Tz]` in ground
     /// components in a spatial one
     Torque { segment: usize, torque: Vector },
+    /// a tension along a path of points (a ligament): `tension` pulls the path's ends
+    /// together, so it adds `-tension dL/dq` to the generalized forces; both are
+    /// expressions (the tension of the length)
+    Path { length: Expr, tension: Expr },
 }
 
 impl LoadKind {
@@ -404,6 +408,7 @@ impl LoadKind {
             LoadKind::JointLoads { values, .. } => values.iter().collect(),
             LoadKind::Force { point, force, .. } => point.iter().chain(force).collect(),
             LoadKind::Torque { torque, .. } => torque.iter().collect(),
+            LoadKind::Path { length, tension } => vec![length, tension],
         }
     }
 }

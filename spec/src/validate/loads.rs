@@ -1,4 +1,4 @@
-//! Loads: `joint_torque`, `joint_force`, `force` and `torque`.
+//! Loads: `joint_torque`, `joint_force`, `force`, `torque` and `ligament`.
 
 use super::{err, ident, resolve_point, resolve_segment, strip, vec2, zero, Jnt, Kind, Seg};
 use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
@@ -14,7 +14,8 @@ pub(super) struct Env<'a> {
 }
 
 const LOAD_FORMS: &str = "joint_torque(JOINT, EXPR), joint_force(JOINT, EXPR), \
-                          force(SEGMENT.POINT, [EXPR, EXPR], FRAME) or torque(SEGMENT, EXPR); \
+                          force(SEGMENT.POINT, [EXPR, EXPR], FRAME), torque(SEGMENT, EXPR) or \
+                          ligament([SEGMENT.POINT, ..], SLACK_LENGTH, STIFFNESS); \
                           a multi-axis joint takes a list, `joint_torque(JOINT, [EXPR, ..])`";
 
 pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
@@ -41,12 +42,16 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
         "joint_force" => (2, "joint_force(JOINT, EXPR)"),
         "force" => (3, "force(SEGMENT.POINT, [EXPR, EXPR], FRAME)"),
         "torque" => (2, "torque(SEGMENT, EXPR)"),
+        "ligament" => (3, "ligament([SEGMENT.POINT, ..], SLACK_LENGTH, STIFFNESS)"),
         _ => {
             return Err(err(
                 fid.span(),
                 format!(
                     "unknown load `{f}`; expected {LOAD_FORMS}{}",
-                    suggestion(&f, ["joint_torque", "joint_force", "force", "torque"])
+                    suggestion(
+                        &f,
+                        ["joint_torque", "joint_force", "force", "torque", "ligament"]
+                    )
                 ),
             ))
         }
@@ -63,6 +68,32 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
     }
     let seg_names: Vec<String> = env.segs.iter().map(|s| s.name.clone()).collect();
     match f.as_str() {
+        "ligament" => {
+            // F = k (L - L0)^2 while stretched (the chapter's series elastic element)
+            let length = super::muscles::path_length(args[0], scope)?;
+            let params = |e: &Expr, place: &'static str| {
+                expr::convert(
+                    e,
+                    scope,
+                    Ctx {
+                        allowed: Allowed::Params,
+                        place,
+                    },
+                )
+            };
+            let slack = params(args[1], "a ligament's slack length")?;
+            let k = params(args[2], "a ligament's stiffness")?;
+            let stretch = ir::Expr::Sub(Box::new(length.clone()), Box::new(slack));
+            let on = ir::Expr::Call(ir::Func::Step, vec![stretch.clone()]);
+            let tension = ir::Expr::Mul(
+                Box::new(ir::Expr::Mul(
+                    Box::new(k),
+                    Box::new(ir::Expr::Mul(Box::new(stretch.clone()), Box::new(stretch))),
+                )),
+                Box::new(on),
+            );
+            Ok(ir::LoadKind::Path { length, tension })
+        }
         "joint_torque" | "joint_force" => {
             let id = ident(args[0], "a joint name")?;
             let jname = id.to_string();

@@ -286,7 +286,7 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
 /// coordinate is in its range (`step` switches, whose derivative is zero): between two
 /// fixed points the length is the sum over which conditional points are on, each term
 /// weighted by its on/off indicators.
-fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
+pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
     let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last";
     let Expr::Array(a) = strip(e) else {
         return Err(Error::new_spanned(
