@@ -136,22 +136,23 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // planar trees of relative revolute and prismatic joints: the analytical
     // derivatives of the spatial recursion, on the model lifted to three dimensions
     // (embed.rs); their zeros out of the plane fold away
-    let (mut rnea_terms, mut applied_dq, mut applied_du) = (Vec::new(), Vec::new(), Vec::new());
-    if opts.jacobian && n >= crate::spatial_derivatives::MIN_SPEEDS {
-        if let Some(lifted) = crate::embed::spatial(model) {
-            let (links, ob, order, names) = crate::spatial::recursion(&lifted, &sy, &mut tape);
-            if crate::spatial_derivatives::applies(true, &ob, &sy, &mut tape) {
-                let g: [Atom; 3] = std::array::from_fn(|i| sy.expr(&lifted.gravity[i], &mut tape));
-                rnea_terms = crate::spatial_derivatives::terms(
-                    &links, &ob, &order, &names, &sy, &g, n, &mut tape,
-                );
-                for q in &applied {
-                    applied_dq.push((0..n).map(|l| -tape.derive(q, &sy.d_q(l))).collect());
-                    applied_du.push((0..n).map(|l| -tape.derive(q, &sy.d_u(l))).collect());
-                }
-            }
-        }
-    }
+    let lifted = (opts.jacobian && n >= crate::spatial_derivatives::MIN_SPEEDS)
+        .then(|| crate::embed::spatial(model))
+        .flatten();
+    let analytic = lifted.and_then(|lifted| {
+        let (links, ob, order, names) = crate::spatial::recursion(&lifted, &sy, &mut tape);
+        let g: [Atom; 3] = std::array::from_fn(|i| sy.expr(&lifted.gravity[i], &mut tape));
+        let rec = crate::spatial_derivatives::Recursion {
+            links: &links,
+            ob: &ob,
+            order: &order,
+            names: &names,
+        };
+        crate::spatial_derivatives::derive(&rec, true, &applied, &g, &sy, &mut tape)
+    });
+    let (rnea_terms, applied_dq, applied_du) = analytic
+        .map(|a| (a.terms, a.applied_dq, a.applied_du))
+        .unwrap_or_default();
     let forward_mode = opts.jacobian
         && if rnea_terms.is_empty() {
             n <= crate::generate::JACOBIAN_MAX_COORDS

@@ -41,41 +41,42 @@ pub const FRAME_ALGEBRA_MAX_COORDS: usize = 6;
 /// Models up to this many coordinates are also derived by the other method.
 pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
+/// Operations of the code the emitter would write for `ids`.
+fn emitted_ops(lw: &Lowerer, ids: Vec<u32>) -> usize {
+    crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
+}
+
 fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> Roots {
     let mut r = d.out.map(&mut |a| lw.lower(&map(a)));
-    let ops = |lw: &Lowerer, ids: Vec<u32>| {
-        crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
+    // the mass matrix with forward-mode partials, as the emitted Jacobian computes them
+    let forward = |r: &Roots, dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
+        let ids = r
+            .mass
+            .iter()
+            .chain(dq)
+            .chain(du)
+            .flatten()
+            .copied()
+            .collect();
+        emitted_ops(lw, ids)
     };
     if !r.rnea_terms.is_empty() && !r.dtau_dq.is_empty() {
         // both forms of the partials (small trees): keep the one that costs less, the
         // analytical one's pair products (`36 nv^2` multiply-adds in the runtime)
         // counted as one operation each
         let nv = r.rnea_terms.len();
-        let analytic = ops(
-            lw,
-            r.rnea_terms
-                .iter()
-                .chain(&r.applied_dq)
-                .chain(&r.applied_du)
-                .flatten()
-                .copied()
-                .collect(),
-        ) + 36 * nv * nv;
-        let forward = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
-            ops(
-                lw,
-                r.mass
-                    .iter()
-                    .chain(dq)
-                    .chain(du)
-                    .flatten()
-                    .copied()
-                    .collect(),
-            )
-        };
-        let mut forward_ops = forward(&r.dtau_dq, &r.dtau_du);
+        let terms = r
+            .rnea_terms
+            .iter()
+            .chain(&r.applied_dq)
+            .chain(&r.applied_du)
+            .flatten()
+            .copied()
+            .collect();
+        let analytic = emitted_ops(lw, terms) + 36 * nv * nv;
+        let mut forward_ops = forward(&r, &r.dtau_dq, &r.dtau_du);
         if let Some((dq, du)) = &r.dtau_dense {
-            forward_ops = forward_ops.min(forward(dq, du));
+            forward_ops = forward_ops.min(forward(&r, dq, du));
         }
         if analytic < forward_ops {
             r.dtau_dq.clear();
@@ -89,18 +90,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     }
     if let Some((dq, du)) = r.dtau_dense.take() {
         // keep whichever form of the partials the emitted Jacobian computes faster
-        let ops = |dq: &Vec<Vec<u32>>, du: &Vec<Vec<u32>>| {
-            let ids: Vec<u32> = r
-                .mass
-                .iter()
-                .chain(dq)
-                .chain(du)
-                .flatten()
-                .copied()
-                .collect();
-            crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
-        };
-        if ops(&dq, &du) < ops(&r.dtau_dq, &r.dtau_du) {
+        if forward(&r, &dq, &du) < forward(&r, &r.dtau_dq, &r.dtau_du) {
             (r.dtau_dq, r.dtau_du) = (dq, du);
         }
     }
@@ -135,17 +125,14 @@ pub fn expanded(tape: &Tape, a: &Atom) -> Atom {
 
 /// Operations of mass matrix + forcing as the emitter would write them.
 fn ops_mass_forcing(lw: &Lowerer, roots: &Roots) -> usize {
-    let ids: Vec<u32> = roots
+    let ids = roots
         .mass
         .iter()
         .flatten()
         .chain(&roots.forcing)
         .copied()
         .collect();
-    crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| {
-        String::from("x")
-    })
-    .ops
+    emitted_ops(lw, ids)
 }
 
 /// Operations of mass matrix + forcing derived one way or the other.
@@ -247,17 +234,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     // (not with point kinematics in muscle paths, loads or stops: the square roots of
     // distances and the splines, substituted and expanded with their derivatives, grow
     // past any memory)
-    let paths = model.muscles.iter().any(|m| m.length.uses_points())
-        || model
-            .loads
-            .iter()
-            .any(|l| l.kind.exprs().iter().any(|e| e.uses_points()))
-        || model.stops.iter().any(|(_, e)| e.uses_points())
-        || model.segments.iter().any(|s| {
-            s.points
-                .iter()
-                .any(|p| p.pos.iter().any(|e| e.uses_coordinates()))
-        });
+    let paths = model.uses_point_kinematics();
     let expanded_form =
         (n <= EXPANDED_MAX_COORDS && !paths).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
     let (text, latex) = equations::render(

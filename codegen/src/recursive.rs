@@ -70,14 +70,8 @@ pub fn supported(model: &ir::Model) -> bool {
         && model.joints.iter().all(|j| joints::model(j).recursive())
         // its loads are written from the declaration: no points that move with a
         // coordinate, no point kinematics
-        && model
-            .segments
-            .iter()
-            .all(|s| s.points.iter().all(|p| !p.pos.iter().any(|e| e.uses_coordinates())))
-        && model
-            .loads
-            .iter()
-            .all(|l| l.kind.exprs().iter().all(|e| !e.uses_points()))
+        && !model.has_moving_points()
+        && !model.loads_use_points()
 }
 
 /// Predicted cost of the recursive form, in the units of [`predicted_dense_ops`]

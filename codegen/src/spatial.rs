@@ -250,6 +250,25 @@ fn place_tree(
     (frames, quats, placed)
 }
 
+/// Each segment's mass and central inertia `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
+fn masses_and_inertias(
+    model: &ir::Model,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> (Vec<Atom>, Vec<Vec<Atom>>) {
+    let masses = model
+        .segments
+        .iter()
+        .map(|s| sy.expr(&s.mass, tape))
+        .collect();
+    let inertias = model
+        .segments
+        .iter()
+        .map(|s| s.inertia.iter().map(|e| sy.expr(e, tape)).collect())
+        .collect();
+    (masses, inertias)
+}
+
 /// The bodies of the recursions, each on its joint, the order outward and the names.
 fn links(
     model: &ir::Model,
@@ -301,16 +320,7 @@ pub fn recursion(
     Vec<String>,
 ) {
     let (_, _, placed) = place_tree(model, sy, tape);
-    let masses: Vec<Atom> = model
-        .segments
-        .iter()
-        .map(|s| sy.expr(&s.mass, tape))
-        .collect();
-    let inertias: Vec<Vec<Atom>> = model
-        .segments
-        .iter()
-        .map(|s| s.inertia.iter().map(|e| sy.expr(e, tape)).collect())
-        .collect();
+    let (masses, inertias) = masses_and_inertias(model, sy, tape);
     let (links, order, names) = links(model, &placed, &masses, &inertias, sy, tape);
     let ob = crate::spatial_recursive::outward(&links, &order, &names, sy, tape);
     (links, ob, order, names)
@@ -447,16 +457,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
 
     // --- masses, inertias, gravity, energies -------------------------------------------
     let g = vec3(&model.gravity, &sy, &mut tape);
-    let masses: Vec<Atom> = model
-        .segments
-        .iter()
-        .map(|s| sy.expr(&s.mass, &mut tape))
-        .collect();
-    let inertias: Vec<Vec<Atom>> = model
-        .segments
-        .iter()
-        .map(|s| s.inertia.iter().map(|e| sy.expr(e, &mut tape)).collect())
-        .collect();
+    let (masses, inertias) = masses_and_inertias(model, &sy, &mut tape);
     let mut kinetic = Atom::num(0);
     let mut potential = Atom::num(0);
     for b in 0..model.segments.len() {
@@ -571,25 +572,27 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // and for small models also of M a - f, the generator keeping the smaller --------
     let (mut dtau_dq, mut dtau_du, mut taus) = (Vec::new(), Vec::new(), Vec::new());
     let mut dtau_dense = None;
-    let (mut rnea_terms, mut applied_dq, mut applied_du) = (Vec::new(), Vec::new(), Vec::new());
     // the analytical derivatives where they hold (spatial_derivatives.rs); above the
     // forward-mode partials' size they are the only symbolic Jacobian
-    let analytic = opts.jacobian
-        && n >= crate::spatial_derivatives::MIN_SPEEDS
-        && recursion.as_ref().is_some_and(|(_, ob, _, _)| {
-            crate::spatial_derivatives::applies(model.minimal_coordinates(), ob, &sy, &mut tape)
-        });
-    if analytic {
-        let (links, ob, order, names) = recursion.as_ref().expect("recursion derived");
-        rnea_terms =
-            crate::spatial_derivatives::terms(links, ob, order, names, &sy, &g, n, &mut tape);
-        for q in &applied {
-            applied_dq.push((0..nq).map(|l| -tape.derive(q, &sy.d_q(l))).collect());
-            applied_du.push((0..n).map(|l| -tape.derive(q, &sy.d_u(l))).collect());
+    let analytic = match &recursion {
+        Some((links, ob, order, names)) if opts.jacobian => {
+            let rec = crate::spatial_derivatives::Recursion {
+                links,
+                ob,
+                order,
+                names,
+            };
+            let minimal = model.minimal_coordinates();
+            crate::spatial_derivatives::derive(&rec, minimal, &applied, &g, &sy, &mut tape)
         }
-    }
+        _ => None,
+    };
+    let analytic_form = analytic.is_some();
+    let (rnea_terms, applied_dq, applied_du) = analytic
+        .map(|a| (a.terms, a.applied_dq, a.applied_du))
+        .unwrap_or_default();
     let forward_mode = opts.jacobian
-        && if analytic {
+        && if analytic_form {
             n <= crate::dynamics::JACOBIAN_BOTH_MAX_COORDS
         } else {
             n <= crate::generate::JACOBIAN_MAX_COORDS
@@ -622,7 +625,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                     tape.define(&format!("tau_rnea_{}", j + 1), e)
                 })
                 .collect();
-            if n <= 6 && !mass.is_empty() {
+            if n <= crate::dynamics::JACOBIAN_BOTH_MAX_COORDS && !mass.is_empty() {
                 let dense: Vec<Atom> = (0..n).map(|j| dense_tau(j, &mut tape)).collect();
                 dtau_dense = Some(partials(&dense, &mut tape));
             }

@@ -79,6 +79,55 @@ pub fn applies(minimal: bool, ob: &[Outward], sy: &Symbols, tape: &mut Tape) -> 
     true
 }
 
+/// A tree placed for the recursions (`spatial.rs`): its bodies, their outward pass,
+/// the order outward and the names.
+pub struct Recursion<'a> {
+    pub links: &'a [Link],
+    pub ob: &'a [Outward],
+    pub order: &'a [usize],
+    pub names: &'a [String],
+}
+
+/// The analytical derivatives' output: the terms per speed, and the loads' own
+/// partials `-dQ/dq` (nv x nq) and `-dQ/du` (nv x nv) that `tau = RNEA - Q` adds.
+pub struct Analytic {
+    pub terms: Vec<Vec<Atom>>,
+    pub applied_dq: Vec<Vec<Atom>>,
+    pub applied_du: Vec<Vec<Atom>>,
+}
+
+/// The analytical derivatives of the tree with generalized forces `applied` (the loads'
+/// and muscles', gravity `g` apart), or `None` where they do not hold ([`applies`]) or
+/// the tree has fewer than [`MIN_SPEEDS`] speeds.
+pub fn derive(
+    rec: &Recursion,
+    minimal: bool,
+    applied: &[Atom],
+    g: &V3,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Option<Analytic> {
+    let nv = applied.len();
+    if nv < MIN_SPEEDS || !applies(minimal, rec.ob, sy, tape) {
+        return None;
+    }
+    let terms = self::terms(rec.links, rec.ob, rec.order, rec.names, sy, g, nv, tape);
+    let (mut applied_dq, mut applied_du) = (Vec::new(), Vec::new());
+    for q in applied {
+        applied_dq.push(
+            (0..sy.q.len())
+                .map(|l| -tape.derive(q, &sy.d_q(l)))
+                .collect(),
+        );
+        applied_du.push((0..nv).map(|l| -tape.derive(q, &sy.d_u(l))).collect());
+    }
+    Some(Analytic {
+        terms,
+        applied_dq,
+        applied_du,
+    })
+}
+
 fn add3(a: &V3, b: &V3) -> V3 {
     std::array::from_fn(|i| a[i].clone() + b[i].clone())
 }

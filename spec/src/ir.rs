@@ -544,6 +544,32 @@ pub struct Model {
 }
 
 impl Model {
+    /// Whether a named point's position uses a coordinate (it moves on its segment).
+    pub fn has_moving_points(&self) -> bool {
+        self.segments.iter().any(|s| {
+            s.points
+                .iter()
+                .any(|p| p.pos.iter().any(Expr::uses_coordinates))
+        })
+    }
+
+    /// Whether a load reads point kinematics (`distance`, a point's position or
+    /// velocity, a ligament's path).
+    pub fn loads_use_points(&self) -> bool {
+        self.loads
+            .iter()
+            .any(|l| l.kind.exprs().iter().any(|e| e.uses_points()))
+    }
+
+    /// Whether anything beyond the segments' own kinematics reads points: muscle
+    /// lengths, loads, stop conditions, or points that move.
+    pub fn uses_point_kinematics(&self) -> bool {
+        self.muscles.iter().any(|m| m.length.uses_points())
+            || self.loads_use_points()
+            || self.stops.iter().any(|(_, e)| e.uses_points())
+            || self.has_moving_points()
+    }
+
     /// State names in the order of `initial`: the coordinates, then the speeds, then
     /// each muscle's states.
     pub fn state_names(&self) -> Vec<String> {
