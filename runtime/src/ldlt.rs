@@ -88,7 +88,7 @@ impl<const N: usize> Ldlt<N> {
     /// round once where the portable loops round twice.
     pub fn solve_rows<const C: usize>(&self, b: &mut [[f64; C]; N]) {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if avx2_fma() {
             // SAFETY: both features are present, checked on the line above.
             unsafe { self.solve_rows_fma(b) };
             return;
@@ -137,6 +137,15 @@ impl<const N: usize> Ldlt<N> {
         }
         x
     }
+}
+
+/// Whether this x86-64 CPU has AVX2 and FMA, for which the kernels of the many-column
+/// solves (here and `rnea_derivatives.rs`) are compiled a second time (the detection
+/// is cached by std).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn avx2_fma() -> bool {
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
 }
 
 /// `row -= sum l * src` over the pairs `(src, l)` in their order, blocks of entries

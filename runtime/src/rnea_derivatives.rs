@@ -35,7 +35,7 @@ pub fn assemble<const NV: usize, const NX: usize>(
 ) {
     assert_eq!(NX, 2 * NV, "rows of {NX} for {NV} speeds");
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+    if crate::ldlt::avx2_fma() {
         // SAFETY: both features are present, checked on the line above.
         unsafe { assemble_fma(terms, tree, ordered, m, rows) };
         return;
@@ -143,21 +143,11 @@ fn assemble_with<const NV: usize, const NX: usize, const FMA: bool>(
     m: &mut SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
 ) {
-    let get = |start: usize, i: usize| -> [f64; 6] {
-        std::array::from_fn(|k| {
-            if start + k < RNEA_TERMS {
-                terms[start + k][i]
-            } else {
-                0.0
-            }
-        })
-    };
     for i in 0..NV {
-        let bs = get(BS, i);
         let r = RowTerms {
-            s: get(S, i),
-            ys: get(YS, i),
-            bs: [bs[0], bs[1], bs[2]],
+            s: std::array::from_fn(|k| terms[S + k][i]),
+            ys: std::array::from_fn(|k| terms[YS + k][i]),
+            bs: std::array::from_fn(|k| terms[BS + k][i]),
         };
         let (ancestors, descendants) = if ordered {
             (0..i + 1, i + 1..NV)
