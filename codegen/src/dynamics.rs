@@ -19,25 +19,6 @@ pub struct Dynamics {
     pub tau: Vec<Atom>,
 }
 
-/// Order of a muscle's property values in [`Dynamics::muscle_fields`] (absent
-/// optional ones are 0).
-pub const MUSCLE_FIELDS: [&str; 14] = [
-    "f_max",
-    "l_ce_opt",
-    "width",
-    "a_rel",
-    "b_rel",
-    "l_slack",
-    "see_strain",
-    "pee_slack",
-    "pee_strain",
-    "force_ratio",
-    "slope_ratio",
-    "t_act",
-    "t_deact",
-    "min_activation",
-];
-
 /// Up to this many coordinates the Jacobian's partials are also derived from
 /// `M a - f`: for short chains its few dense entries beat the recursion's
 /// bookkeeping (nlink2: 100 operations against 244); beyond, the recursion wins

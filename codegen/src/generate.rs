@@ -167,7 +167,7 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
 }
 
 /// The model with each muscle's undeclared initial contractile-element length filled in
-/// as `L(q0) - l_slack` (the listings' rule), where the declaration could not evaluate
+/// as the length with the tendon just slack (`L(q0) - l_slack`, the listings' rule), where the declaration could not evaluate
 /// `L` because it is the length of a path through points: here, from the derived
 /// length at the declared initial state and the parameters' defaults.
 fn initial_muscle_lengths(model: &ir::Model, lw: &Lowerer, roots: &Roots) -> ir::Model {
@@ -186,7 +186,7 @@ fn initial_muscle_lengths(model: &ir::Model, lw: &Lowerer, roots: &Roots) -> ir:
                 _ => 0.0,
             };
             let l = lw.dag.eval(roots.muscle_lengths[i], &leaf);
-            out.initial[k] = l - mu.l_slack.eval(&params, &[], &[], &[]);
+            out.initial[k] = mu.slack_tendon_fiber_length(l, &params);
         }
         k += mu.state_names().len();
     }
@@ -202,8 +202,11 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     // mass matrix and forcing come from the recursions (code size n^2, not n^3 or more)
     // (spatial models: the articulated-body algorithm and recursive Newton-Euler cover
     // every tree, above the Jacobian's limit)
+    // (a joint moved by another joint's coordinate takes that joint's speed, which the
+    // recursions, one joint's speeds per body, do not cover: Kane's method alone)
+    let spatial_recursive = model.dim == 3 && !model.has_coupled_joints();
     let large = if model.dim == 3 {
-        n > JACOBIAN_MAX_COORDS && model.muscles.is_empty()
+        n > JACOBIAN_MAX_COORDS && model.muscles.is_empty() && spatial_recursive
     } else {
         n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model)
     };
@@ -223,7 +226,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         mass_forcing: !large,
         // spatial models: the articulated-body algorithm as well; the emitter keeps
         // whichever form of the accelerations costs fewer operations
-        recursive: model.dim == 3,
+        recursive: spatial_recursive,
     };
     let d = dynamics::derive(model, &opts);
     let (lw, roots) = lower_best(&d, &|a| a.clone());
@@ -234,7 +237,9 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     // (not with point kinematics in muscle paths, loads or stops: the square roots of
     // distances and the splines, substituted and expanded with their derivatives, grow
     // past any memory)
-    let paths = model.uses_point_kinematics();
+    // (nor with splines in the joints' transforms: their pieces, multiplied out through
+    // the kinematics, grow the same way)
+    let paths = model.uses_point_kinematics() || model.has_piecewise_joints();
     let expanded_form =
         (n <= EXPANDED_MAX_COORDS && !paths).then(|| lower_best(&d, &|a| expanded(&d.tape, a)));
     let (text, latex) = equations::render(

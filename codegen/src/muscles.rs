@@ -73,7 +73,7 @@ pub struct Muscles {
     /// per muscle, about each speed: `-dL/dq_k` where `q' = u`, else `-dL'/du_k`
     pub moment_arms: Vec<Vec<Atom>>,
     pub excitations: Vec<Atom>,
-    /// per muscle, the property values in [`crate::dynamics::MUSCLE_FIELDS`] order
+    /// per muscle, the property values (`ir::Muscle::properties`)
     pub fields: Vec<Vec<Atom>>,
 }
 
@@ -94,40 +94,8 @@ pub fn derive(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [A
         muscle_lengths.push(l);
         moment_arms.push(arms);
         excitations.push(sy.expr(&mu.excitation, tape));
-        let mut ex = |e: &ir::Expr| sy.expr(e, tape);
-        let zero = ir::Expr::Num(0.0);
-        let (pee_slack, pee_strain) = match &mu.pee {
-            Some([a, b]) => (a, b),
-            None => (&zero, &zero),
-        };
-        let (force_ratio, slope_ratio) = match &mu.eccentric {
-            ir::Eccentric::Hyperbola {
-                force_ratio,
-                slope_ratio,
-            } => (force_ratio, slope_ratio),
-            ir::Eccentric::Abort => (&zero, &zero),
-        };
-        let (t_act, t_deact) = match &mu.activation {
-            ir::Activation::Fixed => (&zero, &zero),
-            ir::Activation::Linear { t } => (t, t),
-            ir::Activation::He { t_act, t_deact } => (t_act, t_deact),
-        };
-        muscle_fields.push(vec![
-            ex(&mu.f_max),
-            ex(&mu.l_ce_opt),
-            ex(&mu.width),
-            ex(&mu.a_rel),
-            ex(&mu.b_rel),
-            ex(&mu.l_slack),
-            ex(&mu.see_strain),
-            ex(pee_slack),
-            ex(pee_strain),
-            ex(force_ratio),
-            ex(slope_ratio),
-            ex(t_act),
-            ex(t_deact),
-            ex(&mu.min_activation),
-        ]);
+        let props = mu.properties();
+        muscle_fields.push(props.iter().map(|e| sy.expr(e, tape)).collect());
     }
 
     Muscles {

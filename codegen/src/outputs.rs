@@ -40,7 +40,7 @@ pub struct Outputs<T> {
     /// be the smaller form; the generator keeps the one with fewer operations)
     pub dtau_dense: Option<(Vec<Vec<T>>, Vec<Vec<T>>)>,
     /// per muscle: muscle-tendon length, excitation, moment arms `-dL/dq_k`, and the
-    /// property values in [`crate::dynamics::MUSCLE_FIELDS`] order
+    /// property values in `ir::Muscle::properties` order
     pub muscle_lengths: Vec<T>,
     pub excitations: Vec<T>,
     pub moment_arms: Vec<Vec<T>>,

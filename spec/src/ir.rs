@@ -205,6 +205,33 @@ impl Expr {
         }
     }
 
+    /// The coordinates the expression reads (indices, with repeats).
+    pub fn coordinates_used(&self, out: &mut Vec<usize>) {
+        match self {
+            Expr::Coord(k) => out.push(*k),
+            Expr::Neg(a) => a.coordinates_used(out),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.coordinates_used(out);
+                b.coordinates_used(out)
+            }
+            Expr::Call(_, args) => args.iter().for_each(|a| a.coordinates_used(out)),
+            _ => {}
+        }
+    }
+
+    /// Whether the expression switches (`step`, as in a spline's pieces).
+    pub fn is_piecewise(&self) -> bool {
+        match self {
+            Expr::Call(Func::Step, _) => true,
+            Expr::Neg(a) => a.is_piecewise(),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.is_piecewise() || b.is_piecewise()
+            }
+            Expr::Call(_, args) => args.iter().any(Expr::is_piecewise),
+            _ => false,
+        }
+    }
+
     /// Whether the expression reads a point's kinematics (`distance`, a muscle path).
     pub fn uses_points(&self) -> bool {
         match self {
@@ -309,6 +336,31 @@ pub enum JointKind {
     Free,
     /// the child fixed to the parent: no coordinates
     Weld,
+    /// spatial: OpenSim's `CustomJoint` (a `SpatialTransform`): rotations about fixed
+    /// axes, each in the frame the rotations before it leave (body-fixed), by angles that
+    /// are expressions of the parameters and coordinates, then a translation of the
+    /// child frame, parent joint-frame components, also an expression; the joint's own
+    /// coordinates (any number, none for a joint driven by other joints' coordinates,
+    /// as OpenSim's coordinate couplers) have speeds `COORD_dot`
+    Custom {
+        rotations: Vec<(Vector, Expr)>,
+        translation: Vector,
+    },
+}
+
+impl JointKind {
+    /// The kind's expressions that may read coordinates (a custom joint's angles and
+    /// translation).
+    pub fn expressions(&self) -> impl Iterator<Item = &Expr> {
+        let (rot, tr): (&[(Vector, Expr)], &[Expr]) = match self {
+            JointKind::Custom {
+                rotations,
+                translation,
+            } => (rotations, translation),
+            _ => (&[], &[]),
+        };
+        rot.iter().map(|(_, a)| a).chain(tr)
+    }
 }
 
 /// A fixed orientation of a joint frame in a segment's frame (spatial models).
@@ -443,10 +495,10 @@ pub enum Activation {
     He { t_act: Expr, t_deact: Expr },
 }
 
-/// A Hill-type muscle (contractile element with force-length and force-velocity,
-/// series elastic element, optional parallel elastic element).  Its state is the
-/// contractile-element length (and the activation with activation dynamics); its
-/// force acts on the coordinates through the moment arms `-dL/dq`.
+/// A muscle: a force along its length (an expression or a path), from one of the
+/// muscle models, with its own states (the contractile-element length, and the
+/// activation where the model has activation dynamics); its force acts on the
+/// coordinates through the moment arms `-dL/dq`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Muscle {
     pub name: String,
@@ -454,7 +506,24 @@ pub struct Muscle {
     pub length: Expr,
     /// neural excitation (0..1): parameters, inputs and time
     pub excitation: Expr,
-    /// the remaining fields use parameters only
+    pub model: MuscleModel,
+    /// prefix of its state and output names: empty for a model's only muscle,
+    /// `NAME_` otherwise (`L_CE` or `vastus_L_CE`)
+    pub prefix: String,
+}
+
+/// The muscle models, their properties expressions of the parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MuscleModel {
+    Hill(HillMuscle),
+    /// OpenSim's `Thelen2003Muscle`: its properties in [`THELEN2003_PROPERTIES`] order
+    Thelen2003(Vec<Expr>),
+}
+
+/// A Hill-type muscle (contractile element with force-length and force-velocity,
+/// series elastic element, optional parallel elastic element), the chapter's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HillMuscle {
     pub f_max: Expr,
     pub l_ce_opt: Expr,
     /// width of the force-length parabola, relative to `l_ce_opt`
@@ -472,19 +541,150 @@ pub struct Muscle {
     pub activation: Activation,
     /// lower bound of the activation used in the force-velocity relation
     pub min_activation: Expr,
-    /// prefix of its state and output names: empty for a model's only muscle,
-    /// `NAME_` otherwise (`L_CE` or `vastus_L_CE`)
-    pub prefix: String,
 }
 
+/// A Thelen 2003 muscle's properties with OpenSim's names: (name, default (`None` =
+/// required), what it is).
+pub const THELEN2003_PROPERTIES: &[(&str, Option<f64>, &str)] = &[
+    ("max_isometric_force", None, "maximal isometric force, N"),
+    ("optimal_fiber_length", None, "optimal fiber length, m"),
+    ("tendon_slack_length", None, "tendon slack length, m"),
+    (
+        "pennation_angle_at_optimal",
+        Some(0.0),
+        "pennation angle at the optimal fiber length, rad",
+    ),
+    (
+        "max_contraction_velocity",
+        Some(10.0),
+        "maximal contraction velocity, optimal fiber lengths per second",
+    ),
+    (
+        "activation_time_constant",
+        Some(0.015),
+        "activation time constant, s",
+    ),
+    (
+        "deactivation_time_constant",
+        Some(0.05),
+        "deactivation time constant, s",
+    ),
+    (
+        "fmax_tendon_strain",
+        Some(0.04),
+        "tendon strain at the maximal isometric force",
+    ),
+    (
+        "fmax_muscle_strain",
+        Some(0.6),
+        "passive fiber strain at the maximal isometric force",
+    ),
+    (
+        "kshape_active",
+        Some(0.45),
+        "shape factor of the active force-length Gaussian",
+    ),
+    (
+        "kshape_passive",
+        Some(5.0),
+        "exponential shape factor of the passive force-length curve",
+    ),
+    ("af", Some(0.25), "force-velocity shape factor"),
+    ("flen", Some(1.4), "maximal normalized lengthening force"),
+    (
+        "fv_linear_extrap_threshold",
+        Some(0.95),
+        "fraction of flen above which the force-velocity inverse is linear",
+    ),
+    ("minimum_activation", Some(0.01), "activation floor"),
+    (
+        "maximum_pennation_angle",
+        Some(1.4706289056333368),
+        "largest pennation angle (acos 0.1), rad",
+    ),
+];
+
 impl Muscle {
+    /// Whether the muscle has an activation state.
+    pub fn has_activation_state(&self) -> bool {
+        match &self.model {
+            MuscleModel::Hill(h) => h.activation != Activation::Fixed,
+            MuscleModel::Thelen2003(_) => true,
+        }
+    }
+
     /// Names of this muscle's states: `L_CE`, then `A` with activation dynamics.
     pub fn state_names(&self) -> Vec<String> {
         let mut v = vec![format!("{}L_CE", self.prefix)];
-        if self.activation != Activation::Fixed {
+        if self.has_activation_state() {
             v.push(format!("{}A", self.prefix));
         }
         v
+    }
+
+    /// The property value `name` of a Thelen muscle.
+    fn thelen(&self, values: &[Expr], name: &str) -> Option<Expr> {
+        let i = THELEN2003_PROPERTIES.iter().position(|p| p.0 == name)?;
+        values.get(i).cloned()
+    }
+
+    /// The contractile element's (fiber's) length at which the tendon is just slack at
+    /// muscle-tendon length `l` (the listings' `L_CE(0) = L_m(0) - L_slack`; for a
+    /// pennated fiber of constant width, its length along the fiber).
+    pub fn slack_tendon_fiber_length(&self, l: f64, params: &[f64]) -> f64 {
+        let ev = |e: &Expr| e.eval(params, &[], &[], &[]);
+        match &self.model {
+            MuscleModel::Hill(h) => l - ev(&h.l_slack),
+            MuscleModel::Thelen2003(v) => {
+                let get = |n| self.thelen(v, n).map_or(0.0, |e| ev(&e));
+                let along = l - get("tendon_slack_length");
+                let width = get("optimal_fiber_length") * get("pennation_angle_at_optimal").sin();
+                (along * along + width * width).sqrt()
+            }
+        }
+    }
+
+    /// The property values the runtime's force element takes, in the model's order
+    /// (Hill: `MUSCLE_FIELDS` of the generator; Thelen: [`THELEN2003_PROPERTIES`]).
+    pub fn properties(&self) -> Vec<Expr> {
+        match &self.model {
+            MuscleModel::Thelen2003(v) => v.clone(),
+            MuscleModel::Hill(h) => {
+                let zero = Expr::Num(0.0);
+                let (pee_slack, pee_strain) = match &h.pee {
+                    Some([a, b]) => (a.clone(), b.clone()),
+                    None => (zero.clone(), zero.clone()),
+                };
+                let (force_ratio, slope_ratio) = match &h.eccentric {
+                    Eccentric::Hyperbola {
+                        force_ratio,
+                        slope_ratio,
+                    } => (force_ratio.clone(), slope_ratio.clone()),
+                    Eccentric::Abort => (zero.clone(), zero.clone()),
+                };
+                let (t_act, t_deact) = match &h.activation {
+                    Activation::Fixed => (zero.clone(), zero.clone()),
+                    Activation::Linear { t } => (t.clone(), t.clone()),
+                    Activation::He { t_act, t_deact } => (t_act.clone(), t_deact.clone()),
+                };
+                vec![
+                    h.f_max.clone(),
+                    h.l_ce_opt.clone(),
+                    h.width.clone(),
+                    h.a_rel.clone(),
+                    h.b_rel.clone(),
+                    h.l_slack.clone(),
+                    h.see_strain.clone(),
+                    pee_slack,
+                    pee_strain,
+                    force_ratio,
+                    slope_ratio,
+                    t_act,
+                    t_deact,
+                    h.min_activation.clone(),
+                ]
+            }
+        }
     }
 }
 
@@ -563,6 +763,14 @@ impl Model {
 
     /// Whether anything beyond the segments' own kinematics reads points: muscle
     /// lengths, loads, stop conditions, or points that move.
+    /// Whether a joint moves piecewise with a coordinate (a spline of a knee angle in a
+    /// custom joint's transform).
+    pub fn has_piecewise_joints(&self) -> bool {
+        self.joints
+            .iter()
+            .any(|j| j.kind.expressions().any(Expr::is_piecewise))
+    }
+
     pub fn uses_point_kinematics(&self) -> bool {
         self.muscles.iter().any(|m| m.length.uses_points())
             || self.loads_use_points()
@@ -591,6 +799,20 @@ impl Model {
     }
 
     /// Whether every coordinate's rate is its speed (`q' = u`, no quaternions).
+    /// Whether a joint moves with coordinates other than its own (a custom joint driven
+    /// by another joint's angle, as OpenSim's coordinate couplers): its relative velocity
+    /// then takes other joints' speeds, which the recursive algorithms (one joint's
+    /// speeds per body) do not cover.
+    pub fn has_coupled_joints(&self) -> bool {
+        self.joints.iter().any(|j| {
+            let mut used = Vec::new();
+            j.kind
+                .expressions()
+                .for_each(|e| e.coordinates_used(&mut used));
+            used.iter().any(|k| !j.coords.contains(k))
+        })
+    }
+
     pub fn minimal_coordinates(&self) -> bool {
         self.coordinates.len() == self.speeds.len()
     }

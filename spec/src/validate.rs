@@ -5,6 +5,7 @@
 //! only repeat an earlier error (a segment "without a joint" because the joint
 //! naming it had a typo) are skipped.
 
+mod custom_joint;
 mod frames;
 mod inertia;
 mod loads;
@@ -322,6 +323,7 @@ enum Kind {
     Ball,
     Free,
     Weld,
+    Custom,
 }
 
 impl Kind {
@@ -359,6 +361,7 @@ impl Kind {
             Kind::Ball => "ball",
             Kind::Free => "free",
             Kind::Weld => "weld",
+            Kind::Custom => "custom",
         }
     }
     fn fields(self) -> &'static [&'static str] {
@@ -420,6 +423,17 @@ impl Kind {
                 "parent",
                 "child",
                 "at",
+                "orientation",
+                "child_at",
+                "child_orientation",
+            ],
+            Kind::Custom => &[
+                "parent",
+                "child",
+                "at",
+                "coordinates",
+                "rotations",
+                "translation",
                 "orientation",
                 "child_at",
                 "child_orientation",
@@ -670,8 +684,9 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "ball" => Some(Kind::Ball),
             "free" => Some(Kind::Free),
             "weld" => Some(Kind::Weld),
+            "custom" => Some(Kind::Custom),
             other => {
-                const KINDS: [&str; 8] = [
+                const KINDS: [&str; 9] = [
                     "revolute",
                     "prismatic",
                     "planar",
@@ -680,6 +695,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     "ball",
                     "free",
                     "weld",
+                    "custom",
                 ];
                 d.push(err(
                     j.kind.span(),
@@ -718,6 +734,8 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             "orientation",
             "child_at",
             "child_orientation",
+            "rotations",
+            "translation",
         ];
         // `coordinates` on a revolute joint (or the reverse) is reported once, as the wrong field
         let mut misnamed_coords = false;
@@ -901,6 +919,31 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     },
                 }
             }
+            // a custom joint: any number of coordinates (none for one driven by other
+            // joints' coordinates)
+            Some(Kind::Custom) => match jnt.fields.get("coordinates").map(|e| (e, strip(e))) {
+                None => {}
+                Some((_, Expr::Array(a))) => {
+                    for el in &a.elems {
+                        match d.ok(ident(el, "a coordinate name")) {
+                            Some(id) => {
+                                let (c, s) =
+                                    declare_coord(&mut d, id, &mut coords, &mut speeds, true);
+                                jnt.coords.push(c);
+                                jnt.speeds.extend(s);
+                            }
+                            None => coords_incomplete = true,
+                        }
+                    }
+                }
+                Some((e, _)) => {
+                    coords_incomplete = true;
+                    d.push(Error::new_spanned(
+                        e,
+                        "expected coordinate names: `coordinates: [a, b, ..]` (or `[]`)",
+                    ))
+                }
+            },
             None => coords_incomplete = true,
         }
         if let Some(k @ (Kind::Ball | Kind::Free)) = kind {
@@ -1155,9 +1198,14 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 None
             }
             Some(Kind::Planar) => Some(ir::JointKind::Planar),
-            Some(k @ (Kind::Universal | Kind::Gimbal | Kind::Ball | Kind::Free | Kind::Weld))
-                if dim == 2 =>
-            {
+            Some(
+                k @ (Kind::Universal
+                | Kind::Gimbal
+                | Kind::Ball
+                | Kind::Free
+                | Kind::Weld
+                | Kind::Custom),
+            ) if dim == 2 => {
                 d.push(err(
                     j.ident.span(),
                     format!(
@@ -1192,6 +1240,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             Some(Kind::Ball) => Some(ir::JointKind::Ball),
             Some(Kind::Free) => Some(ir::JointKind::Free),
             Some(Kind::Weld) => Some(ir::JointKind::Weld),
+            Some(Kind::Custom) => d.ok(custom_joint::transform(j, &scope, &params)),
             None => None,
         };
         let frames = frames::joint_frames(&mut d, j, &segs, &seg_points, &scope, &params);
@@ -1346,7 +1395,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     let lm =
                         mu.length
                             .eval_at(0.0, &pdef, &vec![0.0; inputs.len()], &initial[..n], &[]);
-                    lm - mu.l_slack.eval(&pdef, &[], &[], &[])
+                    mu.slack_tendon_fiber_length(lm, &pdef)
                 } else {
                     0.0
                 };

@@ -4,6 +4,7 @@
 //! match on the kind.  A new kind is one file here plus its grammar in `linkage-spec`.
 
 mod ball;
+mod custom;
 mod free;
 mod planar;
 mod prismatic;
@@ -231,6 +232,14 @@ pub fn model(joint: &ir::Joint) -> Box<dyn JointModel + '_> {
         ir::JointKind::Ball => Box::new(ball::Ball),
         ir::JointKind::Free => Box::new(free::Free),
         ir::JointKind::Weld => Box::new(weld::Weld),
+        ir::JointKind::Custom {
+            rotations,
+            translation,
+        } => Box::new(custom::Custom {
+            rotations,
+            translation,
+            coords: &joint.coords,
+        }),
     }
 }
 

@@ -55,7 +55,8 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
     );
     let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::{{ModelError, ParamInfo, SimSettings}};\n");
     if has_m {
-        let _ = writeln!(w, "use ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleEval, QuadraticSpring}};\n");
+        // the force elements' types each muscle model's element names
+        let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleElement, MuscleEval, QuadraticSpring, Thelen2003}};\n");
     }
     let _ = writeln!(
         w,

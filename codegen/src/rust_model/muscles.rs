@@ -53,37 +53,30 @@ pub(super) fn muscle_functions(
     let mut elems = String::new();
     for (i, mu) in model.muscles.iter().enumerate() {
         let v = |j: usize| format!("__v[{i}][{j}]");
-        let pee = match mu.pee {
-            Some(_) => format!(
-                "Some(QuadraticSpring::from_strain_at_force({}, {}, {}))",
-                v(7),
-                v(8),
-                v(0)
-            ),
-            None => "None".to_string(),
-        };
-        let ecc = match mu.eccentric {
-            ir::Eccentric::Abort => "Eccentric::Abort".to_string(),
-            ir::Eccentric::Hyperbola { .. } => format!(
-                "Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}",
-                v(9),
-                v(10)
-            ),
-        };
-        let act = match mu.activation {
-            ir::Activation::Fixed => "Activation::Fixed".to_string(),
-            ir::Activation::Linear { .. } => format!("Activation::Linear {{ t: {} }}", v(11)),
-            ir::Activation::He { .. } => {
-                format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12))
+        let element = match &mu.model {
+            ir::MuscleModel::Hill(h) => hill_element(&mu.name, h, &v),
+            ir::MuscleModel::Thelen2003(_) => {
+                let props: Vec<String> = ir::THELEN2003_PROPERTIES
+                    .iter()
+                    .enumerate()
+                    .map(|(j, (name, _, _))| format!("                {name}: {},\n", v(j)))
+                    .collect();
+                format!(
+                    "MuscleElement::Thelen(Thelen2003 {{\n                name: {:?},\n{}            }})",
+                    mu.name,
+                    props.concat()
+                )
             }
         };
-        let _ = writeln!(
-            elems,
-            "        (\n            HillMuscle {{\n                name: {:?},\n                f_max: {},\n                l_ce_opt: {},\n                width: {},\n                a_rel: {},\n                b_rel: {},\n                see: QuadraticSpring::from_strain_at_force({}, {}, {}),\n                pee: {pee},\n                eccentric: {ecc},\n                min_activation: {},\n            }},\n            {act},\n        ),",
-            mu.name, v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(0), v(13)
-        );
+        let _ = writeln!(elems, "        {element},");
     }
-    let _ = writeln!(w, "/// Each muscle's force elements (runtime `HillMuscle`) and activation dynamics, with the parameter values.\n{attrs}\npub fn muscle_elements(__p: &Params) -> [(HillMuscle, Activation); NM] {{\n    let mut __v = [[0.0f64; {}]; NM];\n{fb}    [\n{elems}    ]\n}}\n", crate::dynamics::MUSCLE_FIELDS.len());
+    let width = model
+        .muscles
+        .iter()
+        .map(|m| m.properties().len())
+        .max()
+        .unwrap_or(0);
+    let _ = writeln!(w, "/// Each muscle's force element (runtime `MuscleElement`), with the parameter values.\n{attrs}\npub fn muscle_elements(__p: &Params) -> [MuscleElement; NM] {{\n    let mut __v = [[0.0f64; {width}]; NM];\n{fb}    [\n{elems}    ]\n}}\n");
     let mut evals = String::new();
     let mut forces = Vec::new();
     let mut rates = String::new();
@@ -92,11 +85,14 @@ pub(super) fn muscle_functions(
             Some(a) => format!("x[{a}]"),
             None => format!("e[{i}]"),
         };
-        let _ = writeln!(evals, "        {{\n            el[{i}].0.validate()?;\n            el[{i}].1.validate()?;\n            el[{i}].0.eval_mode(l[{i}], x[{l_idx}], {act}, mode)?\n        }},");
+        let _ = writeln!(evals, "        {{\n            el[{i}].validate()?;\n            el[{i}].eval_mode(l[{i}], x[{l_idx}], {act}, mode)?\n        }},");
         forces.push(format!("ms[{i}].force"));
         let _ = writeln!(rates, "    dx[{l_idx}] = ms[{i}].v_ce;");
         if let Some(a) = a_idx {
-            let _ = writeln!(rates, "    dx[{a}] = el[{i}].1.rate(e[{i}], x[{a}]);");
+            let _ = writeln!(
+                rates,
+                "    dx[{a}] = el[{i}].activation_rate(e[{i}], x[{a}]);"
+            );
         }
     }
     let kinematic = if roots.coordinate_rates.is_empty() {
@@ -138,4 +134,37 @@ pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -
 "#,
         forces.join(", ")
     );
+}
+
+/// A Hill muscle's element: `HillMuscle` and its activation dynamics, from the property
+/// values `v(j)` in `ir::Muscle::properties` order.
+fn hill_element(name: &str, mu: &ir::HillMuscle, v: &dyn Fn(usize) -> String) -> String {
+    let pee = match mu.pee {
+        Some(_) => format!(
+            "Some(QuadraticSpring::from_strain_at_force({}, {}, {}))",
+            v(7),
+            v(8),
+            v(0)
+        ),
+        None => "None".to_string(),
+    };
+    let ecc = match mu.eccentric {
+        ir::Eccentric::Abort => "Eccentric::Abort".to_string(),
+        ir::Eccentric::Hyperbola { .. } => format!(
+            "Eccentric::Hyperbola {{ force_ratio: {}, slope_ratio: {} }}",
+            v(9),
+            v(10)
+        ),
+    };
+    let act = match mu.activation {
+        ir::Activation::Fixed => "Activation::Fixed".to_string(),
+        ir::Activation::Linear { .. } => format!("Activation::Linear {{ t: {} }}", v(11)),
+        ir::Activation::He { .. } => {
+            format!("Activation::He {{ t_act: {}, t_deact: {} }}", v(11), v(12))
+        }
+    };
+    format!(
+        "MuscleElement::Hill(\n            HillMuscle {{\n                name: {:?},\n                f_max: {},\n                l_ce_opt: {},\n                width: {},\n                a_rel: {},\n                b_rel: {},\n                see: QuadraticSpring::from_strain_at_force({}, {}, {}),\n                pee: {pee},\n                eccentric: {ecc},\n                min_activation: {},\n            }},\n            {act},\n        )",
+        name, v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(0), v(13)
+    )
 }

@@ -141,7 +141,10 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
         }
     }
     if !model.muscles.is_empty() {
-        let _ = writeln!(w, "    for (m, a) in muscle_elements(__p).iter() {{\n        m.validate()?;\n        a.validate()?;\n    }}");
+        let _ = writeln!(
+            w,
+            "    for m in muscle_elements(__p).iter() {{\n        m.validate()?;\n    }}"
+        );
     }
     let _ = writeln!(w, "    Ok(())\n}}\n");
 }

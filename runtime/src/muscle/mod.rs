@@ -7,6 +7,10 @@
 //!   keep it finite.
 //! - [`activation`]: activation dynamics, eqs. (21) and (22).
 //! - [`hill`]: [`HillMuscle`], the muscle-tendon unit, eq. (19).
+//! - [`thelen`]: [`Thelen2003`], OpenSim's `Thelen2003Muscle` (compliant tendon,
+//!   fixed-width pennation, first-order activation dynamics), as OpenSim 4.6 computes it.
+//! - [`element`]: [`MuscleElement`], the one interface generated models call, over
+//!   the muscle models above.
 //!
 //! Sign convention: CE velocity `dL_CE/dt` positive = lengthening (eccentric),
 //! negative = shortening (concentric).  Forces are tensions, >= 0 for the
@@ -14,12 +18,16 @@
 
 pub mod activation;
 pub mod elastic;
+pub mod element;
 pub mod force_length;
 pub mod force_velocity;
 pub mod hill;
+pub mod thelen;
 
 pub use activation::Activation;
 pub use elastic::QuadraticSpring;
+pub use element::MuscleElement;
 pub use force_length::{force_length, force_length_derivative};
 pub use force_velocity::{Eccentric, ForceVelocity, ABORT_TOLERANCE, ECCENTRIC_CAP_FRACTION};
 pub use hill::{EvalMode, HillMuscle, MuscleEval};
+pub use thelen::{Thelen2003, ThelenEval};

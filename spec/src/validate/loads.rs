@@ -131,6 +131,18 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
                     0..3,
                     "the force's three parent-frame components, at the child's origin",
                 )),
+                // a custom joint: one generalized force per coordinate (OpenSim's
+                // CoordinateActuator), a torque for an angle, a force for a distance
+                (Some(Kind::Custom), _) if env.jnts[ji].speeds.is_empty() => {
+                    return Err(err(
+                        id.span(),
+                        format!("custom joint `{jname}` has no coordinates of its own to take a load"),
+                    ))
+                }
+                (Some(Kind::Custom), _) => Some((
+                    0..env.jnts[ji].speeds.len(),
+                    "one generalized force per coordinate (a torque for an angle, a force for a distance)",
+                )),
                 _ => None,
             };
             if let Some((range, what)) = multi {

@@ -1,4 +1,6 @@
-//! Muscles: `NAME: hill { length: EXPR | path: [POINTS], f_max: EXPR, .. }`.
+//! Muscles: `NAME: hill { length: EXPR | path: [POINTS], f_max: EXPR, .. }` (the
+//! chapter's Hill muscle) or `NAME: thelen { path: [POINTS], max_isometric_force: EXPR,
+//! .. }` (OpenSim's Thelen2003Muscle, with its property names).
 //!
 //! A muscle's length is an expression of parameters, inputs, coordinates and time, or
 //! the length of its path: straight lines through named points of the segments, origin
@@ -52,8 +54,35 @@ const FIELDS: &[(&str, bool, Option<f64>, &str)] = &[
     ("min_activation", false, Some(0.001), "activation floor"),
 ];
 
-fn field_names() -> Vec<&'static str> {
-    FIELDS.iter().map(|f| f.0).collect()
+/// The fields every muscle kind takes (its geometry and its drive).
+const COMMON: &[(&str, bool, Option<f64>, &str)] = &[
+    ("length", false, None, "muscle-tendon length (or `path`)"),
+    (
+        "path",
+        false,
+        None,
+        "the path's points, origin to insertion: [SEGMENT.POINT, ..] (or `length`)",
+    ),
+    ("excitation", false, Some(1.0), "neural excitation"),
+];
+
+/// The muscle kinds and their fields.
+const KINDS: [&str; 2] = ["hill", "thelen"];
+
+/// A kind's fields: (name, required, default, what it is).
+fn kind_fields(kind: &str) -> Vec<(&'static str, bool, Option<f64>, &'static str)> {
+    match kind {
+        "hill" => FIELDS.to_vec(),
+        _ => COMMON
+            .iter()
+            .copied()
+            .chain(
+                ir::THELEN2003_PROPERTIES
+                    .iter()
+                    .map(|&(n, default, what)| (n, default.is_none(), default, what)),
+            )
+            .collect(),
+    }
 }
 
 pub(super) fn muscles(d: &mut Diag, entries: &[Entry], scope: &Scope) -> Vec<ir::Muscle> {
@@ -69,37 +98,40 @@ pub(super) fn muscles(d: &mut Diag, entries: &[Entry], scope: &Scope) -> Vec<ir:
             ));
             continue;
         }
-        if m.kind != "hill" {
+        let kind = m.kind.to_string();
+        if !KINDS.contains(&kind.as_str()) {
             d.push(err(
                 m.kind.span(),
                 format!(
-                    "unknown muscle kind `{}`; the muscle kind is: hill{}",
-                    m.kind,
-                    suggestion(&m.kind.to_string(), ["hill"])
+                    "unknown muscle kind `{kind}`; the muscle kinds are: {}{}",
+                    list(&KINDS),
+                    suggestion(&kind, KINDS)
                 ),
             ));
             continue;
         }
-        if let Some(muscle) = d.ok(hill(m, scope, if single { "" } else { &name })) {
+        if let Some(muscle) = d.ok(muscle(m, &kind, scope, if single { "" } else { &name })) {
             out.push(muscle);
         }
     }
     out
 }
 
-fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
+fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
     let name = m.name.to_string();
+    let fields = kind_fields(kind);
+    let field_names: Vec<&str> = fields.iter().map(|f| f.0).collect();
     let mut given: std::collections::HashMap<&'static str, &Expr> = Default::default();
     let mut fu = Unique::default();
     for f in &m.fields {
         let k = f.key.to_string();
-        let Some(spec) = FIELDS.iter().find(|s| s.0 == k) else {
+        let Some(spec) = fields.iter().find(|s| s.0 == k) else {
             return Err(err(
                 f.key.span(),
                 format!(
-                    "unknown field `{k}` for a hill muscle; hill muscles take: {}{}",
-                    list(&field_names()),
-                    suggestion(&k, field_names())
+                    "unknown field `{k}` for a {kind} muscle; {kind} muscles take: {}{}",
+                    list(&field_names),
+                    suggestion(&k, field_names.iter().copied())
                 ),
             ));
         };
@@ -108,7 +140,7 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
         }
         given.insert(spec.0, &f.value);
     }
-    for (f, required, _, what) in FIELDS {
+    for (f, required, _, what) in &fields {
         if *required && !given.contains_key(f) {
             return Err(err(
                 m.name.span(),
@@ -127,7 +159,7 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
                 },
             ),
             None => Ok(ir::Expr::Num(
-                FIELDS
+                fields
                     .iter()
                     .find(|s| s.0 == f)
                     .and_then(|s| s.2)
@@ -171,6 +203,24 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
         )?,
         None => ir::Expr::Num(1.0),
     };
+    let prefix = if prefix_name.is_empty() {
+        String::new()
+    } else {
+        format!("{prefix_name}_")
+    };
+    if kind == "thelen" {
+        let values = ir::THELEN2003_PROPERTIES
+            .iter()
+            .map(|p| params(p.0))
+            .collect::<Result<Vec<_>>>()?;
+        return Ok(ir::Muscle {
+            name,
+            length,
+            excitation,
+            model: ir::MuscleModel::Thelen2003(values),
+            prefix,
+        });
+    }
     let pee = match (given.get("pee_slack"), given.get("pee_strain")) {
         (None, None) => None,
         (Some(_), Some(_)) => Some([params("pee_slack")?, params("pee_strain")?]),
@@ -190,25 +240,23 @@ fn hill(m: &Entry, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
         Some(e) => activation(e, scope)?,
     };
     Ok(ir::Muscle {
-        name: name.clone(),
+        name,
         length,
         excitation,
-        f_max: params("f_max")?,
-        l_ce_opt: params("l_ce_opt")?,
-        width: params("width")?,
-        a_rel: params("a_rel")?,
-        b_rel: params("b_rel")?,
-        l_slack: params("l_slack")?,
-        see_strain: params("see_strain")?,
-        pee,
-        eccentric,
-        activation,
-        min_activation: params("min_activation")?,
-        prefix: if prefix_name.is_empty() {
-            String::new()
-        } else {
-            format!("{prefix_name}_")
-        },
+        model: ir::MuscleModel::Hill(ir::HillMuscle {
+            f_max: params("f_max")?,
+            l_ce_opt: params("l_ce_opt")?,
+            width: params("width")?,
+            a_rel: params("a_rel")?,
+            b_rel: params("b_rel")?,
+            l_slack: params("l_slack")?,
+            see_strain: params("see_strain")?,
+            pee,
+            eccentric,
+            activation,
+            min_activation: params("min_activation")?,
+        }),
+        prefix,
     })
 }
 

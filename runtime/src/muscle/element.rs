@@ -1,0 +1,64 @@
+//! A muscle's force element as a generated model holds it, behind one interface: the
+//! chapter's Hill muscle with its activation dynamics, or OpenSim's Thelen 2003 muscle
+//! (which always has activation dynamics).  A new muscle model is its own file in this
+//! folder and one variant here.
+
+use super::{Activation, EvalMode, HillMuscle, MuscleEval, Thelen2003};
+use crate::error::ModelError;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MuscleElement {
+    /// the chapter's Hill muscle (eqs. 15-22) and its activation dynamics
+    Hill(HillMuscle, Activation),
+    /// OpenSim's `Thelen2003Muscle`
+    Thelen(Thelen2003),
+}
+
+impl MuscleElement {
+    /// The properties' rules (a bad parameter is an error naming the muscle).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        match self {
+            MuscleElement::Hill(m, a) => {
+                m.validate()?;
+                a.validate()
+            }
+            MuscleElement::Thelen(m) => m.validate(),
+        }
+    }
+
+    /// Forces and the contractile element's (fiber's) velocity at muscle-tendon length
+    /// `l_m`, CE length `l_ce` and activation (the excitation for a Hill muscle without
+    /// activation dynamics).
+    pub fn eval_mode(
+        &self,
+        l_m: f64,
+        l_ce: f64,
+        activation: f64,
+        mode: EvalMode,
+    ) -> Result<MuscleEval, ModelError> {
+        match self {
+            MuscleElement::Hill(m, _) => m.eval_mode(l_m, l_ce, activation, mode),
+            // no abort to defer: every mode evaluates the same
+            MuscleElement::Thelen(m) => {
+                let e = m.eval(l_m, l_ce, activation)?;
+                Ok(MuscleEval {
+                    force: e.tendon_force,
+                    f_see: e.tendon_force,
+                    f_pee: e.passive_force,
+                    f0: e.active_force_length * m.max_isometric_force,
+                    v_ce: e.fiber_velocity,
+                    l_see: e.tendon_length,
+                    activation: m.clamped_activation(activation),
+                })
+            }
+        }
+    }
+
+    /// `dA/dt` at excitation `e` and activation `a`.
+    pub fn activation_rate(&self, e: f64, a: f64) -> f64 {
+        match self {
+            MuscleElement::Hill(_, act) => act.rate(e, a),
+            MuscleElement::Thelen(m) => m.activation_rate(e, a),
+        }
+    }
+}

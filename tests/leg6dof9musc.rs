@@ -1,0 +1,283 @@
+//! OpenSim's leg6dof9musc, transcribed by scripts/opensim_to_linkage.py, against OpenSim
+//! 4.6 on the same file (fixtures by scripts/fixtures/leg6dof9musc_opensim.py): every
+//! muscle's length and moment arms about hip, knee and ankle over each coordinate's range
+//! and at random states, the bodies' frames and velocities, the skeleton's mass matrix,
+//! energies and accelerations, and a forward simulation with the pelvis locked.
+
+mod common;
+
+use biomotion::models::{leg6dof9musc as leg, leg6dof9musc_pelvis_locked as locked};
+use biomotion::runtime::muscle::Thelen2003;
+use biomotion::runtime::{
+    simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
+};
+use serde_json::Value;
+
+fn fixture(name: &str) -> Value {
+    let path = format!(
+        "{}/tests/fixtures/leg6dof9musc/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("JSON")
+}
+
+/// The case's coordinates (or speeds) in the model's order.
+fn by_name(v: &Value) -> [f64; leg::NQ] {
+    std::array::from_fn(|i| v[leg::COORDINATES[i]].as_f64().expect("a coordinate"))
+}
+
+fn coordinate(name: &str) -> usize {
+    leg::COORDINATES
+        .iter()
+        .position(|c| *c == name)
+        .expect("a coordinate")
+}
+
+#[test]
+fn muscle_lengths_and_moment_arms_equal_opensims() {
+    let g = fixture("geometry");
+    let p = leg::Params::default();
+    let inputs = [0.0; leg::NI];
+    let about: Vec<usize> = g["moment_arm_coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| coordinate(c.as_str().unwrap()))
+        .collect();
+    let muscles = leg::Model::default().muscle_names();
+    let mut cases: Vec<&Value> = g["random"].as_array().unwrap().iter().collect();
+    for (_, sweep) in g["sweeps"].as_object().unwrap() {
+        cases.extend(sweep.as_array().unwrap());
+    }
+    let (mut worst_l, mut worst_r, mut compared, mut skipped) = (0.0f64, 0.0f64, 0, 0);
+    // A moving point's coordinate is clamped to its range (OpenSim's MovingPathPoint);
+    // exactly at a range end our moment arm takes half the point's motion (the clamp's
+    // switch is `step`, 1/2 at 0) and OpenSim's all of it (it differentiates without
+    // the clamp): those arms are left out.
+    let at_clamp = |muscle: &str, c: usize, q: &[f64; leg::NQ]| {
+        let moving = g["moving_points"][muscle].as_array().is_some_and(|p| {
+            p.iter().any(|pt| {
+                pt["coordinates"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|n| n == leg::COORDINATES[c])
+            })
+        });
+        let range = common::fixtures::floats(&g["ranges"][leg::COORDINATES[c]]);
+        moving && range.iter().any(|end| (q[c] - end).abs() < 1e-9)
+    };
+    for case in cases {
+        let q = by_name(&case["q"]);
+        let l = leg::muscle_lengths(0.0, &p, &q, &inputs);
+        let r = leg::moment_arms(0.0, &p, &q, &inputs);
+        for (i, name) in muscles.iter().enumerate() {
+            if case["near_switch"][name.as_str()].as_bool().unwrap() {
+                continue;
+            }
+            compared += 1;
+            let theirs = case["lengths"][name.as_str()].as_f64().unwrap();
+            worst_l = worst_l.max((l[i] - theirs).abs());
+            let arms = common::fixtures::floats(&case["moment_arms"][name.as_str()]);
+            for (k, &c) in about.iter().enumerate() {
+                if at_clamp(name, c, &q) {
+                    skipped += 1;
+                    continue;
+                }
+                worst_r = worst_r.max((r[i][c] - arms[k]).abs());
+            }
+        }
+    }
+    assert!(compared > 1000, "{compared} muscle cases");
+    assert!(skipped <= 4, "{skipped} moment arms at a clamp");
+    eprintln!("leg6dof9musc geometry: {compared} muscle cases, lengths within {worst_l:.2e} m, moment arms within {worst_r:.2e} m");
+    // the issue asks 1e-6 m; the same file, evaluated by the same formulas, agrees to round-off
+    assert!(worst_l < 1e-12, "length differs by {worst_l:e} m");
+    assert!(worst_r < 1e-12, "moment arm differs by {worst_r:e} m");
+}
+
+/// `R` (body to ground) of a unit quaternion `[w, x, y, z]`.
+fn rotation(q: &[f64]) -> [[f64; 3]; 3] {
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
+#[test]
+fn body_frames_and_velocities_equal_opensims() {
+    let k = fixture("kinematics");
+    let p = leg::Params::default();
+    let segments: Vec<&str> = leg::POINT_NAMES
+        .iter()
+        .filter_map(|n| n.strip_suffix(".com"))
+        .collect();
+    let mut worst: f64 = 0.0;
+    for case in k["cases"].as_array().unwrap() {
+        let (q, u) = (by_name(&case["q"]), by_name(&case["u"]));
+        let frames = leg::orientations(&p, &q, &u);
+        let points = leg::points(&p, &q, &u);
+        for (b, name) in segments.iter().enumerate() {
+            let theirs = &case["bodies"][*name];
+            let f = &frames[b];
+            let r = rotation(&f[3..7]);
+            let pos = common::fixtures::floats(&theirs["position"]);
+            let w_ground: Vec<f64> = (0..3)
+                .map(|i| (0..3).map(|j| r[i][j] * f[7 + j]).sum())
+                .collect();
+            let w = common::fixtures::floats(&theirs["angular_velocity"]);
+            for i in 0..3 {
+                worst = worst.max((f[i] - pos[i]).abs());
+                worst = worst.max((w_ground[i] - w[i]).abs());
+                let row = common::fixtures::floats(&theirs["rotation"][i]);
+                for j in 0..3 {
+                    worst = worst.max((r[i][j] - row[j]).abs());
+                }
+            }
+            // the mass centre, except where a welded body was merged in (calcn_r has the toes)
+            if *name != "calcn_r" {
+                let c = leg::POINT_NAMES
+                    .iter()
+                    .position(|n| *n == format!("{name}.com"))
+                    .unwrap();
+                let mc = common::fixtures::floats(&theirs["mass_center"]);
+                for i in 0..3 {
+                    worst = worst.max((points[c][i] - mc[i]).abs());
+                }
+            }
+        }
+    }
+    eprintln!("leg6dof9musc frames within {worst:.2e}");
+    assert!(worst < 1e-12, "frames differ by {worst:e}");
+}
+
+#[test]
+fn skeleton_dynamics_equal_opensims() {
+    let d = fixture("dynamics");
+    let p = leg::Params::default();
+    let m = leg::Model::default();
+    let (mut worst_m, mut worst_a, mut worst_e) = (0.0f64, 0.0f64, 0.0f64);
+    for case in d["cases"].as_array().unwrap() {
+        let (q, u) = (by_name(&case["q"]), by_name(&case["u"]));
+        let mm = leg::mass_matrix(&p, &q);
+        for i in 0..leg::NV {
+            let row = common::fixtures::floats(&case["mass_matrix"][i]);
+            for j in 0..leg::NV {
+                worst_m = worst_m.max((mm[(i, j)] - row[j]).abs());
+            }
+        }
+        // the skeleton alone: no muscle force (OpenSim's muscles were disabled)
+        let a = leg::accelerations(&p, &q, &u, &[0.0; leg::NI], &[0.0; leg::NM]).unwrap();
+        let theirs = common::fixtures::floats(&case["udot"]);
+        let scale = theirs.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        for i in 0..leg::NV {
+            worst_a = worst_a.max((a[i] - theirs[i]).abs() / scale);
+        }
+        let mut x = vec![0.0; m.n_states()];
+        x[..leg::NQ].copy_from_slice(&q);
+        x[leg::NQ..leg::NX].copy_from_slice(&u);
+        let t = m.kinetic_energy(&x).unwrap();
+        let v = m.potential_energy(&x).unwrap();
+        worst_e = worst_e
+            .max((t - case["kinetic_energy"].as_f64().unwrap()).abs())
+            .max((v - case["potential_energy"].as_f64().unwrap()).abs());
+    }
+    eprintln!("leg6dof9musc skeleton: M within {worst_m:.2e}, u' within {worst_a:.2e} relative, energies within {worst_e:.2e} J");
+    assert!(worst_m < 1e-12, "mass matrix differs by {worst_m:e}");
+    assert!(
+        worst_a < 1e-10,
+        "accelerations differ by {worst_a:e} (relative)"
+    );
+    assert!(worst_e < 1e-10, "energies differ by {worst_e:e} J");
+}
+
+/// A Thelen muscle of the locked-pelvis model, from its generated elements.
+fn thelen(i: usize) -> Thelen2003 {
+    match locked::muscle_elements(&locked::Params::default())[i] {
+        biomotion::runtime::muscle::MuscleElement::Thelen(m) => m,
+        _ => panic!("a Thelen muscle"),
+    }
+}
+
+/// With the pelvis locked, every muscle excited at 0.2 from OpenSim's equilibrated
+/// initial state, hip, knee and ankle follow OpenSim's forward simulation.
+#[test]
+fn a_forward_simulation_follows_opensims() {
+    let f = fixture("forward");
+    let run = f["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "all_0.2")
+        .unwrap();
+    let m = locked::Model::default();
+    let p = locked::Params::default();
+    let mut x0 = locked::DEFAULT_STATE.to_vec();
+    let q0: [f64; locked::NQ] = std::array::from_fn(|i| x0[i]);
+    let lengths = locked::muscle_lengths(0.0, &p, &q0, &[0.0; locked::NI]);
+    let mut worst_eq: f64 = 0.0;
+    let muscles = m.muscle_names();
+    for (i, name) in muscles.iter().enumerate() {
+        let s = &run["initial_muscle_states"][name.as_str()];
+        let a = s["activation"].as_f64().unwrap();
+        let l_m = s["fiber_length"].as_f64().unwrap();
+        // our equilibrium equals OpenSim's
+        let ours = thelen(i).equilibrium_fiber_length(lengths[i], a).unwrap();
+        worst_eq = worst_eq.max((ours - l_m).abs());
+        x0[locked::NX + 2 * i] = l_m;
+        x0[locked::NX + 2 * i + 1] = a;
+    }
+    eprintln!("leg6dof9musc equilibrium fiber lengths within {worst_eq:.2e} m");
+    assert!(
+        worst_eq < 1e-8,
+        "equilibrium fiber lengths differ by {worst_eq:e} m"
+    );
+    let e: Vec<f64> = muscles
+        .iter()
+        .map(|n| run["excitations"][n.as_str()].as_f64().unwrap())
+        .collect();
+    let sys = ModelSystem::new(&m, Inputs::Constant(e)).unwrap();
+    let mut opts = SolverOptions::new(1e-5, 0.3);
+    opts.output_interval = Some(0.01);
+    let mut traj = Trajectory::new();
+    simulate(&sys, SolverKind::Rk4, &x0, 0.0, &opts, &mut traj).unwrap();
+    let mut worst: f64 = 0.0;
+    for row in run["trajectory"].as_array().unwrap() {
+        let t = row["time"].as_f64().unwrap();
+        let k = traj
+            .times
+            .iter()
+            .position(|s| (s - t).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no sample at {t}"));
+        for (j, c) in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
+            .iter()
+            .enumerate()
+        {
+            worst = worst.max((traj.states[k][j] - row[*c].as_f64().unwrap()).abs());
+        }
+    }
+    // the issue asks 0.5 degree; both integrate to about 1e-8
+    assert!(
+        worst.to_degrees() < 1e-3,
+        "joint angles differ by {} degrees",
+        worst.to_degrees()
+    );
+    eprintln!(
+        "leg6dof9musc forward: largest joint-angle difference {:.3e} deg",
+        worst.to_degrees()
+    );
+}
