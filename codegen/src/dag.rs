@@ -50,6 +50,11 @@ pub enum Fun {
     Abs,
     Atan2,
     Sign,
+    /// derivative `order` of spline `id` of the model's table (`Dag::splines`)
+    Spline {
+        id: u32,
+        order: u8,
+    },
 }
 
 impl Fun {
@@ -64,6 +69,7 @@ impl Fun {
             Fun::Abs => "abs",
             Fun::Atan2 => "atan2",
             Fun::Sign => "signum",
+            Fun::Spline { .. } => "at",
         }
     }
     pub fn latex(self) -> &'static str {
@@ -77,6 +83,7 @@ impl Fun {
             Fun::Abs => "\\operatorname{abs}",
             Fun::Atan2 => "\\operatorname{atan2}",
             Fun::Sign => "\\operatorname{sgn}",
+            Fun::Spline { .. } => "S",
         }
     }
 }
@@ -87,6 +94,8 @@ pub struct Dag {
     index: HashMap<Node, NodeId>,
     /// readable names proposed for nodes that are named quantities of the derivation
     pub names: HashMap<NodeId, String>,
+    /// the splines' knots `(x, y)`, indexed by `Fun::Spline::id`
+    pub splines: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Dag {
@@ -148,6 +157,10 @@ impl Dag {
                     Fun::Abs => x(&a[0]).abs(),
                     Fun::Atan2 => x(&a[0]).atan2(x(&a[1])),
                     Fun::Sign => x(&a[0]).signum(),
+                    Fun::Spline { id, order } => {
+                        let (xs, ys) = &self.splines[*id as usize];
+                        linkage_spec::spline::value(xs, ys, x(&a[0]), *order)
+                    }
                 },
             };
         }

@@ -366,6 +366,21 @@ impl Printer<'_> {
             Node::Call(f, args) => {
                 self.ops += 1;
                 match (self.syntax, f) {
+                    (syntax, Fun::Spline { id, order }) => {
+                        let a = self.expr(args[0], Prec::Top, false);
+                        let s = match syntax {
+                            // the model's table of splines (`SPLINES`, in its header)
+                            Syntax::Rust => format!("SPLINES[{id}].at({a}, {order})"),
+                            Syntax::Text => {
+                                format!("spline{}{}({a})", id + 1, "'".repeat(order as usize))
+                            }
+                            Syntax::Latex => {
+                                let d = "'".repeat(order as usize);
+                                format!("S_{{{}}}{d}\\left({a}\\right)", id + 1)
+                            }
+                        };
+                        (s, Prec::Atom)
+                    }
                     (Syntax::Rust, Fun::Atan2) => {
                         let y = self.receiver(args[0]);
                         let x = self.expr(args[1], Prec::Top, false);

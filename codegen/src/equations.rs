@@ -116,6 +116,17 @@ pub fn render(
         );
         let _ = writeln!(text, "Equations of motion: M(q) u' = f(q, u, inputs)\n");
     }
+    // the splines the equations name (spline1(x), its derivatives spline1'(x), ..)
+    for (k, (xs, ys)) in lw.dag.splines.iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "spline{}: OpenSim's SimmSpline through x = {xs:?}, y = {ys:?} (linear beyond the ends)",
+            k + 1
+        );
+        if k + 1 == lw.dag.splines.len() {
+            let _ = writeln!(text);
+        }
+    }
     if roots.spatial_recursive_only() {
         let _ = writeln!(
             text,

@@ -17,9 +17,11 @@ pub struct Lowerer<'t> {
 
 impl<'t> Lowerer<'t> {
     pub fn new(tape: &'t Tape) -> Self {
+        let mut dag = Dag::default();
+        dag.splines = tape.splines.clone();
         Lowerer {
             tape,
-            dag: Dag::default(),
+            dag,
             memo: HashMap::new(),
             factor: false,
         }
@@ -137,6 +139,14 @@ impl<'t> Lowerer<'t> {
                 let (y, x) = (self.lower(y), self.lower(x));
                 self.dag.intern(Node::Call(Fun::Atan2, vec![y, x]))
             }
+            Some(Rule::Spline { id, order, arg }) => {
+                let a = self.lower(arg);
+                let f = Fun::Spline {
+                    id: *id as u32,
+                    order: *order,
+                };
+                self.dag.intern(Node::Call(f, vec![a]))
+            }
             None | Some(Rule::Invariant) => {
                 let e = q.expr.clone();
                 self.lower(&e)
@@ -197,6 +207,23 @@ impl<'t> Lowerer<'t> {
                         "abs" | "bm_abs" => Fun::Abs,
                         "atan2" | "bm_atan2" => Fun::Atan2,
                         "bm_sign" => Fun::Sign,
+                        "bm_spline" => {
+                            // (spline, order, argument): the first two are its table's keys
+                            let a: Vec<AtomView> = f.iter().collect();
+                            let int = |v: AtomView| match v {
+                                AtomView::Num(n) => match n.get_coeff_view() {
+                                    CoefficientView::Natural(k, 1, _, _) => k,
+                                    _ => unreachable!("a spline's index is an integer"),
+                                },
+                                _ => unreachable!("a spline's index is a number"),
+                            };
+                            let f = Fun::Spline {
+                                id: int(a[0]) as u32,
+                                order: int(a[1]) as u8,
+                            };
+                            let arg = self.view(a[2]);
+                            return self.dag.intern(Node::Call(f, vec![arg]));
+                        }
                         other => panic!("function {other} has no Rust form"),
                     }
                 };

@@ -45,6 +45,17 @@ pub(crate) fn rust(e: &Expr, model: &ir::Model) -> String {
             Func::Min => format!("{}.min({})", r(&a[0]), r(&a[1])),
             Func::Max => format!("{}.max({})", r(&a[0]), r(&a[1])),
             Func::Step => format!("(0.5 + 0.5 * {}.signum())", r(&a[0])),
+            // written out as its pieces (a spline of parameters: rare enough)
+            Func::Spline => {
+                let num = |e: &Expr| match e {
+                    Expr::Num(v) => *v,
+                    _ => unreachable!("a spline's knots are numbers"),
+                };
+                let (xs, ys) = ir::spline_knots(a);
+                let xs: Vec<f64> = xs.iter().map(num).collect();
+                let ys: Vec<f64> = ys.iter().map(num).collect();
+                r(&linkage_spec::spline::expression(a[0].clone(), &xs, &ys))
+            }
             other => format!("{}.{}()", r(&a[0]), other.name()),
         },
     }

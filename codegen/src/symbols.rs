@@ -194,6 +194,16 @@ impl Symbols {
                     }
                     // (1 + sign(x)) / 2: the sign's derivative is zero
                     Func::Step => (Atom::num(1) + tape.sign(a[0].clone())) / Atom::num(2),
+                    Func::Spline => {
+                        let num = |e: &Expr| match e {
+                            Expr::Num(v) => *v,
+                            _ => unreachable!("a spline's knots are numbers"),
+                        };
+                        let (xs, ys) = linkage_spec::ir::spline_knots(args);
+                        let xs: Vec<f64> = xs.iter().map(num).collect();
+                        let ys: Vec<f64> = ys.iter().map(num).collect();
+                        tape.spline(&xs, &ys, a[0].clone())
+                    }
                 }
             }
         }

@@ -28,6 +28,9 @@ pub enum Rule {
     Constant,
     /// atan2(y, x)
     Atan2 { y: Atom, x: Atom },
+    /// the derivative of order `order` of spline `id` (of [`Tape::splines`]) at `arg`;
+    /// its derivative is the next order's times `D(arg)` (zero past the cubic's third)
+    Spline { id: usize, order: u8, arg: Atom },
     /// a quantity the motion keeps constant (a quaternion's squared length, which
     /// `q' = q (x) [0, omega] / 2` keeps for any `q`): zero derivative along time,
     /// the definition's derivative in every other direction
@@ -56,6 +59,10 @@ pub struct Tape {
     pub by_symbol: HashMap<Symbol, usize>,
     pub leaves: HashMap<Symbol, Leaf>,
     memo: HashMap<(usize, String), Atom>,
+    /// the splines' knots `(x, y)` the quantities of [`Rule::Spline`] read, each once
+    pub splines: Vec<(Vec<f64>, Vec<f64>)>,
+    /// spline quantities by (spline, order, argument), so each is evaluated once
+    spline_memo: HashMap<(usize, u8, String), Atom>,
     counter: usize,
     prefix: String,
 }
@@ -67,6 +74,8 @@ impl Tape {
             by_symbol: HashMap::new(),
             leaves: HashMap::new(),
             memo: HashMap::new(),
+            splines: Vec::new(),
+            spline_memo: HashMap::new(),
             counter: 0,
             prefix: prefix.to_string(),
         }
@@ -164,6 +173,40 @@ impl Tape {
         )
     }
 
+    /// The spline through the knots `(x, y)` at `arg` (OpenSim's SimmSpline), a
+    /// quantity the generated code evaluates from the spline's table.
+    pub fn spline(&mut self, x: &[f64], y: &[f64], arg: Atom) -> Atom {
+        let id = match self.splines.iter().position(|(a, b)| a == x && b == y) {
+            Some(i) => i,
+            None => {
+                self.splines.push((x.to_vec(), y.to_vec()));
+                self.splines.len() - 1
+            }
+        };
+        self.spline_at(id, 0, arg)
+    }
+
+    /// Derivative `order` of spline `id` at `arg`, named once per argument.
+    fn spline_at(&mut self, id: usize, order: u8, arg: Atom) -> Atom {
+        if order > 3 {
+            return Atom::num(0);
+        }
+        let key = (id, order, arg.to_string());
+        if let Some(a) = self.spline_memo.get(&key) {
+            return a.clone();
+        }
+        let e = function!(
+            symbol!("bm_spline"),
+            Atom::num(id as i64),
+            Atom::num(i64::from(order)),
+            arg.clone()
+        );
+        let name = format!("spline{}{}", id + 1, "_d".repeat(order as usize));
+        let a = self.push(&name, e, Some(Rule::Spline { id, order, arg }));
+        self.spline_memo.insert(key, a.clone());
+        a
+    }
+
     /// atan2(y, x) as a quantity with its derivative rule.
     pub fn atan2(&mut self, y: Atom, x: Atom) -> Atom {
         let e = function!(symbol!("bm_atan2"), y.clone(), x.clone());
@@ -215,6 +258,14 @@ impl Tape {
             Some(Rule::Sin { angle, cos }) => cos.clone() * self.derive(angle, dir),
             Some(Rule::Abs { arg, sign }) => sign.clone() * self.derive(arg, dir),
             Some(Rule::Constant) => Atom::num(0),
+            Some(Rule::Spline { id, order, arg }) => {
+                let da = self.derive(arg, dir);
+                if da.is_zero() {
+                    Atom::num(0)
+                } else {
+                    self.spline_at(*id, order + 1, arg.clone()) * da
+                }
+            }
             Some(Rule::Invariant) if dir.along_motion => Atom::num(0),
             Some(Rule::Invariant) => self.derive(&q.expr, dir),
             Some(Rule::Atan2 { y, x }) => {

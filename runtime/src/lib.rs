@@ -34,6 +34,7 @@ pub mod quaternion;
 pub mod rnea_derivatives;
 pub mod solver;
 pub mod spatial;
+pub mod spline;
 pub mod state_jacobian;
 pub mod step_halving;
 pub mod system;

@@ -312,7 +312,10 @@ fn spline(call: &syn::ExprCall, scope: &Scope, ctx: Ctx) -> Result<ir::Expr> {
             ),
         ));
     }
-    Ok(crate::spline::expression(arg, &xs, &ys))
+    let args = std::iter::once(arg)
+        .chain(xs.into_iter().chain(ys).map(ir::Expr::Num))
+        .collect();
+    Ok(ir::Expr::Call(Func::Spline, args))
 }
 
 /// `distance(A, B)` and `distance_rate(A, B)` of two named points (`SEGMENT.POINT`):

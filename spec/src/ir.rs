@@ -84,6 +84,9 @@ pub enum Func {
     Max,
     /// `step(x)`: 1 for `x >= 0`, 0 below (its derivative is zero: a switch)
     Step,
+    /// `spline(x, [x0, ..], [y0, ..])`, OpenSim's SimmSpline (`spline.rs`); its
+    /// arguments are `x`, then the knots' abscissae, then their values (numbers)
+    Spline,
 }
 
 impl Func {
@@ -117,8 +120,10 @@ impl Func {
             Func::Min => "min",
             Func::Max => "max",
             Func::Step => "step",
+            Func::Spline => "spline",
         }
     }
+    /// The number of arguments (a spline's: its argument and its knots).
     pub fn arity(self) -> usize {
         match self {
             Func::Atan2 | Func::Pow | Func::Min | Func::Max => 2,
@@ -143,7 +148,8 @@ impl Func {
         })
     }
 
-    /// Numeric value; `args.len()` must be `self.arity()`.
+    /// Numeric value; `args.len()` must be `self.arity()` (a spline's: its argument and
+    /// knots).
     /// `atan2(y, x)` and `pow(base, exponent)` take their arguments in that order.
     pub fn apply(self, args: &[f64]) -> f64 {
         match self {
@@ -160,8 +166,18 @@ impl Func {
             Func::Max => args[0].max(args[1]),
             // as the generated code computes it: (1 + sign(x)) / 2, sign(+0) = 1
             Func::Step => 0.5 + 0.5 * args[0].signum(),
+            Func::Spline => {
+                let (xs, ys) = spline_knots(args);
+                crate::spline::value(xs, ys, args[0], 0)
+            }
         }
     }
+}
+
+/// A spline's knots `(abscissae, values)` from its call's arguments (after `x`).
+pub fn spline_knots<T>(args: &[T]) -> (&[T], &[T]) {
+    let n = (args.len() - 1) / 2;
+    (&args[1..1 + n], &args[1 + n..])
 }
 
 impl Expr {
@@ -219,10 +235,10 @@ impl Expr {
         }
     }
 
-    /// Whether the expression switches (`step`, as in a spline's pieces).
+    /// Whether the expression switches (`step`, or a spline's pieces).
     pub fn is_piecewise(&self) -> bool {
         match self {
-            Expr::Call(Func::Step, _) => true,
+            Expr::Call(Func::Step | Func::Spline, _) => true,
             Expr::Neg(a) => a.is_piecewise(),
             Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
                 a.is_piecewise() || b.is_piecewise()

@@ -4,9 +4,8 @@
 //! (Computer Methods for Mathematical Computations, 1977): the third derivative at each
 //! end equals that of the cubic through the four end points (with fewer than four
 //! points, a natural end); outside the knots the spline continues along its end
-//! tangents.  It is written out as its cubic pieces switched by `step`, so the generator
-//! differentiates it like any expression (the switches' derivatives are zero, and the
-//! pieces meet with equal value, slope and curvature).
+//! tangents.  The generator keeps it a function (its derivatives are the pieces'
+//! derivatives) and the generated code evaluates it from a table of the coefficients.
 
 use crate::ir::{Expr, Func};
 
@@ -63,7 +62,38 @@ pub fn coefficients(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (b, c, d)
 }
 
-/// The spline of the knots `(x, y)` at `arg`, as an expression: the tangent line below
+/// The spline of the knots `(x, y)` at `t`, or its derivative of order `order`: the
+/// tangent line below the first knot, a cubic on each interval (the last one closed),
+/// the tangent line above the last knot (as `biomotion_runtime::spline` evaluates the
+/// generated tables).
+pub fn value(x: &[f64], y: &[f64], t: f64, order: u8) -> f64 {
+    let (b, c, d) = coefficients(x, y);
+    let n = x.len();
+    let line = |k: usize| match order {
+        0 => y[k] + (t - x[k]) * b[k],
+        1 => b[k],
+        _ => 0.0,
+    };
+    if t < x[0] {
+        return line(0);
+    }
+    if t > x[n - 1] {
+        return line(n - 1);
+    }
+    // the interval [x_k, x_k+1), the last one closed
+    let k = x[..n - 1].partition_point(|&xk| xk <= t).saturating_sub(1);
+    let s = t - x[k];
+    match order {
+        0 => y[k] + s * (b[k] + s * (c[k] + s * d[k])),
+        1 => b[k] + s * (2.0 * c[k] + 3.0 * s * d[k]),
+        2 => 2.0 * c[k] + 6.0 * s * d[k],
+        3 => 6.0 * d[k],
+        _ => 0.0,
+    }
+}
+
+/// The spline of the knots `(x, y)` at `arg`, as an expression of its pieces switched by
+/// `step` (for code written from declarations directly, as the planar recursions'): the tangent line below
 /// the first knot, a cubic on each interval (the last one closed), the tangent line
 /// above the last knot.
 pub fn expression(arg: Expr, x: &[f64], y: &[f64]) -> Expr {

@@ -58,6 +58,7 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
         // the force elements' types each muscle model's element names
         let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleElement, MuscleEval, QuadraticSpring, Thelen2003}};\n");
     }
+    super::splines::table(w, &cx.lw.dag.splines, "");
     let _ = writeln!(
         w,
         "/// Model name.\npub const NAME: &str = {:?};",
