@@ -1,6 +1,8 @@
 //! Cost of the generated dynamics per call: accelerations, state derivative and
 //! Jacobian of every n-link model, and a full simulation of the arm (2 s at the
-//! listing's h = 0.002 s).  Run with `cargo bench --bench dynamics`.
+//! listing's h = 0.002 s); OpenSim's leg6dof9musc: its state derivative per call and
+//! the 0.3 s forward run of `tests/leg6dof9musc.rs` (pelvis locked, every excitation
+//! 0.2, muscles starting in static equilibrium).  Run with `cargo bench --bench dynamics`.
 
 use biomotion::models;
 use biomotion::runtime::{simulate, Inputs, LastSample, ModelSystem, SolverKind, SolverOptions};
@@ -115,9 +117,57 @@ fn simulation(c: &mut Criterion) {
     }
 }
 
+/// leg6dof9musc with the pelvis locked, every excitation 0.2, activations 0.05 and
+/// fibers in static equilibrium (OpenSim's `equilibrateMuscles`).
+fn leg_start() -> (Vec<f64>, Vec<f64>) {
+    use biomotion::runtime::muscle::MuscleElement;
+    use models::leg6dof9musc_pelvis_locked as leg;
+    let p = leg::Params::default();
+    let mut x = leg::DEFAULT_STATE.to_vec();
+    let q: [f64; leg::NQ] = std::array::from_fn(|i| x[i]);
+    let l = leg::muscle_lengths(0.0, &p, &q, &[0.0; leg::NI]);
+    for (i, m) in leg::muscle_elements(&p).iter().enumerate() {
+        let MuscleElement::Thelen(m) = m else {
+            unreachable!("Thelen muscles")
+        };
+        x[leg::NX + 2 * i] = m.equilibrium_fiber_length(l[i], 0.05).unwrap();
+        x[leg::NX + 2 * i + 1] = 0.05;
+    }
+    (x, vec![0.2; leg::NI])
+}
+
+fn musculoskeletal(c: &mut Criterion) {
+    use models::leg6dof9musc_pelvis_locked as leg;
+    let (x0, e) = leg_start();
+    let p = leg::Params::default();
+    let x: [f64; leg::NS] = std::array::from_fn(|i| x0[i]);
+    let inputs: [f64; leg::NI] = std::array::from_fn(|i| e[i]);
+    c.benchmark_group("state_derivative").bench_function(
+        BenchmarkId::from_parameter("leg6dof9musc_pelvis_locked"),
+        |b| b.iter(|| leg::state_derivative(black_box(&p), 0.0, black_box(&x), &inputs)),
+    );
+    let model = models::by_name("leg6dof9musc_pelvis_locked").unwrap();
+    let sys = ModelSystem::new(model.as_ref(), Inputs::Constant(e)).unwrap();
+    let mut dopri = SolverOptions::new(0.0, 0.3);
+    dopri.rtol = 1e-4;
+    dopri.atol = 1e-4;
+    for (solver, opts, label) in [
+        (SolverKind::Dopri5, dopri, "dopri5_tol1e-4"),
+        (SolverKind::Rk4, SolverOptions::new(1e-3, 0.3), "rk4_h1e-3"),
+    ] {
+        c.bench_function(&format!("simulate_leg6dof9musc_0.3s/{label}"), |b| {
+            b.iter(|| {
+                let mut last = LastSample::default();
+                simulate(&sys, solver, black_box(&x0), 0.0, &opts, &mut last).unwrap();
+                last
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = dynamics, simulation
+    targets = dynamics, simulation, musculoskeletal
 }
 criterion_main!(benches);

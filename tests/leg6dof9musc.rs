@@ -251,33 +251,40 @@ fn a_forward_simulation_follows_opensims() {
         .map(|n| run["excitations"][n.as_str()].as_f64().unwrap())
         .collect();
     let sys = ModelSystem::new(&m, Inputs::Constant(e)).unwrap();
-    let mut opts = SolverOptions::new(1e-5, 0.3);
-    opts.output_interval = Some(0.01);
-    let mut traj = Trajectory::new();
-    simulate(&sys, SolverKind::Rk4, &x0, 0.0, &opts, &mut traj).unwrap();
-    let mut worst: f64 = 0.0;
-    for row in run["trajectory"].as_array().unwrap() {
-        let t = row["time"].as_f64().unwrap();
-        let k = traj
-            .times
-            .iter()
-            .position(|s| (s - t).abs() < 1e-9)
-            .unwrap_or_else(|| panic!("no sample at {t}"));
-        for (j, c) in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
-            .iter()
-            .enumerate()
-        {
-            worst = worst.max((traj.states[k][j] - row[*c].as_f64().unwrap()).abs());
+    // RK4 at a small step, and the benchmark's run (dopri5 at 1e-4, benches/dynamics.rs)
+    let mut dopri = SolverOptions::new(0.0, 0.3);
+    (dopri.rtol, dopri.atol) = (1e-4, 1e-4);
+    for (solver, mut opts, tolerance_deg) in [
+        (SolverKind::Rk4, SolverOptions::new(1e-5, 0.3), 1e-3),
+        (SolverKind::Dopri5, dopri, 0.05),
+    ] {
+        opts.output_interval = Some(0.01);
+        let mut traj = Trajectory::new();
+        simulate(&sys, solver, &x0, 0.0, &opts, &mut traj).unwrap();
+        let mut worst: f64 = 0.0;
+        for row in run["trajectory"].as_array().unwrap() {
+            let t = row["time"].as_f64().unwrap();
+            let k = traj
+                .times
+                .iter()
+                .position(|s| (s - t).abs() < 1e-9)
+                .unwrap_or_else(|| panic!("no sample at {t}"));
+            for (j, c) in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
+                .iter()
+                .enumerate()
+            {
+                worst = worst.max((traj.states[k][j] - row[*c].as_f64().unwrap()).abs());
+            }
         }
+        // the issue asks 0.5 degree
+        assert!(
+            worst.to_degrees() < tolerance_deg,
+            "{solver:?}: joint angles differ by {} degrees",
+            worst.to_degrees()
+        );
+        eprintln!(
+            "leg6dof9musc forward ({solver:?}): largest joint-angle difference {:.3e} deg",
+            worst.to_degrees()
+        );
     }
-    // the issue asks 0.5 degree; both integrate to about 1e-8
-    assert!(
-        worst.to_degrees() < 1e-3,
-        "joint angles differ by {} degrees",
-        worst.to_degrees()
-    );
-    eprintln!(
-        "leg6dof9musc forward: largest joint-angle difference {:.3e} deg",
-        worst.to_degrees()
-    );
 }
