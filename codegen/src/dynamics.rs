@@ -62,10 +62,11 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .collect();
 
     // --- generalized active forces of the loads -------------------------------------
-    let mut q_loads = loads::generalized_forces(model, &kin, &sy, &mut tape);
+    let mut per_load = loads::generalized_forces(model, &kin, &sy, &mut tape);
 
     // --- muscles: length, moment arms -dL/dq (virtual work, eqs. 25-27), Q += r F --------
-    crate::muscles::path_loads(model, &sy, &mut tape, &mut q_loads);
+    crate::muscles::path_loads(model, &sy, &mut tape, &mut per_load);
+    let mut q_loads = crate::muscles::sum_loads(&per_load, n);
     let crate::muscles::Muscles {
         lengths: muscle_lengths,
         moment_arms,
@@ -94,11 +95,15 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             + i * k.omega.clone();
     }
 
+    // gravity's generalized forces (Kane's equations add them to the loads'; an output
+    // either way, for the accelerations each force induces)
+    let gravity = loads::gravity_forces(model, &mut kin, &sy, &mut tape);
+
     // --- equations of motion ---------------------------------------------------------
     let (mass, forcing) = match opts.method {
         _ if !opts.mass_forcing => (Vec::new(), Vec::new()),
         Method::Kane => {
-            let g = loads::gravity_forces(model, &mut kin, &sy, &mut tape);
+            let g = gravity.clone();
             let q: Vec<Atom> = q_loads
                 .iter()
                 .zip(&g)
@@ -201,6 +206,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rnea_terms,
             applied_dq,
             applied_du,
+            gravity_forces: gravity,
+            load_forces: per_load,
         },
         tau: taus,
     }

@@ -10,16 +10,18 @@ use crate::tape::Tape;
 use linkage_spec::ir::{self, LoadKind};
 use symbolica::atom::Atom;
 
-/// `Q_j` of the declared loads (without gravity).
+/// `Q_j` of each declared load (without gravity; a path's, a ligament's, is
+/// `muscles::path_loads`').
 pub fn generalized_forces(
     model: &ir::Model,
     kin: &Kinematics,
     sy: &Symbols,
     tape: &mut Tape,
-) -> Vec<Atom> {
+) -> Vec<Vec<Atom>> {
     let n = model.coordinates.len();
-    let mut q: Vec<Atom> = vec![Atom::num(0); n];
+    let mut per_load = Vec::new();
     for load in &model.loads {
+        let mut q: Vec<Atom> = vec![Atom::num(0); n];
         match &load.kind {
             LoadKind::Torque { segment, torque } => {
                 let t = sy.expr(&torque[0], tape);
@@ -84,8 +86,9 @@ pub fn generalized_forces(
                 }
             }
         }
+        per_load.push(q);
     }
-    q
+    per_load
 }
 
 /// Gravity's generalized forces `sum_b m_b V_bj . g`.

@@ -51,8 +51,8 @@ fn arms_of(model: &ir::Model, sy: &Symbols, tape: &mut Tape, name: &str, l: &Ato
 }
 
 /// The generalized forces of tensions along paths (ligaments): `Q_k += r_k T`.
-pub fn path_loads(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mut [Atom]) {
-    for load in &model.loads {
+pub fn path_loads(model: &ir::Model, sy: &Symbols, tape: &mut Tape, per_load: &mut [Vec<Atom>]) {
+    for (li, load) in model.loads.iter().enumerate() {
         if let ir::LoadKind::Path { length, tension } = &load.kind {
             let l = sy.expr(length, tape);
             let l = tape.define(&format!("L_{}", load.name), l);
@@ -62,10 +62,21 @@ pub fn path_loads(model: &ir::Model, sy: &Symbols, tape: &mut Tape, q_loads: &mu
                 .into_iter()
                 .enumerate()
             {
-                q_loads[k] = q_loads[k].clone() + r * t.clone();
+                per_load[li][k] = per_load[li][k].clone() + r * t.clone();
             }
         }
     }
+}
+
+/// The loads' generalized forces summed over the loads.
+pub fn sum_loads(per_load: &[Vec<Atom>], n: usize) -> Vec<Atom> {
+    (0..n)
+        .map(|k| {
+            per_load
+                .iter()
+                .fold(Atom::num(0), |acc, q| acc + q[k].clone())
+        })
+        .collect()
 }
 
 pub struct Muscles {

@@ -78,6 +78,11 @@ pub struct Outputs<T> {
     /// `-dQ/du` (nv x nq, nv x nv), which `tau = RNEA - Q` adds
     pub applied_dq: Vec<Vec<T>>,
     pub applied_du: Vec<Vec<T>>,
+    /// gravity's generalized forces `sum_b m_b V_bj . g` (nv), and each declared load's
+    /// (per load, nv): with the muscles' `r F` and the rest (velocity products), the
+    /// parts of `f` whose accelerations `M^-1 f_part` the runtime reports
+    pub gravity_forces: Vec<T>,
+    pub load_forces: Vec<Vec<T>>,
 }
 
 impl<T> Outputs<T> {
@@ -122,6 +127,9 @@ impl<T> Outputs<T> {
         let rnea_terms = mat(&self.rnea_terms, f);
         let applied_dq = mat(&self.applied_dq, f);
         let applied_du = mat(&self.applied_du, f);
+        // last, so that the others keep their numbering
+        let gravity_forces = self.gravity_forces.iter().map(&mut *f).collect();
+        let load_forces = mat(&self.load_forces, f);
         Outputs {
             mass,
             forcing,
@@ -147,6 +155,8 @@ impl<T> Outputs<T> {
             rnea_terms,
             applied_dq,
             applied_du,
+            gravity_forces,
+            load_forces,
         }
     }
 

@@ -380,8 +380,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .collect();
 
     // --- generalized forces of the loads ----------------------------------------------
-    let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
+    let mut per_load: Vec<Vec<Atom>> = Vec::new();
     for load in &model.loads {
+        let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
         match &load.kind {
             LoadKind::JointTorque { joint, torque: v }
             | LoadKind::JointForce { joint, force: v } => {
@@ -449,15 +450,30 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 }
             }
         }
+        per_load.push(q_loads);
     }
     // --- ligaments and muscles along their lengths or paths ----------------------------
-    crate::muscles::path_loads(model, &sy, &mut tape, &mut q_loads);
+    crate::muscles::path_loads(model, &sy, &mut tape, &mut per_load);
+    let mut q_loads = crate::muscles::sum_loads(&per_load, n);
     let muscles = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
     let applied = q_loads.clone();
 
     // --- masses, inertias, gravity, energies -------------------------------------------
     let g = vec3(&model.gravity, &sy, &mut tape);
     let (masses, inertias) = masses_and_inertias(model, &sy, &mut tape);
+    // gravity's generalized forces (an output: the accelerations gravity induces)
+    let gravity: Vec<Atom> = (0..n)
+        .map(|j| {
+            (0..model.segments.len()).fold(Atom::num(0), |acc, b| {
+                let vj = &coms[b].partial[j];
+                if is_zero3(vj) {
+                    acc
+                } else {
+                    acc + masses[b].clone() * dot(vj, &g)
+                }
+            })
+        })
+        .collect();
     let mut kinetic = Atom::num(0);
     let mut potential = Atom::num(0);
     for b in 0..model.segments.len() {
@@ -695,6 +711,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rnea_terms,
             applied_dq,
             applied_du,
+            gravity_forces: gravity,
+            load_forces: per_load,
         },
         tau: taus,
     }

@@ -23,6 +23,7 @@
 pub mod csv_sink;
 pub mod error;
 pub mod generated_model;
+pub mod induced;
 pub mod inertia;
 pub mod input_table;
 pub mod integrate;

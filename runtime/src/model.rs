@@ -158,6 +158,17 @@ pub trait Model: Send + Sync {
     fn stop_names(&self) -> Vec<String> {
         Vec::new()
     }
+    /// The forcing `f` at time `t`, state `x`, and its parts by source (gravity, each
+    /// load, each muscle's `r F`) for [`crate::induced::induced_accelerations`]; `None`
+    /// for models that do not split it.
+    fn force_parts(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _inputs: &[f64],
+    ) -> Result<Option<crate::induced::ForceParts>, ModelError> {
+        Ok(None)
+    }
     /// Names of the declared muscles, in declaration order (their outputs and states
     /// are prefixed `NAME_` when there are several).
     fn muscle_names(&self) -> Vec<String> {

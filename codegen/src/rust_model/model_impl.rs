@@ -61,8 +61,29 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
         {forcing_fm}let f = forcing(&self.params, &q, &u, &inputs{fma});
         out[..NV].copy_from_slice(f.as_slice());
         Ok(())
+    }}
+    fn force_parts(&self, _t: f64, x: &[f64], inputs: &[f64]) -> Result<Option<::biomotion_runtime::induced::ForceParts>, ModelError> {{
+        let x = state_of(x)?;
+        let (q, u) = split_state(&x);
+        let inputs = inputs_of(inputs)?;
+        {parts_fm}let total = forcing(&self.params, &q, &u, &inputs{fma}).as_slice().to_vec();
+        let mut parts = vec![("gravity".to_string(), gravity_forces(&self.params, &q).to_vec())];
+        for (name, f) in LOAD_NAMES.iter().zip(load_forces(&self.params, &q, &u, &inputs)) {{
+            parts.push((name.to_string(), f.to_vec()));
+        }}
+        {parts_muscles}Ok(Some(::biomotion_runtime::induced::ForceParts {{ total, parts }}))
     }}{muscle_names}{check_state}
 }}"#,
+        parts_fm = if has_m {
+            "let ms = muscle_states(&self.params, _t, &x, &inputs, EvalMode::Output)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
+        } else {
+            ""
+        },
+        parts_muscles = if has_m {
+            "let arms = moment_arms(_t, &self.params, &q, &inputs);\n        for (i, name) in self.muscle_names().into_iter().enumerate() {\n            parts.push((name, arms[i].iter().map(|r| r * fm[i]).collect()));\n        }\n        "
+        } else {
+            ""
+        },
         check_state = if has_m {
             "\n    fn check_state(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<(), ModelError> {\n        muscle_states(&self.params, t, &state_of(x)?, &inputs_of(inputs)?, EvalMode::Strict).map(|_| ())\n    }"
         } else {

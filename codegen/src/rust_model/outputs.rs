@@ -45,6 +45,26 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let targets: Vec<String> = (0..nh).map(|i| format!("__h[{i}]")).collect();
     let (hb, _) = body(lw, model, &roots.momentum, &targets);
     let _ = writeln!(w, "/// Linear momentum, then angular momentum about the ground origin, of the whole\n/// system in ground components: `[{}]`.\n{attrs}\npub fn momentum(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [f64; {nh}] {{\n    let mut __h = [0.0; {nh}];\n{hb}    __h\n}}\n", super::momentum_names(model).join(", "));
+    // --- the generalized forces by source: gravity and each load ------------------------
+    let n = model.speeds.len();
+    let (gb, _) = body(
+        lw,
+        model,
+        &roots.gravity_forces,
+        &(0..n).map(|j| format!("__g[{j}]")).collect::<Vec<_>>(),
+    );
+    let _ = writeln!(w, "/// Gravity's generalized forces `sum_b m_b (d v_b / d u_j) . g`.\n{attrs}\npub fn gravity_forces(__p: &Params, __q: &[f64; NQ]) -> [f64; NV] {{\n    let mut __g = [0.0; NV];\n{gb}    __g\n}}\n");
+    let nl = model.loads.len();
+    let (mut lr, mut lt) = (Vec::new(), Vec::new());
+    for (i, q) in roots.load_forces.iter().enumerate() {
+        for (j, id) in q.iter().enumerate() {
+            lr.push(*id);
+            lt.push(format!("__l[{i}][{j}]"));
+        }
+    }
+    let (lb, _) = body(lw, model, &lr, &lt);
+    let load_names: Vec<String> = model.loads.iter().map(|l| l.name.clone()).collect();
+    let _ = writeln!(w, "/// Names of the declared loads.\npub const LOAD_NAMES: [&str; {nl}] = [{}];\n\n/// Each declared load's generalized forces (the rows follow `LOAD_NAMES`).\n{attrs}\npub fn load_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> [[f64; NV]; {nl}] {{\n    let mut __l = [[0.0; NV]; {nl}];\n{lb}    __l\n}}\n", str_list(&load_names));
     let nb = roots.orientations.len();
     let mut orr = Vec::new();
     let mut ort = Vec::new();
