@@ -18,6 +18,7 @@ pub mod dynamics_json;
 pub mod experiments;
 pub mod hand;
 pub mod hand_check;
+pub mod induced;
 pub mod moment_arms;
 pub mod plot;
 pub mod setup;

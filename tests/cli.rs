@@ -709,3 +709,57 @@ fn moment_arms_sweeps_a_coordinate() {
     let err = failure(&run(&["moment-arms", "arm"]));
     assert!(err.contains("model `arm` has no muscles"), "{err}");
 }
+
+/// `induced-accelerations`: along a run of the arm with constant joint torques, each
+/// sample's parts (gravity, the two torques, the velocity products) sum to the total,
+/// the shoulder torque's part at rest is `M^-1 [T, 0]`, and a plot is drawn.
+#[test]
+fn induced_accelerations_along_a_run() {
+    let dir = scratch("induced");
+    let png = dir.join("induced.png");
+    let out = success(&run(&[
+        "induced-accelerations",
+        "arm",
+        "--input",
+        "M_shoulder=2.0",
+        "--t-end",
+        "0.4",
+        "--dt-out",
+        "0.1",
+        "--plot",
+        png.to_str().unwrap(),
+    ]));
+    let lines: Vec<&str> = out.lines().collect();
+    let head: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(head[0], "time");
+    assert_eq!(head[1], "phi1_dot_rate_from_gravity");
+    assert_eq!(head.len(), 1 + 2 * 5);
+    assert_eq!(lines.len(), 6, "samples at 0, 0.1, .., 0.4");
+    for l in &lines[1..] {
+        let r: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+        for k in 0..2 {
+            let parts: f64 = r[1 + 5 * k..5 + 5 * k].iter().sum();
+            assert!((parts - r[5 + 5 * k]).abs() < 1e-9 * (1.0 + r[5 + 5 * k].abs()));
+        }
+    }
+    let m = biomotion::models::by_name("arm").unwrap();
+    let mut mm = nalgebra::DMatrix::zeros(2, 2);
+    m.mass_matrix(&m.default_state(), &mut mm).unwrap();
+    let a = mm
+        .lu()
+        .solve(&nalgebra::DVector::from_vec(vec![2.0, 0.0]))
+        .unwrap();
+    let r: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    let shoulder = head
+        .iter()
+        .position(|h| *h == "phi1_dot_rate_from_shoulder_torque")
+        .unwrap();
+    assert!(
+        (r[shoulder] - a[0]).abs() < 1e-12,
+        "{} vs {}",
+        r[shoulder],
+        a[0]
+    );
+    let (w, h, _, _) = decode_png(&png);
+    assert!(w > 600 && h > 400);
+}

@@ -4,6 +4,7 @@ mod bench;
 mod dynamics;
 mod equations;
 mod experiment;
+mod induced;
 mod javelin;
 mod list;
 mod moment_arms;
@@ -33,6 +34,8 @@ enum Command {
     Dynamics(dynamics::Args),
     /// Each muscle's length and moment arm as one coordinate sweeps a range (CSV, plot).
     MomentArms(moment_arms::Args),
+    /// The accelerations each force induces (gravity, loads, muscles, velocity products) along a run (CSV, plot).
+    InducedAccelerations(induced::Args),
     /// Plot the coordinates from a CSV file written by `simulate`.
     Plot(plot::Args),
     /// Time the generated n-link dynamics on this machine (a table, or JSON with --json).
@@ -52,6 +55,7 @@ pub fn main() -> ExitCode {
         Command::Equations(a) => equations::run(a),
         Command::Dynamics(a) => dynamics::run(a),
         Command::MomentArms(a) => moment_arms::run(a),
+        Command::InducedAccelerations(a) => induced::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Bench(a) => bench::run(a),
