@@ -100,11 +100,11 @@ class Model:
         return self.subst.get(name, name)
 
     def clamped(self, name):
-        lo, hi = self.coords[name][1] if name in self.coords else self.coupled_range(name)
+        """A coordinate clamped to its range (as MovingPathPoint::getLocation does)."""
+        if name not in self.coords:
+            raise SystemExit(f"coordinate {name} has no range")
+        lo, hi = self.coords[name][1]
         return f"max(min({self.coordinate(name)}, {num(hi)}), {num(lo)})"
-
-    def coupled_range(self, name):
-        raise SystemExit(f"coordinate {name} has no range")
 
     # ---- reading -----------------------------------------------------------------
     def read(self):
@@ -126,10 +126,8 @@ class Model:
             f = list(c.find("coupled_coordinates_function"))[0]
             e = self.function(f, ind)
             self.subst[dep] = e if re.fullmatch(r"[A-Za-z_]\w*", e) else f"({e})"
-        for name in ("WrapObjectSet/objects",):
-            for b in r.iter("WrapObjectSet"):
-                if len(b.find("objects")):
-                    warn("wrap objects are not transcribed")
+        if any(len(b.find("objects")) for b in r.iter("WrapObjectSet")):
+            warn("wrap objects are not transcribed")
         self.joints = []
         for j in r.find("JointSet/objects"):
             self.joints.append(self.joint(j))
@@ -191,10 +189,11 @@ class Model:
             arg = self.coordinate(names[0]) if names else None
             f = self.function(list(ax)[-1], arg)
             axis = floats(ax.findtext("axis"))
+            zero = not names and is_zero(f)
             if ax.get("name").startswith("rotation"):
-                if not (names == [] and float(eval_const(f)) == 0.0):
+                if not zero:
                     out["rotations"].append((axis, f))
-            elif not (names == [] and float(eval_const(f)) == 0.0):
+            elif not zero:
                 n = math.sqrt(sum(a * a for a in axis))
                 for k in range(3):
                     if axis[k] != 0:
@@ -367,11 +366,12 @@ class Model:
         return "\n".join(w) + "\n"
 
 
-def eval_const(text):
+def is_zero(text):
+    """Whether a transcribed function is the constant 0."""
     try:
-        return float(text)
+        return float(text) == 0.0
     except ValueError:
-        return 1.0
+        return False
 
 
 def positive_definite(i):
