@@ -5,7 +5,7 @@
 //! 0.2, muscles starting in static equilibrium).  Run with `cargo bench --bench dynamics`.
 
 use biomotion::models;
-use biomotion::runtime::{simulate, Inputs, LastSample, ModelSystem, SolverKind, SolverOptions};
+use biomotion::runtime::{simulate, Model, Inputs, LastSample, ModelSystem, SolverKind, SolverOptions};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 
@@ -120,20 +120,15 @@ fn simulation(c: &mut Criterion) {
 /// leg6dof9musc with the pelvis locked, every excitation 0.2, activations 0.05 and
 /// fibers in static equilibrium (OpenSim's `equilibrateMuscles`).
 fn leg_start() -> (Vec<f64>, Vec<f64>) {
-    use biomotion::runtime::muscle::MuscleElement;
     use models::leg6dof9musc_pelvis_locked as leg;
-    let p = leg::Params::default();
+    let m = leg::Model::default();
     let mut x = leg::DEFAULT_STATE.to_vec();
-    let q: [f64; leg::NQ] = std::array::from_fn(|i| x[i]);
-    let l = leg::muscle_lengths(0.0, &p, &q, &[0.0; leg::NI]);
-    for (i, m) in leg::muscle_elements(&p).iter().enumerate() {
-        let MuscleElement::Thelen(m) = m else {
-            unreachable!("Thelen muscles")
-        };
-        x[leg::NX + 2 * i] = m.equilibrium_fiber_length(l[i], 0.05).unwrap();
+    for i in 0..leg::NM {
         x[leg::NX + 2 * i + 1] = 0.05;
     }
-    (x, vec![0.2; leg::NI])
+    let e = vec![0.2; leg::NI];
+    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    (x, e)
 }
 
 fn musculoskeletal(c: &mut Criterion) {

@@ -76,6 +76,9 @@ pub struct RunRequest {
     /// an input table over time (CSV, `.sto`, `.mot`), and how to interpolate it
     pub input_table: Option<PathBuf>,
     pub interpolation: Option<String>,
+    /// start each muscle in static equilibrium (`--equilibrate`, OpenSim's
+    /// `equilibrateMuscles`), at the constant inputs
+    pub equilibrate: bool,
 }
 
 /// Why a run could not start, or failed outside the integration itself.
@@ -142,7 +145,7 @@ impl PreparedRun {
             model.as_mut(),
             request.params.iter().map(|(k, v)| (k.as_str(), *v)),
         )?;
-        let x0 = initial_state(
+        let mut x0 = initial_state(
             model.as_ref(),
             request.init.iter().map(|(k, v)| (k.as_str(), *v)),
         )?;
@@ -150,6 +153,11 @@ impl PreparedRun {
             model.as_ref(),
             request.inputs.iter().map(|(k, v)| (k.as_str(), *v)),
         )?;
+        if request.equilibrate {
+            model
+                .equilibrate_muscles(0.0, &mut x0, &inputs)
+                .map_err(|e| RunError::Option(format!("cannot equilibrate the muscles: {e}")))?;
+        }
         let settings = model.default_settings();
         let solver = SolverKind::from_name(request.solver.as_deref().unwrap_or(settings.solver))?;
         let step = positive("--h", request.step.unwrap_or(settings.step))?;

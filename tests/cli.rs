@@ -763,3 +763,48 @@ fn induced_accelerations_along_a_run() {
     let (w, h, _, _) = decode_png(&png);
     assert!(w > 600 && h > 400);
 }
+
+/// `simulate --equilibrate` starts the knee extension's vastus at its isometric length:
+/// its contractile element does not move at first, where the declared start does.
+#[test]
+fn simulate_equilibrates_muscles_on_request() {
+    let dir = scratch("equilibrate");
+    let csv = |flag: Option<&str>| {
+        let out = dir.join(format!("knee{}.csv", flag.is_some()));
+        let mut args = vec![
+            "simulate",
+            "knee_extension",
+            "--t-end",
+            "0.002",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(flag);
+        success(&run(&args));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let head: Vec<String> = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let k = head
+            .iter()
+            .position(|h| h == "L_CE")
+            .expect("an L_CE column");
+        (rows[0][k], rows[1][k])
+    };
+    let (declared0, declared1) = csv(None);
+    let (eq0, eq1) = csv(Some("--equilibrate"));
+    assert!((eq1 - eq0).abs() < 1e-9, "{eq0} -> {eq1}");
+    assert!(
+        (declared1 - declared0).abs() > 1e-7,
+        "{declared0} -> {declared1}"
+    );
+}

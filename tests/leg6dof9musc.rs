@@ -288,3 +288,35 @@ fn a_forward_simulation_follows_opensims() {
         );
     }
 }
+
+/// `Model::equilibrate_muscles` puts every fiber where OpenSim's `equilibrateMuscles`
+/// does, and there the fibers do not move.
+#[test]
+fn equilibrated_muscles_equal_opensims_and_rest() {
+    let f = fixture("forward");
+    let run = &f["runs"][0];
+    let m = locked::Model::default();
+    let mut x = locked::DEFAULT_STATE.to_vec();
+    let muscles = m.muscle_names();
+    for i in 0..muscles.len() {
+        x[locked::NX + 2 * i + 1] = 0.05;
+    }
+    m.equilibrate_muscles(0.0, &mut x, &[0.2; locked::NI])
+        .unwrap();
+    let mut dx = vec![0.0; x.len()];
+    m.state_derivative(0.0, &x, &[0.2; locked::NI], &mut dx)
+        .unwrap();
+    for (i, name) in muscles.iter().enumerate() {
+        let theirs = run["initial_muscle_states"][name.as_str()]["fiber_length"]
+            .as_f64()
+            .unwrap();
+        let k = locked::NX + 2 * i;
+        assert!(
+            (x[k] - theirs).abs() < 1e-10,
+            "{name}: {} vs {theirs}",
+            x[k]
+        );
+        // OpenSim's tolerance, 1e-8 F_max of force error, leaves about 1e-8 m/s
+        assert!(dx[k].abs() < 1e-6, "{name}: fiber velocity {}", dx[k]);
+    }
+}

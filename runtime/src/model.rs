@@ -169,6 +169,18 @@ pub trait Model: Send + Sync {
     ) -> Result<Option<crate::induced::ForceParts>, ModelError> {
         Ok(None)
     }
+    /// Sets each muscle's contractile-element length in `x` to its static equilibrium at
+    /// the state's coordinates, activations (excitations at time `t` for a muscle
+    /// without activation dynamics) and inputs (OpenSim's `equilibrateMuscles`); no
+    /// change for models without muscles.
+    fn equilibrate_muscles(
+        &self,
+        _t: f64,
+        _x: &mut [f64],
+        _inputs: &[f64],
+    ) -> Result<(), ModelError> {
+        Ok(())
+    }
     /// Names of the declared muscles, in declaration order (their outputs and states
     /// are prefixed `NAME_` when there are several).
     fn muscle_names(&self) -> Vec<String> {

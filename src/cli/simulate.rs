@@ -65,6 +65,10 @@ pub struct Args {
     /// Relative tolerance (dopri5 only).
     #[arg(long)]
     pub rtol: Option<f64>,
+    /// Start every muscle in static equilibrium at its initial length and activation
+    /// (OpenSim's equilibrateMuscles), replacing the declared CE lengths.
+    #[arg(long)]
+    pub equilibrate: bool,
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal), shown from the
@@ -118,6 +122,7 @@ pub fn run(a: Args) -> Result<()> {
         max_output_mb: a.max_output_mb,
         input_table: a.inputs.clone(),
         interpolation: a.interpolation.clone(),
+        equilibrate: a.equilibrate,
     };
     let prepared = PreparedRun::new(&request).context("cannot set up the simulation")?;
     let (bar, hook) = progress_bar(prepared.fixed_steps());

@@ -72,12 +72,27 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
             parts.push((name.to_string(), f.to_vec()));
         }}
         {parts_muscles}Ok(Some(::biomotion_runtime::induced::ForceParts {{ total, parts }}))
-    }}{muscle_names}{check_state}
+    }}{equilibrate}{muscle_names}{check_state}
 }}"#,
         parts_fm = if has_m {
             "let ms = muscle_states(&self.params, _t, &x, &inputs, EvalMode::Output)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
         } else {
             ""
+        },
+        equilibrate = if has_m {
+            let mut body = String::new();
+            for (i, (l_idx, a_idx)) in cx.muscle_idx.iter().enumerate() {
+                let act = match a_idx {
+                    Some(a) => format!("s[{a}]"),
+                    None => format!("e[{i}]"),
+                };
+                body.push_str(&format!(
+                    "        x[{l_idx}] = el[{i}].equilibrium_length(l[{i}], {act})?;\n"
+                ));
+            }
+            format!("\n    fn equilibrate_muscles(&self, t: f64, x: &mut [f64], inputs: &[f64]) -> Result<(), ModelError> {{\n        let s = state_of(x)?;\n        let (q, _) = split_state(&s);\n        let inputs = inputs_of(inputs)?;\n        let l = muscle_lengths(t, &self.params, &q, &inputs);\n        let e = excitations(t, &self.params, &inputs);\n        let el = muscle_elements(&self.params);\n        let _ = &e;\n{body}        Ok(())\n    }}")
+        } else {
+            String::new()
         },
         parts_muscles = if has_m {
             "let arms = moment_arms(_t, &self.params, &q, &inputs);\n        for (i, name) in self.muscle_names().into_iter().enumerate() {\n            parts.push((name, arms[i].iter().map(|r| r * fm[i]).collect()));\n        }\n        "

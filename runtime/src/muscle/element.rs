@@ -54,6 +54,16 @@ impl MuscleElement {
         }
     }
 
+    /// The contractile element's length at which the muscle is in static equilibrium
+    /// (no contraction) at muscle-tendon length `l_m` and activation: the Hill
+    /// muscle's isometric length, the Thelen muscle's `equilibrateMuscles` value.
+    pub fn equilibrium_length(&self, l_m: f64, activation: f64) -> Result<f64, ModelError> {
+        match self {
+            MuscleElement::Hill(m, _) => m.isometric_length(l_m, activation),
+            MuscleElement::Thelen(m) => m.equilibrium_fiber_length(l_m, activation),
+        }
+    }
+
     /// `dA/dt` at excitation `e` and activation `a`.
     pub fn activation_rate(&self, e: f64, a: f64) -> f64 {
         match self {
