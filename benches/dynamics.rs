@@ -5,7 +5,9 @@
 //! 0.2, muscles starting in static equilibrium).  Run with `cargo bench --bench dynamics`.
 
 use biomotion::models;
-use biomotion::runtime::{simulate, Model, Inputs, LastSample, ModelSystem, SolverKind, SolverOptions};
+use biomotion::runtime::{
+    simulate, Inputs, LastSample, Model, ModelSystem, SolverKind, SolverOptions,
+};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 

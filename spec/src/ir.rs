@@ -4,6 +4,8 @@
 //! Names are resolved to indices, so the consumers never look names up again.
 
 /// Expression over parameters, inputs, coordinates and speeds.
+pub use crate::muscle_models::TabledMuscle;
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
     Num(f64),
@@ -532,8 +534,9 @@ pub struct Muscle {
 #[derive(Clone, Debug, PartialEq)]
 pub enum MuscleModel {
     Hill(HillMuscle),
-    /// OpenSim's `Thelen2003Muscle`: its properties in [`THELEN2003_PROPERTIES`] order
-    Thelen2003(Vec<Expr>),
+    /// a model whose properties are named numbers (OpenSim's Thelen 2003, De Groote
+    /// 2016): its properties in [`TabledMuscle::properties`] order
+    Tabled(TabledMuscle, Vec<Expr>),
 }
 
 /// A Hill-type muscle (contractile element with force-length and force-velocity,
@@ -559,73 +562,12 @@ pub struct HillMuscle {
     pub min_activation: Expr,
 }
 
-/// A Thelen 2003 muscle's properties with OpenSim's names: (name, default (`None` =
-/// required), what it is).
-pub const THELEN2003_PROPERTIES: &[(&str, Option<f64>, &str)] = &[
-    ("max_isometric_force", None, "maximal isometric force, N"),
-    ("optimal_fiber_length", None, "optimal fiber length, m"),
-    ("tendon_slack_length", None, "tendon slack length, m"),
-    (
-        "pennation_angle_at_optimal",
-        Some(0.0),
-        "pennation angle at the optimal fiber length, rad",
-    ),
-    (
-        "max_contraction_velocity",
-        Some(10.0),
-        "maximal contraction velocity, optimal fiber lengths per second",
-    ),
-    (
-        "activation_time_constant",
-        Some(0.015),
-        "activation time constant, s",
-    ),
-    (
-        "deactivation_time_constant",
-        Some(0.05),
-        "deactivation time constant, s",
-    ),
-    (
-        "fmax_tendon_strain",
-        Some(0.04),
-        "tendon strain at the maximal isometric force",
-    ),
-    (
-        "fmax_muscle_strain",
-        Some(0.6),
-        "passive fiber strain at the maximal isometric force",
-    ),
-    (
-        "kshape_active",
-        Some(0.45),
-        "shape factor of the active force-length Gaussian",
-    ),
-    (
-        "kshape_passive",
-        Some(5.0),
-        "exponential shape factor of the passive force-length curve",
-    ),
-    ("af", Some(0.25), "force-velocity shape factor"),
-    ("flen", Some(1.4), "maximal normalized lengthening force"),
-    (
-        "fv_linear_extrap_threshold",
-        Some(0.95),
-        "fraction of flen above which the force-velocity inverse is linear",
-    ),
-    ("minimum_activation", Some(0.01), "activation floor"),
-    (
-        "maximum_pennation_angle",
-        Some(1.4706289056333368),
-        "largest pennation angle (acos 0.1), rad",
-    ),
-];
-
 impl Muscle {
     /// Whether the muscle has an activation state.
     pub fn has_activation_state(&self) -> bool {
         match &self.model {
             MuscleModel::Hill(h) => h.activation != Activation::Fixed,
-            MuscleModel::Thelen2003(_) => true,
+            MuscleModel::Tabled(..) => true,
         }
     }
 
@@ -638,9 +580,9 @@ impl Muscle {
         v
     }
 
-    /// The property value `name` of a Thelen muscle.
-    fn thelen(&self, values: &[Expr], name: &str) -> Option<Expr> {
-        let i = THELEN2003_PROPERTIES.iter().position(|p| p.0 == name)?;
+    /// The property value `name` of a tabled muscle model.
+    fn tabled(kind: TabledMuscle, values: &[Expr], name: &str) -> Option<Expr> {
+        let i = kind.properties().iter().position(|p| p.0 == name)?;
         values.get(i).cloned()
     }
 
@@ -651,8 +593,8 @@ impl Muscle {
         let ev = |e: &Expr| e.eval(params, &[], &[], &[]);
         match &self.model {
             MuscleModel::Hill(h) => l - ev(&h.l_slack),
-            MuscleModel::Thelen2003(v) => {
-                let get = |n| self.thelen(v, n).map_or(0.0, |e| ev(&e));
+            MuscleModel::Tabled(kind, v) => {
+                let get = |n| Self::tabled(*kind, v, n).map_or(0.0, |e| ev(&e));
                 let along = l - get("tendon_slack_length");
                 let width = get("optimal_fiber_length") * get("pennation_angle_at_optimal").sin();
                 (along * along + width * width).sqrt()
@@ -661,10 +603,10 @@ impl Muscle {
     }
 
     /// The property values the runtime's force element takes, in the model's order
-    /// (Hill: `MUSCLE_FIELDS` of the generator; Thelen: [`THELEN2003_PROPERTIES`]).
+    /// (Hill: the fields below; a tabled model: [`TabledMuscle::properties`]).
     pub fn properties(&self) -> Vec<Expr> {
         match &self.model {
-            MuscleModel::Thelen2003(v) => v.clone(),
+            MuscleModel::Tabled(_, v) => v.clone(),
             MuscleModel::Hill(h) => {
                 let zero = Expr::Num(0.0);
                 let (pee_slack, pee_strain) = match &h.pee {

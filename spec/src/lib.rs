@@ -10,6 +10,7 @@
 //! - [`format_error`]: errors as `path:line:column: message` lines, for the build script.
 
 pub mod ir;
+pub mod muscle_models;
 
 mod expr;
 mod find;

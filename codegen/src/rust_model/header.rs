@@ -56,7 +56,11 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
     let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::{{ModelError, ParamInfo, SimSettings}};\n");
     if has_m {
         // the force elements' types each muscle model's element names
-        let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleElement, MuscleEval, QuadraticSpring, Thelen2003}};\n");
+        let tabled: Vec<&str> = linkage_spec::ir::TabledMuscle::ALL
+            .iter()
+            .map(|k| k.runtime().1)
+            .collect();
+        let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleElement, MuscleEval, QuadraticSpring, {}}};\n", tabled.join(", "));
     }
     super::splines::table(w, &cx.lw.dag.splines, "");
     let _ = writeln!(

@@ -55,14 +55,16 @@ pub(super) fn muscle_functions(
         let v = |j: usize| format!("__v[{i}][{j}]");
         let element = match &mu.model {
             ir::MuscleModel::Hill(h) => hill_element(&mu.name, h, &v),
-            ir::MuscleModel::Thelen2003(_) => {
-                let props: Vec<String> = ir::THELEN2003_PROPERTIES
+            ir::MuscleModel::Tabled(kind, _) => {
+                let props: Vec<String> = kind
+                    .properties()
                     .iter()
                     .enumerate()
                     .map(|(j, (name, _, _))| format!("                {name}: {},\n", v(j)))
                     .collect();
+                let (variant, ty) = kind.runtime();
                 format!(
-                    "MuscleElement::Thelen(Thelen2003 {{\n                name: {:?},\n{}            }})",
+                    "MuscleElement::{variant}({ty} {{\n                name: {:?},\n{}            }})",
                     mu.name,
                     props.concat()
                 )

@@ -66,18 +66,29 @@ const COMMON: &[(&str, bool, Option<f64>, &str)] = &[
     ("excitation", false, Some(1.0), "neural excitation"),
 ];
 
-/// The muscle kinds and their fields.
-const KINDS: [&str; 2] = ["hill", "thelen"];
+/// The muscle kinds: `hill`, then the tabled models' keywords.
+fn kinds() -> Vec<&'static str> {
+    std::iter::once("hill")
+        .chain(ir::TabledMuscle::ALL.iter().map(|k| k.keyword()))
+        .collect()
+}
+
+/// The tabled model of a keyword.
+fn tabled(kind: &str) -> Option<ir::TabledMuscle> {
+    ir::TabledMuscle::ALL
+        .into_iter()
+        .find(|k| k.keyword() == kind)
+}
 
 /// A kind's fields: (name, required, default, what it is).
 fn kind_fields(kind: &str) -> Vec<(&'static str, bool, Option<f64>, &'static str)> {
-    match kind {
-        "hill" => FIELDS.to_vec(),
-        _ => COMMON
+    match tabled(kind) {
+        None => FIELDS.to_vec(),
+        Some(t) => COMMON
             .iter()
             .copied()
             .chain(
-                ir::THELEN2003_PROPERTIES
+                t.properties()
                     .iter()
                     .map(|&(n, default, what)| (n, default.is_none(), default, what)),
             )
@@ -99,13 +110,13 @@ pub(super) fn muscles(d: &mut Diag, entries: &[Entry], scope: &Scope) -> Vec<ir:
             continue;
         }
         let kind = m.kind.to_string();
-        if !KINDS.contains(&kind.as_str()) {
+        if !kinds().contains(&kind.as_str()) {
             d.push(err(
                 m.kind.span(),
                 format!(
                     "unknown muscle kind `{kind}`; the muscle kinds are: {}{}",
-                    list(&KINDS),
-                    suggestion(&kind, KINDS)
+                    list(&kinds()),
+                    suggestion(&kind, kinds())
                 ),
             ));
             continue;
@@ -208,8 +219,9 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
     } else {
         format!("{prefix_name}_")
     };
-    if kind == "thelen" {
-        let values = ir::THELEN2003_PROPERTIES
+    if let Some(t) = tabled(kind) {
+        let values = t
+            .properties()
             .iter()
             .map(|p| params(p.0))
             .collect::<Result<Vec<_>>>()?;
@@ -217,7 +229,7 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
             name,
             length,
             excitation,
-            model: ir::MuscleModel::Thelen2003(values),
+            model: ir::MuscleModel::Tabled(t, values),
             prefix,
         });
     }
