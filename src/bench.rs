@@ -17,9 +17,14 @@ pub const SIZES: [usize; 8] = [1, 2, 3, 5, 8, 10, 20, 50];
 /// Lengths of the spatial chains (`chain3d_N`) in the table.
 pub const SPATIAL_SIZES: [usize; 7] = [1, 2, 3, 4, 6, 12, 30];
 
-/// The other spatial models in the table (ball and free joints, the branched tree),
-/// with their degrees of freedom.
-pub const SPATIAL_MODELS: [(&str, usize); 3] = [("top", 3), ("free_body3d", 6), ("gait3d", 21)];
+/// The other spatial models in the table (ball and free joints, the branched tree,
+/// OpenSim's leg with its nine muscles), with their degrees of freedom.
+pub const SPATIAL_MODELS: [(&str, usize); 4] = [
+    ("top", 3),
+    ("free_body3d", 6),
+    ("gait3d", 21),
+    ("leg6dof9musc", 6),
+];
 
 /// One row of the table.
 #[derive(Debug, Clone, serde::Serialize)]
