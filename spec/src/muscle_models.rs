@@ -8,15 +8,18 @@
 pub enum TabledMuscle {
     /// OpenSim's `Thelen2003Muscle`
     Thelen2003,
+    /// De Groote, Kinney, Rao and Fregly (2016), as SymPy's `MusculotendonDeGroote2016`
+    DeGroote2016,
 }
 
 impl TabledMuscle {
-    pub const ALL: [TabledMuscle; 1] = [TabledMuscle::Thelen2003];
+    pub const ALL: [TabledMuscle; 2] = [TabledMuscle::Thelen2003, TabledMuscle::DeGroote2016];
 
     /// Its keyword in `muscles { NAME: KEYWORD { .. } }`.
     pub fn keyword(self) -> &'static str {
         match self {
             TabledMuscle::Thelen2003 => "thelen",
+            TabledMuscle::DeGroote2016 => "degroote",
         }
     }
 
@@ -24,6 +27,7 @@ impl TabledMuscle {
     pub fn runtime(self) -> (&'static str, &'static str) {
         match self {
             TabledMuscle::Thelen2003 => ("Thelen", "Thelen2003"),
+            TabledMuscle::DeGroote2016 => ("DeGroote", "DeGroote2016"),
         }
     }
 
@@ -31,6 +35,7 @@ impl TabledMuscle {
     pub fn properties(self) -> &'static [(&'static str, Option<f64>, &'static str)] {
         match self {
             TabledMuscle::Thelen2003 => THELEN2003,
+            TabledMuscle::DeGroote2016 => DEGROOTE2016,
         }
     }
 }
@@ -93,5 +98,43 @@ const THELEN2003: &[(&str, Option<f64>, &str)] = &[
         "maximum_pennation_angle",
         Some(1.4706289056333368),
         "largest pennation angle (acos 0.1), rad",
+    ),
+];
+
+/// SymPy's defaults (`physics.biomechanics`, 1.14); the damping as De Groote et al. have
+/// it (SymPy's explicit fiber-length form leaves it out; 0 gives that form).
+const DEGROOTE2016: &[(&str, Option<f64>, &str)] = &[
+    ("max_isometric_force", None, "maximal isometric force, N"),
+    ("optimal_fiber_length", None, "optimal fiber length, m"),
+    ("tendon_slack_length", None, "tendon slack length, m"),
+    (
+        "pennation_angle_at_optimal",
+        Some(0.0),
+        "pennation angle at the optimal fiber length, rad",
+    ),
+    (
+        "max_contraction_velocity",
+        Some(10.0),
+        "maximal contraction velocity, optimal fiber lengths per second",
+    ),
+    (
+        "activation_time_constant",
+        Some(0.015),
+        "activation time constant, s",
+    ),
+    (
+        "deactivation_time_constant",
+        Some(0.060),
+        "deactivation time constant, s",
+    ),
+    (
+        "smoothing_rate",
+        Some(10.0),
+        "tanh smoothing between activation and deactivation",
+    ),
+    (
+        "fiber_damping_coefficient",
+        Some(0.1),
+        "normalized fiber damping (force beta v~ F_max along the fiber)",
     ),
 ];

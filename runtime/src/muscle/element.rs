@@ -1,9 +1,9 @@
 //! A muscle's force element as a generated model holds it, behind one interface: the
-//! chapter's Hill muscle with its activation dynamics, or OpenSim's Thelen 2003 muscle
-//! (which always has activation dynamics).  A new muscle model is its own file in this
+//! chapter's Hill muscle with its activation dynamics, OpenSim's Thelen 2003 muscle or
+//! De Groote et al.'s 2016 (both always with activation dynamics).  A new muscle model is its own file in this
 //! folder and one variant here.
 
-use super::{Activation, EvalMode, HillMuscle, MuscleEval, Thelen2003};
+use super::{Activation, DeGroote2016, EvalMode, HillMuscle, MuscleEval, Thelen2003};
 use crate::error::ModelError;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,6 +12,8 @@ pub enum MuscleElement {
     Hill(HillMuscle, Activation),
     /// OpenSim's `Thelen2003Muscle`
     Thelen(Thelen2003),
+    /// De Groote et al. (2016), as SymPy's `MusculotendonDeGroote2016`
+    DeGroote(DeGroote2016),
 }
 
 impl MuscleElement {
@@ -23,6 +25,7 @@ impl MuscleElement {
                 a.validate()
             }
             MuscleElement::Thelen(m) => m.validate(),
+            MuscleElement::DeGroote(m) => m.validate(),
         }
     }
 
@@ -51,6 +54,19 @@ impl MuscleElement {
                     activation: m.clamped_activation(activation),
                 })
             }
+            MuscleElement::DeGroote(m) => {
+                let e = m.eval(l_m, l_ce, activation)?;
+                Ok(MuscleEval {
+                    force: e.tendon_force,
+                    f_see: e.tendon_force,
+                    f_pee: e.passive_force,
+                    f0: e.active_force_length * m.max_isometric_force,
+                    v_ce: e.fiber_velocity,
+                    l_see: e.tendon_length,
+                    // not clamped (SymPy's model)
+                    activation,
+                })
+            }
         }
     }
 
@@ -61,6 +77,7 @@ impl MuscleElement {
         match self {
             MuscleElement::Hill(m, _) => m.isometric_length(l_m, activation),
             MuscleElement::Thelen(m) => m.equilibrium_fiber_length(l_m, activation),
+            MuscleElement::DeGroote(m) => m.equilibrium_fiber_length(l_m, activation),
         }
     }
 
@@ -69,6 +86,7 @@ impl MuscleElement {
         match self {
             MuscleElement::Hill(_, act) => act.rate(e, a),
             MuscleElement::Thelen(m) => m.activation_rate(e, a),
+            MuscleElement::DeGroote(m) => m.activation_rate(e, a),
         }
     }
 }

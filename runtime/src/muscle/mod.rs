@@ -9,6 +9,9 @@
 //! - [`hill`]: [`HillMuscle`], the muscle-tendon unit, eq. (19).
 //! - [`thelen`]: [`Thelen2003`], OpenSim's `Thelen2003Muscle` (compliant tendon,
 //!   fixed-width pennation, first-order activation dynamics), as OpenSim 4.6 computes it.
+//! - [`degroote`]: [`DeGroote2016`], De Groote et al. (2016) (elastic tendon, constant-thickness
+//!   pennation, fiber damping, smooth first-order activation dynamics), as SymPy's
+//!   `MusculotendonDeGroote2016` computes it.
 //! - [`element`]: [`MuscleElement`], the one interface generated models call, over
 //!   the muscle models above.
 //!
@@ -17,6 +20,7 @@
 //! elastic elements.  SI units (N, m, s).
 
 pub mod activation;
+pub mod degroote;
 pub mod elastic;
 pub mod element;
 pub mod force_length;
@@ -25,6 +29,7 @@ pub mod hill;
 pub mod thelen;
 
 pub use activation::Activation;
+pub use degroote::{DeGroote2016, DeGrooteEval};
 pub use elastic::QuadraticSpring;
 pub use element::MuscleElement;
 pub use force_length::{force_length, force_length_derivative};

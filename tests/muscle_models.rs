@@ -1,0 +1,86 @@
+//! The muscle models declared by their properties (`thelen`, `degroote`): the generated
+//! elements carry the declared values (a property in the wrong slot would show), they
+//! compute what the runtime's element computes at the model's muscle lengths, and a run
+//! from static equilibrium starts at rest and moves as the excited muscle pulls.
+
+#![deny(warnings)]
+#![allow(dead_code)]
+
+use biomotion::linkage;
+use biomotion::runtime::muscle::{DeGroote2016, MuscleElement};
+use biomotion::runtime::{Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory};
+
+#[path = "models/degroote_knee.rs"]
+mod degroote_knee;
+
+#[test]
+fn degroote_elements_carry_the_declared_properties() {
+    let p = degroote_knee::Params::default();
+    let el = degroote_knee::muscle_elements(&p);
+    let MuscleElement::DeGroote(vasti) = el[0] else {
+        panic!("a De Groote muscle")
+    };
+    let MuscleElement::DeGroote(ham) = el[1] else {
+        panic!("a De Groote muscle")
+    };
+    let mut want = DeGroote2016::with_defaults("vasti", 4500.0, 0.09, 0.22, 0.05, 10.0);
+    want.fiber_damping_coefficient = 0.0;
+    assert_eq!(vasti, want);
+    let mut want = DeGroote2016::with_defaults("hamstrings", 2000.0, 0.11, 0.30, 0.0, 12.0);
+    want.smoothing_rate = 20.0;
+    assert_eq!(ham, want);
+}
+
+#[test]
+fn a_degroote_knee_starts_at_rest_in_equilibrium_and_moves_as_pulled() {
+    let m = degroote_knee::Model::default();
+    let mut x = m.default_state();
+    let e = vec![0.6, 0.05];
+    for k in [3, 5] {
+        x[k] = 0.2;
+    }
+    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let mut dx: Vec<f64> = vec![0.0; x.len()];
+    m.state_derivative(0.0, &x, &e, &mut dx).unwrap();
+    for k in [2, 4] {
+        assert!(
+            dx[k].abs() < 1e-9,
+            "fiber velocity {} at equilibrium",
+            dx[k]
+        );
+    }
+    // the state derivative's fiber velocities are the runtime element's
+    let p = degroote_knee::Params::default();
+    let l = degroote_knee::muscle_lengths(0.0, &p, &[x[0] + 0.1], &[0.6, 0.05]);
+    let el = degroote_knee::muscle_elements(&p);
+    let mut y = x.clone();
+    y[0] += 0.1;
+    m.state_derivative(0.0, &y, &e, &mut dx).unwrap();
+    for (i, k) in [2, 4].into_iter().enumerate() {
+        let MuscleElement::DeGroote(mu) = el[i] else {
+            panic!("a De Groote muscle")
+        };
+        let ev = mu.eval(l[i], y[k], y[k + 1]).unwrap();
+        assert_eq!(dx[k], ev.fiber_velocity);
+    }
+    // the strongly excited vasti shortens, turning the knee the way its moment arm
+    // (positive about q_k) says
+    let sys = ModelSystem::new(&m, Inputs::Constant(e)).unwrap();
+    let mut opts = SolverOptions::new(0.0, 0.3);
+    (opts.rtol, opts.atol) = (1e-8, 1e-8);
+    let mut traj = Trajectory::new();
+    biomotion::runtime::simulate(&sys, SolverKind::Dopri5, &x, 0.0, &opts, &mut traj).unwrap();
+    let end = traj.states.last().unwrap();
+    let arm = degroote_knee::moment_arms(0.0, &p, &[x[0]], &[0.0; 2])[0][0];
+    assert!(arm > 0.0);
+    let (l0, l1) = (
+        degroote_knee::muscle_lengths(0.0, &p, &[x[0]], &[0.0; 2])[0],
+        degroote_knee::muscle_lengths(0.0, &p, &[end[0]], &[0.0; 2])[0],
+    );
+    assert!(
+        end[0] > x[0] + 0.3 && l1 < l0,
+        "knee {} -> {}, vasti {l0} -> {l1}",
+        x[0],
+        end[0]
+    );
+}
