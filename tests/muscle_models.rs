@@ -84,3 +84,42 @@ fn a_degroote_knee_starts_at_rest_in_equilibrium_and_moves_as_pulled() {
         end[0]
     );
 }
+
+/// The `power` output is the force times the shortening rate: `-F dL/dt`, here against
+/// central differences of the muscle-tendon length along a run.
+#[test]
+fn muscle_power_is_force_times_shortening_rate() {
+    let m = degroote_knee::Model::default();
+    let mut x = m.default_state();
+    let e = vec![0.6, 0.05];
+    for k in [3, 5] {
+        x[k] = 0.2;
+    }
+    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let sys = ModelSystem::new(&m, Inputs::Constant(e.clone())).unwrap();
+    // central differences of the samples are O(h^2): 1e-5 s leaves about 1e-7 of the power
+    let h = 1e-5;
+    let mut opts = SolverOptions::new(h, 0.1);
+    opts.output_interval = None;
+    let mut traj = Trajectory::new();
+    biomotion::runtime::simulate(&sys, SolverKind::Rk4, &x, 0.0, &opts, &mut traj).unwrap();
+    let names = m.output_names();
+    let col = |n: &str| names.iter().position(|c| c == n).unwrap();
+    let (f, l, p) = (col("vasti_F"), col("vasti_L_m"), col("vasti_power"));
+    let mut out = vec![vec![0.0; names.len()]; traj.states.len()];
+    for (k, s) in traj.states.iter().enumerate() {
+        m.outputs(traj.times[k], s, &e, &mut out[k]).unwrap();
+    }
+    let mut worst: f64 = 0.0;
+    let mut largest: f64 = 0.0;
+    for k in 1..out.len() - 1 {
+        let dl = (out[k + 1][l] - out[k - 1][l]) / (traj.times[k + 1] - traj.times[k - 1]);
+        worst = worst.max((out[k][p] + out[k][f] * dl).abs());
+        largest = largest.max(out[k][p].abs());
+    }
+    assert!(largest > 1.0, "the vasti delivers {largest} W at most");
+    assert!(
+        worst < 1e-5 * largest,
+        "power differs by {worst} W (largest {largest} W)"
+    );
+}

@@ -208,7 +208,7 @@ pub fn generate(model: &ir::Model, lw: &Lowerer, roots: &Roots, source: &str) ->
     }
     for mu in &model.muscles {
         let px = &mu.prefix;
-        for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation"] {
+        for o in ["F", "L_m", "V_CE", "F0", "F_PEE", "activation", "power"] {
             outputs.push(format!("{px}{o}"));
         }
         // about each coordinate, or each speed with quaternion coordinates
