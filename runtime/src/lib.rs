@@ -22,6 +22,8 @@
 
 pub mod csv_sink;
 pub mod error;
+#[cfg(test)]
+mod fixture_json;
 pub mod generated_model;
 pub mod induced;
 pub mod inertia;
