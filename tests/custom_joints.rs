@@ -59,28 +59,6 @@ fn a_chain_of_custom_joints_equals_the_revolute_chain() {
     }
 }
 
-/// `R` (body to ground) of a unit quaternion `[w, x, y, z]`.
-fn rotation(q: &[f64]) -> [[f64; 3]; 3] {
-    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
 fn matmul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
 }
@@ -118,7 +96,7 @@ fn custom_transforms_compose_as_declared() {
     let k = -0.349066;
     let o = frames(&[hf, ha, k], &[0.0; 3]);
     let r_f = matmul(&matmul(&about(2, hf), &about(0, ha)), &about(1, -0.0139));
-    let got_f = rotation(&o[0][3..7]);
+    let got_f = common::rotation(&o[0][3..7]);
     for i in 0..3 {
         assert!(close(o[0][i], [0.0, 0.9, 0.0][i], 1e-14));
         for j in 0..3 {
@@ -132,7 +110,7 @@ fn custom_transforms_compose_as_declared() {
         assert!(close(in_femur[i], want[i], 1e-13), "{in_femur:?}");
     }
     let r_t = matmul(&r_f, &about(2, k));
-    let got_t = rotation(&o[1][3..7]);
+    let got_t = common::rotation(&o[1][3..7]);
     let dp: [f64; 3] = std::array::from_fn(|i| o[2][i] - o[1][i]);
     let in_tibia = mul_t(&got_t, dp);
     let want = [0.0527029, -0.0246096, 0.0024];
@@ -145,8 +123,8 @@ fn custom_transforms_compose_as_declared() {
     // -0.526391: a knot of the patella's rotation (0.270177 rad about z)
     let k = -0.526391;
     let o = frames(&[hf, ha, k], &[0.0; 3]);
-    let r_t = rotation(&o[1][3..7]);
-    let r_p = rotation(&o[2][3..7]);
+    let r_t = common::rotation(&o[1][3..7]);
+    let r_p = common::rotation(&o[2][3..7]);
     let rel = matmul(
         &std::array::from_fn(|i| std::array::from_fn(|j| r_t[j][i])),
         &r_p,
@@ -194,9 +172,9 @@ fn custom_joint_velocities_equal_differences_of_positions() {
         let (fp, fm, f0) = (frames(&at(h), &u), frames(&at(-h), &u), frames(&q, &u));
         for b in 0..3 {
             let (rp, rm, r0) = (
-                rotation(&fp[b][3..7]),
-                rotation(&fm[b][3..7]),
-                rotation(&f0[b][3..7]),
+                common::rotation(&fp[b][3..7]),
+                common::rotation(&fm[b][3..7]),
+                common::rotation(&f0[b][3..7]),
             );
             let rd: [[f64; 3]; 3] =
                 std::array::from_fn(|i| std::array::from_fn(|j| (rp[i][j] - rm[i][j]) / (2.0 * h)));

@@ -96,28 +96,6 @@ fn muscle_lengths_and_moment_arms_equal_opensims() {
     assert!(worst_r < 1e-12, "moment arm differs by {worst_r:e} m");
 }
 
-/// `R` (body to ground) of a unit quaternion `[w, x, y, z]`.
-fn rotation(q: &[f64]) -> [[f64; 3]; 3] {
-    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
 #[test]
 fn body_frames_and_velocities_equal_opensims() {
     let k = fixture("kinematics");
@@ -134,7 +112,7 @@ fn body_frames_and_velocities_equal_opensims() {
         for (b, name) in segments.iter().enumerate() {
             let theirs = &case["bodies"][*name];
             let f = &frames[b];
-            let r = rotation(&f[3..7]);
+            let r = common::rotation(&f[3..7]);
             let pos = common::fixtures::floats(&theirs["position"]);
             let w_ground: Vec<f64> = (0..3)
                 .map(|i| (0..3).map(|j| r[i][j] * f[7 + j]).sum())
