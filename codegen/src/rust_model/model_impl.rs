@@ -90,7 +90,13 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
                     "        x[{l_idx}] = el[{i}].equilibrium_length(l[{i}], {act})?;\n"
                 ));
             }
-            format!("\n    fn equilibrate_muscles(&self, t: f64, x: &mut [f64], inputs: &[f64]) -> Result<(), ModelError> {{\n        let s = state_of(x)?;\n        let (q, _) = split_state(&s);\n        let inputs = inputs_of(inputs)?;\n        let l = muscle_lengths(t, &self.params, &q, &inputs);\n        let e = excitations(t, &self.params, &inputs);\n        let el = muscle_elements(&self.params);\n        let _ = &e;\n{body}        Ok(())\n    }}")
+            // the excitations only where a muscle has no activation state
+            let e = if cx.muscle_idx.iter().any(|(_, a)| a.is_none()) {
+                "        let e = excitations(t, &self.params, &inputs);\n"
+            } else {
+                ""
+            };
+            format!("\n    fn equilibrate_muscles(&self, t: f64, x: &mut [f64], inputs: &[f64]) -> Result<(), ModelError> {{\n        let s = state_of(x)?;\n        let (q, _) = split_state(&s);\n        let inputs = inputs_of(inputs)?;\n        let l = muscle_lengths(t, &self.params, &q, &inputs);\n{e}        let el = muscle_elements(&self.params);\n{body}        Ok(())\n    }}")
         } else {
             String::new()
         },
