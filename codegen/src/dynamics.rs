@@ -60,6 +60,20 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .collect()
         })
         .collect();
+    sy.frames = kin
+        .segments
+        .iter()
+        .map(|s| {
+            let f = &s.frame;
+            (
+                f.origin.to_vec(),
+                vec![
+                    vec![f.cos.clone(), -f.sin.clone()],
+                    vec![f.sin.clone(), f.cos.clone()],
+                ],
+            )
+        })
+        .collect();
 
     // --- generalized active forces of the loads -------------------------------------
     let (mut per_load, contacts) = loads::generalized_forces(model, &kin, &sy, &mut tape);

@@ -25,6 +25,7 @@ pub mod spatial_derivatives;
 pub mod spatial_recursive;
 pub mod symbols;
 pub mod tape;
+pub mod wrapping;
 
 pub use linkage_spec;
 pub mod equations;

@@ -38,7 +38,9 @@ pub(crate) fn rust(e: &Expr, model: &ir::Model) -> String {
         Expr::Sub(a, b) => format!("({} - {})", r(a), r(b)),
         Expr::Mul(a, b) => format!("({} * {})", r(a), r(b)),
         Expr::Div(a, b) => format!("({} / {})", r(a), r(b)),
-        Expr::Point { .. } => unreachable!("point kinematics appear in loads and stops only"),
+        Expr::Point { .. } | Expr::Wrap { .. } => {
+            unreachable!("point kinematics appear in loads, stops and muscle lengths only")
+        }
         Expr::Call(f, a) => match f {
             Func::Atan2 => format!("{}.atan2({})", r(&a[0]), r(&a[1])),
             Func::Pow => format!("{}.powf({})", r(&a[0]), r(&a[1])),

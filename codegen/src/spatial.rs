@@ -378,6 +378,15 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .collect()
         })
         .collect();
+    sy.frames = frames
+        .iter()
+        .map(|f| {
+            (
+                f.origin.to_vec(),
+                f.r.iter().map(|row| row.to_vec()).collect(),
+            )
+        })
+        .collect();
 
     // --- generalized forces of the loads ----------------------------------------------
     let mut per_load: Vec<Vec<Atom>> = Vec::new();

@@ -27,6 +27,11 @@ pub struct Symbols {
     /// per segment: `[x, y, vx, vy]` of its centre of mass, then of each named point
     /// (set once the kinematics are built; loads and stops may use them)
     pub points: Vec<Vec<Vec<Atom>>>,
+    /// per segment: its frame's origin in ground and its rotation (`r[i][j]`, ground
+    /// component `i` of the frame's axis `j`), set with [`Symbols::points`]
+    pub frames: Vec<(Vec<Atom>, Vec<Vec<Atom>>)>,
+    /// per segment: its wrapping surfaces
+    pub surfaces: Vec<Vec<ir::Surface>>,
     /// the model's dimension (2 or 3)
     pub dim: usize,
 }
@@ -76,6 +81,8 @@ impl Symbols {
                 .map(|i| tape.leaf(&format!("fm{i}"), Leaf::MuscleForce(i)))
                 .collect(),
             points: Vec::new(),
+            frames: Vec::new(),
+            surfaces: model.segments.iter().map(|s| s.surfaces.clone()).collect(),
             dim: model.dim,
         }
     }
@@ -168,6 +175,9 @@ impl Symbols {
                     .index(self.dim)
                     .expect("checked against the dimension");
                 pk[i].clone()
+            }
+            Expr::Wrap { from, to, surface } => {
+                crate::wrapping::piece_length(self, *from, *to, *surface, tape)
             }
             Expr::Call(f, args) => {
                 let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();

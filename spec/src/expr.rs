@@ -34,6 +34,8 @@ pub struct Scope<'a> {
     pub speeds: &'a [String],
     /// segments with their named points (for `SEGMENT.POINT.x` in loads and stops)
     pub segments: &'a [(String, Vec<String>)],
+    /// each segment's wrapping surfaces' names (for muscle paths), by segment index
+    pub surfaces: &'a [Vec<String>],
     /// the model's dimension: 2 (planar) or 3 (spatial)
     pub dim: usize,
 }
@@ -45,6 +47,7 @@ impl Scope<'_> {
         coords: &[],
         speeds: &[],
         segments: &[],
+        surfaces: &[],
         dim: 2,
     };
 }
@@ -250,12 +253,25 @@ pub(crate) fn point_ref(e: &Expr, scope: &Scope, usage: &str) -> Result<(usize, 
             Some(i) => Some(i),
             None => {
                 let names: Vec<&str> = points.iter().map(String::as_str).chain(["com"]).collect();
+                let surfaces: Vec<&str> = scope
+                    .surfaces
+                    .get(segment)
+                    .map(|v| v.iter().map(String::as_str).collect())
+                    .unwrap_or_default();
+                let also = if surfaces.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; its surfaces (between two points of a path): {}",
+                        list(&surfaces)
+                    )
+                };
                 return Err(Error::new(
                     pt_id.span(),
                     format!(
-                        "segment `{seg_name}` has no point `{pt_name}`; its points are: {}{}",
+                        "segment `{seg_name}` has no point `{pt_name}`; its points are: {}{also}{}",
                         list(&names),
-                        suggestion(&pt_name, names.iter().copied())
+                        suggestion(&pt_name, names.iter().chain(&surfaces).copied())
                     ),
                 ));
             }
@@ -638,6 +654,7 @@ mod tests {
             coords: &coords,
             speeds: &speeds,
             segments: &segments,
+            surfaces: &[],
             dim: 2,
         };
         convert(

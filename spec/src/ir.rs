@@ -33,6 +33,14 @@ pub enum Expr {
         point: Option<usize>,
         component: PointComponent,
     },
+    /// the length of a path's piece from point `from` to point `to` wrapped over
+    /// surface `surface` (segment, index in its `surfaces`) where the straight line
+    /// would cut it, else the straight distance (a muscle length only)
+    Wrap {
+        from: (usize, Option<usize>),
+        to: (usize, Option<usize>),
+        surface: (usize, usize),
+    },
 }
 
 /// Which kinematic quantity of a point an expression uses.
@@ -206,14 +214,14 @@ impl Expr {
                 b.visit_params(f);
             }
             Expr::Call(_, args) => args.iter().for_each(|a| a.visit_params(f)),
-            Expr::Point { .. } => {}
+            Expr::Point { .. } | Expr::Wrap { .. } => {}
         }
     }
 
     /// Whether the expression reads a coordinate.
     pub fn uses_coordinates(&self) -> bool {
         match self {
-            Expr::Coord(_) | Expr::Point { .. } => true,
+            Expr::Coord(_) | Expr::Point { .. } | Expr::Wrap { .. } => true,
             Expr::Neg(a) => a.uses_coordinates(),
             Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
                 a.uses_coordinates() || b.uses_coordinates()
@@ -240,7 +248,7 @@ impl Expr {
     /// Whether the expression switches (`step`, or a spline's pieces).
     pub fn is_piecewise(&self) -> bool {
         match self {
-            Expr::Call(Func::Step | Func::Spline, _) => true,
+            Expr::Call(Func::Step | Func::Spline, _) | Expr::Wrap { .. } => true,
             Expr::Neg(a) => a.is_piecewise(),
             Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
                 a.is_piecewise() || b.is_piecewise()
@@ -253,7 +261,7 @@ impl Expr {
     /// Whether the expression reads a point's kinematics (`distance`, a muscle path).
     pub fn uses_points(&self) -> bool {
         match self {
-            Expr::Point { .. } => true,
+            Expr::Point { .. } | Expr::Wrap { .. } => true,
             Expr::Neg(a) => a.uses_points(),
             Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
                 a.uses_points() || b.uses_points()
@@ -284,7 +292,7 @@ impl Expr {
                 f.apply(&vals)
             }
             // needs the model's kinematics: not a value of parameters and states alone
-            Expr::Point { .. } => f64::NAN,
+            Expr::Point { .. } | Expr::Wrap { .. } => f64::NAN,
         }
     }
 }
@@ -325,6 +333,43 @@ pub struct Segment {
     /// centre of mass in the segment frame
     pub com: Vector,
     pub points: Vec<Point>,
+    pub surfaces: Vec<Surface>,
+}
+
+/// A wrapping surface fixed on a segment (OpenSim's `WrapCylinder` and `WrapSphere`):
+/// a muscle path's piece between two points wraps over it, on the shortest path over
+/// the surface (a helix on a cylinder, a great circle on a sphere), wherever the
+/// straight line between the points would cut it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Surface {
+    pub name: String,
+    pub shape: SurfaceShape,
+    /// centre in the segment frame
+    pub center: Vector,
+    pub radius: Expr,
+    /// a cylinder's unit axis in the segment frame (`[0, 0, 1]`, the plane's normal, in
+    /// a planar model)
+    pub axis: [f64; 3],
+    /// the unit direction, in the segment frame and perpendicular to the axis, of the
+    /// side the path passes (OpenSim's `quadrant`); `None`: the shorter way round
+    pub side: Option<[f64; 3]>,
+    /// a spatial cylinder's length along its axis, centred (`None`: unbounded)
+    pub length: Option<Expr>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SurfaceShape {
+    Cylinder,
+    Sphere,
+}
+
+impl SurfaceShape {
+    pub fn keyword(self) -> &'static str {
+        match self {
+            SurfaceShape::Cylinder => "cylinder",
+            SurfaceShape::Sphere => "sphere",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -39,6 +39,8 @@ pub struct Segment {
     pub name: Ident,
     pub fields: Vec<Field>,
     pub points: Vec<Field>,
+    /// wrapping surfaces: `NAME: cylinder { .. }` or `NAME: sphere { .. }`
+    pub surfaces: Vec<Field>,
 }
 
 pub struct Joint {
@@ -270,7 +272,8 @@ fn parse_input(input: ParseStream) -> Result<Input> {
     Ok(Input { docs, name, unit })
 }
 
-/// `NAME { mass: EXPR, inertia: EXPR, com: [EXPR, EXPR], points { P: [EXPR, EXPR], ... } }`
+/// `NAME { mass: EXPR, inertia: EXPR, com: [EXPR, EXPR], points { P: [EXPR, EXPR], ... },
+/// surfaces { S: cylinder { .. }, ... } }`
 fn parse_segment(input: ParseStream) -> Result<Segment> {
     parse_docs(input)?;
     let name: Ident = input.parse()?;
@@ -282,25 +285,25 @@ fn parse_segment(input: ParseStream) -> Result<Segment> {
     let content;
     braced!(content in input);
     let mut fields = Vec::new();
-    let mut points: Option<(Ident, Vec<Field>)> = None;
+    let mut blocks: [(&str, Option<Vec<Field>>); 2] = [("points", None), ("surfaces", None)];
     while !content.is_empty() {
         parse_docs(&content)?;
         if content.peek(Ident) && content.peek2(token::Brace) {
             let key: Ident = content.parse()?;
-            if key != "points" {
+            let Some(slot) = blocks.iter_mut().find(|b| key == b.0) else {
                 return Err(Error::new(
                     key.span(),
-                    format!("unknown block `{key}` in segment `{name}`; the only block is `points {{ .. }}`"),
+                    format!("unknown block `{key}` in segment `{name}`; the blocks are `points {{ .. }}` and `surfaces {{ .. }}`"),
                 ));
-            }
-            if points.is_some() {
+            };
+            if slot.1.is_some() {
                 return Err(Error::new(
                     key.span(),
-                    format!("duplicate `points` block in segment `{name}`"),
+                    format!("duplicate `{key}` block in segment `{name}`"),
                 ));
             }
             let b = block(&key, &content, parse_field)?;
-            points = Some((key, b.entries));
+            slot.1 = Some(b.entries);
         } else {
             fields.push(parse_field(&content)?);
         }
@@ -308,10 +311,12 @@ fn parse_segment(input: ParseStream) -> Result<Segment> {
     if input.peek(Token![,]) {
         input.parse::<Token![,]>()?;
     }
+    let [(_, points), (_, surfaces)] = blocks;
     Ok(Segment {
         name,
         fields,
-        points: points.map(|p| p.1).unwrap_or_default(),
+        points: points.unwrap_or_default(),
+        surfaces: surfaces.unwrap_or_default(),
     })
 }
 

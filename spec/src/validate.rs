@@ -13,6 +13,7 @@ mod joint_limit;
 mod loads;
 mod muscles;
 mod settings;
+mod surfaces;
 mod tree;
 
 use std::collections::HashMap;
@@ -452,6 +453,7 @@ struct Seg<'a> {
     inertia: Option<&'a Expr>,
     com: Option<&'a Expr>,
     points: Vec<(&'a Ident, String, &'a Expr)>,
+    surfaces: Vec<(&'a Ident, String, &'a Expr)>,
 }
 
 /// A joint's raw fields, sorted out.
@@ -598,6 +600,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             inertia: None,
             com: None,
             points: Vec::new(),
+            surfaces: Vec::new(),
         };
         for Field { key, value } in &s.fields {
             let slot = match key.to_string().as_str() {
@@ -648,6 +651,17 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 ));
             } else {
                 seg.points.push((key, pname, value));
+            }
+        }
+        for Field { key, value } in &s.surfaces {
+            let sname = key.to_string();
+            if sname == "com" || !point_unique.first(&sname) {
+                d.push(err(
+                    key.span(),
+                    format!("surface `{sname}` of segment `{}` has the name of one of its points; a segment's points and surfaces need different names", seg.name),
+                ));
+            } else {
+                seg.surfaces.push((key, sname, value));
             }
         }
         segs.push(seg);
@@ -1000,12 +1014,17 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             )
         })
         .collect();
+    let seg_surface_names: Vec<Vec<String>> = segs
+        .iter()
+        .map(|s| s.surfaces.iter().map(|p| p.1.clone()).collect())
+        .collect();
     let scope = Scope {
         params: &param_names,
         inputs: &input_names,
         coords: &coords,
         speeds: &speeds,
         segments: &seg_point_names,
+        surfaces: &seg_surface_names,
         dim,
     };
 
@@ -1064,6 +1083,11 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             }
         }
         seg_points.push(named);
+        let surfaces = s
+            .surfaces
+            .iter()
+            .filter_map(|(_, sname, e)| d.ok(surfaces::surface(sname, e, &scope, &defaults)))
+            .collect();
         segments.push(ir::Segment {
             name: s.name.clone(),
             mass: mass.unwrap_or(ir::Expr::Num(1.0)),
@@ -1071,6 +1095,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                 .unwrap_or_else(|| vec![ir::Expr::Num(1.0); if dim == 2 { 1 } else { 6 }]),
             com: com.unwrap_or_else(|| zero(dim)),
             points,
+            surfaces,
         });
     }
 

@@ -235,6 +235,23 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
             );
         }
     }
+    // wrapping surfaces: radius and length positive
+    for seg in &model.segments {
+        for s in &seg.surfaces {
+            let rules = std::iter::once(("radius", &s.radius))
+                .chain(s.length.iter().map(|l| ("length", l)));
+            for (what, e) in rules {
+                param_rule(
+                    w,
+                    model,
+                    e,
+                    true,
+                    &format!("the {what} of surface `{}.{}`", seg.name, s.name),
+                    "must be positive",
+                );
+            }
+        }
+    }
     if !model.muscles.is_empty() {
         let _ = writeln!(
             w,

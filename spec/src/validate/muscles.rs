@@ -273,21 +273,45 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
 }
 
 /// A path point: a named point, and for a conditional one the coordinate and range
-/// over which it is active.
+/// over which it is active; or a wrapping surface the piece between its neighbours
+/// wraps over.
 struct PathPoint {
     at: (usize, Option<usize>),
     when: Option<(ir::Expr, ir::Expr, ir::Expr)>,
+    /// a surface (segment, index) instead of a point
+    surface: Option<(usize, usize)>,
 }
 
 /// Most conditional points between two fixed ones (the length sums over every subset
 /// of them that can be active).
 const MAX_CONDITIONAL_RUN: usize = 3;
 
+/// `SEGMENT.SURFACE`: a wrapping surface of the segment, if `e` names one.
+fn surface_ref(e: &Expr, scope: &Scope) -> Option<(usize, usize)> {
+    let Expr::Field(f) = strip(e) else {
+        return None;
+    };
+    let (Some(seg), syn::Member::Named(name)) = (single_ident(&f.base), &f.member) else {
+        return None;
+    };
+    let s = scope.segments.iter().position(|(n, _)| seg == n)?;
+    let k = scope.surfaces.get(s)?.iter().position(|n| name == n)?;
+    Some((s, k))
+}
+
 fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
+    if let Some(surface) = surface_ref(e, scope) {
+        return Ok(PathPoint {
+            at: (surface.0, None),
+            when: None,
+            surface: Some(surface),
+        });
+    }
     let Expr::Call(c) = strip(e) else {
         return Ok(PathPoint {
             at: expr::point_ref(e, scope, usage)?,
             when: None,
+            surface: None,
         });
     };
     let cusage = "write `conditional(SEGMENT.POINT, COORDINATE, FROM, TO)`: the point is on the path while FROM <= COORDINATE <= TO";
@@ -338,6 +362,7 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
     Ok(PathPoint {
         at,
         when: Some((coord, bound(&c.args[2])?, bound(&c.args[3])?)),
+        surface: None,
     })
 }
 
@@ -345,33 +370,41 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
 /// lengths between consecutive points.  A conditional point is on the path while its
 /// coordinate is in its range (`step` switches, whose derivative is zero): between two
 /// fixed points the length is the sum over which conditional points are on, each term
-/// weighted by its on/off indicators.
+/// weighted by its on/off indicators.  A surface between two fixed points makes their
+/// piece wrap over it ([`ir::Expr::Wrap`]).
 pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
-    let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last";
+    let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last \
+                 (a segment's surface between two points: the piece wraps over it)";
     let Expr::Array(a) = strip(e) else {
         return Err(Error::new_spanned(
             e,
             format!("a muscle's path is a list of points; {usage}"),
         ));
     };
-    if a.elems.len() < 2 {
-        return Err(Error::new_spanned(
-            e,
-            format!(
-                "a muscle's path needs at least two points (origin and insertion), found {}; {usage}",
-                a.elems.len()
-            ),
-        ));
-    }
     let points = a
         .elems
         .iter()
         .map(|p| path_point(p, scope, usage))
         .collect::<Result<Vec<_>>>()?;
+    let n_points = points.iter().filter(|p| p.surface.is_none()).count();
+    if n_points < 2 {
+        return Err(Error::new_spanned(
+            e,
+            format!(
+                "a muscle's path needs at least two points (origin and insertion), found {n_points}; {usage}"
+            ),
+        ));
+    }
     for (k, p) in [
         (0, &points[0]),
         (points.len() - 1, &points[points.len() - 1]),
     ] {
+        if p.surface.is_some() {
+            return Err(Error::new_spanned(
+                &a.elems[k],
+                "a path's origin and insertion are points; a surface goes between two points (the piece between them wraps over it)",
+            ));
+        }
         if p.when.is_some() {
             return Err(Error::new_spanned(
                 &a.elems[k],
@@ -379,8 +412,21 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
             ));
         }
     }
+    for (k, p) in points.iter().enumerate() {
+        if p.surface.is_none() {
+            continue;
+        }
+        for n in [k - 1, k + 1] {
+            if points[n].surface.is_some() || points[n].when.is_some() {
+                return Err(Error::new_spanned(
+                    &a.elems[n],
+                    "a surface's neighbours on the path must be fixed points (one surface per piece, between two points that are always on the path)",
+                ));
+            }
+        }
+    }
     for (k, w) in points.windows(2).enumerate() {
-        if w[0].at == w[1].at {
+        if w[0].surface.is_none() && w[1].surface.is_none() && w[0].at == w[1].at {
             return Err(Error::new_spanned(
                 &a.elems[k + 1],
                 "a path's consecutive points must differ (a piece of zero length has no direction)",
@@ -397,9 +443,9 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
             .reduce(add)
             .expect("at least one piece")
     };
-    // the fixed points, and the conditional ones between each pair
+    // the fixed points, and the conditional ones (or a surface) between each pair
     let fixed: Vec<usize> = (0..points.len())
-        .filter(|&k| points[k].when.is_none())
+        .filter(|&k| points[k].when.is_none() && points[k].surface.is_none())
         .collect();
     let mut total: Option<ir::Expr> = None;
     for w in fixed.windows(2) {
@@ -413,6 +459,18 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
         }
         let stretch = if run.is_empty() {
             through(&[points[from].at, points[to].at])
+        } else if let Some(surface) = points[run[0]].surface {
+            if points[from].at == points[to].at {
+                return Err(Error::new_spanned(
+                    &a.elems[to],
+                    "a surface's neighbours on the path must differ (a piece of zero length has no direction)",
+                ));
+            }
+            ir::Expr::Wrap {
+                from: points[from].at,
+                to: points[to].at,
+                surface,
+            }
         } else {
             // on(c) = step(q - lo) step(hi - q)
             let on: Vec<ir::Expr> = run

@@ -1,0 +1,106 @@
+//! The path from `P` to `S` round a circle of radius `R` centred at the origin of a
+//! plane, the core of every wrap: straight to the tangent point `T1`, along the arc
+//! to `T2`, straight to `S`.
+//!
+//! With `rho = |P|`, the tangent's length is `a = sqrt(rho^2 - R^2)` and the tangent
+//! point lies `beta = acos(R / rho)` from `P`'s direction, towards the sense of travel;
+//! the arc's angle is the angle from `P` to `S` in that sense less `beta_P + beta_S`.
+//! The path wraps where that angle is positive, which is exactly where the straight
+//! line cuts the circle; at lift-off the angle is zero and the wrapped length meets the
+//! straight one with the same slope.
+//!
+//! A `side` (the plane's `+x`: the path must pass the circle there, OpenSim's
+//! quadrant) fixes the sense: counterclockwise where `S` is above `P` (`y_S > y_P`),
+//! passing `+x` going up.  A line that passes on the far side of the centre between
+//! the points then makes the path go round the long way (angle past pi); a line that
+//! clears the circle on the right side, or whose closest approach to the centre is
+//! outside the piece, does not wrap.
+
+use crate::tape::Tape;
+use symbolica::atom::{Atom, AtomCore};
+
+pub(super) struct Arc {
+    /// the two straight pieces' lengths in the plane
+    pub a_p: Atom,
+    pub a_s: Atom,
+    /// the arc's angle (valid where `wraps > 0`)
+    pub theta: Atom,
+    /// positive where the path wraps (the points outside the circle)
+    pub wraps: Atom,
+    /// positive while both points are outside the circle
+    pub outside: Atom,
+}
+
+pub(super) fn arc(
+    name: &str,
+    p: [Atom; 2],
+    s: [Atom; 2],
+    r: &Atom,
+    side: bool,
+    tape: &mut Tape,
+) -> Arc {
+    let half = Atom::num(1) / Atom::num(2);
+    let rho2_p = tape.define(
+        &format!("{name}_rho2_p"),
+        p[0].clone() * p[0].clone() + p[1].clone() * p[1].clone(),
+    );
+    let rho2_s = tape.define(
+        &format!("{name}_rho2_s"),
+        s[0].clone() * s[0].clone() + s[1].clone() * s[1].clone(),
+    );
+    let r2 = r.clone() * r.clone();
+    let a_p = tape.define(
+        &format!("{name}_a_p"),
+        (rho2_p.clone() - r2.clone()).pow(half.clone()),
+    );
+    let a_s = tape.define(
+        &format!("{name}_a_s"),
+        (rho2_s.clone() - r2.clone()).pow(half.clone()),
+    );
+    let beta_p = tape.atan2(a_p.clone(), r.clone());
+    let beta_s = tape.atan2(a_s.clone(), r.clone());
+    let cross = tape.define(
+        &format!("{name}_cross"),
+        p[0].clone() * s[1].clone() - p[1].clone() * s[0].clone(),
+    );
+    let dot = tape.define(
+        &format!("{name}_dot"),
+        p[0].clone() * s[0].clone() + p[1].clone() * s[1].clone(),
+    );
+    // the sense's cross product: the centre lies to the left of the path (P x S > 0)
+    // going counterclockwise
+    let sense_cross = if side {
+        let sense = tape.sign(s[1].clone() - p[1].clone());
+        tape.define(&format!("{name}_cross_sensed"), sense * cross)
+    } else {
+        tape.abs(cross)
+    };
+    let phi = tape.atan2(sense_cross.clone(), dot.clone());
+    let theta0 = tape.define(&format!("{name}_theta0"), phi - beta_p - beta_s);
+    let (theta, wraps) = if side {
+        let two_pi = Atom::num(2) * crate::symbols::number(std::f64::consts::PI);
+        // the closest approach's place along the piece, 0 at P and 1 at S
+        let d2 = rho2_p.clone() + rho2_s.clone() - Atom::num(2) * dot.clone();
+        let t = tape.define(&format!("{name}_t"), (rho2_p.clone() - dot) / d2);
+        let between = tape.select(t.clone(), Atom::num(1) - t.clone(), t);
+        let neg = -sense_cross;
+        (
+            tape.select(neg.clone(), theta0.clone() + two_pi, theta0.clone()),
+            tape.select(neg, between, theta0),
+        )
+    } else {
+        (theta0.clone(), theta0)
+    };
+    let outside = {
+        let rp = rho2_p - r2.clone();
+        let rs = rho2_s - r2;
+        tape.select(rp.clone(), rs, rp)
+    };
+    Arc {
+        a_p,
+        a_s,
+        theta,
+        wraps,
+        outside,
+    }
+}

@@ -1,0 +1,41 @@
+//! A sphere (OpenSim's `WrapSphere`, unconstrained): the shortest path over it lies in
+//! the plane through the two points and the centre, a great circle's arc, so the wrap
+//! is [`super::arc`]'s in that plane with the points' distances from the centre and
+//! the angle between them (`|P x S|` and `P . S`).  In a planar model it is the circle.
+
+use super::{arc::arc, distance};
+use crate::tape::Tape;
+use linkage_spec::ir::Surface;
+use symbolica::atom::{Atom, AtomCore};
+
+pub(super) fn length(s: &Surface, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Tape) -> Atom {
+    let half = Atom::num(1) / Atom::num(2);
+    let norm2 = |v: &[Atom]| {
+        v.iter()
+            .fold(Atom::num(0), |acc, x| acc + x.clone() * x.clone())
+    };
+    // in the plane of P, S and the centre: P on the first axis, S at its angle
+    let rho_p = tape.define(&format!("{}_rho_p", s.name), norm2(p).pow(half.clone()));
+    let pdots = p
+        .iter()
+        .zip(q)
+        .fold(Atom::num(0), |acc, (a, b)| acc + a.clone() * b.clone());
+    let pdots = tape.define(&format!("{}_pdots", s.name), pdots);
+    let cross2 = norm2(q) * norm2(p) - pdots.clone() * pdots.clone();
+    // |P x S|, by Lagrange's identity (zero when P, S and the centre are in line)
+    let cross = tape_sqrt_nonneg(cross2, tape);
+    let cross = tape.define(&format!("{}_pxs", s.name), cross);
+    let sx = pdots / rho_p.clone();
+    let sy = cross / rho_p.clone();
+    let c = arc(&s.name, [rho_p, Atom::num(0)], [sx, sy], &r, false, tape);
+    let straight = tape.define(&format!("{}_straight", s.name), distance(p, q));
+    let around = tape.define(&format!("{}_around", s.name), c.a_p + r * c.theta + c.a_s);
+    let on = tape.select(c.wraps, around, straight.clone());
+    let l = tape.select(c.outside, on, straight);
+    tape.define(&format!("{}_piece", s.name), l)
+}
+
+/// `sqrt(|x|)`: round-off can leave a square that is zero slightly negative.
+fn tape_sqrt_nonneg(x: Atom, tape: &mut Tape) -> Atom {
+    tape.abs(x).pow(Atom::num(1) / Atom::num(2))
+}

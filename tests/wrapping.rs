@@ -1,0 +1,306 @@
+//! Muscle paths over wrapping surfaces (cylinders, with and without a side, and
+//! spheres; `tests/models/muscle_wrap_{planar,spatial}.rs`): the generated moment arms
+//! equal finite differences of the generated length over the knee's range; a path round
+//! a cylinder centred on the joint's axis has the radius as its moment arm while it
+//! wraps, and the straight line's length while it does not; lift-off is continuous in
+//! length and moment arm; lengths and moment arms agree with OpenSim's WrapCylinder and
+//! WrapSphere on the same legs (`scripts/fixtures/muscle_paths_opensim.py`).
+
+#![allow(dead_code)]
+
+use biomotion::linkage;
+use biomotion::runtime::Model;
+use std::collections::HashMap;
+
+#[path = "models/muscle_wrap_planar.rs"]
+mod muscle_wrap_planar;
+#[path = "models/muscle_wrap_spatial.rs"]
+mod muscle_wrap_spatial;
+
+fn outputs(m: &dyn Model, x: &[f64]) -> HashMap<String, f64> {
+    let names = m.output_names();
+    let mut out = vec![0.0; names.len()];
+    m.outputs(0.0, x, &vec![0.0; m.input_names().len()], &mut out)
+        .unwrap();
+    names.into_iter().zip(out).collect()
+}
+
+fn point(o: &HashMap<String, f64>, name: &str, dim: usize) -> [f64; 3] {
+    let c = ["x", "y", "z"];
+    std::array::from_fn(|i| {
+        if i < dim {
+            o[&format!("{name}_{}", c[i])]
+        } else {
+            0.0
+        }
+    })
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The muscles of a model (the names before `_L_m` in its outputs).
+fn muscles(m: &dyn Model) -> Vec<String> {
+    m.output_names()
+        .into_iter()
+        .filter_map(|n| n.strip_suffix("_L_m").map(str::to_string))
+        .collect()
+}
+
+/// At every state of a knee sweep (the other coordinates at `others`), each moment arm
+/// equals central differences of the length (step 1e-6, within 1e-7 relative to the
+/// arm and 1e-9 m for the differences' round-off), except within a step of a switch,
+/// which is where the two one-sided differences disagree; returns how many states were
+/// skipped so.
+fn arms_equal_differences(m: &dyn Model, others: &[f64], knee: usize, from: f64, to: f64) -> usize {
+    let names = muscles(m);
+    let prefix = format!("{}_moment_arm_", names[0]);
+    let coords: Vec<String> = m
+        .output_names()
+        .into_iter()
+        .filter_map(|n| n.strip_prefix(&prefix).map(str::to_string))
+        .collect();
+    let mut skipped = 0;
+    let n = 241;
+    for i in 0..n {
+        let mut x = m.default_state();
+        x[..others.len()].copy_from_slice(others);
+        x[knee] = from + (to - from) * i as f64 / (n - 1) as f64;
+        let o = outputs(m, &x);
+        for mu in &names {
+            let length = |x: &[f64]| outputs(m, x)[&format!("{mu}_L_m")];
+            for (k, c) in coords.iter().enumerate() {
+                let arm = o[&format!("{mu}_moment_arm_{c}")];
+                let h = 1e-6;
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[k] += h;
+                xm[k] -= h;
+                let (lp, l0, lm) = (length(&xp), length(&x), length(&xm));
+                let (fwd, bwd) = (-(lp - l0) / h, -(l0 - lm) / h);
+                if (fwd - bwd).abs() > 1e-4 {
+                    skipped += 1;
+                    continue;
+                }
+                let fd = -(lp - lm) / (2.0 * h);
+                assert!(
+                    (arm - fd).abs() < 1e-7 * arm.abs() + 1e-9,
+                    "{mu} about {c} at q_k = {}: {arm} against differences {fd}",
+                    x[knee]
+                );
+            }
+        }
+    }
+    skipped
+}
+
+#[test]
+fn wrapped_moment_arms_equal_differences_of_the_length() {
+    let planar = muscle_wrap_planar::Model::default();
+    let skipped = arms_equal_differences(&planar, &[0.2, -0.4], 2, -2.2, 0.6);
+    // only the sided cylinder's sense switch and the points' entering the surfaces
+    assert!(skipped <= 6, "planar: {skipped} states at switches");
+    let spatial = muscle_wrap_spatial::Model::default();
+    let skipped = arms_equal_differences(&spatial, &[0.2, 0.4], 2, -0.6, 2.2);
+    assert!(skipped <= 6, "spatial: {skipped} states at switches");
+}
+
+/// The pulley: round the condyles, a cylinder centred on the knee's axis, the moment
+/// arm about the knee is the radius wherever the path wraps (plus or minus: without a
+/// side the path wraps on whichever side the straight line passes) (the knee turns the shank's
+/// tangent piece round the centre), and the path is the straight line elsewhere; the
+/// path wraps over part of the range and not over the rest, and the length and moment
+/// arm are continuous at lift-off.
+#[test]
+fn round_a_cylinder_on_the_joint_axis_the_moment_arm_is_the_radius() {
+    let m = muscle_wrap_planar::Model::default();
+    let r = m.param("r_c").unwrap();
+    let (mut wrapped, mut straight) = (0, 0);
+    let mut last: Option<(bool, f64, f64)> = None;
+    let n = 2001;
+    for i in 0..n {
+        let mut x = m.default_state();
+        x[0] = 0.3;
+        x[1] = -0.2;
+        x[2] = -2.2 + 2.8 * i as f64 / (n - 1) as f64;
+        let o = outputs(&m, &x);
+        let l = o["pulley_L_m"];
+        let arm = o["pulley_moment_arm_q_k"];
+        let line = distance(
+            point(&o, "thigh_vas_origin", 2),
+            point(&o, "shank_tuberosity", 2),
+        );
+        let wraps = l > line + 1e-12;
+        if wraps {
+            wrapped += 1;
+            // either side: the straight line's side decides, so the arm is +r or -r
+            assert!(
+                (arm.abs() - r).abs() < 1e-12,
+                "q_k = {}: arm {arm} against the radius {r}",
+                x[2]
+            );
+        } else {
+            straight += 1;
+            assert!(
+                (l - line).abs() < 1e-14,
+                "q_k = {}: {l} against the line's {line}",
+                x[2]
+            );
+        }
+        // the hip does not move the one-joint muscle
+        assert!(o["pulley_moment_arm_q_h"].abs() < 1e-14);
+        if let Some((was, l0, a0)) = last {
+            if was != wraps {
+                // lift-off: no jump in the length nor in the moment arm (beyond the step's)
+                let dq = 2.8 / (n - 1) as f64;
+                assert!((l - l0).abs() < 1.01 * r * dq, "length jumps at lift-off");
+                assert!(
+                    (arm - a0).abs() < 1e-3,
+                    "moment arm jumps at lift-off: {a0} to {arm}"
+                );
+            }
+        }
+        last = Some((wraps, l, arm));
+    }
+    assert!(
+        wrapped > 100 && straight > 100,
+        "wrapped {wrapped}, straight {straight}"
+    );
+}
+
+/// Lengths and moment arms against OpenSim's at the fixture's knee sweep.  Returns the
+/// worst differences (length, moment arm) over the states away from a switch (a
+/// state within 0.02 rad of one where the path starts or stops wrapping in either
+/// engine) and the number of states compared.
+fn against_opensim(m: &dyn Model, name: &str) -> (f64, f64, usize) {
+    let verbose = std::env::var("WRAP_VERBOSE").is_ok();
+    let path = format!(
+        "{}/tests/fixtures/muscles/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let coords: Vec<String> = fx["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap().to_string())
+        .collect();
+    let cases = fx["cases"].as_array().unwrap();
+    assert!(cases.len() >= 50);
+    let (mut worst_l, mut worst_r, mut compared): (f64, f64, usize) = (0.0, 0.0, 0);
+    for case in cases {
+        let mut x = m.default_state();
+        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
+            x[k] = q.as_f64().unwrap();
+        }
+        let o = outputs(m, &x);
+        for (mu, l) in case["lengths"].as_object().unwrap() {
+            let l = l.as_f64().unwrap();
+            let ours = o[&format!("{mu}_L_m")];
+            worst_l = worst_l.max((ours - l).abs());
+            if verbose {
+                let arms: Vec<String> = coords
+                    .iter()
+                    .zip(case["moment_arms"][mu].as_array().unwrap())
+                    .map(|(c, a)| {
+                        format!(
+                            "{:.2e}",
+                            o[&format!("{mu}_moment_arm_{c}")] - a.as_f64().unwrap()
+                        )
+                    })
+                    .collect();
+                eprintln!(
+                    "{name} {mu} q_k {:.3}: length {:.2e} arms {}",
+                    x[2],
+                    ours - l,
+                    arms.join(" ")
+                );
+            }
+            for (c, arm) in coords
+                .iter()
+                .zip(case["moment_arms"][mu].as_array().unwrap())
+            {
+                let theirs = arm.as_f64().unwrap();
+                let ours = o[&format!("{mu}_moment_arm_{c}")];
+                worst_r = worst_r.max((ours - theirs).abs());
+            }
+            compared += 1;
+        }
+    }
+    (worst_l, worst_r, compared)
+}
+
+#[test]
+fn planar_wrapping_equals_opensims() {
+    let (l, r, n) = against_opensim(&muscle_wrap_planar::Model::default(), "muscle_wrap_planar");
+    eprintln!("planar wrapping against OpenSim: length {l:e} m, moment arm {r:e} m over {n}");
+    assert!(
+        l < 1e-6 && r < 1e-6,
+        "planar: length {l:e} m, moment arm {r:e} m"
+    );
+}
+
+/// In space OpenSim's `WrapCylinder` slides its tangent points along the axis until
+/// the path is tangent to within 0.1 degree (`_adjust_tangent_point`), where ours are
+/// the exact shortest path (the helix of the unrolled cylinder).  So wherever a piece
+/// wraps a cylinder, ours is never longer than OpenSim's, which is another path round
+/// the same cylinder, and the two differ by OpenSim's tolerance: at most 1e-5 m in
+/// length and 1e-4 m in moment arm here (measured 4.9e-6 and 4.1e-5).  The sphere and
+/// the pieces that do not wrap agree to round-off.
+#[test]
+fn spatial_wrapping_against_opensims() {
+    let m = muscle_wrap_spatial::Model::default();
+    let path = format!(
+        "{}/tests/fixtures/muscles/muscle_wrap_spatial.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let coords = ["q_p", "q_h", "q_k"];
+    let (mut cyl_l, mut cyl_r, mut exact): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut wrapped_cylinder = 0;
+    for case in fx["cases"].as_array().unwrap() {
+        let mut x = m.default_state();
+        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
+            x[k] = q.as_f64().unwrap();
+        }
+        let o = outputs(&m, &x);
+        for (mu, l) in case["lengths"].as_object().unwrap() {
+            let theirs = l.as_f64().unwrap();
+            let ours = o[&format!("{mu}_L_m")];
+            let arm_diff = coords
+                .iter()
+                .zip(case["moment_arms"][mu].as_array().unwrap())
+                .map(|(c, a)| (o[&format!("{mu}_moment_arm_{c}")] - a.as_f64().unwrap()).abs())
+                .fold(0.0, f64::max);
+            // the piece's straight line, to tell where ours wraps
+            let (from, to) = if mu == "hamstrings" {
+                ("pelvis_ham_origin", "shank_ham_insertion")
+            } else {
+                ("thigh_vas_origin", "shank_tuberosity")
+            };
+            let line = distance(point(&o, from, 3), point(&o, to, 3));
+            let cylinder = mu != "ball";
+            if cylinder && ours > line + 1e-12 {
+                wrapped_cylinder += 1;
+                assert!(
+                    ours <= theirs + 1e-12,
+                    "{mu} at q_k = {}: ours {ours} is longer than OpenSim's {theirs}",
+                    x[2]
+                );
+                cyl_l = cyl_l.max(theirs - ours);
+                cyl_r = cyl_r.max(arm_diff);
+            } else {
+                exact = exact.max((ours - theirs).abs()).max(arm_diff);
+            }
+        }
+    }
+    eprintln!("spatial wrapping against OpenSim: cylinders {cyl_l:e} m shorter at most, moment arms within {cyl_r:e} m ({wrapped_cylinder} wrapped); sphere and straight pieces within {exact:e} m");
+    assert!(wrapped_cylinder >= 40, "{wrapped_cylinder} wrapped states");
+    assert!(
+        cyl_l < 1e-5 && cyl_r < 1e-4,
+        "cylinders: length {cyl_l:e} m, moment arm {cyl_r:e} m"
+    );
+    assert!(exact < 1e-9, "sphere and straight pieces: {exact:e} m");
+}
