@@ -304,3 +304,53 @@ fn spatial_wrapping_against_opensims() {
     );
     assert!(exact < 1e-9, "sphere and straight pieces: {exact:e} m");
 }
+
+/// The chapter's knee extension with the vasti on a path (`models/knee_extension_path.rs`):
+/// by virtual work the moment arm is the knee axis's distance from the line of the
+/// tendon's last piece, from the cylinder's tangent point to the tuberosity, which is
+/// computed here from the geometry alone; it varies with the angle, and the run reaches
+/// full extension, located.
+#[test]
+fn the_knee_on_a_path_has_the_moment_arm_of_its_tendons_line() {
+    use biomotion::runtime::{simulate, Inputs, ModelSystem, SolverOptions, Trajectory};
+    use biomotion::runtime::Model as _;
+    let m = biomotion::models::knee_extension_path::Model::default();
+    let (c, r) = ([0.005, 0.005], m.param("r_knee").unwrap());
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for i in 0..=90 {
+        let mut x = m.default_state();
+        x[0] = std::f64::consts::FRAC_PI_2 * (1.0 + i as f64 / 90.0);
+        let o = outputs(&m, &x);
+        let t = point(&o, "shank_tuberosity", 3);
+        // the tangent points from the tuberosity, and the one on the front (towards +x +y)
+        let d = [t[0] - c[0], t[1] - c[1]];
+        let rho = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        let (a, b) = (d[1].atan2(d[0]), (r / rho).acos());
+        let arm = [a + b, a - b]
+            .into_iter()
+            .map(|g| [c[0] + r * g.cos(), c[1] + r * g.sin()])
+            .filter(|p| (p[0] - c[0]) + (p[1] - c[1]) > 0.0)
+            .map(|p| {
+                // distance of the knee (the origin) from the line tangent point -> tuberosity
+                let u = [t[0] - p[0], t[1] - p[1]];
+                (p[0] * u[1] - p[1] * u[0]).abs() / (u[0] * u[0] + u[1] * u[1]).sqrt()
+            })
+            .next()
+            .expect("a tangent point on the front");
+        let ours = o["moment_arm_phi"];
+        assert!((ours - arm).abs() < 1e-12, "phi = {}: {ours} against the tendon line's {arm}", x[0]);
+        lo = lo.min(ours);
+        hi = hi.max(ours);
+    }
+    assert!(lo > 0.0349 && hi > lo + 0.002, "moment arm from {lo} to {hi}");
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let settings = m.default_settings();
+    let mut opts = SolverOptions::new(settings.step, settings.t_end);
+    opts.events = biomotion::simulation::stop_events(&m);
+    let mut traj = Trajectory::new();
+    let kind = biomotion::runtime::SolverKind::from_name(settings.solver).unwrap();
+    let summary = simulate(&sys, kind, &m.default_state(), 0.0, &opts, &mut traj).expect("run");
+    // full extension (phi = pi), located, before the listing's 3 s
+    assert!((summary.x_final[0] - std::f64::consts::PI).abs() < 1e-9, "{:?}", summary.x_final);
+    assert!(summary.t_final < 0.5, "t = {}", summary.t_final);
+}
