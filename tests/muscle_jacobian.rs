@@ -19,8 +19,9 @@ mod degroote_knee;
 
 /// The shipped models with muscles (Hill, Thelen 2003; De Groote 2016 in
 /// `degroote_knee`).
-const MODELS: [&str; 6] = [
+const MODELS: [&str; 7] = [
     "knee_extension",
+    "knee_extension_path",
     "knee_activation",
     "muscle_eccentric",
     "muscle_ramp",

@@ -312,8 +312,8 @@ fn spatial_wrapping_against_opensims() {
 /// full extension, located.
 #[test]
 fn the_knee_on_a_path_has_the_moment_arm_of_its_tendons_line() {
-    use biomotion::runtime::{simulate, Inputs, ModelSystem, SolverOptions, Trajectory};
     use biomotion::runtime::Model as _;
+    use biomotion::runtime::{simulate, Inputs, ModelSystem, SolverOptions, Trajectory};
     let m = biomotion::models::knee_extension_path::Model::default();
     let (c, r) = ([0.005, 0.005], m.param("r_knee").unwrap());
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -338,11 +338,18 @@ fn the_knee_on_a_path_has_the_moment_arm_of_its_tendons_line() {
             .next()
             .expect("a tangent point on the front");
         let ours = o["moment_arm_phi"];
-        assert!((ours - arm).abs() < 1e-12, "phi = {}: {ours} against the tendon line's {arm}", x[0]);
+        assert!(
+            (ours - arm).abs() < 1e-12,
+            "phi = {}: {ours} against the tendon line's {arm}",
+            x[0]
+        );
         lo = lo.min(ours);
         hi = hi.max(ours);
     }
-    assert!(lo > 0.0349 && hi > lo + 0.002, "moment arm from {lo} to {hi}");
+    assert!(
+        lo > 0.0349 && hi > lo + 0.002,
+        "moment arm from {lo} to {hi}"
+    );
     let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
     let settings = m.default_settings();
     let mut opts = SolverOptions::new(settings.step, settings.t_end);
@@ -351,6 +358,10 @@ fn the_knee_on_a_path_has_the_moment_arm_of_its_tendons_line() {
     let kind = biomotion::runtime::SolverKind::from_name(settings.solver).unwrap();
     let summary = simulate(&sys, kind, &m.default_state(), 0.0, &opts, &mut traj).expect("run");
     // full extension (phi = pi), located, before the listing's 3 s
-    assert!((summary.x_final[0] - std::f64::consts::PI).abs() < 1e-9, "{:?}", summary.x_final);
+    assert!(
+        (summary.x_final[0] - std::f64::consts::PI).abs() < 1e-9,
+        "{:?}",
+        summary.x_final
+    );
     assert!(summary.t_final < 0.5, "t = {}", summary.t_final);
 }

@@ -386,13 +386,10 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
         .iter()
         .map(|p| path_point(p, scope, usage))
         .collect::<Result<Vec<_>>>()?;
-    let n_points = points.iter().filter(|p| p.surface.is_none()).count();
-    if n_points < 2 {
+    if points.is_empty() {
         return Err(Error::new_spanned(
             e,
-            format!(
-                "a muscle's path needs at least two points (origin and insertion), found {n_points}; {usage}"
-            ),
+            format!("a muscle's path needs at least two points (origin and insertion); {usage}"),
         ));
     }
     for (k, p) in [
@@ -411,6 +408,15 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
                 "a path's origin and insertion are fixed points; only via points can be conditional",
             ));
         }
+    }
+    let n_points = points.iter().filter(|p| p.surface.is_none()).count();
+    if n_points < 2 {
+        return Err(Error::new_spanned(
+            e,
+            format!(
+                "a muscle's path needs at least two points (origin and insertion), found {n_points}; {usage}"
+            ),
+        ));
     }
     for (k, p) in points.iter().enumerate() {
         if p.surface.is_none() {
