@@ -4,7 +4,12 @@
 //! the 0.3 s forward run of `tests/leg6dof9musc.rs` (pelvis locked, every excitation
 //! 0.2, muscles starting in static equilibrium).  Run with `cargo bench --bench dynamics`.
 
+use biomotion::linkage;
 use biomotion::models;
+
+// sixteen contact spheres under a free block (the contact scale test)
+#[path = "../tests/models/contact_grid.rs"]
+mod contact_grid;
 use biomotion::runtime::{
     simulate, Inputs, LastSample, Model, ModelSystem, OdeSystem, SolverKind, SolverOptions,
 };
@@ -203,7 +208,7 @@ fn musculoskeletal(c: &mut Criterion) {
     }
 }
 
-/// Issue 12's drop landing: per call, and 0.4 s by radau5, dopri5 (tolerance 1e-6) and
+/// Issue 12's drop landing and the sixteen-contact block: per call, and the landing's 0.4 s by radau5, dopri5 (tolerance 1e-6) and
 /// backward Euler (1 ms), with the shipped friction transition velocity (0.2 m/s) and
 /// Simbody's default (0.01 m/s).
 fn contact(c: &mut Criterion) {
@@ -218,6 +223,21 @@ fn contact(c: &mut Criterion) {
         .bench_function(BenchmarkId::from_parameter("drop_landing"), |b| {
             b.iter(|| leg::jacobian(black_box(&p), 0.0, black_box(&x), &[]))
         });
+    // sixteen contacts in 3-D, the block pressed 2 mm into the ground, sliding
+    {
+        use contact_grid as grid;
+        let p = grid::Params::default();
+        let mut x: [f64; grid::NS] = grid::DEFAULT_STATE;
+        x[1] = 0.028;
+        c.benchmark_group("state_derivative")
+            .bench_function(BenchmarkId::from_parameter("contact_grid"), |b| {
+                b.iter(|| grid::state_derivative(black_box(&p), black_box(&x), &[]))
+            });
+        c.benchmark_group("jacobian")
+            .bench_function(BenchmarkId::from_parameter("contact_grid"), |b| {
+                b.iter(|| grid::jacobian(black_box(&p), black_box(&x), &[]))
+            });
+    }
     for v_t in [0.2, 0.01] {
         let mut model = leg::Model::default();
         model.params.v_transition = v_t;

@@ -26,6 +26,8 @@ mod contact_box;
 
 #[path = "models/contact_drop_spatial.rs"]
 mod contact_drop_spatial;
+#[path = "models/contact_grid.rs"]
+mod contact_grid;
 
 /// The drop in closed form: free fall from `h` to `t0 = sqrt(2 h / g)` at `v0 = g t0`,
 /// then `m d'' = m g - k d - c d'` from `d = 0`, `d' = v0` (penetration `d = -y`), a
@@ -368,4 +370,89 @@ fn declared_events_report_the_contacts_onsets() {
         );
         assert!((s2.t_final - e.t).abs() < 1e-9);
     }
+}
+
+/// Sixteen contact spheres with friction under a block on a free joint
+/// (`tests/models/contact_grid.rs`), dropped tilted and sliding: at every sample of a
+/// radau5 run the summed contact force (`grf_*`) is the block's mass times its centre
+/// of mass's acceleration less its weight (Newton's second law: the acceleration from
+/// the state derivative, the forces from the outputs), the generated Jacobian equals
+/// differences, and the block comes to rest carrying its weight.
+#[test]
+fn sixteen_contacts_under_a_free_block_obey_newton_and_the_jacobian() {
+    let model = contact_grid::Model::default();
+    let p = &model.params;
+    let sys = ModelSystem::new(&model, Inputs::Constant(vec![])).unwrap();
+    let opts = SolverOptions::new(1e-4, 1.0)
+        .with_tolerances(1e-8, 1e-8)
+        .with_output_interval(0.02);
+    let mut traj = Trajectory::new();
+    let summary = simulate(
+        &sys,
+        SolverKind::Radau5,
+        &model.default_state(),
+        0.0,
+        &opts,
+        &mut traj,
+    )
+    .unwrap();
+    let names = model.output_names();
+    let at = |out: &[f64], n: &str| out[names.iter().position(|m| m == n).unwrap()];
+    let (mut worst_newton, mut worst_jac, mut touching) = (0.0f64, 0.0f64, 0);
+    for (t, x) in traj.times.iter().zip(&traj.states) {
+        let mut dx = vec![0.0; x.len()];
+        sys.rhs(*t, x, &mut dx).unwrap();
+        let mut out = vec![0.0; names.len()];
+        model.outputs(*t, x, &[], &mut out).unwrap();
+        // the free joint's first speeds are the origin's (the centre of mass's) velocity
+        // in ground components: their rates are its acceleration (nq = 7)
+        let a = [dx[7], dx[8], dx[9]];
+        let grf = [at(&out, "grf_x"), at(&out, "grf_y"), at(&out, "grf_z")];
+        let expect = [p.m * a[0], p.m * (a[1] + p.g), p.m * a[2]];
+        let scale = p.m * p.g;
+        for i in 0..3 {
+            worst_newton = worst_newton.max((grf[i] - expect[i]).abs() / scale);
+        }
+        if grf[1] > 0.05 * p.m * p.g {
+            touching += 1;
+        } else if *t == 0.0 {
+            // Simbody's smooth onset pushes a little before contact (0.3 % of the weight
+            // at the start, 2 cm above the ground): far less than the weight
+            assert!(grf[1] < 0.01 * p.m * p.g, "touching at the start: {grf:?}");
+        }
+        if *t > 0.0 {
+            let err = common::jacobian::jacobian_error(&sys, *t, x).expect("a generated Jacobian");
+            worst_jac = worst_jac.max(err);
+        }
+    }
+    eprintln!(
+        "contact_grid: {} samples ({touching} touching), Newton within {worst_newton:e} of the weight, Jacobian within {worst_jac:e}; {} steps, {} RHS, {} Jacobians",
+        traj.len(),
+        summary.steps,
+        summary.rhs_evaluations,
+        summary.jacobian_evaluations
+    );
+    assert!(
+        touching > 20 && touching < traj.len(),
+        "the block lands: {touching} of {} samples touching",
+        traj.len()
+    );
+    assert!(
+        worst_newton < 1e-10,
+        "Newton's law off by {worst_newton:e} of the weight"
+    );
+    assert!(worst_jac < 1e-6, "Jacobian off by {worst_jac:e}");
+    // at rest at the end: the contacts carry the weight
+    let x = traj.states.last().unwrap();
+    let mut out = vec![0.0; names.len()];
+    model.outputs(1.0, x, &[], &mut out).unwrap();
+    let sum_fn: f64 = (0..4)
+        .flat_map(|i| (0..4).map(move |j| format!("c{i}{j}_Fn")))
+        .map(|n| at(&out, &n))
+        .sum();
+    assert!(
+        (sum_fn - p.m * p.g).abs() < 1e-3 * p.m * p.g,
+        "at rest the normal forces {sum_fn} carry the weight {}",
+        p.m * p.g
+    );
 }
