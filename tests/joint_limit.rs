@@ -14,6 +14,8 @@ use serde_json::Value;
 
 #[path = "models/joint_limit.rs"]
 mod joint_limit;
+#[path = "models/joint_limit_spatial.rs"]
+mod joint_limit_spatial;
 
 #[test]
 fn joint_limits_equal_opensims_coordinate_limit_force() {
@@ -25,8 +27,8 @@ fn joint_limits_equal_opensims_coordinate_limit_force() {
     let p = joint_limit::Params::default();
     let mut worst = 0.0f64;
     let mut n = 0;
-    // case k is the limit on pin k (load k, speed k)
-    for (k, case) in fx["cases"].as_array().unwrap().iter().enumerate() {
+    // case k is the limit on pin k (load k, speed k); the slider's case is below
+    for (k, case) in fx["cases"].as_array().unwrap().iter().take(2).enumerate() {
         for row in case["rows"].as_array().unwrap() {
             let r: Vec<f64> = row
                 .as_array()
@@ -52,6 +54,47 @@ fn joint_limits_equal_opensims_coordinate_limit_force() {
         }
     }
     eprintln!("{n} points, worst relative difference from OpenSim {worst:e}");
+}
+
+/// The same law on a custom joint's turning coordinate (degrees: the first case) and on
+/// a slider's length (metres: the third case, OpenSim's SliderJoint).
+#[test]
+fn joint_limits_on_custom_and_sliding_coordinates_equal_opensims() {
+    let path = format!(
+        "{}/tests/fixtures/joint_limit/coordinate_limit_force.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let cases = fx["cases"].as_array().unwrap();
+    assert_eq!(cases[2]["columns"][0], "q_m");
+    let p = joint_limit_spatial::Params::default();
+    let mut worst = 0.0f64;
+    // (fixture case, load and coordinate)
+    for (case, k) in [(0, 0), (2, 1)] {
+        for row in cases[case]["rows"].as_array().unwrap() {
+            let r: Vec<f64> = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            let (mut q, mut u) = ([0.0; 2], [0.0; 2]);
+            q[k] = r[0];
+            u[k] = r[1];
+            let loads = joint_limit_spatial::load_forces(&p, &q, &u, &[]);
+            let got = loads[k][k];
+            let err = (got - r[2]).abs() / r[2].abs().max(1.0);
+            assert!(
+                err < 1e-12,
+                "case {case} at q = {}, u = {}: {got} vs OpenSim {}",
+                r[0],
+                r[1],
+                r[2]
+            );
+            worst = worst.max(err);
+        }
+    }
+    eprintln!("custom and slider: worst relative difference from OpenSim {worst:e}");
 }
 
 #[test]

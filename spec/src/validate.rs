@@ -1353,6 +1353,7 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
             segs: &segs,
             seg_points: &seg_points,
             jnts: &jnts,
+            joints: &joints,
             defaults: &defaults,
         };
         if let Some(kind) = d.ok(loads::load(&f.value, &env)) {

@@ -1,9 +1,11 @@
 //! Passive joint moments at the ends of the range of motion:
 //! `joint_limit(JOINT, UPPER, UPPER_STIFFNESS, LOWER, LOWER_STIFFNESS, DAMPING, TRANSITION)`,
-//! OpenSim's `CoordinateLimitForce` with its units (limits and transition in degrees,
-//! stiffnesses in N m per degree, damping in N m s per degree), on a revolute joint.
+//! OpenSim's `CoordinateLimitForce` with its units: for an angle (a revolute joint, or a
+//! custom joint whose one coordinate turns it) limits and transition in degrees,
+//! stiffnesses in N m per degree, damping in N m s per degree; for a length (a prismatic
+//! joint, or a custom joint whose one coordinate translates it) metres, N/m and N s/m.
 //!
-//! With `q` and `q'` in degrees and the quintic smooth step
+//! With `q` and `q'` in those units and the quintic smooth step
 //! `s(t) = t^3 (10 - 15 t + 6 t^2)` of `t` clamped to `[0, 1]`:
 //! `M = -K_up (q - q_up) s((q - q_up) / w) + K_low (q_low - q) s((q_low - q) / w)
 //!      - c q' (s_up + s_low)`.
@@ -51,19 +53,36 @@ pub(super) fn joint_limit(
     args: &[&Expr],
     ji: usize,
     jnt: &Jnt,
+    joints: &[ir::Joint],
     scope: &Scope,
     id: &syn::Ident,
 ) -> Result<ir::LoadKind> {
-    if jnt.kind != Some(Kind::Revolute) {
+    // the coordinate is an angle or a length (OpenSim's limits are in degrees or metres)
+    let angle = match jnt.kind {
+        Some(Kind::Revolute) => Some(true),
+        Some(Kind::Prismatic) => Some(false),
+        Some(Kind::Custom) if jnt.coords.len() == 1 => joints
+            .iter()
+            .find(|j| j.name == jnt.name)
+            .map(|j| custom_turns(&j.kind, jnt.coords[0])),
+        _ => None,
+    };
+    let Some(angle) = angle else {
         return Err(err(
             id.span(),
             format!(
-                "`joint_limit` needs a revolute joint (its limits are angles), but `{}` is {}",
+                "`joint_limit` needs a joint of one coordinate (revolute, prismatic, or custom \
+                 with one coordinate), but `{}` is {}{}",
                 jnt.name,
-                jnt.kind.map_or("unknown", Kind::name)
+                jnt.kind.map_or("unknown", Kind::name),
+                if jnt.kind == Some(Kind::Custom) {
+                    format!(" with {} coordinates", jnt.coords.len())
+                } else {
+                    String::new()
+                }
             ),
         ));
-    }
+    };
     if args.len() != 7 {
         return Err(syn::Error::new_spanned(
             call,
@@ -104,9 +123,13 @@ pub(super) fn joint_limit(
             ));
         }
     }
-    let deg = 180.0 / std::f64::consts::PI;
-    let q = mul(num(deg), E::Coord(jnt.coords[0]));
-    let u = mul(num(deg), E::Speed(jnt.speeds[0]));
+    let scale = if angle {
+        180.0 / std::f64::consts::PI
+    } else {
+        1.0
+    };
+    let q = mul(num(scale), E::Coord(jnt.coords[0]));
+    let u = mul(num(scale), E::Speed(jnt.speeds[0]));
     let s_up = smooth_step(div(sub(q.clone(), upper.clone()), width.clone()));
     let s_low = smooth_step(div(sub(lower.clone(), q.clone()), width));
     let torque = sub(
@@ -120,4 +143,17 @@ pub(super) fn joint_limit(
         mul(damping, mul(u, add(s_up, s_low))),
     );
     Ok(ir::LoadKind::JointTorque { joint: ji, torque })
+}
+
+/// Whether a custom joint's coordinate `c` turns it (appears in a rotation's angle):
+/// its limits are then angles, else lengths.
+fn custom_turns(kind: &ir::JointKind, c: usize) -> bool {
+    match kind {
+        ir::JointKind::Custom { rotations, .. } => rotations.iter().any(|(_, angle)| {
+            let mut used = Vec::new();
+            angle.coordinates_used(&mut used);
+            used.contains(&c)
+        }),
+        _ => true,
+    }
 }

@@ -12,6 +12,8 @@ pub(super) struct Env<'a> {
     pub segs: &'a [Seg<'a>],
     pub seg_points: &'a [Vec<(String, Option<ir::Vector>)>],
     pub jnts: &'a [Jnt<'a>],
+    /// the checked joints (by name: a joint with errors is missing)
+    pub joints: &'a [ir::Joint],
     /// each parameter's default (a number), for the rules checked at compile time
     pub defaults: &'a [(Option<f64>, Option<&'a Expr>)],
 }
@@ -68,7 +70,15 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
                     ),
                 ));
             };
-            return super::joint_limit::joint_limit(call, &args, ji, &env.jnts[ji], scope, id);
+            return super::joint_limit::joint_limit(
+                call,
+                &args,
+                ji,
+                &env.jnts[ji],
+                env.joints,
+                scope,
+                id,
+            );
         }
         "contact" => {
             let args: Vec<&Expr> = call.args.iter().collect();
