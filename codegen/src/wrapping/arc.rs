@@ -83,10 +83,13 @@ pub(super) fn arc(
         let d2 = rho2_p.clone() + rho2_s.clone() - Atom::num(2) * dot.clone();
         let t = tape.define(&format!("{name}_t"), (rho2_p.clone() - dot) / d2);
         let between = tape.select(t.clone(), Atom::num(1) - t.clone(), t);
+        let between = tape.define(&format!("{name}_between"), between);
         let neg = -sense_cross;
+        let theta = tape.select(neg.clone(), theta0.clone() + two_pi, theta0.clone());
+        let wraps = tape.select(neg, between, theta0);
         (
-            tape.select(neg.clone(), theta0.clone() + two_pi, theta0.clone()),
-            tape.select(neg, between, theta0),
+            tape.define(&format!("{name}_theta"), theta),
+            tape.define(&format!("{name}_wraps"), wraps),
         )
     } else {
         (theta0.clone(), theta0)
@@ -94,7 +97,8 @@ pub(super) fn arc(
     let outside = {
         let rp = rho2_p - r2.clone();
         let rs = rho2_s - r2;
-        tape.select(rp.clone(), rs, rp)
+        let o = tape.select(rp.clone(), rs, rp);
+        tape.define(&format!("{name}_outside"), o)
     };
     Arc {
         a_p,

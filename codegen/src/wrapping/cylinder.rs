@@ -56,7 +56,9 @@ pub(super) fn length(
             let off1 = half.clone() - tape.abs(z1);
             let off2 = half - tape.abs(z2);
             let on = tape.select(off1, Atom::num(1), off2);
-            wraps = tape.select(on, wraps, Atom::num(-1));
+            let on = tape.define(&format!("{}_on_length", s.name), on);
+            let w = tape.select(on, wraps, Atom::num(-1));
+            wraps = tape.define(&format!("{}_wraps_on_length", s.name), w);
         }
         (around.clone() * around + dz.clone() * dz).pow(Atom::num(1) / Atom::num(2))
     } else {
@@ -64,6 +66,7 @@ pub(super) fn length(
     };
     let wrapped = tape.define(&format!("{}_wrapped", s.name), wrapped);
     let on = tape.select(wraps, wrapped, straight.clone());
+    let on = tape.define(&format!("{}_wrapped_or_straight", s.name), on);
     let l = tape.select(c.outside, on, straight);
     tape.define(&format!("{}_piece", s.name), l)
 }

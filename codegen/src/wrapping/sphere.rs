@@ -31,6 +31,7 @@ pub(super) fn length(s: &Surface, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Ta
     let straight = tape.define(&format!("{}_straight", s.name), distance(p, q));
     let around = tape.define(&format!("{}_around", s.name), c.a_p + r * c.theta + c.a_s);
     let on = tape.select(c.wraps, around, straight.clone());
+    let on = tape.define(&format!("{}_wrapped_or_straight", s.name), on);
     let l = tape.select(c.outside, on, straight);
     tape.define(&format!("{}_piece", s.name), l)
 }
