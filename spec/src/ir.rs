@@ -364,6 +364,8 @@ pub enum SurfaceShape {
 }
 
 impl SurfaceShape {
+    pub const ALL: [SurfaceShape; 2] = [SurfaceShape::Cylinder, SurfaceShape::Sphere];
+
     pub fn keyword(self) -> &'static str {
         match self {
             SurfaceShape::Cylinder => "cylinder",

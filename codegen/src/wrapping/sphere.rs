@@ -15,15 +15,20 @@ pub(super) fn length(s: &Surface, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Ta
             .fold(Atom::num(0), |acc, x| acc + x.clone() * x.clone())
     };
     // in the plane of P, S and the centre: P on the first axis, S at its angle
-    let rho_p = tape.define(&format!("{}_rho_p", s.name), norm2(p).pow(half.clone()));
+    let rho2_p = tape.define(&format!("{}_rho2_p", s.name), norm2(p));
+    let rho_p = tape.define(
+        &format!("{}_rho_p", s.name),
+        rho2_p.clone().pow(half.clone()),
+    );
     let pdots = p
         .iter()
         .zip(q)
         .fold(Atom::num(0), |acc, (a, b)| acc + a.clone() * b.clone());
     let pdots = tape.define(&format!("{}_pdots", s.name), pdots);
-    let cross2 = norm2(q) * norm2(p) - pdots.clone() * pdots.clone();
-    // |P x S|, by Lagrange's identity (zero when P, S and the centre are in line)
-    let cross = tape_sqrt_nonneg(cross2, tape);
+    // |P x S| by Lagrange's identity, under |.| since round-off can leave the square
+    // slightly negative where P, S and the centre are in line
+    let cross2 = norm2(q) * rho2_p - pdots.clone() * pdots.clone();
+    let cross = tape.abs(cross2).pow(half);
     let cross = tape.define(&format!("{}_pxs", s.name), cross);
     let sx = pdots / rho_p.clone();
     let sy = cross / rho_p.clone();
@@ -34,9 +39,4 @@ pub(super) fn length(s: &Surface, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Ta
     let on = tape.define(&format!("{}_wrapped_or_straight", s.name), on);
     let l = tape.select(c.outside, on, straight);
     tape.define(&format!("{}_piece", s.name), l)
-}
-
-/// `sqrt(|x|)`: round-off can leave a square that is zero slightly negative.
-fn tape_sqrt_nonneg(x: Atom, tape: &mut Tape) -> Atom {
-    tape.abs(x).pow(Atom::num(1) / Atom::num(2))
 }

@@ -45,18 +45,19 @@ pub(super) fn surface(
         .get_ident()
         .map(|i| i.to_string())
         .unwrap_or_default();
-    let shape = match kind.as_str() {
-        "cylinder" => ir::SurfaceShape::Cylinder,
-        "sphere" => ir::SurfaceShape::Sphere,
-        _ => {
-            return Err(Error::new_spanned(
-                &st.path,
-                format!(
-                    "unknown surface `{kind}`; the surfaces are `cylinder` and `sphere`{}",
-                    suggestion(&kind, ["cylinder", "sphere"])
-                ),
-            ))
-        }
+    let keywords = ir::SurfaceShape::ALL.map(ir::SurfaceShape::keyword);
+    let Some(shape) = ir::SurfaceShape::ALL
+        .into_iter()
+        .find(|s| s.keyword() == kind)
+    else {
+        return Err(Error::new_spanned(
+            &st.path,
+            format!(
+                "unknown surface `{kind}`; the surfaces are {}{}",
+                keywords.map(|k| format!("`{k}`")).join(" and "),
+                suggestion(&kind, keywords)
+            ),
+        ));
     };
     let mut fields: Vec<(String, &Expr)> = Vec::new();
     for f in &st.fields {
