@@ -208,9 +208,9 @@ fn musculoskeletal(c: &mut Criterion) {
     }
 }
 
-/// Issue 12's drop landing and the sixteen-contact block: per call, and the landing's 0.4 s by radau5, dopri5 (tolerance 1e-6) and
-/// backward Euler (1 ms), with the shipped friction transition velocity (0.2 m/s) and
-/// Simbody's default (0.01 m/s).
+/// Issue 12's drop landing and the sixteen-contact block: per call, and the landing's
+/// 0.4 s by radau5, dopri5 (tolerance 1e-6) and backward Euler (1 ms), with the shipped
+/// friction transition velocity (0.2 m/s) and Simbody's default (0.01 m/s).
 fn contact(c: &mut Criterion) {
     use models::drop_landing as leg;
     let p = leg::Params::default();

@@ -10,10 +10,13 @@
 
 #![allow(dead_code)]
 
+mod common;
+
 use biomotion::linkage;
 use biomotion::runtime::{
     simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
 };
+use common::outputs::{opensim_paths, outputs, point};
 use std::collections::HashMap;
 
 #[path = "models/ligament_chain.rs"]
@@ -26,25 +29,6 @@ mod muscle_path_planar;
 mod muscle_path_spatial;
 #[path = "models/spline_lengths.rs"]
 mod spline_lengths;
-
-fn outputs(m: &dyn Model, x: &[f64]) -> HashMap<String, f64> {
-    let names = m.output_names();
-    let mut out = vec![0.0; names.len()];
-    m.outputs(0.0, x, &vec![0.0; m.input_names().len()], &mut out)
-        .unwrap();
-    names.into_iter().zip(out).collect()
-}
-
-fn point(o: &HashMap<String, f64>, name: &str, dim: usize) -> [f64; 3] {
-    let c = ["x", "y", "z"];
-    std::array::from_fn(|i| {
-        if i < dim {
-            o[&format!("{name}_{}", c[i])]
-        } else {
-            0.0
-        }
-    })
-}
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -314,43 +298,16 @@ fn the_spatial_leg_with_muscles_runs() {
 /// Lengths and moment arms against OpenSim's (GeometryPath::getLength, computeMomentArm)
 /// at the fixture's states, to 1e-9 m.
 fn equals_opensim(m: &dyn Model, name: &str) {
-    let path = format!(
-        "{}/tests/fixtures/muscles/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let fx: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let coords: Vec<String> = fx["coordinates"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c.as_str().unwrap().to_string())
-        .collect();
-    let cases = fx["cases"].as_array().unwrap();
-    assert!(cases.len() >= 10);
     let mut worst: f64 = 0.0;
-    for case in cases {
-        let mut x = m.default_state();
-        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
-            x[k] = q.as_f64().unwrap();
-        }
-        let o = outputs(m, &x);
-        for (mu, l) in case["lengths"].as_object().unwrap() {
-            let err = (o[&format!("{mu}_L_m")] - l.as_f64().unwrap()).abs();
-            worst = worst.max(err);
-            for (c, arm) in coords
-                .iter()
-                .zip(case["moment_arms"][mu].as_array().unwrap())
-            {
-                let ours = o[&format!("{mu}_moment_arm_{c}")];
-                let err = (ours - arm.as_f64().unwrap()).abs();
-                assert!(
-                    err < 1e-9,
-                    "{name} {mu} about {c}: {ours} against OpenSim's {arm}"
-                );
-                worst = worst.max(err);
-            }
-        }
+    for c in opensim_paths(m, name, 10) {
+        let mu = &c.muscle;
+        worst = worst.max((c.o[&format!("{mu}_L_m")] - c.theirs).abs());
+        assert!(
+            c.arm_diff < 1e-9,
+            "{name} {mu}: a moment arm differs from OpenSim's by {:e}",
+            c.arm_diff
+        );
+        worst = worst.max(c.arm_diff);
     }
     assert!(worst < 1e-9, "{name}: worst difference {worst:e} m");
 }

@@ -8,33 +8,16 @@
 
 #![allow(dead_code)]
 
+mod common;
+
 use biomotion::linkage;
 use biomotion::runtime::Model;
-use std::collections::HashMap;
+use common::outputs::{opensim_paths, outputs, point};
 
 #[path = "models/muscle_wrap_planar.rs"]
 mod muscle_wrap_planar;
 #[path = "models/muscle_wrap_spatial.rs"]
 mod muscle_wrap_spatial;
-
-fn outputs(m: &dyn Model, x: &[f64]) -> HashMap<String, f64> {
-    let names = m.output_names();
-    let mut out = vec![0.0; names.len()];
-    m.outputs(0.0, x, &vec![0.0; m.input_names().len()], &mut out)
-        .unwrap();
-    names.into_iter().zip(out).collect()
-}
-
-fn point(o: &HashMap<String, f64>, name: &str, dim: usize) -> [f64; 3] {
-    let c = ["x", "y", "z"];
-    std::array::from_fn(|i| {
-        if i < dim {
-            o[&format!("{name}_{}", c[i])]
-        } else {
-            0.0
-        }
-    })
-}
 
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
@@ -68,15 +51,16 @@ fn arms_equal_differences(m: &dyn Model, others: &[f64], knee: usize, from: f64,
         x[..others.len()].copy_from_slice(others);
         x[knee] = from + (to - from) * i as f64 / (n - 1) as f64;
         let o = outputs(m, &x);
-        for mu in &names {
-            let length = |x: &[f64]| outputs(m, x)[&format!("{mu}_L_m")];
-            for (k, c) in coords.iter().enumerate() {
+        for (k, c) in coords.iter().enumerate() {
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[k] += h;
+            xm[k] -= h;
+            let (op, om) = (outputs(m, &xp), outputs(m, &xm));
+            for mu in &names {
                 let arm = o[&format!("{mu}_moment_arm_{c}")];
-                let h = 1e-6;
-                let (mut xp, mut xm) = (x.clone(), x.clone());
-                xp[k] += h;
-                xm[k] -= h;
-                let (lp, l0, lm) = (length(&xp), length(&x), length(&xm));
+                let l = format!("{mu}_L_m");
+                let (lp, l0, lm) = (op[&l], o[&l], om[&l]);
                 let (fwd, bwd) = (-(lp - l0) / h, -(l0 - lm) / h);
                 if (fwd - bwd).abs() > 1e-4 {
                     skipped += 1;
@@ -106,11 +90,11 @@ fn wrapped_moment_arms_equal_differences_of_the_length() {
 }
 
 /// The pulley: round the condyles, a cylinder centred on the knee's axis, the moment
-/// arm about the knee is the radius wherever the path wraps (plus or minus: without a
-/// side the path wraps on whichever side the straight line passes) (the knee turns the shank's
-/// tangent piece round the centre), and the path is the straight line elsewhere; the
-/// path wraps over part of the range and not over the rest, and the length and moment
-/// arm are continuous at lift-off.
+/// arm about the knee is the radius wherever the path wraps (the knee turns the shank's
+/// tangent piece round the centre; plus or minus, since without a side the path wraps
+/// on whichever side the straight line passes), and the path is the straight line
+/// elsewhere; the path wraps over part of the range and not over the rest, and the
+/// length and moment arm are continuous at lift-off.
 #[test]
 fn round_a_cylinder_on_the_joint_axis_the_moment_arm_is_the_radius() {
     let m = muscle_wrap_planar::Model::default();
@@ -168,73 +152,22 @@ fn round_a_cylinder_on_the_joint_axis_the_moment_arm_is_the_radius() {
     );
 }
 
-/// Lengths and moment arms against OpenSim's at the fixture's knee sweep.  Returns the
-/// worst differences (length, moment arm) over the states away from a switch (a
-/// state within 0.02 rad of one where the path starts or stops wrapping in either
-/// engine) and the number of states compared.
-fn against_opensim(m: &dyn Model, name: &str) -> (f64, f64, usize) {
-    let verbose = std::env::var("WRAP_VERBOSE").is_ok();
-    let path = format!(
-        "{}/tests/fixtures/muscles/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let fx: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let coords: Vec<String> = fx["coordinates"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c.as_str().unwrap().to_string())
-        .collect();
-    let cases = fx["cases"].as_array().unwrap();
-    assert!(cases.len() >= 50);
-    let (mut worst_l, mut worst_r, mut compared): (f64, f64, usize) = (0.0, 0.0, 0);
-    for case in cases {
-        let mut x = m.default_state();
-        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
-            x[k] = q.as_f64().unwrap();
-        }
-        let o = outputs(m, &x);
-        for (mu, l) in case["lengths"].as_object().unwrap() {
-            let l = l.as_f64().unwrap();
-            let ours = o[&format!("{mu}_L_m")];
-            worst_l = worst_l.max((ours - l).abs());
-            if verbose {
-                let arms: Vec<String> = coords
-                    .iter()
-                    .zip(case["moment_arms"][mu].as_array().unwrap())
-                    .map(|(c, a)| {
-                        format!(
-                            "{:.2e}",
-                            o[&format!("{mu}_moment_arm_{c}")] - a.as_f64().unwrap()
-                        )
-                    })
-                    .collect();
-                eprintln!(
-                    "{name} {mu} q_k {:.3}: length {:.2e} arms {}",
-                    x[2],
-                    ours - l,
-                    arms.join(" ")
-                );
-            }
-            for (c, arm) in coords
-                .iter()
-                .zip(case["moment_arms"][mu].as_array().unwrap())
-            {
-                let theirs = arm.as_f64().unwrap();
-                let ours = o[&format!("{mu}_moment_arm_{c}")];
-                worst_r = worst_r.max((ours - theirs).abs());
-            }
-            compared += 1;
-        }
-    }
-    (worst_l, worst_r, compared)
-}
-
 #[test]
 fn planar_wrapping_equals_opensims() {
-    let (l, r, n) = against_opensim(&muscle_wrap_planar::Model::default(), "muscle_wrap_planar");
-    eprintln!("planar wrapping against OpenSim: length {l:e} m, moment arm {r:e} m over {n}");
+    let all = opensim_paths(
+        &muscle_wrap_planar::Model::default(),
+        "muscle_wrap_planar",
+        50,
+    );
+    let (mut l, mut r): (f64, f64) = (0.0, 0.0);
+    for c in &all {
+        l = l.max((c.o[&format!("{}_L_m", c.muscle)] - c.theirs).abs());
+        r = r.max(c.arm_diff);
+    }
+    eprintln!(
+        "planar wrapping against OpenSim: length {l:e} m, moment arm {r:e} m over {}",
+        all.len()
+    );
     assert!(
         l < 1e-6 && r < 1e-6,
         "planar: length {l:e} m, moment arm {r:e} m"
@@ -250,50 +183,35 @@ fn planar_wrapping_equals_opensims() {
 /// the pieces that do not wrap agree to round-off.
 #[test]
 fn spatial_wrapping_against_opensims() {
-    let m = muscle_wrap_spatial::Model::default();
-    let path = format!(
-        "{}/tests/fixtures/muscles/muscle_wrap_spatial.json",
-        env!("CARGO_MANIFEST_DIR")
+    let all = opensim_paths(
+        &muscle_wrap_spatial::Model::default(),
+        "muscle_wrap_spatial",
+        50,
     );
-    let fx: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let coords = ["q_p", "q_h", "q_k"];
     let (mut cyl_l, mut cyl_r, mut exact): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut wrapped_cylinder = 0;
-    for case in fx["cases"].as_array().unwrap() {
-        let mut x = m.default_state();
-        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
-            x[k] = q.as_f64().unwrap();
-        }
-        let o = outputs(&m, &x);
-        for (mu, l) in case["lengths"].as_object().unwrap() {
-            let theirs = l.as_f64().unwrap();
-            let ours = o[&format!("{mu}_L_m")];
-            let arm_diff = coords
-                .iter()
-                .zip(case["moment_arms"][mu].as_array().unwrap())
-                .map(|(c, a)| (o[&format!("{mu}_moment_arm_{c}")] - a.as_f64().unwrap()).abs())
-                .fold(0.0, f64::max);
-            // the piece's straight line, to tell where ours wraps
-            let (from, to) = if mu == "hamstrings" {
-                ("pelvis_ham_origin", "shank_ham_insertion")
-            } else {
-                ("thigh_vas_origin", "shank_tuberosity")
-            };
-            let line = distance(point(&o, from, 3), point(&o, to, 3));
-            let cylinder = mu != "ball";
-            if cylinder && ours > line + 1e-12 {
-                wrapped_cylinder += 1;
-                assert!(
-                    ours <= theirs + 1e-12,
-                    "{mu} at q_k = {}: ours {ours} is longer than OpenSim's {theirs}",
-                    x[2]
-                );
-                cyl_l = cyl_l.max(theirs - ours);
-                cyl_r = cyl_r.max(arm_diff);
-            } else {
-                exact = exact.max((ours - theirs).abs()).max(arm_diff);
-            }
+    for c in &all {
+        let (x, o, mu, theirs, arm_diff) = (&c.x, &c.o, c.muscle.as_str(), c.theirs, c.arm_diff);
+        let ours = o[&format!("{mu}_L_m")];
+        // the piece's straight line, to tell where ours wraps
+        let (from, to) = if mu == "hamstrings" {
+            ("pelvis_ham_origin", "shank_ham_insertion")
+        } else {
+            ("thigh_vas_origin", "shank_tuberosity")
+        };
+        let line = distance(point(o, from, 3), point(o, to, 3));
+        let cylinder = mu != "ball";
+        if cylinder && ours > line + 1e-12 {
+            wrapped_cylinder += 1;
+            assert!(
+                ours <= theirs + 1e-12,
+                "{mu} at q_k = {}: ours {ours} is longer than OpenSim's {theirs}",
+                x[2]
+            );
+            cyl_l = cyl_l.max(theirs - ours);
+            cyl_r = cyl_r.max(arm_diff);
+        } else {
+            exact = exact.max((ours - theirs).abs()).max(arm_diff);
         }
     }
     eprintln!("spatial wrapping against OpenSim: cylinders {cyl_l:e} m shorter at most, moment arms within {cyl_r:e} m ({wrapped_cylinder} wrapped); sphere and straight pieces within {exact:e} m");

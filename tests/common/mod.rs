@@ -5,6 +5,7 @@
 pub mod cli;
 pub mod fixtures;
 pub mod jacobian;
+pub mod outputs;
 
 use biomotion::runtime::{simulate, Inputs, ModelSystem, SolverKind, SolverOptions, Trajectory};
 use biomotion::Model;
