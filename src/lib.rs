@@ -21,5 +21,6 @@ pub mod hand_check;
 pub mod induced;
 pub mod moment_arms;
 pub mod plot;
+pub mod reactions;
 pub mod setup;
 pub mod simulation;

@@ -348,7 +348,7 @@ impl PreparedRun {
     }
 
     /// The model bound to its inputs.
-    fn system(&self) -> Result<ModelSystem<'_>, RunError> {
+    pub fn system(&self) -> Result<ModelSystem<'_>, RunError> {
         let inputs = match &self.table {
             Some(t) => Inputs::Table(t.clone()),
             None => Inputs::Constant(self.inputs.clone()),

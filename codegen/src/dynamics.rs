@@ -76,7 +76,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .collect();
 
     // --- generalized active forces of the loads -------------------------------------
-    let (mut per_load, contacts) = loads::generalized_forces(model, &kin, &sy, &mut tape);
+    let (mut per_load, contacts, on_segments) =
+        loads::generalized_forces(model, &kin, &sy, &mut tape);
 
     // --- muscles: length, moment arms -dL/dq (virtual work, eqs. 25-27), Q += r F --------
     crate::muscles::path_loads(model, &sy, &mut tape, &mut per_load);
@@ -90,6 +91,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     } = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
 
     let applied = q_loads.clone();
+    // --- joint reactions (models of the symbolic size) ----------------------------------
+    let reactions = if opts.mass_forcing {
+        let omegas: Vec<Vec<Atom>> = kin.segments.iter().map(|s| vec![s.omega.clone()]).collect();
+        crate::reactions::derive(model, &mut sy, &mut tape, &on_segments, &omegas)
+    } else {
+        Vec::new()
+    };
 
     // --- energies ------------------------------------------------------------------
     let kinetic = loads::kinetic_energy(model, &mut kin, &sy, &mut tape);
@@ -245,6 +253,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .map_or(Vec::new(), |d| d.root_terms.clone()),
             contacts,
             events,
+            reactions,
         },
         tau: taus,
     }

@@ -19,6 +19,7 @@ pub mod lower;
 pub mod muscle_models;
 pub mod muscles;
 pub mod outputs;
+pub mod reactions;
 pub mod recursive;
 pub mod spatial;
 pub mod spatial_derivatives;

@@ -11,14 +11,20 @@ use linkage_spec::ir::{self, LoadKind};
 use symbolica::atom::Atom;
 
 /// `Q_j` of each declared load (without gravity; a path's, a ligament's, is
-/// `muscles::path_loads`'), and each contact's outputs ([`contact_outputs`]).
+/// `muscles::path_loads`'), each contact's outputs ([`contact_outputs`]), and the
+/// forces and torques the loads put on segments (for the joint reactions).
 pub fn generalized_forces(
     model: &ir::Model,
     kin: &Kinematics,
     sy: &Symbols,
     tape: &mut Tape,
-) -> (Vec<Vec<Atom>>, Vec<(String, Vec<Atom>)>) {
+) -> (
+    Vec<Vec<Atom>>,
+    Vec<(String, Vec<Atom>)>,
+    crate::reactions::Applied,
+) {
     let mut contacts = Vec::new();
+    let mut on_segments = crate::reactions::Applied::default();
     let n = model.coordinates.len();
     let mut per_load = Vec::new();
     for load in &model.loads {
@@ -31,6 +37,7 @@ pub fn generalized_forces(
                     let w = kin.segments[*segment].partial_omega[j].clone();
                     *qj = qj.clone() + w * t.clone();
                 }
+                on_segments.torques.push((*segment, vec![t]));
             }
             LoadKind::JointTorque { joint, torque } => {
                 let jt = &model.joints[*joint];
@@ -68,6 +75,9 @@ pub fn generalized_forces(
                 for (j, qj) in q.iter_mut().enumerate() {
                     *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
                 }
+                on_segments
+                    .forces
+                    .push((c.segment, pk.pos.to_vec(), fg.to_vec()));
             }
             LoadKind::JointForce { joint, force } => {
                 // the pair does work F * (relative displacement along the slider) = F dq_k
@@ -105,11 +115,14 @@ pub fn generalized_forces(
                 for (j, qj) in q.iter_mut().enumerate() {
                     *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
                 }
+                on_segments
+                    .forces
+                    .push((*segment, pk.pos.to_vec(), fg.to_vec()));
             }
         }
         per_load.push(q);
     }
-    (per_load, contacts)
+    (per_load, contacts, on_segments)
 }
 
 /// A contact's outputs: penetration, normal force, the force's ground components, and

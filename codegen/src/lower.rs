@@ -157,7 +157,10 @@ impl<'t> Lowerer<'t> {
             }
         };
         let name = sanitize(&self.tape.quantities[qi].name);
-        self.dag.name(id, &name);
+        // an alias (`Tape::alias`) is its expression's node and keeps its name
+        if !name.is_empty() {
+            self.dag.name(id, &name);
+        }
         self.memo.insert(qi, id);
         id
     }

@@ -97,6 +97,10 @@ pub struct Outputs<T> {
     pub contacts: Vec<(String, Vec<T>)>,
     /// declared events (reported at each zero crossing)
     pub events: Vec<T>,
+    /// per joint (by name): its reaction on the child (`reactions.rs`, components in
+    /// `reactions::components` order), a function of the state, the accelerations `u'`
+    /// and the muscle forces; empty above the symbolic size
+    pub reactions: Vec<(String, Vec<T>)>,
 }
 
 impl<T> Outputs<T> {
@@ -155,6 +159,11 @@ impl<T> Outputs<T> {
             .map(|(name, c)| (name.clone(), c.iter().map(&mut *f).collect()))
             .collect();
         let events = self.events.iter().map(&mut *f).collect();
+        let reactions = self
+            .reactions
+            .iter()
+            .map(|(name, r)| (name.clone(), r.iter().map(&mut *f).collect()))
+            .collect();
         Outputs {
             mass,
             forcing,
@@ -189,6 +198,7 @@ impl<T> Outputs<T> {
             root_terms,
             contacts,
             events,
+            reactions,
         }
     }
 

@@ -391,6 +391,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- generalized forces of the loads ----------------------------------------------
     let mut per_load: Vec<Vec<Atom>> = Vec::new();
     let mut contacts = Vec::new();
+    let mut on_segments = crate::reactions::Applied::default();
     for load in &model.loads {
         let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
         match &load.kind {
@@ -442,6 +443,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 for (j, qj) in q_loads.iter_mut().enumerate() {
                     *qj = qj.clone() + dot(&pk.partial[j], &fg);
                 }
+                on_segments
+                    .forces
+                    .push((*segment, pk.pos.to_vec(), fg.to_vec()));
             }
             // along their paths, with the muscles' (muscles.rs)
             LoadKind::Path { .. } => {}
@@ -465,6 +469,9 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                     load.name.clone(),
                     crate::loads::contact_outputs(&cf, &fg, &pk.pos),
                 ));
+                on_segments
+                    .forces
+                    .push((c.segment, pk.pos.to_vec(), fg.to_vec()));
                 for (j, qj) in q_loads.iter_mut().enumerate() {
                     *qj = qj.clone() + dot(&pk.partial[j], &fg);
                 }
@@ -472,6 +479,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             LoadKind::Torque { segment, torque } => {
                 // ground components, taken into the body's: W_j . R^T T
                 let tg = vec3(torque, &sy, &mut tape);
+                on_segments.torques.push((*segment, tg.to_vec()));
                 let tb = mul_t(&frames[*segment].r, &tg);
                 let tb: V3 = std::array::from_fn(|i| {
                     tape.define(
@@ -491,6 +499,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let mut q_loads = crate::muscles::sum_loads(&per_load, n);
     let muscles = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
     let applied = q_loads.clone();
+    // --- joint reactions (models of the symbolic size) ----------------------------------
+    let reactions = if opts.mass_forcing {
+        let omegas: Vec<Vec<Atom>> = frames.iter().map(|f| f.omega.to_vec()).collect();
+        crate::reactions::derive(model, &mut sy, &mut tape, &on_segments, &omegas)
+    } else {
+        Vec::new()
+    };
 
     // --- masses, inertias, gravity, energies -------------------------------------------
     let g = vec3(&model.gravity, &sy, &mut tape);
@@ -774,6 +789,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .map_or(Vec::new(), |d| d.root_terms.clone()),
             contacts,
             events,
+            reactions,
         },
         tau: taus,
     }

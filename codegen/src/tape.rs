@@ -115,6 +115,13 @@ impl Tape {
         self.push(name, expr, None)
     }
 
+    /// `expr` as a symbol of its own even when it is small, unnamed in the generated
+    /// code (it is `expr` there): a direction may seed its derivative directly, which
+    /// stops the chain rule at it (the reactions' virtual displacements of points).
+    pub fn alias(&mut self, expr: Atom) -> Atom {
+        self.push("", expr, None)
+    }
+
     /// Name `expr` as a quantity the motion keeps constant ([`Rule::Invariant`]).
     pub fn invariant(&mut self, name: &str, expr: Atom) -> Atom {
         self.push(name, expr, Some(Rule::Invariant))

@@ -21,6 +21,7 @@
 //!   force-velocity with an eccentric branch, activation dynamics).
 //! - [`generated_model`]: `impl_model!`, the part of every generated model's `impl Model`
 //!   that is the same for all.
+//! - [`reactions`]: joint reaction forces as models report them.
 //! - [`test_problems`]: problems with known solutions for tests.
 
 pub mod csv_sink;
@@ -38,6 +39,7 @@ pub mod model;
 pub mod muscle;
 pub mod optimize;
 pub mod quaternion;
+pub mod reactions;
 pub mod rnea_derivatives;
 pub mod solver;
 pub mod spatial;

@@ -169,6 +169,17 @@ pub trait Model: Send + Sync {
     ) -> Result<Option<crate::induced::ForceParts>, ModelError> {
         Ok(None)
     }
+    /// Each joint's reaction on its child at time `t`, state `x` (from the model's
+    /// accelerations there, and its muscle forces); `None` for models that do not
+    /// derive them (above the symbolic size).
+    fn joint_reactions(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _inputs: &[f64],
+    ) -> Result<Option<Vec<crate::reactions::JointReaction>>, ModelError> {
+        Ok(None)
+    }
     /// Sets each muscle's contractile-element length in `x` to its static equilibrium at
     /// the state's coordinates, activations (excitations at time `t` for a muscle
     /// without activation dynamics) and inputs (OpenSim's `equilibrateMuscles`); no

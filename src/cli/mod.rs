@@ -9,6 +9,7 @@ mod javelin;
 mod list;
 mod moment_arms;
 mod plot;
+mod reactions;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -36,6 +37,8 @@ enum Command {
     MomentArms(moment_arms::Args),
     /// The accelerations each force induces (gravity, loads, muscles, velocity products) along a run (CSV, plot).
     InducedAccelerations(induced::Args),
+    /// Every joint's reaction force and moment on its child along a run (CSV, plot).
+    Reactions(reactions::Args),
     /// Plot the coordinates from a CSV file written by `simulate`.
     Plot(plot::Args),
     /// Time the generated n-link dynamics on this machine (a table, or JSON with --json).
@@ -56,6 +59,7 @@ pub fn main() -> ExitCode {
         Command::Dynamics(a) => dynamics::run(a),
         Command::MomentArms(a) => moment_arms::run(a),
         Command::InducedAccelerations(a) => induced::run(a),
+        Command::Reactions(a) => reactions::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Bench(a) => bench::run(a),

@@ -74,12 +74,22 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
             parts.push((name.to_string(), f.to_vec()));
         }}
         {parts_muscles}Ok(Some(::biomotion_runtime::induced::ForceParts {{ total, parts }}))
-    }}{equilibrate}{muscle_names}{check_state}
+    }}{reactions}{equilibrate}{muscle_names}{check_state}
 }}"#,
         parts_fm = if has_m {
             "let ms = muscle_states(&self.params, _t, &x, &inputs, EvalMode::Output)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|i| ms[i].force);\n        "
         } else {
             ""
+        },
+        reactions = if cx.roots.reactions.is_empty() {
+            String::new()
+        } else {
+            let fm = if has_m {
+                "        let ms = muscle_states(&self.params, t, &s, &i, EvalMode::Output)?;\n        let fm: [f64; NM] = ::core::array::from_fn(|k| ms[k].force);\n"
+            } else {
+                ""
+            };
+            format!("\n    fn joint_reactions(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<Option<Vec<::biomotion_runtime::reactions::JointReaction>>, ModelError> {{\n        let s = state_of(x)?;\n        let (q, u) = split_state(&s);\n        let i = inputs_of(inputs)?;\n        // the accelerations of the state derivative\n        let mut dx = [0.0; NS];\n        self.state_derivative(t, x, inputs, &mut dx)?;\n        let a: [f64; NV] = ::core::array::from_fn(|k| dx[NQ + k]);\n{fm}        let r = joint_reactions(t, &self.params, &q, &u, &a, &i{fma});\n        Ok(Some(JOINT_NAMES.iter().zip(r.iter()).map(|(n, row)| ::biomotion_runtime::reactions::JointReaction::from_row(n, {dim}, row)).collect()))\n    }}", dim = cx.model.dim)
         },
         equilibrate = if has_m {
             let mut body = String::new();

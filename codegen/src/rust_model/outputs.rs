@@ -49,6 +49,27 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     );
     let _ = writeln!(w, "/// Each contact's penetration, normal force, force on its segment (ground components)\n/// and its point's position (ground).\n{attrs}\npub fn contacts(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; {width}]; {nc}] {{\n    let mut __c = [[0.0; {width}]; {nc}];\n{cb}    __c\n}}\n");
 
+    // --- joint reactions ----------------------------------------------------------------
+    let nj = roots.reactions.len();
+    let rw = crate::reactions::components(model.dim).len();
+    let (mut rr, mut rt) = (Vec::new(), Vec::new());
+    for (i, (_, vals)) in roots.reactions.iter().enumerate() {
+        for (k, id) in vals.iter().enumerate() {
+            rr.push(*id);
+            rt.push(format!("__r[{i}][{k}]"));
+        }
+    }
+    let (rb, _) = body(lw, model, &rr, &rt);
+    let names: Vec<String> = roots.reactions.iter().map(|(n, _)| n.clone()).collect();
+    let comps = crate::reactions::components(model.dim);
+    let _ = writeln!(
+        w,
+        "/// Names of the joints whose reactions `joint_reactions` gives (empty above the\n/// symbolic size).\npub const JOINT_NAMES: [&str; {nj}] = [{}];\n\n/// The components of each joint's reaction row.\npub const REACTION_COMPONENTS: [&str; {rw}] = [{}];\n",
+        str_list(&names),
+        str_list(&comps)
+    );
+    let _ = writeln!(w, "/// Each joint's reaction on its child, at the joint's centre on the child (the child\n/// joint frame's origin): that point (ground), then the force and the moment about it in\n/// ground, child-body and parent-body components (`REACTION_COMPONENTS`), from\n/// Newton-Euler of the child's subtree at accelerations `__a` and muscle forces.\n{attrs}\npub fn joint_reactions(__t: f64, __p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]{fmp}) -> [[f64; {rw}]; {nj}] {{\n    let mut __r = [[0.0; {rw}]; {nj}];\n{rb}    __r\n}}\n", fmp = cx.fmp);
+
     // --- stop conditions -------------------------------------------------------------------
     let nstop = model.stops.len();
     let stop_names: Vec<String> = model.stops.iter().map(|(n, _)| n.clone()).collect();

@@ -1,0 +1,66 @@
+//! `biomotion reactions MODEL [--set NAME=VALUE].. [--init NAME=VALUE].. [--input
+//! NAME=VALUE].. [--t-end T] [--dt-out DT] [--frame ground|child|parent] --out FILE.csv
+//! [--plot FILE.png]`: the run is `simulate`'s (solver, stops, equilibrated muscles).
+
+use anyhow::{Context, Result};
+use biomotion::plot::plot_figure;
+use biomotion::runtime::reactions::ReactionFrame;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct Args {
+    /// Model name (see `biomotion list`).
+    pub model: String,
+    /// Set a parameter, e.g. `--set m2=2.0` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub set: Vec<(String, f64)>,
+    /// Set an initial state entry (repeatable).
+    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub init: Vec<(String, f64)>,
+    /// A constant input `NAME=VALUE` (default 0; repeatable).
+    #[arg(long = "input", value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub inputs: Vec<(String, f64)>,
+    /// Start every muscle in static equilibrium (as `simulate --equilibrate`).
+    #[arg(long)]
+    pub equilibrate: bool,
+    /// End time (default: the model's).
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Sample spacing (default: the solver's steps).
+    #[arg(long)]
+    pub dt_out: Option<f64>,
+    /// Components in the ground frame, the child's or the parent's (default ground).
+    #[arg(long, default_value = "ground", value_parser = frame)]
+    pub frame: ReactionFrame,
+    /// CSV file: t, the state, then per joint its force, moment and point.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+    /// Also plot them (.png or .svg).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+}
+
+fn frame(s: &str) -> Result<ReactionFrame, String> {
+    ReactionFrame::from_name(s)
+        .ok_or_else(|| format!("unknown frame `{s}`: use ground, child or parent"))
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let request = biomotion::simulation::RunRequest {
+        model: a.model.clone(),
+        t_end: a.t_end,
+        params: a.set,
+        init: a.init,
+        inputs: a.inputs,
+        dt_out: a.dt_out,
+        equilibrate: a.equilibrate,
+        ..Default::default()
+    };
+    let table = biomotion::reactions::along_run(&request, a.frame, &a.out)?;
+    if let Some(p) = &a.plot {
+        plot_figure(&table.figure(&a.model), p)
+            .with_context(|| format!("cannot plot to `{}`", p.display()))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,445 @@
+//! Joint reaction forces (`Model::joint_reactions`) against answers that share no code
+//! with the generated ones: a chain hanging at rest carries the weight below each joint;
+//! at random states, Newton-Euler of each subtree in the test itself (the centres of
+//! mass' accelerations and the angular momenta's rates by central differences along the
+//! motion, from the points and frames the model reports); a hinge transmits about its
+//! axis only what its actuator applies (so a muscle's pull, wrapped over a cylinder or
+//! not, reaches the joint as forces on the bodies, balanced exactly); and OpenSim's
+//! `Joint::calcReactionOnChildExpressedInGround` on leg6dof9musc with its nine muscles
+//! (fixture by `scripts/fixtures/joint_reactions_opensim.py`).
+
+mod common;
+
+use biomotion::models::{chain3d_3, knee_extension_path, leg6dof9musc as leg, nlink3};
+use biomotion::runtime::reactions::{JointReaction, ReactionFrame};
+use biomotion::runtime::Model;
+use std::collections::HashMap;
+
+fn reactions(m: &dyn Model, x: &[f64], inputs: &[f64]) -> Vec<JointReaction> {
+    m.joint_reactions(0.0, x, inputs)
+        .expect("reactions")
+        .expect("the model derives reactions")
+}
+
+fn by_joint(m: &dyn Model, x: &[f64], inputs: &[f64]) -> HashMap<String, JointReaction> {
+    reactions(m, x, inputs)
+        .into_iter()
+        .map(|r| (r.joint.clone(), r))
+        .collect()
+}
+
+/// A small deterministic generator (no shared code with the models).
+struct Lcg(u64);
+impl Lcg {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Rotation matrix of a unit quaternion `[w, x, y, z]`.
+fn rotation(q: [f64; 4]) -> [[f64; 3]; 3] {
+    let [w, x, y, z] = q;
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
+/// The state moved along its own motion, `x + h x'`.
+fn along(m: &dyn Model, x: &[f64], inputs: &[f64], h: f64) -> Vec<f64> {
+    let mut dx = vec![0.0; x.len()];
+    m.state_derivative(0.0, x, inputs, &mut dx).unwrap();
+    x.iter().zip(&dx).map(|(a, b)| a + h * b).collect()
+}
+
+/// The time derivative of `f(outputs)` along the motion, by central differences.
+fn rate<const N: usize>(
+    m: &dyn Model,
+    x: &[f64],
+    inputs: &[f64],
+    f: impl Fn(&HashMap<String, f64>) -> [f64; N],
+) -> [f64; N] {
+    let h = 1e-6;
+    let plus = f(&common::outputs::outputs(m, &along(m, x, inputs, h)));
+    let minus = f(&common::outputs::outputs(m, &along(m, x, inputs, -h)));
+    std::array::from_fn(|i| (plus[i] - minus[i]) / (2.0 * h))
+}
+
+/// Each segment of a test chain: name, mass and central inertia (diagonal, body
+/// components; a planar chain's about the normal in `[2]`, its angular velocity from
+/// its centre of mass and its point `distal`).
+struct Body {
+    name: &'static str,
+    mass: f64,
+    inertia: [f64; 3],
+}
+
+/// The subtree below joint `k` of a chain is its segments `k..`: Newton-Euler there,
+/// about `point`, with the accelerations and momentum rates by differences.
+fn newton_euler(
+    m: &dyn Model,
+    x: &[f64],
+    inputs: &[f64],
+    bodies: &[Body],
+    gravity: [f64; 3],
+    point: [f64; 3],
+) -> ([f64; 3], [f64; 3]) {
+    let dim = if m.output_names().iter().any(|n| n.ends_with("_com_z")) {
+        3
+    } else {
+        2
+    };
+    let o = common::outputs::outputs(m, x);
+    let (mut force, mut moment) = ([0.0; 3], [0.0; 3]);
+    for b in bodies {
+        let com = common::outputs::point(&o, &format!("{}_com", b.name), dim);
+        let acc: [f64; 3] = rate(m, x, inputs, |o| {
+            std::array::from_fn(|i| {
+                if i < dim {
+                    o[&format!("{}_com_v{}", b.name, ["x", "y", "z"][i])]
+                } else {
+                    0.0
+                }
+            })
+        });
+        // the angular momentum about the centre of mass, ground components
+        let spin = |o: &HashMap<String, f64>| -> [f64; 3] {
+            if dim == 2 {
+                // omega from two points of the body: (p - c) x (v_p - v_c) / |p - c|^2
+                let c = common::outputs::point(o, &format!("{}_com", b.name), 2);
+                let p = common::outputs::point(o, &format!("{}_distal", b.name), 2);
+                let v = |n: &str, a: &str| o[&format!("{}_{n}_v{a}", b.name)];
+                let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
+                let (dvx, dvy) = (
+                    v("distal", "x") - v("com", "x"),
+                    v("distal", "y") - v("com", "y"),
+                );
+                let w = (dx * dvy - dy * dvx) / (dx * dx + dy * dy);
+                return [0.0, 0.0, b.inertia[2] * w];
+            }
+            let q = ["qw", "qx", "qy", "qz"].map(|c| o[&format!("{}_{c}", b.name)]);
+            let w = ["wx", "wy", "wz"].map(|c| o[&format!("{}_{c}", b.name)]);
+            let hb: [f64; 3] = std::array::from_fn(|i| b.inertia[i] * w[i]);
+            let r = rotation(q);
+            std::array::from_fn(|i| (0..3).map(|k| r[i][k] * hb[k]).sum())
+        };
+        let dh = rate(m, x, inputs, spin);
+        let net: [f64; 3] = std::array::from_fn(|i| b.mass * (acc[i] - gravity[i]));
+        let arm: [f64; 3] = std::array::from_fn(|i| com[i] - point[i]);
+        let about = cross(arm, net);
+        for i in 0..3 {
+            force[i] += net[i];
+            moment[i] += about[i] + dh[i];
+        }
+    }
+    (force, moment)
+}
+
+fn nlink3_bodies() -> Vec<Body> {
+    let p = nlink3::Params::default();
+    vec![
+        Body {
+            name: "link1",
+            mass: p.m1,
+            inertia: [0.0, 0.0, p.I1],
+        },
+        Body {
+            name: "link2",
+            mass: p.m2,
+            inertia: [0.0, 0.0, p.I2],
+        },
+        Body {
+            name: "link3",
+            mass: p.m3,
+            inertia: [0.0, 0.0, p.I3],
+        },
+    ]
+}
+
+#[test]
+fn a_chain_hanging_at_rest_carries_the_weight_below_each_joint() {
+    let m = nlink3::Model::default();
+    let p = nlink3::Params::default();
+    let mut x = vec![0.0; m.n_states()];
+    x[0] = -std::f64::consts::FRAC_PI_2;
+    let r = reactions(&m, &x, &[0.0; 3]);
+    let masses = [p.m1, p.m2, p.m3];
+    for (k, rk) in r.iter().enumerate() {
+        let below: f64 = masses[k..].iter().sum::<f64>() * p.g;
+        let f = rk.force(ReactionFrame::Ground);
+        assert!(
+            f[0].abs() < 1e-12 && (f[1] - below).abs() < 1e-12,
+            "{}: {f:?}, not {below} N up",
+            rk.joint
+        );
+        assert!(rk.moment(ReactionFrame::Ground)[0].abs() < 1e-12);
+        // each link points down: its x axis is ground's -y, so the pull is along -x
+        let fc = rk.force(ReactionFrame::Child);
+        assert!(
+            (fc[0] + below).abs() < 1e-12 && fc[1].abs() < 1e-12,
+            "{fc:?}"
+        );
+        // at the joint: the distal end of the link above
+        assert!(
+            (rk.point[1] + 0.5 * k as f64).abs() < 1e-12,
+            "{:?}",
+            rk.point
+        );
+    }
+}
+
+#[test]
+fn planar_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
+    let m = nlink3::Model::default();
+    let p = nlink3::Params::default();
+    let bodies = nlink3_bodies();
+    let mut rng = Lcg(7);
+    let (mut worst_f, mut worst_m, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..10 {
+        let mut x = vec![0.0; m.n_states()];
+        for v in x.iter_mut() {
+            *v = rng.uniform(-2.0, 2.0);
+        }
+        let inputs: Vec<f64> = (0..3).map(|_| rng.uniform(-20.0, 20.0)).collect();
+        let r = reactions(&m, &x, &inputs);
+        for (k, rk) in r.iter().enumerate() {
+            let pt = [rk.point[0], rk.point[1], 0.0];
+            let (f, mo) = newton_euler(&m, &x, &inputs, &bodies[k..], [0.0, -p.g, 0.0], pt);
+            let ours = rk.force(ReactionFrame::Ground);
+            let scale = 1.0 + f[0].abs().max(f[1].abs());
+            worst_f = worst_f.max((ours[0] - f[0]).abs().max((ours[1] - f[1]).abs()) / scale);
+            let mz = rk.moment(ReactionFrame::Ground)[0];
+            worst_m = worst_m.max((mz - mo[2]).abs() / (1.0 + mo[2].abs()));
+            // a hinge transmits about its axis exactly the torque its actuator applies
+            worst_t = worst_t.max((mz - inputs[k]).abs());
+        }
+    }
+    eprintln!("nlink3 reactions: Newton-Euler force {worst_f:.1e}, moment {worst_m:.1e} (relative), hinge moment = torque within {worst_t:.1e} N m");
+    assert!(
+        worst_f < 1e-6,
+        "force differs from Newton-Euler by {worst_f:e}"
+    );
+    assert!(
+        worst_m < 1e-6,
+        "moment differs from Newton-Euler by {worst_m:e}"
+    );
+    assert!(
+        worst_t < 1e-10,
+        "hinge moment differs from its torque by {worst_t:e}"
+    );
+}
+
+#[test]
+fn spatial_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
+    let m = chain3d_3::Model::default();
+    let p = chain3d_3::Params::default();
+    let bodies = vec![
+        Body {
+            name: "link1",
+            mass: p.m1,
+            inertia: [p.Ixx1, p.Iyy1, p.Izz1],
+        },
+        Body {
+            name: "link2",
+            mass: p.m2,
+            inertia: [p.Ixx2, p.Iyy2, p.Izz2],
+        },
+        Body {
+            name: "link3",
+            mass: p.m3,
+            inertia: [p.Ixx3, p.Iyy3, p.Izz3],
+        },
+    ];
+    // the joints' axes (z, y, x), fixed in parent and child alike
+    let axes = [2, 1, 0];
+    let g = [0.0, 0.0, -p.g];
+    let mut rng = Lcg(11);
+    let (mut worst_f, mut worst_m, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..10 {
+        let mut x = vec![0.0; m.n_states()];
+        for v in x.iter_mut() {
+            *v = rng.uniform(-2.0, 2.0);
+        }
+        let inputs: Vec<f64> = (0..3).map(|_| rng.uniform(-20.0, 20.0)).collect();
+        for (k, rk) in reactions(&m, &x, &inputs).iter().enumerate() {
+            let pt = [rk.point[0], rk.point[1], rk.point[2]];
+            let (f, mo) = newton_euler(&m, &x, &inputs, &bodies[k..], g, pt);
+            let (fo, mg) = (
+                rk.force(ReactionFrame::Ground),
+                rk.moment(ReactionFrame::Ground),
+            );
+            let fs = 1.0 + f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let ms = 1.0 + mo.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for i in 0..3 {
+                worst_f = worst_f.max((fo[i] - f[i]).abs() / fs);
+                worst_m = worst_m.max((mg[i] - mo[i]).abs() / ms);
+            }
+            let about_axis = rk.moment(ReactionFrame::Child)[axes[k]];
+            worst_t = worst_t.max((about_axis - inputs[k]).abs());
+        }
+    }
+    eprintln!("chain3d_3 reactions: Newton-Euler force {worst_f:.1e}, moment {worst_m:.1e} (relative), hinge moment = torque within {worst_t:.1e} N m");
+    assert!(
+        worst_f < 1e-6,
+        "force differs from Newton-Euler by {worst_f:e}"
+    );
+    assert!(
+        worst_m < 1e-6,
+        "moment differs from Newton-Euler by {worst_m:e}"
+    );
+    assert!(
+        worst_t < 1e-10,
+        "hinge moment differs from its torque by {worst_t:e}"
+    );
+}
+
+/// The vasti pull the shank over a cylinder on the thigh: the knee (a hinge) transmits
+/// about its axis only the declared gravity moment, so the muscle's wrench on the shank,
+/// from its wrapped path, balances the shank's motion exactly; the tendon's pull
+/// presses the shank onto the thigh.
+#[test]
+fn a_wrapped_muscle_loads_the_knee_through_the_bodies() {
+    let m = knee_extension_path::Model::default();
+    let p = knee_extension_path::Params::default();
+    let names = m.state_names();
+    let at = |n: &str| names.iter().position(|s| s == n).unwrap();
+    let mut rng = Lcg(5);
+    let mut worst = 0.0f64;
+    let mut pressed = 0;
+    for _ in 0..20 {
+        let mut x = m.default_state();
+        let phi = rng.uniform(0.6, 3.0);
+        x[at("phi")] = phi;
+        x[at("phi_dot")] = rng.uniform(-5.0, 5.0);
+        x[at("L_CE")] = rng.uniform(0.07, 0.1);
+        let r = by_joint(&m, &x, &[]);
+        let knee = &r["knee"];
+        let applied = -p.m * p.g * p.R_cm * (phi - std::f64::consts::FRAC_PI_2).sin();
+        worst = worst.max((knee.moment(ReactionFrame::Child)[2] - applied).abs());
+        let o = common::outputs::outputs(&m, &x);
+        if o["F"] > 100.0 {
+            pressed += 1;
+        }
+    }
+    eprintln!(
+        "knee_extension_path: knee moment about its axis = the joint torque within {worst:.1e} N m"
+    );
+    assert!(
+        worst < 1e-9,
+        "the knee's axial moment differs by {worst:e} N m"
+    );
+    assert!(
+        pressed > 5,
+        "the muscle pulled in too few states ({pressed})"
+    );
+}
+
+fn fixture() -> serde_json::Value {
+    let path = format!(
+        "{}/tests/fixtures/leg6dof9musc/reactions.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("JSON")
+}
+
+#[test]
+fn leg6dof9musc_reactions_equal_opensims() {
+    let d = fixture();
+    let m = leg::Model::default();
+    let names = m.state_names();
+    let at = |n: &str| names.iter().position(|s| s == n).unwrap();
+    let inputs = vec![0.0; m.input_names().len()];
+    // every joint of the file but mtp_r: the model merges the welded toes into calcn_r
+    let ours: Vec<String> = reactions(&m, &m.default_state(), &inputs)
+        .into_iter()
+        .map(|r| r.joint)
+        .collect();
+    let theirs: Vec<&str> = d["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j.as_str().unwrap())
+        .filter(|j| *j != "mtp_r")
+        .collect();
+    assert_eq!(ours, theirs);
+    let (mut worst_fm, mut worst_a, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
+    let mut worst: HashMap<String, (f64, f64)> = HashMap::new();
+    for case in d["cases"].as_array().unwrap() {
+        let mut x = vec![0.0; m.n_states()];
+        for (i, c) in leg::COORDINATES.iter().enumerate() {
+            x[i] = case["q"][c].as_f64().unwrap();
+            x[leg::NQ + i] = case["u"][c].as_f64().unwrap();
+        }
+        for (name, s) in case["muscles"].as_object().unwrap() {
+            x[at(&format!("{name}_L_CE"))] = s["fiber_length"].as_f64().unwrap();
+            x[at(&format!("{name}_A"))] = s["activation"].as_f64().unwrap();
+        }
+        // the same muscle forces and accelerations first
+        let o = common::outputs::outputs(&m, &x);
+        for (name, s) in case["muscles"].as_object().unwrap() {
+            let theirs = s["tendon_force"].as_f64().unwrap();
+            worst_fm = worst_fm.max((o[&format!("{name}_F")] - theirs).abs() / (1.0 + theirs));
+        }
+        let mut dx = vec![0.0; x.len()];
+        m.state_derivative(0.0, &x, &inputs, &mut dx).unwrap();
+        let udot = common::fixtures::floats(&case["udot"]);
+        for i in 0..leg::NV {
+            worst_a = worst_a.max((dx[leg::NQ + i] - udot[i]).abs() / (1.0 + udot[i].abs()));
+        }
+        for r in reactions(&m, &x, &inputs) {
+            let theirs = &case["reactions"][&r.joint];
+            let (f, mo, pt) = (
+                common::fixtures::floats(&theirs["force"]),
+                common::fixtures::floats(&theirs["moment"]),
+                common::fixtures::floats(&theirs["point"]),
+            );
+            let (fo, mg) = (
+                r.force(ReactionFrame::Ground),
+                r.moment(ReactionFrame::Ground),
+            );
+            let fs = 1.0 + f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let ms = 1.0 + mo.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let e = worst.entry(r.joint.clone()).or_default();
+            for i in 0..3 {
+                e.0 = e.0.max((fo[i] - f[i]).abs() / fs);
+                e.1 = e.1.max((mg[i] - mo[i]).abs() / ms);
+                worst_p = worst_p.max((r.point[i] - pt[i]).abs());
+            }
+        }
+    }
+    let mut joints: Vec<_> = worst.iter().collect();
+    joints.sort_by(|a, b| a.0.cmp(b.0));
+    eprintln!("leg6dof9musc vs OpenSim: muscle forces {worst_fm:.1e}, u' {worst_a:.1e} (relative), joint centres {worst_p:.1e} m; reactions (force, moment; relative to the largest component): {joints:?}");
+    assert!(worst_fm < 1e-8, "muscle forces differ by {worst_fm:e}");
+    assert!(worst_a < 1e-8, "accelerations differ by {worst_a:e}");
+    assert!(worst_p < 1e-12, "joint centres differ by {worst_p:e} m");
+    for (joint, (f, mo)) in joints {
+        assert!(*f < 1e-8, "{joint}: force differs by {f:e}");
+        assert!(*mo < 1e-8, "{joint}: moment differs by {mo:e}");
+    }
+}
