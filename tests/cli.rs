@@ -764,6 +764,68 @@ fn induced_accelerations_along_a_run() {
     assert!(w > 600 && h > 400);
 }
 
+/// `reactions`: along the arm's run with a constant shoulder torque, each sample's
+/// shoulder reaction (child components) carries that torque about the hinge, the file
+/// has a row per sample with the state and every joint's force, moment and point, and
+/// a model without reactions or an unknown frame is an error.
+#[test]
+fn reactions_along_a_run() {
+    let dir = scratch("reactions");
+    let (csv, png) = (dir.join("arm.csv"), dir.join("arm.png"));
+    success(&run(&[
+        "reactions",
+        "arm",
+        "--input",
+        "M_shoulder=2.0",
+        "--t-end",
+        "0.4",
+        "--dt-out",
+        "0.1",
+        "--frame",
+        "child",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]));
+    let (head, rows) = read_csv(&csv);
+    assert_eq!(rows.len(), 5, "samples at 0, 0.1, .., 0.4");
+    let m = biomotion::models::by_name("arm").unwrap();
+    let joints = m
+        .joint_reactions(0.0, &m.default_state(), &[0.0; 2])
+        .unwrap()
+        .unwrap();
+    assert_eq!(head.len(), 1 + m.n_states() + joints.len() * (2 + 1 + 2));
+    let first = joints[0].joint.clone();
+    let mz = head
+        .iter()
+        .position(|h| *h == format!("{first}_Mz"))
+        .unwrap();
+    for r in &rows {
+        // the elbow torque is zero, so the shoulder's hinge carries exactly 2 N m
+        assert!((r[mz] - 2.0).abs() < 1e-9, "{}", r[mz]);
+    }
+    let (w, h, _, _) = decode_png(&png);
+    assert!(w > 600 && h > 400);
+    let big = dir.join("big.csv");
+    let err = failure(&run(&[
+        "reactions",
+        "nlink50",
+        "--out",
+        big.to_str().unwrap(),
+    ]));
+    assert!(err.contains("has no joint reactions"), "{err}");
+    let err = failure(&run(&[
+        "reactions",
+        "arm",
+        "--frame",
+        "elbow",
+        "--out",
+        big.to_str().unwrap(),
+    ]));
+    assert!(err.contains("unknown frame `elbow`"), "{err}");
+}
+
 /// `simulate --equilibrate` starts the knee extension's vastus at its isometric length:
 /// its contractile element does not move at first, where the declared start does.
 #[test]
