@@ -154,6 +154,12 @@ fn musculoskeletal(c: &mut Criterion) {
         |b| b.iter(|| leg::jacobian(black_box(&p), 0.0, black_box(&x), &inputs)),
     );
     let model = models::by_name("leg6dof9musc_pelvis_locked").unwrap();
+    // every joint's reaction: the state derivative, the muscle elements, then the
+    // generated Newton-Euler of the subtrees with the paths' wrenches
+    c.benchmark_group("joint_reactions").bench_function(
+        BenchmarkId::from_parameter("leg6dof9musc_pelvis_locked"),
+        |b| b.iter(|| model.joint_reactions(0.0, black_box(&x0), &e).unwrap()),
+    );
     let sys = ModelSystem::new(model.as_ref(), Inputs::Constant(e)).unwrap();
     let mut dopri = SolverOptions::new(0.0, 0.3);
     dopri.rtol = 1e-4;
