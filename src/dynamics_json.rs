@@ -12,9 +12,13 @@
 //! (default: the declared initial values).
 //!
 //! Output: `{"model", "coordinates", "speeds", "results": [{"mass_matrix" (nv x nv),
-//! "forcing", "accelerations" (u'), "kinetic_energy", "potential_energy"}]}`, one
-//! result per state, computed through the [`Model`] trait.
+//! "forcing", "accelerations" (u'), "kinetic_energy", "potential_energy",
+//! "joint_reactions"}]}`, one result per state, computed through the [`Model`] trait;
+//! `joint_reactions` (models up to the symbolic size) lists per joint its reaction on
+//! the child: `joint`, `point` (the joint's centre on the child, ground), and `force`
+//! and `moment` (about the point) in `ground`, `child` and `parent` components.
 
+use crate::runtime::reactions::ReactionFrame;
 use crate::runtime::{Model, ModelError};
 use crate::setup::{apply_params, model_by_name, SetupError};
 use nalgebra::DMatrix;
@@ -62,6 +66,19 @@ pub struct DynamicsResult {
     pub accelerations: Vec<f64>,
     pub kinetic_energy: f64,
     pub potential_energy: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joint_reactions: Vec<ReactionResult>,
+}
+
+/// One joint's reaction on its child (`Model::joint_reactions`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct ReactionResult {
+    pub joint: String,
+    pub point: Vec<f64>,
+    /// per frame (`ground`, `child`, `parent`): the force
+    pub force: BTreeMap<String, Vec<f64>>,
+    /// per frame: the moment about `point`
+    pub moment: BTreeMap<String, Vec<f64>>,
 }
 
 /// What can go wrong.
@@ -216,6 +233,26 @@ pub fn evaluate(
             accelerations: dx[n..ne].to_vec(),
             kinetic_energy: model.kinetic_energy(&x).map_err(model_err)?,
             potential_energy: model.potential_energy(&x).map_err(model_err)?,
+            joint_reactions: model
+                .joint_reactions(0.0, &x, &inputs)
+                .map_err(model_err)?
+                .unwrap_or_default()
+                .into_iter()
+                .map(|r| {
+                    let per_frame = |f: &dyn Fn(ReactionFrame) -> Vec<f64>| {
+                        ReactionFrame::ALL
+                            .iter()
+                            .map(|&fr| (fr.name().to_string(), f(fr)))
+                            .collect()
+                    };
+                    ReactionResult {
+                        force: per_frame(&|fr| r.force(fr).to_vec()),
+                        moment: per_frame(&|fr| r.moment(fr).to_vec()),
+                        point: r.point.clone(),
+                        joint: r.joint,
+                    }
+                })
+                .collect(),
         };
         // JSON has no NaN or infinity: a non-finite result is an error, not a null
         let named = |prefix: &str, v: &[f64]| -> Vec<(String, f64)> {
@@ -232,6 +269,20 @@ pub fn evaluate(
         values.extend(named("accelerations", &result.accelerations));
         values.push(("kinetic_energy".into(), result.kinetic_energy));
         values.push(("potential_energy".into(), result.potential_energy));
+        for r in &result.joint_reactions {
+            values.extend(named(
+                &format!("joint_reactions[{}].point", r.joint),
+                &r.point,
+            ));
+            for (kind, per) in [("force", &r.force), ("moment", &r.moment)] {
+                for (frame, v) in per {
+                    values.extend(named(
+                        &format!("joint_reactions[{}].{kind}.{frame}", r.joint),
+                        v,
+                    ));
+                }
+            }
+        }
         if let Some((what, value)) = values.into_iter().find(|(_, v)| !v.is_finite()) {
             let state = state_names
                 .iter()

@@ -328,6 +328,7 @@ fn dynamics_json_round_trip_matches_the_hand_derivation() {
     };
     let mut states = Vec::new();
     let mut expected = Vec::new();
+    let mut torques_at = Vec::new();
     for k in 0..8 {
         let q = [uniform(&mut seed, -3.0, 3.0), uniform(&mut seed, -3.0, 3.0)];
         let u = [
@@ -345,6 +346,7 @@ fn dynamics_json_round_trip_matches_the_hand_derivation() {
             (serde_json::json!({"q": q, "u": u}), [0.0, 0.0])
         };
         states.push(state);
+        torques_at.push(t);
         expected.push((
             hand::accelerations(&params, q, u, t),
             hand::mass_matrix_and_forcing(&params, q, u, t),
@@ -360,7 +362,15 @@ fn dynamics_json_round_trip_matches_the_hand_derivation() {
     assert_eq!(v["coordinates"], serde_json::json!(["phi1", "phi2"]));
     let results = v["results"].as_array().unwrap();
     assert_eq!(results.len(), expected.len());
-    for (r, (acc, (mass, forcing))) in results.iter().zip(&expected) {
+    for ((r, (acc, (mass, forcing))), t) in results.iter().zip(&expected).zip(&torques_at) {
+        // each hinge carries exactly its torque about its axis (the planar moment)
+        let reactions = r["joint_reactions"].as_array().unwrap();
+        assert_eq!(reactions.len(), 2);
+        for (k, j) in reactions.iter().enumerate() {
+            let mz = j["moment"]["child"][0].as_f64().unwrap();
+            assert!((mz - t[k]).abs() < 1e-9, "{}: {mz} vs {}", j["joint"], t[k]);
+            assert_eq!(j["force"]["ground"].as_array().unwrap().len(), 2);
+        }
         let got: Vec<f64> = serde_json::from_value(r["accelerations"].clone()).unwrap();
         let scale = acc[0].abs().max(acc[1].abs());
         for i in 0..2 {
