@@ -13,6 +13,7 @@ use std::path::Path;
 /// The reactions along a run: `values[sample][column]`, columns per joint
 /// `JOINT_F{x,y,z}`, `JOINT_M{..}` (the frame's components), `JOINT_point_{x,y,z}`.
 pub struct ReactionTable {
+    pub on: OnBody,
     pub frame: ReactionFrame,
     pub joints: Vec<String>,
     pub dim: usize,
@@ -29,20 +30,42 @@ fn axes(dim: usize) -> (&'static [&'static str], &'static [&'static str]) {
     }
 }
 
+/// Which body's reaction: the parent's on the child at the joint's centre on the child
+/// (OpenSim's `apply_on_bodies` child), or the child's on the parent at its centre on
+/// the parent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnBody {
+    Child,
+    Parent,
+}
+
 /// The columns of the reactions at state `x`, and their values.
-fn row(rs: &[JointReaction], frame: ReactionFrame, dim: usize) -> (Vec<String>, Vec<f64>) {
+fn row(
+    rs: &[JointReaction],
+    on: OnBody,
+    frame: ReactionFrame,
+    dim: usize,
+) -> (Vec<String>, Vec<f64>) {
     let (f_axes, m_axes) = axes(dim);
     let (mut names, mut values) = (Vec::new(), Vec::new());
     for r in rs {
-        for (a, v) in f_axes.iter().zip(r.force(frame)) {
+        let (force, moment, point) = match on {
+            OnBody::Child => (r.force(frame).to_vec(), r.moment(frame).to_vec(), &r.point),
+            OnBody::Parent => (
+                r.force_on_parent(frame),
+                r.moment_on_parent(frame),
+                &r.parent_point,
+            ),
+        };
+        for (a, v) in f_axes.iter().zip(&force) {
             names.push(format!("{}_F{a}", r.joint));
             values.push(*v);
         }
-        for (a, v) in m_axes.iter().zip(r.moment(frame)) {
+        for (a, v) in m_axes.iter().zip(&moment) {
             names.push(format!("{}_M{a}", r.joint));
             values.push(*v);
         }
-        for (a, v) in f_axes.iter().zip(&r.point) {
+        for (a, v) in f_axes.iter().zip(point) {
             names.push(format!("{}_point_{a}", r.joint));
             values.push(*v);
         }
@@ -68,7 +91,12 @@ fn reactions_at(
 /// every sample the reactions go to `out` (CSV: `t`, the state, the reactions), flushed
 /// row by row, and to the returned table.  A run that fails part-way still leaves its
 /// samples in the file, and is reported as the error.
-pub fn along_run(request: &RunRequest, frame: ReactionFrame, out: &Path) -> Result<ReactionTable> {
+pub fn along_run(
+    request: &RunRequest,
+    on: OnBody,
+    frame: ReactionFrame,
+    out: &Path,
+) -> Result<ReactionTable> {
     let prepared = PreparedRun::new(request)?;
     let model = prepared.model.as_ref();
     let system = prepared.system()?;
@@ -76,8 +104,9 @@ pub fn along_run(request: &RunRequest, frame: ReactionFrame, out: &Path) -> Resu
         reactions_at(model, 0.0, &prepared.x0, u)
     })?;
     let dim = first.first().map_or(2, |r| r.point.len());
-    let (columns, _) = row(&first, frame, dim);
+    let (columns, _) = row(&first, on, frame, dim);
     let mut table = ReactionTable {
+        on,
         frame,
         joints: first.iter().map(|r| r.joint.clone()).collect(),
         dim,
@@ -94,7 +123,7 @@ pub fn along_run(request: &RunRequest, frame: ReactionFrame, out: &Path) -> Resu
         &columns,
         |t, x, o: &mut [f64]| {
             let rs = system.with_inputs(t, x, |u| reactions_at(model, t, x, u))?;
-            let (_, v) = row(&rs, frame, dim);
+            let (_, v) = row(&rs, on, frame, dim);
             o.copy_from_slice(&v);
             times.push(t);
             values.push(v);
@@ -150,7 +179,11 @@ impl ReactionTable {
         }
         Figure {
             title: format!(
-                "{model}: joint reactions on the child, {} components",
+                "{model}: joint reactions on the {}, {} components",
+                match self.on {
+                    OnBody::Child => "child",
+                    OnBody::Parent => "parent",
+                },
                 self.frame.name()
             ),
             x_label: "time (s)".to_string(),

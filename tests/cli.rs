@@ -817,6 +817,26 @@ fn reactions_along_a_run() {
     }
     let (w, h, _, _) = decode_png(&png);
     assert!(w > 600 && h > 400);
+    // on the parent: the same hinge, the torque reversed
+    let on_parent = dir.join("parent.csv");
+    success(&run(&[
+        "reactions",
+        "arm",
+        "--input",
+        "M_shoulder=2.0",
+        "--t-end",
+        "0.2",
+        "--on",
+        "parent",
+        "--out",
+        on_parent.to_str().unwrap(),
+    ]));
+    let (head, rows) = read_csv(&on_parent);
+    let mz = head
+        .iter()
+        .position(|h| *h == format!("{first}_Mz"))
+        .unwrap();
+    assert!(rows.iter().all(|r| (r[mz] + 2.0).abs() < 1e-9));
     let big = dir.join("big.csv");
     let err = failure(&run(&[
         "reactions",

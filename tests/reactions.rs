@@ -5,8 +5,8 @@
 //! motion, from the points and frames the model reports); a hinge transmits about its
 //! axis only what its actuator applies (so a muscle's pull, wrapped over a cylinder or
 //! not, reaches the joint as forces on the bodies, balanced exactly); and OpenSim's
-//! `Joint::calcReactionOnChildExpressedInGround` on leg6dof9musc with its nine muscles
-//! (fixture by `scripts/fixtures/joint_reactions_opensim.py`).
+//! `Joint::calcReactionOnChildExpressedInGround` (and `..OnParent..`) on leg6dof9musc with
+//! its nine muscles (fixture by `scripts/fixtures/joint_reactions_opensim.py`).
 
 mod common;
 
@@ -424,17 +424,33 @@ fn leg6dof9musc_reactions_equal_opensims() {
             );
             let fs = 1.0 + f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
             let ms = 1.0 + mo.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            // and the child's on the parent, about the parent joint frame's origin
+            let on_parent = &theirs["on_parent"];
+            let (fp, mp, pp) = (
+                common::fixtures::floats(&on_parent["force"]),
+                common::fixtures::floats(&on_parent["moment"]),
+                common::fixtures::floats(&on_parent["point"]),
+            );
+            let (fpo, mpo) = (
+                r.force_on_parent(ReactionFrame::Ground),
+                r.moment_on_parent(ReactionFrame::Ground),
+            );
+            let mps = 1.0 + mp.iter().fold(0.0f64, |s, v| s.max(v.abs()));
             let e = worst.entry(r.joint.clone()).or_default();
             for i in 0..3 {
                 e.0 = e.0.max((fo[i] - f[i]).abs() / fs);
                 e.1 = e.1.max((mg[i] - mo[i]).abs() / ms);
-                worst_p = worst_p.max((r.point[i] - pt[i]).abs());
+                e.0 = e.0.max((fpo[i] - fp[i]).abs() / fs);
+                e.1 = e.1.max((mpo[i] - mp[i]).abs() / mps);
+                worst_p = worst_p
+                    .max((r.point[i] - pt[i]).abs())
+                    .max((r.parent_point[i] - pp[i]).abs());
             }
         }
     }
     let mut joints: Vec<_> = worst.iter().collect();
     joints.sort_by(|a, b| a.0.cmp(b.0));
-    eprintln!("leg6dof9musc vs OpenSim: muscle forces {worst_fm:.1e}, u' {worst_a:.1e} (relative), joint centres {worst_p:.1e} m; reactions (force, moment; relative to the largest component): {joints:?}");
+    eprintln!("leg6dof9musc vs OpenSim: muscle forces {worst_fm:.1e}, u' {worst_a:.1e} (relative), joint centres {worst_p:.1e} m; reactions on child and parent (force, moment; relative to the largest component): {joints:?}");
     assert!(worst_fm < 1e-8, "muscle forces differ by {worst_fm:e}");
     assert!(worst_a < 1e-8, "accelerations differ by {worst_a:e}");
     assert!(worst_p < 1e-12, "joint centres differ by {worst_p:e} m");

@@ -37,7 +37,9 @@ pub struct Applied {
 }
 
 /// The names of a reaction row's components: the point, then the force and moment in
-/// ground, child-body and parent-body components.
+/// ground, child-body and parent-body components; then the joint's centre on the parent
+/// (the parent joint frame's origin, where the parent's reaction acts: the two differ
+/// where the joint translates) and the moment about it in the three frames.
 pub fn components(dim: usize) -> Vec<String> {
     let axes = &["x", "y", "z"][..dim];
     let moments: &[&str] = if dim == 3 { &["x", "y", "z"] } else { &["z"] };
@@ -45,6 +47,10 @@ pub fn components(dim: usize) -> Vec<String> {
     for frame in ["ground", "child", "parent"] {
         out.extend(axes.iter().map(|a| format!("F{a}_{frame}")));
         out.extend(moments.iter().map(|a| format!("M{a}_{frame}")));
+    }
+    out.extend(axes.iter().map(|a| format!("parent_point_{a}")));
+    for frame in ["ground", "child", "parent"] {
+        out.extend(moments.iter().map(|a| format!("M{a}_parent_point_{frame}")));
     }
     out
 }
@@ -361,6 +367,27 @@ pub fn derive(
         row.extend(in_frame(Some(rc), &moment, true));
         row.extend(in_frame(rp, &force, false));
         row.extend(in_frame(rp, &moment, true));
+        // the joint's centre on the parent, and the moment about it
+        let at_parent = jt.at.iter().take(d).map(|e| sy.expr(e, tape));
+        let at_parent: Vec<Atom> = at_parent.collect();
+        let on_parent = match jt.parent {
+            Some(p) => {
+                let (op, rpm) = &sy.frames[p];
+                add(op, &rotate(rpm, &at_parent))
+            }
+            None => at_parent,
+        };
+        let on_parent: Vec<Atom> = on_parent
+            .into_iter()
+            .enumerate()
+            .map(|(i, x)| tape.define(&format!("{}_{}_on_parent", axes[i], jt.name), x))
+            .collect();
+        let offset = sub(&centre, &on_parent);
+        let about_parent = add(&moment, &cross(&offset, &force));
+        row.extend(on_parent.iter().cloned());
+        row.extend(about_parent.iter().cloned());
+        row.extend(in_frame(Some(rc), &about_parent, true));
+        row.extend(in_frame(rp, &about_parent, true));
         rows.push((jt.name.clone(), row));
     }
     rows

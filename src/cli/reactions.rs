@@ -1,6 +1,7 @@
 //! `biomotion reactions MODEL [--set NAME=VALUE].. [--init NAME=VALUE].. [--input
-//! NAME=VALUE].. [--t-end T] [--dt-out DT] [--frame ground|child|parent] --out FILE.csv
-//! [--plot FILE.png]`: the run is `simulate`'s (solver, stops, equilibrated muscles).
+//! NAME=VALUE].. [--t-end T] [--dt-out DT] [--on child|parent] [--frame ground|child|parent]
+//! --out FILE.csv [--plot FILE.png]`: the run is `simulate`'s (solver, stops, equilibrated
+//! muscles).
 
 use anyhow::{Context, Result};
 use biomotion::plot::plot_figure;
@@ -30,6 +31,10 @@ pub struct Args {
     /// Sample spacing (default: the solver's steps).
     #[arg(long)]
     pub dt_out: Option<f64>,
+    /// The reaction on the child (at the joint's centre on it) or on the parent (at the
+    /// joint's centre on the parent), as OpenSim's `apply_on_bodies` (default child).
+    #[arg(long, default_value = "child", value_parser = on_body)]
+    pub on: biomotion::reactions::OnBody,
     /// Components in the ground frame, the child's or the parent's (default ground).
     #[arg(long, default_value = "ground", value_parser = frame)]
     pub frame: ReactionFrame,
@@ -39,6 +44,14 @@ pub struct Args {
     /// Also plot them (.png or .svg).
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
+}
+
+fn on_body(s: &str) -> Result<biomotion::reactions::OnBody, String> {
+    match s {
+        "child" => Ok(biomotion::reactions::OnBody::Child),
+        "parent" => Ok(biomotion::reactions::OnBody::Parent),
+        _ => Err(format!("unknown body `{s}`: use child or parent")),
+    }
 }
 
 fn frame(s: &str) -> Result<ReactionFrame, String> {
@@ -57,7 +70,7 @@ pub fn run(a: Args) -> Result<()> {
         equilibrate: a.equilibrate,
         ..Default::default()
     };
-    let table = biomotion::reactions::along_run(&request, a.frame, &a.out)?;
+    let table = biomotion::reactions::along_run(&request, a.on, a.frame, &a.out)?;
     if let Some(p) = &a.plot {
         plot_figure(&table.figure(&a.model), p)
             .with_context(|| format!("cannot plot to `{}`", p.display()))?;
