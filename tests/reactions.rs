@@ -10,9 +10,17 @@
 
 mod common;
 
-use biomotion::models::{chain3d_3, knee_extension_path, leg6dof9musc as leg, nlink3};
+use biomotion::linkage;
+use biomotion::models::{
+    chain3d_3, drop_landing, knee_extension_path, leg6dof9musc as leg, nlink3,
+};
 use biomotion::runtime::reactions::{JointReaction, ReactionFrame};
-use biomotion::runtime::Model;
+use biomotion::runtime::{
+    simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
+};
+
+#[path = "models/contact_grid.rs"]
+mod contact_grid;
 use std::collections::HashMap;
 
 fn reactions(m: &dyn Model, x: &[f64], inputs: &[f64]) -> Vec<JointReaction> {
@@ -356,6 +364,95 @@ fn a_wrapped_muscle_loads_the_knee_through_the_bodies() {
     assert!(
         pressed > 5,
         "the muscle pulled in too few states ({pressed})"
+    );
+}
+
+/// A model's declared run, sampled every `dt`.
+fn run(m: &dyn Model, dt: f64) -> Trajectory {
+    let settings = m.default_settings();
+    let sys = ModelSystem::new(m, Inputs::Constant(vec![0.0; m.input_names().len()])).unwrap();
+    let mut opts = SolverOptions::new(settings.step, settings.t_end);
+    opts.output_interval = Some(dt);
+    let mut traj = Trajectory::new();
+    simulate(
+        &sys,
+        SolverKind::from_name(settings.solver).unwrap(),
+        &m.default_state(),
+        0.0,
+        &opts,
+        &mut traj,
+    )
+    .unwrap();
+    traj
+}
+
+/// A free joint transmits nothing: the block's sixteen contacts and gravity alone move
+/// it, so its joint's reaction vanishes at every sample of a landing (contacts, friction
+/// and the quaternion's angular velocity all inside the reactions).
+#[test]
+fn a_free_joint_transmits_nothing() {
+    let m = contact_grid::Model::default();
+    let weight = 2.0 * 9.81;
+    let (mut worst, mut carried) = (0.0f64, 0.0f64);
+    let traj = run(&m, 0.01);
+    for (t, x) in traj.times.iter().zip(&traj.states) {
+        let r = &reactions(&m, x, &[])[0];
+        let o = common::outputs::outputs(&m, x);
+        carried = carried.max(o["grf_z"].abs());
+        for v in r
+            .force(ReactionFrame::Ground)
+            .iter()
+            .chain(r.moment(ReactionFrame::Ground))
+        {
+            worst = worst.max(v.abs() / weight);
+        }
+        let _ = t;
+    }
+    eprintln!("contact_grid: free joint's reaction within {worst:.1e} of the weight (contacts carried up to {carried:.0} N)");
+    assert!(carried > 0.5 * weight, "the block never landed ({carried} N)");
+    assert!(
+        worst < 1e-9,
+        "the free joint transmits {worst:e} of the weight"
+    );
+}
+
+/// The drop landing along its run: the vertical slider transmits no vertical force (it
+/// has no actuator), the hip carries its spring's torque, and the knee carries the
+/// vastus' moment `r F`: a muscle whose length is an expression of the knee angle has
+/// no points, so its moment reaches the knee as an actuator's.
+#[test]
+fn a_landing_leg_carries_its_spring_and_its_muscle_at_the_joints() {
+    let m = drop_landing::Model::default();
+    let p = drop_landing::Params::default();
+    let names = m.state_names();
+    let at = |n: &str| names.iter().position(|s| s == n).unwrap();
+    let (mut slider, mut hip, mut knee, mut peak) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let traj = run(&m, 0.005);
+    for x in &traj.states {
+        let r = by_joint(&m, x, &[0.0; 0][..]);
+        let o = common::outputs::outputs(&m, x);
+        peak = peak.max(o["grf_y"]);
+        let scale = 1.0 + o["grf_y"].abs();
+        slider = slider.max(r["slider"].force(ReactionFrame::Child)[1].abs() / scale);
+        let spring = -p.k_hip * (x[at("theta")] - p.theta_hip) - p.c_hip * x[at("theta_dot")];
+        hip = hip.max((r["hip"].moment(ReactionFrame::Child)[0] - spring).abs());
+        let muscle = o["moment_arm_phi"] * o["F"];
+        knee = knee
+            .max((r["knee"].moment(ReactionFrame::Child)[0] - muscle).abs() / (1.0 + muscle.abs()));
+    }
+    eprintln!("drop_landing: slider's axial force {slider:.1e} (relative), hip moment - spring {hip:.1e} N m, knee moment - r F {knee:.1e} (relative); peak GRF {peak:.0} N");
+    assert!(peak > 1000.0, "the leg never landed ({peak} N)");
+    assert!(
+        slider < 1e-9,
+        "the slider transmits {slider:e} along its axis"
+    );
+    assert!(
+        hip < 1e-8,
+        "the hip's moment differs from its spring by {hip:e} N m"
+    );
+    assert!(
+        knee < 1e-9,
+        "the knee's moment differs from r F by {knee:e}"
     );
 }
 
