@@ -21,6 +21,16 @@ use biomotion::runtime::{
 
 #[path = "models/contact_grid.rs"]
 mod contact_grid;
+#[path = "models/ligament_chain.rs"]
+mod ligament_chain;
+#[path = "models/muscle_path_planar.rs"]
+mod muscle_path_planar;
+#[path = "models/muscle_path_spatial.rs"]
+mod muscle_path_spatial;
+#[path = "models/muscle_wrap_planar.rs"]
+mod muscle_wrap_planar;
+#[path = "models/muscle_wrap_spatial.rs"]
+mod muscle_wrap_spatial;
 use std::collections::HashMap;
 
 fn reactions(m: &dyn Model, x: &[f64], inputs: &[f64]) -> Vec<JointReaction> {
@@ -409,7 +419,10 @@ fn a_free_joint_transmits_nothing() {
         let _ = t;
     }
     eprintln!("contact_grid: free joint's reaction within {worst:.1e} of the weight (contacts carried up to {carried:.0} N)");
-    assert!(carried > 0.5 * weight, "the block never landed ({carried} N)");
+    assert!(
+        carried > 0.5 * weight,
+        "the block never landed ({carried} N)"
+    );
     assert!(
         worst < 1e-9,
         "the free joint transmits {worst:e} of the weight"
@@ -454,6 +467,72 @@ fn a_landing_leg_carries_its_spring_and_its_muscle_at_the_joints() {
         knee < 1e-9,
         "the knee's moment differs from r F by {knee:e}"
     );
+}
+
+/// Paths of every kind (via points, conditional points, cylinders and spheres, planar
+/// and spatial, a ligament over a via point) across hinges with no actuator: at random
+/// states each hinge's moment about its axis vanishes, so each path's wrench on each
+/// body (from its geometry) balances the motion its moment arms (`-dL/dq`) drive. Axes
+/// in child components (the declared axis; `[z]` in a plane). A point that moves on its
+/// segment with a coordinate (muscle_path_spatial's tuberosity, a spline of the knee
+/// angle) adds to that coordinate's generalized force a part no force on the bodies
+/// gives, which its joint carries as an actuator's (as OpenSim applies it, a mobility
+/// force): that knee is not asserted free.
+#[test]
+fn paths_press_on_the_joints_and_never_turn_a_free_hinge() {
+    // per model: each joint's axis, `None` where the joint is not free about it
+    let free = |a: [f64; 3]| Some(a);
+    let z = free([0.0, 0.0, 1.0]);
+    let cases: Vec<(Box<dyn Model>, Vec<Option<[f64; 3]>>)> = vec![
+        (Box::new(muscle_path_planar::Model::default()), vec![z; 3]),
+        (
+            Box::new(muscle_path_spatial::Model::default()),
+            vec![z, free([0.0, 1.0, 0.2]), None],
+        ),
+        (Box::new(muscle_wrap_planar::Model::default()), vec![z; 3]),
+        (
+            Box::new(muscle_wrap_spatial::Model::default()),
+            vec![z, free([0.0, 1.0, 0.2]), free([0.1, -1.0, 0.0])],
+        ),
+        (
+            Box::new(ligament_chain::Model::default()),
+            vec![z, free([0.0, 1.0, 0.0]), free([1.0, 0.0, 0.0]), z],
+        ),
+    ];
+    let mut rng = Lcg(3);
+    for (m, axes) in &cases {
+        let inputs = vec![0.0; m.input_names().len()];
+        let (mut worst, mut pulling) = (0.0f64, 0.0f64);
+        for _ in 0..20 {
+            let mut x = m.default_state();
+            let nq = m.n_coordinates();
+            for v in x[..nq + m.n_speeds()].iter_mut() {
+                *v = rng.uniform(-1.2, 1.2);
+            }
+            // the paths' tensions at this state: their effect on the reactions' scale
+            let mut f = vec![0.0; m.n_speeds()];
+            m.forcing(&x, &inputs, &mut f).unwrap();
+            pulling = pulling.max(f.iter().fold(0.0f64, |s, v| s.max(v.abs())));
+            let scale = 1.0 + f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (r, axis) in reactions(m.as_ref(), &x, &inputs).iter().zip(axes) {
+                let Some(axis) = axis else { continue };
+                let mc = r.moment(ReactionFrame::Child);
+                let about = if mc.len() == 1 {
+                    mc[0]
+                } else {
+                    let n = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+                    (0..3).map(|i| mc[i] * axis[i] / n).sum()
+                };
+                worst = worst.max(about.abs() / scale);
+            }
+        }
+        eprintln!(
+            "{}: hinge moments within {worst:.1e} of the generalized forces (up to {pulling:.0})",
+            m.name()
+        );
+        assert!(pulling > 1.0, "{}: nothing pulled", m.name());
+        assert!(worst < 1e-9, "{}: a free hinge carries {worst:e}", m.name());
+    }
 }
 
 fn fixture() -> serde_json::Value {
