@@ -405,7 +405,7 @@ fn a_free_joint_transmits_nothing() {
     let weight = 2.0 * 9.81;
     let (mut worst, mut carried) = (0.0f64, 0.0f64);
     let traj = run(&m, 0.01);
-    for (t, x) in traj.times.iter().zip(&traj.states) {
+    for x in &traj.states {
         let r = &reactions(&m, x, &[])[0];
         let o = common::outputs::outputs(&m, x);
         carried = carried.max(o["grf_z"].abs());
@@ -416,7 +416,6 @@ fn a_free_joint_transmits_nothing() {
         {
             worst = worst.max(v.abs() / weight);
         }
-        let _ = t;
     }
     eprintln!("contact_grid: free joint's reaction within {worst:.1e} of the weight (contacts carried up to {carried:.0} N)");
     assert!(
@@ -442,7 +441,7 @@ fn a_landing_leg_carries_its_spring_and_its_muscle_at_the_joints() {
     let (mut slider, mut hip, mut knee, mut peak) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let traj = run(&m, 0.005);
     for x in &traj.states {
-        let r = by_joint(&m, x, &[0.0; 0][..]);
+        let r = by_joint(&m, x, &[]);
         let o = common::outputs::outputs(&m, x);
         peak = peak.max(o["grf_y"]);
         let scale = 1.0 + o["grf_y"].abs();

@@ -328,8 +328,7 @@ pub fn derive(
         }
     }
     let mut rows = Vec::new();
-    for (j, jt) in model.joints.iter().enumerate() {
-        let _ = j;
+    for jt in &model.joints {
         let (oc, rc) = &sy.frames[jt.child];
         let at: Vec<Atom> = if jt.child_at.len() >= d {
             jt.child_at[..d].iter().map(|e| sy.expr(e, tape)).collect()
