@@ -4,6 +4,22 @@ use super::{body, str_list, Ctx};
 use linkage_spec::ir;
 use std::fmt::Write;
 
+/// The body of a function filling a table `var[i][k]` with row `i`'s `k`-th root.
+fn table_body<'r>(
+    cx: &Ctx,
+    rows: impl IntoIterator<Item = &'r Vec<crate::dag::NodeId>>,
+    var: &str,
+) -> String {
+    let (mut roots, mut targets) = (Vec::new(), Vec::new());
+    for (i, row) in rows.into_iter().enumerate() {
+        for (k, id) in row.iter().enumerate() {
+            roots.push(*id);
+            targets.push(format!("{var}[{i}][{k}]"));
+        }
+    }
+    body(cx.lw, cx.model, &roots, &targets).0
+}
+
 /// Kinetic and potential energy, points, stop conditions, `check_params`.
 pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let model = cx.model;
@@ -15,15 +31,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     let (vb, _) = body(lw, model, &[roots.potential], &["__v".to_string()]);
     let _ = writeln!(w, "/// Kinetic energy.\n{attrs}\npub fn kinetic_energy(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> f64 {{\n    let __t;\n{kb}    __t\n}}\n");
     let _ = writeln!(w, "/// Potential energy of gravity (zero at the ground origin).\n{attrs}\npub fn potential_energy(__p: &Params, __q: &[f64; NQ]) -> f64 {{\n    let __v;\n{vb}    __v\n}}\n");
-    let mut pr = Vec::new();
-    let mut pt = Vec::new();
-    for (i, (_, ids)) in roots.points.iter().enumerate() {
-        for (c, id) in ids.iter().enumerate() {
-            pr.push(*id);
-            pt.push(format!("__out[{i}][{c}]"));
-        }
-    }
-    let (pb, _) = body(lw, model, &pr, &pt);
+    let pb = table_body(cx, roots.points.iter().map(|(_, v)| v), "__out");
     let _ = writeln!(
         w,
         "/// Position and velocity `[{}]` of each named point (ground frame).\n{attrs}\npub fn points(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV]) -> [[f64; {pd}]; NPT] {{\n    let mut __out = [[0.0; {pd}]; NPT];\n{pb}    __out\n}}\n",
@@ -33,14 +41,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     // --- contacts ----------------------------------------------------------------------
     let nc = roots.contacts.len();
     let width = 2 + 2 * model.dim;
-    let (mut cr, mut ct) = (Vec::new(), Vec::new());
-    for (i, (_, vals)) in roots.contacts.iter().enumerate() {
-        for (k, id) in vals.iter().enumerate() {
-            cr.push(*id);
-            ct.push(format!("__c[{i}][{k}]"));
-        }
-    }
-    let (cb, _) = body(lw, model, &cr, &ct);
+    let cb = table_body(cx, roots.contacts.iter().map(|(_, v)| v), "__c");
     let names: Vec<String> = roots.contacts.iter().map(|(n, _)| n.clone()).collect();
     let _ = writeln!(
         w,
@@ -52,14 +53,7 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     // --- joint reactions ----------------------------------------------------------------
     let nj = roots.reactions.len();
     let rw = crate::reactions::components(model.dim).len();
-    let (mut rr, mut rt) = (Vec::new(), Vec::new());
-    for (i, (_, vals)) in roots.reactions.iter().enumerate() {
-        for (k, id) in vals.iter().enumerate() {
-            rr.push(*id);
-            rt.push(format!("__r[{i}][{k}]"));
-        }
-    }
-    let (rb, _) = body(lw, model, &rr, &rt);
+    let rb = table_body(cx, roots.reactions.iter().map(|(_, v)| v), "__r");
     let names: Vec<String> = roots.reactions.iter().map(|(n, _)| n.clone()).collect();
     let comps = crate::reactions::components(model.dim);
     let _ = writeln!(
@@ -109,26 +103,11 @@ pub(super) fn outputs(w: &mut String, cx: &Ctx) {
     );
     let _ = writeln!(w, "/// Gravity's generalized forces `sum_b m_b (d v_b / d u_j) . g`.\n{attrs}\npub fn gravity_forces(__p: &Params, __q: &[f64; NQ]) -> [f64; NV] {{\n    let mut __g = [0.0; NV];\n{gb}    __g\n}}\n");
     let nl = model.loads.len();
-    let (mut lr, mut lt) = (Vec::new(), Vec::new());
-    for (i, q) in roots.load_forces.iter().enumerate() {
-        for (j, id) in q.iter().enumerate() {
-            lr.push(*id);
-            lt.push(format!("__l[{i}][{j}]"));
-        }
-    }
-    let (lb, _) = body(lw, model, &lr, &lt);
+    let lb = table_body(cx, &roots.load_forces, "__l");
     let load_names: Vec<String> = model.loads.iter().map(|l| l.name.clone()).collect();
     let _ = writeln!(w, "/// Names of the declared loads.\npub const LOAD_NAMES: [&str; {nl}] = [{}];\n\n/// Each declared load's generalized forces (the rows follow `LOAD_NAMES`).\n{attrs}\npub fn load_forces(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]) -> [[f64; NV]; {nl}] {{\n    let mut __l = [[0.0; NV]; {nl}];\n{lb}    __l\n}}\n", str_list(&load_names));
     let nb = roots.orientations.len();
-    let mut orr = Vec::new();
-    let mut ort = Vec::new();
-    for (i, (_, ids)) in roots.orientations.iter().enumerate() {
-        for (c, id) in ids.iter().enumerate() {
-            orr.push(*id);
-            ort.push(format!("__o[{i}][{c}]"));
-        }
-    }
-    let (ob, _) = body(lw, model, &orr, &ort);
+    let ob = table_body(cx, roots.orientations.iter().map(|(_, v)| v), "__o");
     let _ = writeln!(
         w,
         "/// Each segment's frame: its origin `[x, y, z]` in the ground frame, the unit
