@@ -8,6 +8,9 @@
 //! `Joint::calcReactionOnChildExpressedInGround` (and `..OnParent..`) on leg6dof9musc with
 //! its nine muscles (fixture by `scripts/fixtures/joint_reactions_opensim.py`).
 
+// the test declarations in `tests/models/` generate more than these tests use
+#![allow(dead_code)]
+
 mod common;
 
 use biomotion::linkage;
@@ -15,9 +18,8 @@ use biomotion::models::{
     chain3d_3, drop_landing, knee_extension_path, leg6dof9musc as leg, nlink3,
 };
 use biomotion::runtime::reactions::{JointReaction, ReactionFrame};
-use biomotion::runtime::{
-    simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory,
-};
+use biomotion::runtime::{Model, SolverKind, Trajectory};
+use rand::Rng;
 
 #[path = "models/contact_grid.rs"]
 mod contact_grid;
@@ -46,45 +48,11 @@ fn by_joint(m: &dyn Model, x: &[f64], inputs: &[f64]) -> HashMap<String, JointRe
         .collect()
 }
 
-/// A small deterministic generator (no shared code with the models).
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// Rotation matrix of a unit quaternion `[w, x, y, z]`.
-fn rotation(q: [f64; 4]) -> [[f64; 3]; 3] {
-    let [w, x, y, z] = q;
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
     ]
 }
 
@@ -163,7 +131,7 @@ fn newton_euler(
             let q = ["qw", "qx", "qy", "qz"].map(|c| o[&format!("{}_{c}", b.name)]);
             let w = ["wx", "wy", "wz"].map(|c| o[&format!("{}_{c}", b.name)]);
             let hb: [f64; 3] = std::array::from_fn(|i| b.inertia[i] * w[i]);
-            let r = rotation(q);
+            let r = common::rotation(&q);
             std::array::from_fn(|i| (0..3).map(|k| r[i][k] * hb[k]).sum())
         };
         let dh = rate(m, x, inputs, spin);
@@ -231,33 +199,53 @@ fn a_chain_hanging_at_rest_carries_the_weight_below_each_joint() {
     }
 }
 
-#[test]
-fn planar_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
-    let m = nlink3::Model::default();
-    let p = nlink3::Params::default();
-    let bodies = nlink3_bodies();
-    let mut rng = Lcg(7);
+/// At 10 random states and joint torques of a chain whose joint `k` carries the
+/// segments `k..`: the largest differences of each reaction from the test's
+/// Newton-Euler (force, moment; relative to their largest component) and of the moment
+/// about each hinge (`about_axis`) from its torque.
+fn chain_against_newton_euler(
+    m: &dyn Model,
+    bodies: &[Body],
+    gravity: [f64; 3],
+    seed: u64,
+    about_axis: impl Fn(&JointReaction, usize) -> f64,
+) -> (f64, f64, f64) {
+    let dim = m
+        .joint_reactions(0.0, &m.default_state(), &vec![0.0; bodies.len()])
+        .unwrap()
+        .unwrap()[0]
+        .point
+        .len();
+    let mut rng = common::rng(seed);
     let (mut worst_f, mut worst_m, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..10 {
-        let mut x = vec![0.0; m.n_states()];
-        for v in x.iter_mut() {
-            *v = rng.uniform(-2.0, 2.0);
-        }
-        let inputs: Vec<f64> = (0..3).map(|_| rng.uniform(-20.0, 20.0)).collect();
-        let r = reactions(&m, &x, &inputs);
-        for (k, rk) in r.iter().enumerate() {
-            let pt = [rk.point[0], rk.point[1], 0.0];
-            let (f, mo) = newton_euler(&m, &x, &inputs, &bodies[k..], [0.0, -p.g, 0.0], pt);
-            let ours = rk.force(ReactionFrame::Ground);
-            let scale = 1.0 + f[0].abs().max(f[1].abs());
-            worst_f = worst_f.max((ours[0] - f[0]).abs().max((ours[1] - f[1]).abs()) / scale);
-            let mz = rk.moment(ReactionFrame::Ground)[0];
-            worst_m = worst_m.max((mz - mo[2]).abs() / (1.0 + mo[2].abs()));
+        let x: Vec<f64> = (0..m.n_states())
+            .map(|_| rng.random_range(-2.0..2.0))
+            .collect();
+        let inputs: Vec<f64> = (0..bodies.len())
+            .map(|_| rng.random_range(-20.0..20.0))
+            .collect();
+        for (k, rk) in reactions(m, &x, &inputs).iter().enumerate() {
+            let pt = std::array::from_fn(|i| if i < dim { rk.point[i] } else { 0.0 });
+            let (f, mo) = newton_euler(m, &x, &inputs, &bodies[k..], gravity, pt);
+            // a planar moment is the one about the normal
+            let mo = if dim == 2 { &mo[2..] } else { &mo[..] };
+            let (fo, mg) = (
+                rk.force(ReactionFrame::Ground),
+                rk.moment(ReactionFrame::Ground),
+            );
+            let fs = 1.0 + f[..dim].iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let ms = 1.0 + mo.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for i in 0..dim {
+                worst_f = worst_f.max((fo[i] - f[i]).abs() / fs);
+            }
+            for i in 0..mo.len() {
+                worst_m = worst_m.max((mg[i] - mo[i]).abs() / ms);
+            }
             // a hinge transmits about its axis exactly the torque its actuator applies
-            worst_t = worst_t.max((mz - inputs[k]).abs());
+            worst_t = worst_t.max((about_axis(rk, k) - inputs[k]).abs());
         }
     }
-    eprintln!("nlink3 reactions: Newton-Euler force {worst_f:.1e}, moment {worst_m:.1e} (relative), hinge moment = torque within {worst_t:.1e} N m");
     assert!(
         worst_f < 1e-6,
         "force differs from Newton-Euler by {worst_f:e}"
@@ -270,6 +258,17 @@ fn planar_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
         worst_t < 1e-10,
         "hinge moment differs from its torque by {worst_t:e}"
     );
+    (worst_f, worst_m, worst_t)
+}
+
+#[test]
+fn planar_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
+    let m = nlink3::Model::default();
+    let g = nlink3::Params::default().g;
+    let (f, mo, t) = chain_against_newton_euler(&m, &nlink3_bodies(), [0.0, -g, 0.0], 7, |r, _| {
+        r.moment(ReactionFrame::Ground)[0]
+    });
+    eprintln!("nlink3 reactions: Newton-Euler force {f:.1e}, moment {mo:.1e} (relative), hinge moment = torque within {t:.1e} N m");
 }
 
 #[test]
@@ -295,45 +294,10 @@ fn spatial_reactions_satisfy_newton_euler_and_carry_the_joint_torques() {
     ];
     // the joints' axes (z, y, x), fixed in parent and child alike
     let axes = [2, 1, 0];
-    let g = [0.0, 0.0, -p.g];
-    let mut rng = Lcg(11);
-    let (mut worst_f, mut worst_m, mut worst_t) = (0.0f64, 0.0f64, 0.0f64);
-    for _ in 0..10 {
-        let mut x = vec![0.0; m.n_states()];
-        for v in x.iter_mut() {
-            *v = rng.uniform(-2.0, 2.0);
-        }
-        let inputs: Vec<f64> = (0..3).map(|_| rng.uniform(-20.0, 20.0)).collect();
-        for (k, rk) in reactions(&m, &x, &inputs).iter().enumerate() {
-            let pt = [rk.point[0], rk.point[1], rk.point[2]];
-            let (f, mo) = newton_euler(&m, &x, &inputs, &bodies[k..], g, pt);
-            let (fo, mg) = (
-                rk.force(ReactionFrame::Ground),
-                rk.moment(ReactionFrame::Ground),
-            );
-            let fs = 1.0 + f.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-            let ms = 1.0 + mo.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-            for i in 0..3 {
-                worst_f = worst_f.max((fo[i] - f[i]).abs() / fs);
-                worst_m = worst_m.max((mg[i] - mo[i]).abs() / ms);
-            }
-            let about_axis = rk.moment(ReactionFrame::Child)[axes[k]];
-            worst_t = worst_t.max((about_axis - inputs[k]).abs());
-        }
-    }
-    eprintln!("chain3d_3 reactions: Newton-Euler force {worst_f:.1e}, moment {worst_m:.1e} (relative), hinge moment = torque within {worst_t:.1e} N m");
-    assert!(
-        worst_f < 1e-6,
-        "force differs from Newton-Euler by {worst_f:e}"
-    );
-    assert!(
-        worst_m < 1e-6,
-        "moment differs from Newton-Euler by {worst_m:e}"
-    );
-    assert!(
-        worst_t < 1e-10,
-        "hinge moment differs from its torque by {worst_t:e}"
-    );
+    let (f, mo, t) = chain_against_newton_euler(&m, &bodies, [0.0, 0.0, -p.g], 11, |r, k| {
+        r.moment(ReactionFrame::Child)[axes[k]]
+    });
+    eprintln!("chain3d_3 reactions: Newton-Euler force {f:.1e}, moment {mo:.1e} (relative), hinge moment = torque within {t:.1e} N m");
 }
 
 /// The vasti pull the shank over a cylinder on the thigh: the knee (a hinge) transmits
@@ -346,15 +310,15 @@ fn a_wrapped_muscle_loads_the_knee_through_the_bodies() {
     let p = knee_extension_path::Params::default();
     let names = m.state_names();
     let at = |n: &str| names.iter().position(|s| s == n).unwrap();
-    let mut rng = Lcg(5);
+    let mut rng = common::rng(5);
     let mut worst = 0.0f64;
     let mut pressed = 0;
     for _ in 0..20 {
         let mut x = m.default_state();
-        let phi = rng.uniform(0.6, 3.0);
+        let phi = rng.random_range(0.6..3.0);
         x[at("phi")] = phi;
-        x[at("phi_dot")] = rng.uniform(-5.0, 5.0);
-        x[at("L_CE")] = rng.uniform(0.07, 0.1);
+        x[at("phi_dot")] = rng.random_range(-5.0..5.0);
+        x[at("L_CE")] = rng.random_range(0.07..0.1);
         let r = by_joint(&m, &x, &[]);
         let knee = &r["knee"];
         let applied = -p.m * p.g * p.R_cm * (phi - std::f64::consts::FRAC_PI_2).sin();
@@ -377,23 +341,17 @@ fn a_wrapped_muscle_loads_the_knee_through_the_bodies() {
     );
 }
 
-/// A model's declared run, sampled every `dt`.
-fn run(m: &dyn Model, dt: f64) -> Trajectory {
+/// A model's declared run (its solver, step and end time), every step kept.
+fn run(m: &dyn Model) -> Trajectory {
     let settings = m.default_settings();
-    let sys = ModelSystem::new(m, Inputs::Constant(vec![0.0; m.input_names().len()])).unwrap();
-    let mut opts = SolverOptions::new(settings.step, settings.t_end);
-    opts.output_interval = Some(dt);
-    let mut traj = Trajectory::new();
-    simulate(
-        &sys,
+    common::run(
+        m,
+        vec![0.0; m.input_names().len()],
         SolverKind::from_name(settings.solver).unwrap(),
+        settings.step,
+        settings.t_end,
         &m.default_state(),
-        0.0,
-        &opts,
-        &mut traj,
     )
-    .unwrap();
-    traj
 }
 
 /// A free joint transmits nothing: the block's sixteen contacts and gravity alone move
@@ -404,7 +362,7 @@ fn a_free_joint_transmits_nothing() {
     let m = contact_grid::Model::default();
     let weight = 2.0 * 9.81;
     let (mut worst, mut carried) = (0.0f64, 0.0f64);
-    let traj = run(&m, 0.01);
+    let traj = run(&m);
     for x in &traj.states {
         let r = &reactions(&m, x, &[])[0];
         let o = common::outputs::outputs(&m, x);
@@ -439,7 +397,7 @@ fn a_landing_leg_carries_its_spring_and_its_muscle_at_the_joints() {
     let names = m.state_names();
     let at = |n: &str| names.iter().position(|s| s == n).unwrap();
     let (mut slider, mut hip, mut knee, mut peak) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let traj = run(&m, 0.005);
+    let traj = run(&m);
     for x in &traj.states {
         let r = by_joint(&m, x, &[]);
         let o = common::outputs::outputs(&m, x);
@@ -498,7 +456,7 @@ fn paths_press_on_the_joints_and_never_turn_a_free_hinge() {
             vec![z, free([0.0, 1.0, 0.0]), free([1.0, 0.0, 0.0]), z],
         ),
     ];
-    let mut rng = Lcg(3);
+    let mut rng = common::rng(3);
     for (m, axes) in &cases {
         let inputs = vec![0.0; m.input_names().len()];
         let (mut worst, mut pulling) = (0.0f64, 0.0f64);
@@ -506,7 +464,7 @@ fn paths_press_on_the_joints_and_never_turn_a_free_hinge() {
             let mut x = m.default_state();
             let nq = m.n_coordinates();
             for v in x[..nq + m.n_speeds()].iter_mut() {
-                *v = rng.uniform(-1.2, 1.2);
+                *v = rng.random_range(-1.2..1.2);
             }
             // the paths' tensions at this state: their effect on the reactions' scale
             let mut f = vec![0.0; m.n_speeds()];
