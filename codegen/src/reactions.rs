@@ -55,15 +55,18 @@ pub fn components(dim: usize) -> Vec<String> {
     out
 }
 
+/// `a x b`: its one component along the normal in a plane.
 fn cross(a: &[Atom], b: &[Atom]) -> Vec<Atom> {
     if a.len() == 2 {
         return vec![a[0].clone() * b[1].clone() - a[1].clone() * b[0].clone()];
     }
-    vec![
-        a[1].clone() * b[2].clone() - a[2].clone() * b[1].clone(),
-        a[2].clone() * b[0].clone() - a[0].clone() * b[2].clone(),
-        a[0].clone() * b[1].clone() - a[1].clone() * b[0].clone(),
-    ]
+    crate::spatial::cross(a, b).to_vec()
+}
+
+/// `I w` with the spatial generator's inertia layout.
+fn inertia_mul(i: &[Atom], w: &[Atom]) -> Vec<Atom> {
+    let w: [Atom; 3] = std::array::from_fn(|k| w[k].clone());
+    crate::spatial::inertia_mul(i, &w).to_vec()
 }
 
 /// `theta x p` for a rotation `theta` (one component in a plane, three in space).
@@ -390,14 +393,4 @@ pub fn derive(
         rows.push((jt.name.clone(), row));
     }
     rows
-}
-
-/// `I w` with `I = [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
-fn inertia_mul(i: &[Atom], w: &[Atom]) -> Vec<Atom> {
-    let (xx, yy, zz, xy, xz, yz) = (&i[0], &i[1], &i[2], &i[3], &i[4], &i[5]);
-    vec![
-        xx.clone() * w[0].clone() + xy.clone() * w[1].clone() + xz.clone() * w[2].clone(),
-        xy.clone() * w[0].clone() + yy.clone() * w[1].clone() + yz.clone() * w[2].clone(),
-        xz.clone() * w[0].clone() + yz.clone() * w[1].clone() + zz.clone() * w[2].clone(),
-    ]
 }

@@ -130,7 +130,7 @@ fn point(name: &str, f: &Frame3, local: &V3, sy: &Symbols, tape: &mut Tape) -> P
 }
 
 /// `I w` with `I = [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
-fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
+pub(crate) fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
     let (xx, yy, zz, xy, xz, yz) = (&i[0], &i[1], &i[2], &i[3], &i[4], &i[5]);
     [
         xx.clone() * w[0].clone() + xy.clone() * w[1].clone() + xz.clone() * w[2].clone(),
