@@ -60,6 +60,10 @@ fn frame(s: &str) -> Result<ReactionFrame, String> {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    // a plot that cannot be written is refused before the run, not after it
+    if let Some(p) = &a.plot {
+        biomotion::plot::image_format(p)?;
+    }
     let request = biomotion::simulation::RunRequest {
         model: a.model.clone(),
         t_end: a.t_end,
