@@ -215,7 +215,7 @@ fn musculoskeletal(c: &mut Criterion) {
 }
 
 /// Issue 12's drop landing and the sixteen-contact block: per call, and the landing's
-/// 0.4 s by radau5, dopri5 (tolerance 1e-6) and backward Euler (1 ms), with the shipped
+/// 0.4 s by radau5, bdf, dopri5 (tolerance 1e-6) and backward Euler (1 ms), with the shipped
 /// friction transition velocity (0.2 m/s) and Simbody's default (0.01 m/s).
 fn contact(c: &mut Criterion) {
     use models::drop_landing as leg;
@@ -251,6 +251,7 @@ fn contact(c: &mut Criterion) {
         let tol = SolverOptions::new(1e-4, 0.4).with_tolerances(1e-6, 1e-6);
         let mut runs = vec![
             (SolverKind::Radau5, tol.clone(), "radau5_tol1e-6"),
+            (SolverKind::Bdf, tol.clone(), "bdf_tol1e-6"),
             (SolverKind::Dopri5, tol, "dopri5_tol1e-6"),
         ];
         if v_t == 0.2 {

@@ -223,7 +223,7 @@ impl PreparedRun {
         if request.atol.is_some() || request.rtol.is_some() {
             if !solver.is_adaptive() {
                 return Err(RunError::Option(format!(
-                    "--atol/--rtol only apply to the adaptive solvers (dopri5, radau5), not {solver}"
+                    "--atol/--rtol only apply to the adaptive solvers (dopri5, radau5, bdf), not {solver}"
                 )));
             }
             let check = |name: &str, v: f64| {

@@ -31,7 +31,7 @@
 use crate::error::{NamedState, SimulationError, SinkError, StepError, StepFailure};
 use crate::events::{locate_crossing, Crossing, Hermite, ReportedEvent, StopEvent, StopRule};
 use crate::solver::{
-    all_finite, check_derivative, AdaptiveStepper, BackwardEuler, Dopri5, Euler, FixedStepper,
+    all_finite, check_derivative, AdaptiveStepper, BackwardEuler, Bdf, Dopri5, Euler, FixedStepper,
     ImplicitStats, Radau5, Rk4, SemiImplicitEuler, SolverKind, SolverOptions,
 };
 use crate::system::{Counted, OdeSystem};
@@ -559,6 +559,7 @@ pub fn simulate(
             SolverKind::Radau5 => {
                 run_adaptive(&mut Radau5::new(dim, opts), &counted, run, x0, t0, p)?
             }
+            SolverKind::Bdf => run_adaptive(&mut Bdf::new(dim, opts), &counted, run, x0, t0, p)?,
         }
     };
     progress.finish(end.t);

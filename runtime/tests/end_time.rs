@@ -21,7 +21,9 @@ fn factor(solver: SolverKind, z: f64) -> f64 {
         SolverKind::Euler | SolverKind::SemiImplicitEuler => 1.0 - z,
         SolverKind::Rk4 => 1.0 - z + z * z / 2.0 - z.powi(3) / 6.0 + z.powi(4) / 24.0,
         SolverKind::BackwardEuler => 1.0 / (1.0 + z),
-        SolverKind::Dopri5 | SolverKind::Radau5 => unreachable!("fixed-step solvers only"),
+        SolverKind::Dopri5 | SolverKind::Radau5 | SolverKind::Bdf => {
+            unreachable!("fixed-step solvers only")
+        }
     }
 }
 

@@ -31,7 +31,7 @@ use biomotion_runtime::{
 };
 use common::run;
 
-const ALL: [SolverKind; 6] = SolverKind::ALL;
+const ALL: [SolverKind; 7] = SolverKind::ALL;
 
 fn oscillator() -> HarmonicOscillator {
     HarmonicOscillator {
@@ -109,7 +109,8 @@ fn rk4_and_tight_dopri5_locate_the_exact_crossing_to_1e_9_s() {
 }
 
 /// One step of `solver` from `(t, x)` of size `h`, and the step's interpolant at
-/// `t_star` (Hermite for the fixed-step methods, dopri5's dense output).
+/// `t_star` (Hermite for the fixed-step methods, dopri5's and radau5's dense output;
+/// bdf's steps are replayed by [`replay_run`]).
 fn replay_step(
     solver: SolverKind,
     sys: &dyn OdeSystem,
@@ -125,7 +126,8 @@ fn replay_step(
     if solver.is_adaptive() {
         let mut dp: Box<dyn AdaptiveStepper> = match solver {
             SolverKind::Dopri5 => Box::new(Dopri5::new(n, opts)),
-            _ => Box::new(biomotion_runtime::solver::Radau5::new(n, opts)),
+            SolverKind::Radau5 => Box::new(biomotion_runtime::solver::Radau5::new(n, opts)),
+            _ => unreachable!("{solver} is replayed by replay_run"),
         };
         let acc = dp.step(sys, t, &mut x1, h).unwrap();
         assert_eq!(acc.h, h);
@@ -143,7 +145,7 @@ fn replay_step(
         SolverKind::BackwardEuler => {
             Box::new(BackwardEuler::new(n, opts.max_newton_iter, opts.newton_tol))
         }
-        SolverKind::Dopri5 | SolverKind::Radau5 => unreachable!(),
+        SolverKind::Dopri5 | SolverKind::Radau5 | SolverKind::Bdf => unreachable!(),
     };
     stepper.step(sys, t, h, &mut x1).unwrap();
     let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
@@ -159,6 +161,47 @@ fn replay_step(
     };
     herm.eval(t_star, &mut at);
     (x1, at)
+}
+
+/// A multistep method's step depends on the steps before it, not only on its start
+/// state: replay the run as the driver takes it (without events; these systems have
+/// nothing to project) through the step that starts at `t_a`, and return that step's
+/// end state and its interpolant at `t_star`.
+fn replay_run(
+    sys: &dyn OdeSystem,
+    opts: &SolverOptions,
+    x0: &[f64],
+    t_a: f64,
+    t_star: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = x0.len();
+    let mut s = biomotion_runtime::solver::Bdf::new(n, opts);
+    let mut x = x0.to_vec();
+    let mut t = 0.0;
+    let span = opts.t_end;
+    let mut h = if opts.step > 0.0 {
+        opts.step.min(span).min(opts.h_max)
+    } else {
+        s.initial_step(sys, t, &x, span).unwrap()
+    };
+    loop {
+        let remaining = opts.t_end - t;
+        let last = h * 1.01 >= remaining;
+        let h_try = if last { remaining } else { h };
+        let acc = AdaptiveStepper::step(&mut s, sys, t, &mut x, h_try).unwrap();
+        if t == t_a {
+            let mut at = vec![0.0; n];
+            s.dense_output(t_star, &mut at);
+            return (x, at);
+        }
+        assert!(t < t_a, "the replay passed t_a = {t_a} at {t}");
+        t = if last && acc.h == h_try {
+            opts.t_end
+        } else {
+            t + acc.h
+        };
+        h = acc.h_next;
+    }
 }
 
 /// The bound of the module documentation on `|t* - t_exact|` for an event on state
@@ -259,7 +302,11 @@ fn every_solver_stops_where_its_own_interpolant_crosses() {
             let (t_a, x_a) = (traj.times[n - 2], traj.states[n - 2].clone());
             let h_step = s.last_step;
             let t_b = t_a + h_step;
-            let (x_b, interpolated) = replay_step(solver, sys, &base, t_a, &x_a, h_step, t_star);
+            let (x_b, interpolated) = if solver == SolverKind::Bdf {
+                replay_run(sys, &base, &x0, t_a, t_star)
+            } else {
+                replay_step(solver, sys, &base, t_a, &x_a, h_step, t_star)
+            };
             assert!(
                 g(&x_a) < 0.0 && g(&x_b) >= 0.0,
                 "{solver}: the sign changed in this step"
@@ -325,6 +372,10 @@ fn a_reported_event_does_not_stop_the_run() {
             SolverOptions::new(0.0, 10.0).with_tolerances(1e-12, 1e-12)
         } else if solver == SolverKind::Radau5 {
             SolverOptions::new(0.0, 10.0).with_tolerances(1e-14, 1e-14)
+        } else if solver == SolverKind::Bdf {
+            // (bdf bounds the local error per step by the tolerance; its global error
+            // over these 1.6 periods is some hundred times that)
+            SolverOptions::new(0.0, 10.0).with_tolerances(1e-13, 1e-13)
         } else {
             SolverOptions::new(1e-3, 10.0)
         };

@@ -85,7 +85,7 @@ fn every_solver_reports_a_finite_time_blow_up_with_time_and_state() {
                 let size = format!("largest |state| = {max_abs_state:e}");
                 assert!(msg.contains(&size) && msg.contains("singular"), "{msg}");
             }
-            (SolverKind::Radau5, cause) => {
+            (SolverKind::Radau5 | SolverKind::Bdf, cause) => {
                 // Newton fails ever closer to the singularity until the step underflows
                 assert!(
                     matches!(cause, StepFailure::StepSizeUnderflow { .. }),

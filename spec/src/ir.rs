@@ -813,6 +813,7 @@ pub const SOLVERS: &[&str] = &[
     "dopri5",
     "backward_euler",
     "radau5",
+    "bdf",
 ];
 
 /// Most coordinates a model may have: beyond, even the recursions' code (n^2 lines

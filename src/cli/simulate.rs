@@ -19,10 +19,10 @@ const SLOW_AFTER: Duration = Duration::from_secs(1);
 pub struct Args {
     /// Model name (see `biomotion list`).
     pub model: String,
-    /// Solver: euler, semi-implicit-euler, rk4, dopri5, backward-euler, radau5 (default: the model's).
+    /// Solver: euler, semi-implicit-euler, rk4, dopri5, backward-euler, radau5, bdf (default: the model's).
     #[arg(long)]
     pub solver: Option<String>,
-    /// Step in seconds (initial step for dopri5 and radau5; default: the model's).
+    /// Step in seconds (initial step for dopri5, radau5 and bdf; default: the model's).
     #[arg(long = "h", value_name = "STEP")]
     pub h: Option<f64>,
     /// End time in seconds (default: the model's).
@@ -59,10 +59,10 @@ pub struct Args {
     /// Also plot the coordinates against time (PNG, or SVG for a `.svg` name).
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
-    /// Absolute tolerance (the adaptive solvers: dopri5, radau5).
+    /// Absolute tolerance (the adaptive solvers: dopri5, radau5, bdf).
     #[arg(long)]
     pub atol: Option<f64>,
-    /// Relative tolerance (the adaptive solvers: dopri5, radau5).
+    /// Relative tolerance (the adaptive solvers: dopri5, radau5, bdf).
     #[arg(long)]
     pub rtol: Option<f64>,
     /// Start every muscle in static equilibrium at its initial length and activation

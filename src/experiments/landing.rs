@@ -1,4 +1,4 @@
-//! Issue 12's drop landing (`models/drop_landing.rs`): the stiff solver against dopri5
+//! Issue 12's drop landing (`models/drop_landing.rs`): the stiff solvers (radau5, bdf) against dopri5
 //! and backward Euler. Work (right-hand-side evaluations) against accuracy (the largest
 //! error of the hip height, hip and knee angles at 0.4 s, against radau5 at tolerance
 //! 1e-12), with the shipped friction transition velocity (0.2 m/s, Falisse et al.
@@ -12,7 +12,7 @@ const T_END: f64 = 0.4;
 
 pub fn solvers(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     let mut r = Report {
-        title: "Drop landing to 0.4 s: work against accuracy for radau5, dopri5 and backward Euler"
+        title: "Drop landing to 0.4 s: work against accuracy for radau5, bdf, dopri5 and backward Euler"
             .into(),
         header: vec![
             "v_transition [m/s]".into(),
@@ -47,7 +47,7 @@ pub fn solvers(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
         };
         let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
         let mut runs: Vec<(SolverKind, String, SolverOptions)> = Vec::new();
-        for solver in [SolverKind::Radau5, SolverKind::Dopri5] {
+        for solver in [SolverKind::Radau5, SolverKind::Bdf, SolverKind::Dopri5] {
             for tol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8] {
                 let opts = SolverOptions::new(1e-4, T_END).with_tolerances(tol, tol);
                 runs.push((solver, format!("{tol:e}"), opts));

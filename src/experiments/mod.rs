@@ -130,7 +130,7 @@ pub const EXPERIMENTS: &[(&str, &str, Runner)] = &[
     ("javelin-throw", "the chapter's throw javelin([0.5 0 0.1])", javelin::throw),
     ("javelin-vacuum", "the javelin without air against the projectile formula", javelin::vacuum),
     ("javelin-optimize", "optimal release by Nelder-Mead simplex (--method simplex) or simulated annealing (--method annealing)", javelin::optimize),
-    ("drop-landing-solvers", "issue 12: the drop landing by radau5, dopri5 and backward Euler, work against accuracy", landing::solvers),
+    ("drop-landing-solvers", "issue 12: the drop landing by radau5, bdf, dopri5 and backward Euler, work against accuracy", landing::solvers),
 ];
 
 /// Run the experiment called `name`.

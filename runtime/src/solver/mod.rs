@@ -1,7 +1,7 @@
 //! The integration methods, one per file, and their shared options.
 //!
 //! Fixed-step methods implement [`FixedStepper`]: advance one step of size `h`
-//! in place.  Adaptive methods ([`Dopri5`], the stiff [`Radau5`]) implement
+//! in place.  Adaptive methods ([`Dopri5`], the stiff [`Radau5`] and [`Bdf`]) implement
 //! [`AdaptiveStepper`]: they choose `h`, and give a dense output over their last
 //! accepted step, which the driver uses for output times and for locating events.
 //! Each solver owns its workspace, so a step does not allocate.
@@ -10,6 +10,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod backward_euler;
+pub mod bdf;
 pub mod dopri5;
 pub mod euler;
 pub mod radau5;
@@ -17,6 +18,7 @@ pub mod rk4;
 pub mod semi_implicit_euler;
 
 pub use backward_euler::BackwardEuler;
+pub use bdf::Bdf;
 pub use dopri5::Dopri5;
 pub use euler::Euler;
 pub use radau5::Radau5;
@@ -127,17 +129,21 @@ pub enum SolverKind {
     BackwardEuler,
     /// Adaptive Radau IIA of order 5 (Hairer's RADAU5), for stiff systems.
     Radau5,
+    /// Variable-order (1 to 5), variable-step BDF (Shampine & Reichelt's
+    /// quasi-constant step form), for stiff systems.
+    Bdf,
 }
 
 impl SolverKind {
     /// All solvers, in the order they are listed in messages.
-    pub const ALL: [SolverKind; 6] = [
+    pub const ALL: [SolverKind; 7] = [
         SolverKind::Euler,
         SolverKind::SemiImplicitEuler,
         SolverKind::Rk4,
         SolverKind::Dopri5,
         SolverKind::BackwardEuler,
         SolverKind::Radau5,
+        SolverKind::Bdf,
     ];
 
     /// Canonical name (as written in `simulate { solver: .. }`).
@@ -149,6 +155,7 @@ impl SolverKind {
             SolverKind::Dopri5 => "dopri5",
             SolverKind::BackwardEuler => "backward_euler",
             SolverKind::Radau5 => "radau5",
+            SolverKind::Bdf => "bdf",
         }
     }
 
@@ -165,18 +172,21 @@ impl SolverKind {
             })
     }
 
-    /// Nominal order of accuracy (global error ~ h^order).
+    /// Nominal order of accuracy (global error ~ h^order; for bdf its highest order).
     pub fn order(self) -> u32 {
         match self {
             SolverKind::Euler | SolverKind::SemiImplicitEuler | SolverKind::BackwardEuler => 1,
             SolverKind::Rk4 => 4,
-            SolverKind::Dopri5 | SolverKind::Radau5 => 5,
+            SolverKind::Dopri5 | SolverKind::Radau5 | SolverKind::Bdf => 5,
         }
     }
 
     /// Whether the method chooses its own step size.
     pub fn is_adaptive(self) -> bool {
-        matches!(self, SolverKind::Dopri5 | SolverKind::Radau5)
+        matches!(
+            self,
+            SolverKind::Dopri5 | SolverKind::Radau5 | SolverKind::Bdf
+        )
     }
 }
 
