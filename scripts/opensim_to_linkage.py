@@ -31,8 +31,19 @@ Plain Python (xml.etree only; OpenSim is not needed).  What it reads and how it 
   MovingPathPoint::getLocation clamps it).  Its excitation is an input `e_NAME`.
 - Default coordinate values -> `initial`; gravity; the model's credits are kept.
 
-Not read (reported on stderr if present): wrap objects, other muscle and force types,
-other constraints, contact geometry, markers.
+- WrapCylinder -> a `cylinder` surface of its body (centre, radius, length; its axis
+  and the side of a `quadrant` are the wrap frame's z and x/y axes, from
+  `xyz_body_rotation`, body-fixed x-y-z); WrapSphere -> a `sphere` (no quadrant).
+  PathWrap -> the surface between two path points where its `range` is one piece, else
+  a `wrap: [BODY.SURFACE]` entry (the whole path) or `BODY.SURFACE(FROM, TO)` (part of
+  it), which choose the piece as OpenSim does.
+- A massless body welded to its parent that carries other bodies (arm26's `base`)
+  stays a massless welded segment.
+
+Not read (reported on stderr if present): other wrap objects (WrapEllipsoid, WrapTorus),
+other muscle and force types, other constraints, contact geometry, markers.  A muscle
+whose path wraps over an ellipsoid, or over several surfaces on the same piece, is an
+error unless `--omit` leaves it out (the file's header then says so).
 """
 import math
 import re
@@ -65,7 +76,7 @@ def warn(msg):
 
 
 class Model:
-    def __init__(self, path, locked=(), name=None):
+    def __init__(self, path, locked=(), name=None, omit=()):
         self.root = ET.parse(path).getroot().find("Model")
         self.source_name = self.root.get("name")
         self.name = name or self.source_name
@@ -73,6 +84,8 @@ class Model:
         self.coords = {}  # name -> (default, range, joint)
         self.subst = {}  # dependent coordinate -> expression text
         self.inputs = []
+        self.omit = set(omit)
+        self.omitted = []  # (muscle, why)
 
     # ---- functions of coordinates ------------------------------------------------
     def function(self, f, arg):
@@ -119,21 +132,24 @@ class Model:
                 "com": floats(b.findtext("mass_center")),
                 "inertia": floats(b.findtext("inertia")),
                 "points": [],
+                "surfaces": [],
             }
+            self.read_wrap_objects(b)
         for c in r.iter("CoordinateCouplerConstraint"):
             dep = c.findtext("dependent_coordinate_name").strip()
             ind = c.findtext("independent_coordinate_names").strip()
             f = list(c.find("coupled_coordinates_function"))[0]
             e = self.function(f, ind)
             self.subst[dep] = e if re.fullmatch(r"[A-Za-z_]\w*", e) else f"({e})"
-        if any(len(b.find("objects")) for b in r.iter("WrapObjectSet")):
-            warn("wrap objects are not transcribed")
         self.joints = []
         for j in r.find("JointSet/objects"):
             self.joints.append(self.joint(j))
         self.muscles = []
         for f in r.find("ForceSet/objects"):
             if f.tag == "Thelen2003Muscle":
+                if f.get("name") in self.omit:
+                    self.omitted.append((f.get("name"), self.why_omitted(f)))
+                    continue
                 self.muscles.append(self.muscle(f))
             else:
                 warn(f"force {f.tag} {f.get('name')} is not transcribed")
@@ -141,6 +157,91 @@ class Model:
             for k in c.find("objects"):
                 if k.tag != "CoordinateCouplerConstraint":
                     warn(f"constraint {k.tag} is not transcribed")
+
+    def read_wrap_objects(self, b):
+        """A body's wrap objects: cylinders and spheres become its surfaces."""
+        self.wrap_objects = getattr(self, "wrap_objects", {})
+        objs = b.find("WrapObjectSet/objects")
+        for w in (objs if objs is not None else []):
+            name = w.get("name")
+            self.wrap_objects[name] = (b.get("name"), w.tag)
+            if (w.findtext("active") or "true").strip() != "true":
+                warn(f"wrap object {name} is inactive; not transcribed")
+                continue
+            centre = floats(w.findtext("translation") or "0 0 0")
+            rot = rotation_xyz(floats(w.findtext("xyz_body_rotation") or "0 0 0"))
+            quadrant = (w.findtext("quadrant") or "all").strip()
+            if w.tag == "WrapCylinder":
+                axis = [rot[i][2] for i in range(3)]
+                fields = [f"center: {vec(centre)}", f"radius: {num(float(w.findtext('radius')))}",
+                          f"axis: {vec(axis)}"]
+                if quadrant not in ("all", "x", "+x", "-x", "y", "+y", "-y"):
+                    raise SystemExit(f"{name}: a cylinder's quadrant {quadrant} is not supported")
+                if quadrant != "all":
+                    k = "xyz".index(quadrant[-1])
+                    sign = -1.0 if quadrant.startswith("-") else 1.0
+                    fields.append(f"side: {vec([sign * rot[i][k] for i in range(3)])}")
+                length = w.findtext("length")
+                if length is not None:
+                    fields.append(f"length: {num(float(length))}")
+                kind = "cylinder"
+            elif w.tag == "WrapSphere":
+                if quadrant != "all":
+                    raise SystemExit(f"{name}: a sphere's quadrant {quadrant} is not supported")
+                fields = [f"center: {vec(centre)}", f"radius: {num(float(w.findtext('radius')))}"]
+                kind = "sphere"
+            else:
+                warn(f"wrap object {w.tag} {name} is not transcribed")
+                continue
+            self.bodies[b.get("name")]["surfaces"].append(
+                (ident(name), f"{kind} {{ " + ", ".join(fields) + " }"))
+
+    def why_omitted(self, m):
+        objs = m.find("GeometryPath/PathWrapSet/objects")
+        kinds = [self.wrap_objects.get(pw.findtext("wrap_object").strip(), (None, None))[1]
+                 for pw in (objs if objs is not None else [])]
+        why = []
+        if "WrapEllipsoid" in kinds:
+            why.append("its path wraps over an ellipsoid")
+        if len(kinds) > 1:
+            why.append(f"over {len(kinds)} surfaces in turn")
+        return "left out (`--omit`)" + (": " + ", ".join(why) + ", not transcribed" if why else "")
+
+    def path_wraps(self, m, path):
+        """A muscle's PathWraps: the path with surfaces between points, and `wrap` entries."""
+        name = m.get("name")
+        pieces = []  # (first, last) 0-based point indices, surface reference
+        objs = m.find("GeometryPath/PathWrapSet/objects")
+        for pw in (objs if objs is not None else []):
+            wname = pw.findtext("wrap_object").strip()
+            body, tag = self.wrap_objects.get(wname, (None, None))
+            if tag not in ("WrapCylinder", "WrapSphere"):
+                raise SystemExit(f"{name}: its path wraps over {tag or 'an unknown object'} {wname}, "
+                                 "which is not transcribed; leave the muscle out with --omit")
+            lo, hi = [int(v) for v in floats(pw.findtext("range") or "-1 -1")]
+            first = 0 if lo < 1 else lo - 1
+            last = len(path) - 1 if hi < 1 else hi - 1
+            if any(p.startswith("conditional(") for p in path[first:last + 1]):
+                raise SystemExit(f"{name}: a wrap over conditional path points is not supported")
+            if any(a < last and first < b for a, b, _ in pieces):
+                raise SystemExit(f"{name}: several wrap objects over the same piece of its path "
+                                 "(OpenSim iterates over them) are not supported; leave it out with --omit")
+            pieces.append((first, last, f"{body}.{ident(wname)}"))
+        wraps = []
+        between = {}
+        for first, last, ref in pieces:
+            if last == first + 1:
+                between[first] = ref
+            elif first == 0 and last == len(path) - 1:
+                wraps.append(ref)
+            else:
+                wraps.append(f"{ref}({path[first]}, {path[last]})")
+        out = []
+        for k, p in enumerate(path):
+            out.append(p)
+            if k in between:
+                out.append(between[k])
+        return out, wraps
 
     def frame(self, j, socket):
         """(body, translation, orientation) of a joint's parent or child frame."""
@@ -224,8 +325,7 @@ class Model:
             elif p.tag not in ("PathPoint", "MovingPathPoint"):
                 raise SystemExit(f"unsupported path point {p.tag}")
             path.append(ref)
-        if len(m.find("GeometryPath/PathWrapSet/objects")):
-            warn(f"{name}: path wrapping is not transcribed")
+        path, wraps = self.path_wraps(m, path)
         props = [
             ("max_isometric_force", "max_isometric_force"),
             ("optimal_fiber_length", "optimal_fiber_length"),
@@ -250,7 +350,7 @@ class Model:
             if t is not None:
                 values.append((ours, num(float(t))))
         self.inputs.append(f"e_{name}")
-        return {"name": name, "path": path, "props": values}
+        return {"name": name, "path": path, "wraps": wraps, "props": values}
 
     # ---- merging welded bodies that are not rigid bodies on their own -------------
     def merge_degenerate_welds(self):
@@ -259,6 +359,8 @@ class Model:
             if j["kind"] != "weld" or positive_definite(b["inertia"]):
                 continue
             if any(o["parent"] == j["child"] for o in self.joints):
+                if b["mass"] == 0 and not any(b["inertia"]):
+                    continue  # a massless frame: it stays a (massless) welded segment
                 raise SystemExit(f"{j['child']} carries other bodies; not merged")
             if any(a != 0 for a in j["orientation"] + j["child_orientation"]):
                 raise SystemExit(f"{j['name']}: a turned weld is not merged")
@@ -300,6 +402,10 @@ class Model:
         for p in self.bodies.values():
             for child, mass in p.get("merged", []):
                 w.append(f"//! `{child}` (welded, inertia not positive definite, {mass} kg) is merged into its parent;")
+        for muscle, why in self.omitted:
+            w.append(f"//! muscle `{muscle}` is {why};")
+        if any(v["surfaces"] for v in self.bodies.values()):
+            w.append("//! a cylinder's helix has exact tangent points (OpenSim's slide to 0.1 degree);")
         w.append("//! each muscle's excitation is an input `e_NAME`. Conditional points switch at their range")
         w.append("//! exactly (OpenSim allows 1e-5 rad either side).")
         w.append("")
@@ -323,6 +429,9 @@ class Model:
             if v["points"]:
                 inner = ", ".join(f"{n}: {p}" for n, p in v["points"])
                 pts = f", points {{ {inner} }}"
+            if v["surfaces"]:
+                inner = ", ".join(f"{n}: {p}" for n, p in v["surfaces"])
+                pts += f", surfaces {{ {inner} }}"
             w.append(f"        {b} {{ mass: m_{b}, inertia: {vec(v['inertia'])}, com: {vec(v['com'])}{pts} }}")
         w.append("    }")
         w.append("")
@@ -355,7 +464,8 @@ class Model:
         w.append("    muscles {")
         for m in self.muscles:
             props = ", ".join(f"{k}: {v}" for k, v in m["props"])
-            w.append(f"        {m['name']}: thelen {{ path: [{', '.join(m['path'])}], {props}, excitation: e_{m['name']} }}")
+            wraps = f"wrap: [{', '.join(m['wraps'])}], " if m["wraps"] else ""
+            w.append(f"        {m['name']}: thelen {{ path: [{', '.join(m['path'])}], {wraps}{props}, excitation: e_{m['name']} }}")
         w.append("    }")
         w.append("")
         init = [f"{c}: {num(v[0])}" for c, v in self.coords.items() if c not in self.subst and v[0] != 0]
@@ -364,6 +474,26 @@ class Model:
         w.append("    simulate { solver: rk4, step: 0.0001, t_end: 0.3 }")
         w.append("}")
         return "\n".join(w) + "\n"
+
+
+def rotation_xyz(a):
+    """The rotation matrix of body-fixed x-y-z angles (Rx(a0) Ry(a1) Rz(a2))."""
+    def rx(t):
+        c, s = math.cos(t), math.sin(t)
+        return [[1, 0, 0], [0, c, -s], [0, s, c]]
+
+    def ry(t):
+        c, s = math.cos(t), math.sin(t)
+        return [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+
+    def rz(t):
+        c, s = math.cos(t), math.sin(t)
+        return [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+
+    def mul(x, y):
+        return [[sum(x[i][k] * y[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+    return mul(mul(rx(a[0]), ry(a[1])), rz(a[2]))
 
 
 def is_zero(text):
@@ -413,9 +543,10 @@ def main():
     ap.add_argument("osim")
     ap.add_argument("--lock", default="", help="coordinates held at their defaults, comma separated")
     ap.add_argument("--name", default=None, help="the model's name (default: the file's)")
+    ap.add_argument("--omit", default="", help="muscles left out, comma separated")
     a = ap.parse_args()
     path = a.osim
-    m = Model(path, [c for c in a.lock.split(",") if c], a.name)
+    m = Model(path, [c for c in a.lock.split(",") if c], a.name, [c for c in a.omit.split(",") if c])
     m.read()
     m.merge_degenerate_welds()
     src = "../shared/data/opensim/" + path.split("/")[-1]

@@ -114,6 +114,39 @@ pub struct Dag {
 
 impl Dag {
     pub fn intern(&mut self, node: Node) -> NodeId {
+        // an operation on numbers only is its number (a path piece between two points
+        // fixed in the ground is a constant; Rust cannot type `(0.1 + 0.2).sqrt()`)
+        if let Some(v) = self.fold(&node) {
+            return self.num(v);
+        }
+        // a zero term or a unit factor drops out; a zero factor is zero (what the
+        // folding above leaves of `(1 - 1) x`)
+        let node = match node {
+            Node::Add(t) if t.iter().any(|&i| self.as_num(i) == Some(0.0)) => {
+                let t: Vec<NodeId> = t
+                    .into_iter()
+                    .filter(|&i| self.as_num(i) != Some(0.0))
+                    .collect();
+                match t.len() {
+                    0 => return self.num(0.0),
+                    1 => return t[0],
+                    _ => Node::Add(t),
+                }
+            }
+            Node::Mul(f) if f.iter().any(|&i| self.as_num(i) == Some(0.0)) => return self.num(0.0),
+            Node::Mul(f) if f.iter().any(|&i| self.as_num(i) == Some(1.0)) => {
+                let f: Vec<NodeId> = f
+                    .into_iter()
+                    .filter(|&i| self.as_num(i) != Some(1.0))
+                    .collect();
+                match f.len() {
+                    0 => return self.num(1.0),
+                    1 => return f[0],
+                    _ => Node::Mul(f),
+                }
+            }
+            n => n,
+        };
         if let Some(&id) = self.index.get(&node) {
             return id;
         }
@@ -121,6 +154,42 @@ impl Dag {
         self.nodes.push(node.clone());
         self.index.insert(node, id);
         id
+    }
+
+    /// The value of `node` where its operands are all numbers, evaluated as the
+    /// generated code would (sums and products left to right).
+    fn fold(&self, node: &Node) -> Option<f64> {
+        let nums =
+            |ids: &[NodeId]| -> Option<Vec<f64>> { ids.iter().map(|&i| self.as_num(i)).collect() };
+        match node {
+            Node::Num(_) | Node::Leaf(_) => None,
+            Node::Add(t) => nums(t)?.into_iter().reduce(|a, b| a + b),
+            Node::Mul(f) => nums(f)?.into_iter().reduce(|a, b| a * b),
+            Node::Powi(b, e) => self.as_num(*b).map(|v| v.powi(*e)),
+            Node::Powf(b, e) => Some(self.as_num(*b)?.powf(self.as_num(*e)?)),
+            Node::Call(f, args) => {
+                let a = nums(args)?;
+                Some(match f {
+                    Fun::Sin => a[0].sin(),
+                    Fun::Cos => a[0].cos(),
+                    Fun::Tan => a[0].tan(),
+                    Fun::Exp => a[0].exp(),
+                    Fun::Ln => a[0].ln(),
+                    Fun::Sqrt => a[0].sqrt(),
+                    Fun::Abs => a[0].abs(),
+                    Fun::Atan2 => a[0].atan2(a[1]),
+                    Fun::Sign => a[0].signum(),
+                    Fun::Select => {
+                        if a[0] > 0.0 {
+                            a[1]
+                        } else {
+                            a[2]
+                        }
+                    }
+                    Fun::Spline { .. } => return None,
+                })
+            }
+        }
     }
 
     pub fn num(&mut self, v: f64) -> NodeId {

@@ -331,7 +331,11 @@ impl Printer<'_> {
             }
             Node::Mul(_) => {
                 let (neg, body) = self.signed_body(id);
-                if neg {
+                let coefficient_first = body.starts_with(|c: char| c.is_ascii_digit());
+                if neg && coefficient_first {
+                    // the sign goes on the coefficient: `-2.0 * x` (a literal), no negation
+                    (format!("-{body}"), Prec::Product)
+                } else if neg {
                     self.ops += 1;
                     (
                         format!("-{}", self.wrap(body, Prec::Product, Prec::Unary)),

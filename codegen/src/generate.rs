@@ -152,14 +152,34 @@ fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
 }
 
 /// The roots lowered with and without common factors taken out of sums
-/// ([`Lowerer::factoring`]), whichever gives mass matrix + forcing fewer operations
-/// (factoring can split products that were shared across entries).
+/// ([`Lowerer::factoring`]), whichever gives mass matrix + forcing and the Jacobian's
+/// partials fewer operations (factoring can split products that were shared across
+/// entries; the two can disagree, so both count).
 fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lowerer<'t>, Roots) {
     let mut plain = Lowerer::new(&d.tape);
     let rp = lower_roots(&mut plain, d, map);
     let mut fact = Lowerer::factoring(&d.tape);
     let rf = lower_roots(&mut fact, d, map);
-    if ops_mass_forcing(&fact, &rf) < ops_mass_forcing(&plain, &rp) {
+    let cost = |lw: &Lowerer, r: &Roots| {
+        let partials: Vec<u32> = r
+            .mass
+            .iter()
+            .chain(&r.dtau_dq)
+            .chain(&r.dtau_du)
+            .chain(&r.rnea_terms)
+            .chain(&r.applied_dq)
+            .chain(&r.applied_du)
+            .flatten()
+            .copied()
+            .collect();
+        let jacobian = if partials.len() > r.mass.iter().flatten().count() {
+            emitted_ops(lw, partials)
+        } else {
+            0
+        };
+        ops_mass_forcing(lw, r) + jacobian
+    };
+    if cost(&fact, &rf) < cost(&plain, &rp) {
         (fact, rf)
     } else {
         (plain, rp)

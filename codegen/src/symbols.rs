@@ -176,8 +176,8 @@ impl Symbols {
                     .expect("checked against the dimension");
                 pk[i].clone()
             }
-            Expr::Wrap { from, to, surface } => {
-                crate::wrapping::piece_length(self, *from, *to, *surface, tape)
+            Expr::Wrap { points, surface } => {
+                crate::wrapping::path_length(self, points, *surface, tape)
             }
             Expr::Call(f, args) => {
                 let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();

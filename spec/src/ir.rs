@@ -33,12 +33,14 @@ pub enum Expr {
         point: Option<usize>,
         component: PointComponent,
     },
-    /// the length of a path's piece from point `from` to point `to` wrapped over
-    /// surface `surface` (segment, index in its `surfaces`) where the straight line
-    /// would cut it, else the straight distance (a muscle length only)
+    /// the length of a run of a path's straight pieces through `points` (two or more
+    /// fixed points), one of which wraps over surface `surface` (segment, index in its
+    /// `surfaces`) where the straight line would cut it, else the straight distance (a
+    /// muscle length only).  With more than two points the piece is chosen as
+    /// OpenSim's `PathWrap` over a range chooses it: the first whose line cuts the
+    /// surface, else the one a side makes wrap that lengthens the path least.
     Wrap {
-        from: (usize, Option<usize>),
-        to: (usize, Option<usize>),
+        points: Vec<(usize, Option<usize>)>,
         surface: (usize, usize),
     },
 }

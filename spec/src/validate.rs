@@ -1034,7 +1034,12 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
     let mut seg_points: Vec<Vec<(String, Option<ir::Vector>)>> = Vec::new();
     // a parameter used as several masses has its bad default reported once
     let mut reported = vec![false; params.len()];
-    for s in &segs {
+    for (k, s) in segs.iter().enumerate() {
+        // a segment welded to its parent may be massless (a frame that carries points,
+        // surfaces and other segments, as OpenSim's massless bodies)
+        let welded = jnts
+            .iter()
+            .any(|j| j.child == Some(k) && j.kind == Some(Kind::Weld));
         let mut positive_field = |e: &Expr, what: &str, d: &mut Diag| {
             let ctx = params_ctx(if what == "mass" {
                 "a segment's mass"
@@ -1047,6 +1052,11 @@ pub fn check(m: &raw::Model) -> Result<ir::Model> {
                     return Some(v);
                 }
             }
+            let what = if what == "mass" && welded {
+                "welded mass"
+            } else {
+                what
+            };
             d.ok(positive(&v, e, what, &s.name, &params, &defaults))?;
             Some(v)
         };
@@ -1585,11 +1595,15 @@ fn positive(
     defaults: &[(Option<f64>, Option<&Expr>)],
 ) -> Result<()> {
     let inertia = what == "inertia";
-    let ok = |x: f64| x.is_finite() && (x > 0.0 || (inertia && x == 0.0));
+    let welded = what == "welded mass";
+    let what = if welded { "mass" } else { what };
+    let ok = |x: f64| x.is_finite() && (x > 0.0 || ((inertia || welded) && x == 0.0));
     let must = if inertia {
         "must not be negative (0 for a point mass)"
+    } else if welded {
+        "must not be negative (0 for a massless frame welded to its parent)"
     } else {
-        "must be positive"
+        "must be positive (0 only for a segment welded to its parent)"
     };
     if let ir::Expr::Param(i) = v {
         return match defaults[*i] {

@@ -199,7 +199,7 @@ fn segments() {
             "b { mass: m1, inertia: I }",
             "b { mass: m1 - 2, inertia: I }",
         ),
-        "the mass of segment `b` must be positive, but this is -1 with the parameter defaults",
+        "the mass of segment `b` must be positive (0 only for a segment welded to its parent), but this is -1 with the parameter defaults",
         "m1 - 2",
     );
     one(

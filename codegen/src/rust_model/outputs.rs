@@ -154,7 +154,12 @@ fn param_rule(
 
 fn check_params_fn(w: &mut String, model: &ir::Model) {
     let _ = writeln!(w, "/// The declaration's rules on parameter values, with the current values: each\n/// segment's mass positive and inertia not negative (0 is a point mass), each\n/// muscle's properties valid.\n#[allow(unused_variables, clippy::all)]\npub fn check_params(__p: &Params) -> Result<(), ModelError> {{");
-    for seg in &model.segments {
+    for (k, seg) in model.segments.iter().enumerate() {
+        // a segment welded to its parent may be massless (a frame that carries points)
+        let welded = model
+            .joints
+            .iter()
+            .any(|j| j.child == k && matches!(j.kind, ir::JointKind::Weld));
         // planar: the moment; spatial: the principal moments along the frame (the full
         // tensor's definiteness and triangle inequality are checked at compile time)
         let moments: Vec<(&str, &ir::Expr)> = if model.dim == 2 {
@@ -166,11 +171,13 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
                 ("Izz", &seg.inertia[2]),
             ]
         };
-        let rules = std::iter::once(("mass", &seg.mass, true))
+        let rules = std::iter::once(("mass", &seg.mass, !welded))
             .chain(moments.into_iter().map(|(w, e)| (w, e, false)));
         for (what, e, positive) in rules {
             let req = if positive {
                 "must be positive"
+            } else if what == "mass" {
+                "must not be negative (0 for a massless frame welded to its parent)"
             } else {
                 "must not be negative (0 for a point mass)"
             };

@@ -29,6 +29,10 @@ pub(super) struct Arc {
     pub wraps: Atom,
     /// positive while both points are outside the circle
     pub outside: Atom,
+    /// positive where the straight line cuts the circle between the points (with a
+    /// side: passing it on that side), OpenSim's `mandatoryWrap`; where the path wraps
+    /// and this is not positive, it goes the long way round (OpenSim's `wrapped`)
+    pub cuts: Atom,
 }
 
 pub(super) fn arc(
@@ -86,13 +90,13 @@ pub(super) fn arc(
         let between = tape.define(&format!("{name}_between"), between);
         let neg = -sense_cross;
         let theta = tape.select(neg.clone(), theta0.clone() + two_pi, theta0.clone());
-        let wraps = tape.select(neg, between, theta0);
+        let wraps = tape.select(neg, between, theta0.clone());
         (
             tape.define(&format!("{name}_theta"), theta),
             tape.define(&format!("{name}_wraps"), wraps),
         )
     } else {
-        (theta0.clone(), theta0)
+        (theta0.clone(), theta0.clone())
     };
     let outside = {
         let rp = rho2_p - r2.clone();
@@ -106,5 +110,6 @@ pub(super) fn arc(
         theta,
         wraps,
         outside,
+        cuts: theta0,
     }
 }

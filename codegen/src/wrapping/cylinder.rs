@@ -5,20 +5,21 @@
 //! finite length wraps while either tangent point lies on it (OpenSim's rule).  In a
 //! planar model the cylinder's axis is the plane's normal: the circle itself.
 
-use super::{arc::arc, distance, dot};
+use super::{arc::arc, distance, dot, Piece};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use linkage_spec::ir::Surface;
 use symbolica::atom::{Atom, AtomCore};
 
-pub(super) fn length(
+pub(super) fn piece(
     s: &Surface,
+    name: &str,
     p: &[Atom],
     q: &[Atom],
     r: Atom,
     sy: &Symbols,
     tape: &mut Tape,
-) -> Atom {
+) -> Piece {
     let dim = p.len();
     // the plane's axes: x along the side (or any direction across the axis), y = axis x x
     let e1 = s.side.unwrap_or_else(|| across(&s.axis));
@@ -30,23 +31,24 @@ pub(super) fn length(
     ];
     let plane = |v: &[Atom], tape: &mut Tape, end: &str| -> [Atom; 2] {
         [
-            tape.define(&format!("{}_{end}1", s.name), dot(v, &e1[..dim])),
-            tape.define(&format!("{}_{end}2", s.name), dot(v, &e2[..dim])),
+            tape.define(&format!("{name}_{end}1"), dot(v, &e1[..dim])),
+            tape.define(&format!("{name}_{end}2"), dot(v, &e2[..dim])),
         ]
     };
     let pp = plane(p, tape, "p");
     let qq = plane(q, tape, "s");
-    let c = arc(&s.name, pp, qq, &r, s.side.is_some(), tape);
+    let c = arc(name, pp, qq, &r, s.side.is_some(), tape);
     let around = tape.define(
-        &format!("{}_around", s.name),
+        &format!("{name}_around"),
         c.a_p.clone() + r.clone() * c.theta.clone() + c.a_s.clone(),
     );
-    let straight = tape.define(&format!("{}_straight", s.name), distance(p, q));
+    let straight = tape.define(&format!("{name}_straight"), distance(p, q));
     let mut wraps = c.wraps;
+    let mut on_length = None;
     let wrapped = if dim == 3 {
         let zp = dot(p, &a);
         let zs = dot(q, &a);
-        let dz = tape.define(&format!("{}_dz", s.name), zs - zp.clone());
+        let dz = tape.define(&format!("{name}_dz"), zs - zp.clone());
         if let Some(len) = &s.length {
             // the tangent points' places along the axis, the helix's rise in proportion
             let half = sy.expr(len, tape) / Atom::num(2);
@@ -56,19 +58,28 @@ pub(super) fn length(
             let off1 = half.clone() - tape.abs(z1);
             let off2 = half - tape.abs(z2);
             let on = tape.select(off1, Atom::num(1), off2);
-            let on = tape.define(&format!("{}_on_length", s.name), on);
+            let on = tape.define(&format!("{name}_on_length"), on);
+            on_length = Some(on.clone());
             let w = tape.select(on, wraps, Atom::num(-1));
-            wraps = tape.define(&format!("{}_wraps_on_length", s.name), w);
+            wraps = tape.define(&format!("{name}_wraps_on_length"), w);
         }
         (around.clone() * around + dz.clone() * dz).pow(Atom::num(1) / Atom::num(2))
     } else {
         around
     };
-    let wrapped = tape.define(&format!("{}_wrapped", s.name), wrapped);
-    let on = tape.select(wraps, wrapped, straight.clone());
-    let on = tape.define(&format!("{}_wrapped_or_straight", s.name), on);
-    let l = tape.select(c.outside, on, straight);
-    tape.define(&format!("{}_piece", s.name), l)
+    let wrapped = tape.define(&format!("{name}_wrapped"), wrapped);
+    let on = tape.select(wraps.clone(), wrapped.clone(), straight.clone());
+    let on = tape.define(&format!("{name}_wrapped_or_straight"), on);
+    let l = tape.select(c.outside.clone(), on, straight.clone());
+    Piece {
+        length: tape.define(&format!("{name}_piece"), l),
+        straight,
+        wrapped,
+        wraps,
+        outside: c.outside,
+        cuts: c.cuts,
+        on_length,
+    }
 }
 
 /// A unit direction across `axis` (the plane's `x` when no side is declared).

@@ -19,15 +19,95 @@ use crate::tape::Tape;
 use linkage_spec::ir::SurfaceShape;
 use symbolica::atom::{Atom, AtomCore};
 
-/// The length of the piece from point `from` to point `to` (segment, point or `None`
-/// for the centre of mass) over surface `surface` (segment, index).
-pub fn piece_length(
+/// One piece's wrap over a surface, as the surface kinds give it.
+pub(super) struct Piece {
+    /// the piece's length: wrapped where it wraps, else straight
+    pub length: Atom,
+    pub straight: Atom,
+    /// the wrapped length (valid where `wraps > 0`)
+    pub wrapped: Atom,
+    /// positive where the piece wraps (both points outside the surface aside)
+    pub wraps: Atom,
+    /// positive while both points are outside the surface
+    pub outside: Atom,
+    /// positive where the straight line cuts the surface (OpenSim's `mandatoryWrap`)
+    pub cuts: Atom,
+    /// a finite cylinder: positive while a tangent point lies on its length
+    pub on_length: Option<Atom>,
+}
+
+/// The length of the run of pieces through `points` (segment, point or `None` for
+/// the centre of mass) of which one wraps over surface `surface` (segment, index).
+///
+/// Two points: their piece wraps wherever it would cut the surface.  More (a `wrap`
+/// over a range of the path): the piece is chosen as OpenSim's `PathWrap` chooses
+/// it (`GeometryPath::applyWrapObjects` with one surface): the first piece whose
+/// straight line cuts the surface; where none does, of the pieces a cylinder's side
+/// makes wrap the long way round, the one that lengthens the path least; else none.
+/// The choice is a chain of switches, so the moment arms are the chosen piece's.
+pub fn path_length(
+    sy: &Symbols,
+    points: &[(usize, Option<usize>)],
+    surface: (usize, usize),
+    tape: &mut Tape,
+) -> Atom {
+    let name = sy.surfaces[surface.0][surface.1].name.clone();
+    if let [from, to] = points {
+        return piece(sy, *from, *to, surface, &name, tape).length;
+    }
+    let pieces: Vec<Piece> = points
+        .windows(2)
+        .enumerate()
+        .map(|(k, w)| piece(sy, w[0], w[1], surface, &format!("{name}{}", k + 1), tape))
+        .collect();
+    let mut straight = Atom::num(0);
+    // (where it cuts, where it wraps only the long way round, the added length)
+    let mut choices = Vec::new();
+    for (k, pc) in pieces.into_iter().enumerate() {
+        let tag = format!("{name}{}", k + 1);
+        straight = straight + pc.straight.clone();
+        let mut cuts = tape.select(pc.outside.clone(), pc.cuts, Atom::num(-1));
+        if let Some(on) = pc.on_length {
+            cuts = tape.select(on, cuts, Atom::num(-1));
+        }
+        let cuts = tape.define(&format!("{tag}_cuts"), cuts);
+        let wraps = tape.select(pc.outside, pc.wraps, Atom::num(-1));
+        let long_way = tape.select(cuts.clone(), Atom::num(-1), wraps);
+        let long_way = tape.define(&format!("{tag}_long_way"), long_way);
+        let added = tape.define(&format!("{tag}_added"), pc.wrapped - pc.straight);
+        choices.push((cuts, long_way, added));
+    }
+    // the long-way wraps: the least added length, the first of equals (OpenSim's `<`)
+    let (mut any, mut least) = (Atom::num(-1), Atom::num(0));
+    for (k, (_, long_way, added)) in choices.iter().enumerate() {
+        let pick = if k == 0 {
+            added.clone()
+        } else {
+            let better = tape.select(least.clone() - added.clone(), added.clone(), least.clone());
+            tape.select(any.clone(), better, added.clone())
+        };
+        least = tape.select(long_way.clone(), pick, least);
+        any = tape.select(long_way.clone(), Atom::num(1), any);
+    }
+    // the first piece that cuts the surface comes before them
+    let mut added = least;
+    for (cuts, _, a) in choices.iter().rev() {
+        added = tape.select(cuts.clone(), a.clone(), added);
+    }
+    let added = tape.define(&format!("{name}_added"), added);
+    tape.define(&format!("{name}_path"), straight + added)
+}
+
+/// The piece from point `from` to point `to` over surface `surface`, its quantities
+/// named after `name`.
+fn piece(
     sy: &Symbols,
     from: (usize, Option<usize>),
     to: (usize, Option<usize>),
     surface: (usize, usize),
+    name: &str,
     tape: &mut Tape,
-) -> Atom {
+) -> Piece {
     let s = sy.surfaces[surface.0][surface.1].clone();
     let dim = sy.dim;
     let (origin, r) = sy
@@ -46,15 +126,15 @@ pub fn piece_length(
                 for i in 0..dim {
                     acc = acc + r[i][j].clone() * (g[i].clone() - origin[i].clone());
                 }
-                tape.define(&format!("{}_{end}{}", s.name, ["x", "y", "z"][j]), acc)
+                tape.define(&format!("{name}_{end}{}", ["x", "y", "z"][j]), acc)
             })
             .collect()
     };
     let p = local(from, "p");
     let q = local(to, "s");
     match s.shape {
-        SurfaceShape::Cylinder => cylinder::length(&s, &p, &q, radius, sy, tape),
-        SurfaceShape::Sphere => sphere::length(&s, &p, &q, radius, tape),
+        SurfaceShape::Cylinder => cylinder::piece(&s, name, &p, &q, radius, sy, tape),
+        SurfaceShape::Sphere => sphere::piece(name, &p, &q, radius, tape),
     }
 }
 

@@ -128,7 +128,7 @@ pub(super) fn load(value: &Expr, env: &Env) -> Result<ir::LoadKind> {
     match f.as_str() {
         "ligament" => {
             // F = k (L - L0)^2 while stretched (the chapter's series elastic element)
-            let length = super::muscles::path_length(args[0], scope)?;
+            let length = super::muscles::path_length(args[0], None, scope)?;
             let params = |e: &Expr, place: &'static str| {
                 expr::convert(
                     e,

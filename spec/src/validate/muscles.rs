@@ -24,6 +24,12 @@ const FIELDS: &[(&str, bool, Option<f64>, &str)] = &[
         None,
         "the path's points, origin to insertion: [SEGMENT.POINT, ..] (or `length`)",
     ),
+    (
+        "wrap",
+        false,
+        None,
+        "surfaces the path wraps over, as OpenSim's PathWrap: [SEGMENT.SURFACE, ..] over the whole path, SEGMENT.SURFACE(FROM_POINT, TO_POINT) over part of it",
+    ),
     ("f_max", true, None, "maximal isometric force"),
     ("l_ce_opt", true, None, "optimal contractile-element length"),
     ("width", true, None, "force-length width (relative)"),
@@ -62,6 +68,12 @@ const COMMON: &[(&str, bool, Option<f64>, &str)] = &[
         false,
         None,
         "the path's points, origin to insertion: [SEGMENT.POINT, ..] (or `length`)",
+    ),
+    (
+        "wrap",
+        false,
+        None,
+        "surfaces the path wraps over, as OpenSim's PathWrap: [SEGMENT.SURFACE, ..] over the whole path, SEGMENT.SURFACE(FROM_POINT, TO_POINT) over part of it",
     ),
     ("excitation", false, Some(1.0), "neural excitation"),
 ];
@@ -187,7 +199,7 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
                 place: "a muscle's length",
             },
         )?,
-        (None, Some(e)) => path_length(e, scope)?,
+        (None, Some(e)) => path_length(e, given.get("wrap").copied(), scope)?,
         (Some(_), Some(e)) => {
             return Err(Error::new_spanned(
                 e,
@@ -203,6 +215,12 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
             ))
         }
     };
+    if let (Some(w), None) = (given.get("wrap"), given.get("path")) {
+        return Err(Error::new_spanned(
+            w,
+            format!("muscle `{name}` wraps over surfaces but has no `path`; `wrap` applies to a path's points"),
+        ));
+    }
     let excitation = match given.get("excitation") {
         Some(e) => expr::convert(
             e,
@@ -372,7 +390,7 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
 /// fixed points the length is the sum over which conditional points are on, each term
 /// weighted by its on/off indicators.  A surface between two fixed points makes their
 /// piece wrap over it ([`ir::Expr::Wrap`]).
-pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
+pub(super) fn path_length(e: &Expr, wrap: Option<&Expr>, scope: &Scope) -> Result<ir::Expr> {
     let usage = "write `path: [SEGMENT.POINT, SEGMENT.POINT, ..]`, origin first, insertion last \
                  (a segment's surface between two points: the piece wraps over it)";
     let Expr::Array(a) = strip(e) else {
@@ -453,9 +471,26 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
     let fixed: Vec<usize> = (0..points.len())
         .filter(|&k| points[k].when.is_none() && points[k].surface.is_none())
         .collect();
+    let ranges = match wrap {
+        None => Vec::new(),
+        Some(w) => wrap_ranges(w, &a.elems, &points, scope)?,
+    };
     let mut total: Option<ir::Expr> = None;
     for w in fixed.windows(2) {
         let (from, to) = (w[0], w[1]);
+        if let Some(r) = ranges.iter().find(|r| r.first <= from && to <= r.last) {
+            if from == r.first {
+                let stretch = ir::Expr::Wrap {
+                    points: (r.first..=r.last).map(|k| points[k].at).collect(),
+                    surface: r.surface,
+                };
+                total = Some(match total {
+                    None => stretch,
+                    Some(t) => add(t, stretch),
+                });
+            }
+            continue;
+        }
         let run: Vec<usize> = (from + 1..to).collect();
         if run.len() > MAX_CONDITIONAL_RUN {
             return Err(Error::new_spanned(
@@ -473,8 +508,7 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
                 ));
             }
             ir::Expr::Wrap {
-                from: points[from].at,
-                to: points[to].at,
+                points: vec![points[from].at, points[to].at],
                 surface,
             }
         } else {
@@ -520,6 +554,139 @@ pub(super) fn path_length(e: &Expr, scope: &Scope) -> Result<ir::Expr> {
         });
     }
     Ok(total.expect("origin and insertion"))
+}
+
+/// A surface the path wraps over (a `wrap` entry): from path point `first` to `last`.
+struct WrapRange {
+    surface: (usize, usize),
+    first: usize,
+    last: usize,
+}
+
+/// The `wrap` field: `[SEGMENT.SURFACE, SEGMENT.SURFACE(FROM, TO), ..]`, each over the
+/// whole path or from point `FROM` to point `TO` of it (OpenSim's `PathWrap` and its
+/// `range`).  Its points must be fixed (conditional points would make the pieces
+/// themselves switch) and the ranges must not share a piece: OpenSim wraps a piece
+/// over several surfaces by iterating over them, which is not derived here.
+fn wrap_ranges(
+    w: &Expr,
+    elems: &syn::punctuated::Punctuated<Expr, syn::token::Comma>,
+    points: &[PathPoint],
+    scope: &Scope,
+) -> Result<Vec<WrapRange>> {
+    let usage = "write `wrap: [SEGMENT.SURFACE, ..]` (over the whole path) or `wrap: [SEGMENT.SURFACE(FROM_POINT, TO_POINT)]` (over the path from one of its points to a later one)";
+    let Expr::Array(entries) = strip(w) else {
+        return Err(Error::new_spanned(
+            w,
+            format!("`wrap` is a list of surfaces; {usage}"),
+        ));
+    };
+    let position = |e: &Expr, after: Option<usize>| -> Result<usize> {
+        let at = expr::point_ref(e, scope, usage)?;
+        points
+            .iter()
+            .enumerate()
+            .position(|(k, p)| {
+                p.surface.is_none() && p.when.is_none() && p.at == at && after.map_or(true, |a| k > a)
+            })
+            .ok_or_else(|| {
+                Error::new_spanned(
+                    e,
+                    match after {
+                        None => "this point is not a fixed point of the muscle's path; a wrap's range runs between two of them",
+                        Some(_) => "this point is not a fixed point of the muscle's path after the range's first point; a wrap's range runs from one path point to a later one",
+                    },
+                )
+            })
+    };
+    // `SEGMENT.SURFACE`, named by the segment and the surface (spans for errors)
+    let named = |seg: &Expr, name: &syn::Ident, whole: &Expr| -> Result<(usize, usize)> {
+        let segment =
+            single_ident(seg).and_then(|id| scope.segments.iter().position(|(n, _)| id == n));
+        let Some(s) = segment else {
+            return Err(Error::new_spanned(
+                seg,
+                format!(
+                    "not a segment; segments are: {}; {usage}",
+                    list(
+                        &scope
+                            .segments
+                            .iter()
+                            .map(|(n, _)| n.as_str())
+                            .collect::<Vec<_>>()
+                    )
+                ),
+            ));
+        };
+        let surfaces = &scope.surfaces[s];
+        match surfaces.iter().position(|n| name == n) {
+            Some(k) => Ok((s, k)),
+            None => Err(Error::new_spanned(
+                whole,
+                format!(
+                    "segment `{}` has no surface `{name}`; its surfaces are: {}{}",
+                    scope.segments[s].0,
+                    if surfaces.is_empty() {
+                        "none".to_string()
+                    } else {
+                        list(&surfaces.iter().map(String::as_str).collect::<Vec<_>>())
+                    },
+                    suggestion(&name.to_string(), surfaces.iter().map(String::as_str))
+                ),
+            )),
+        }
+    };
+    let mut out: Vec<WrapRange> = Vec::new();
+    for entry in &entries.elems {
+        let (surface, first, last) = match strip(entry) {
+            Expr::MethodCall(c) => {
+                let surface = named(&c.receiver, &c.method, entry)?;
+                if c.args.len() != 2 {
+                    return Err(Error::new_spanned(
+                        entry,
+                        format!("a wrap's range is two path points; {usage}"),
+                    ));
+                }
+                let first = position(&c.args[0], None)?;
+                (surface, first, position(&c.args[1], Some(first))?)
+            }
+            Expr::Field(f) => match &f.member {
+                syn::Member::Named(name) => (named(&f.base, name, entry)?, 0, points.len() - 1),
+                syn::Member::Unnamed(_) => {
+                    return Err(Error::new_spanned(
+                        entry,
+                        format!("not a wrapping surface of a segment; {usage}"),
+                    ))
+                }
+            },
+            _ => {
+                return Err(Error::new_spanned(
+                    entry,
+                    format!("not a wrapping surface of a segment; {usage}"),
+                ))
+            }
+        };
+        for k in first..=last {
+            if points[k].surface.is_some() || points[k].when.is_some() {
+                return Err(Error::new_spanned(
+                    &elems[k],
+                    "a path that wraps over a `wrap` surface has fixed points only there (no conditional points, no surface between points) over the wrap's range",
+                ));
+            }
+        }
+        if out.iter().any(|r| first < r.last && r.first < last) {
+            return Err(Error::new_spanned(
+                entry,
+                "two wrapping surfaces over the same piece of the path: OpenSim's iteration over several surfaces is not supported; give each surface its own range of points",
+            ));
+        }
+        out.push(WrapRange {
+            surface,
+            first,
+            last,
+        });
+    }
+    Ok(out)
 }
 
 /// `KIND` or `KIND(ARGS..)`: the kind's name and its argument expressions.

@@ -1,0 +1,186 @@
+//! OpenSim's arm26, transcribed by scripts/opensim_to_linkage.py, against OpenSim 4.6 on
+//! the same file (fixture by scripts/fixtures/arm26_opensim.py): the lengths and moment
+//! arms of the muscles it transcribes (TRIlat, TRImed and BRA wrap the humerus's `TRI`
+//! cylinder over their whole paths, OpenSim's choice of piece; BICshort runs through via
+//! points) over both coordinates' ranges.  TRIlong and BIClong (ellipsoids) are not
+//! transcribed yet: the test checks that they are the ones missing.
+
+mod common;
+
+use biomotion::models::arm26;
+use biomotion::runtime::Model;
+use serde_json::Value;
+
+fn fixture() -> Value {
+    let path = format!(
+        "{}/tests/fixtures/arm26/geometry.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("JSON")
+}
+
+fn cases(g: &Value) -> Vec<&Value> {
+    let mut out: Vec<&Value> = g["grid"].as_array().unwrap().iter().collect();
+    for (_, sweep) in g["sweeps"].as_object().unwrap() {
+        out.extend(sweep.as_array().unwrap());
+    }
+    out
+}
+
+fn state(case: &Value) -> [f64; arm26::NQ] {
+    std::array::from_fn(|i| case["q"][arm26::COORDINATES[i]].as_f64().unwrap())
+}
+
+#[test]
+fn the_transcribed_muscles_are_opensims_but_the_ellipsoid_wrapped() {
+    let g = fixture();
+    let ours = arm26::Model::default().muscle_names();
+    let theirs: Vec<String> = g["muscles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap().to_string())
+        .collect();
+    let missing: Vec<&String> = theirs.iter().filter(|m| !ours.contains(m)).collect();
+    assert_eq!(missing, ["TRIlong", "BIClong"]);
+    assert!(ours.iter().all(|m| theirs.contains(m)));
+    assert_eq!(arm26::COORDINATES, ["r_shoulder_elev", "r_elbow_flex"]);
+}
+
+/// Per muscle, the largest deviations from OpenSim over the states where its path
+/// wraps (OpenSim's current path has more points than its fixed ones) and where it
+/// does not.
+#[derive(Default)]
+struct Worst {
+    states: usize,
+    wrapped: usize,
+    straight_length: f64,
+    straight_arm: f64,
+    length: f64,
+    arm_derivative: f64,
+    arm_solver: f64,
+}
+
+#[test]
+fn wrapped_and_via_point_paths_equal_opensims() {
+    let g = fixture();
+    let p = arm26::Params::default();
+    let inputs = [0.0; arm26::NI];
+    let names = arm26::Model::default().muscle_names();
+    let mut worst: Vec<Worst> = names.iter().map(|_| Worst::default()).collect();
+    let all = cases(&g);
+    let fixed: Vec<u64> = names
+        .iter()
+        .map(|m| {
+            all.iter()
+                .map(|c| c["path_points"][m.as_str()].as_u64().unwrap())
+                .min()
+                .unwrap()
+        })
+        .collect();
+    let max_dev = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    for case in &all {
+        let q = state(case);
+        let l = arm26::muscle_lengths(0.0, &p, &q, &inputs);
+        let r = arm26::moment_arms(0.0, &p, &q, &inputs);
+        for (i, name) in names.iter().enumerate() {
+            let m = name.as_str();
+            let w = &mut worst[i];
+            w.states += 1;
+            let dl = (l[i] - case["lengths"][m].as_f64().unwrap()).abs();
+            let solver = max_dev(&r[i], &common::fixtures::floats(&case["moment_arms"][m]));
+            let derivative = max_dev(&r[i], &common::fixtures::floats(&case["fd_moment_arms"][m]));
+            if case["path_points"][m].as_u64().unwrap() > fixed[i] {
+                w.wrapped += 1;
+                w.length = w.length.max(dl);
+                w.arm_derivative = w.arm_derivative.max(derivative);
+                w.arm_solver = w.arm_solver.max(solver);
+            } else {
+                w.straight_length = w.straight_length.max(dl);
+                w.straight_arm = w.straight_arm.max(solver);
+            }
+        }
+    }
+    for (name, w) in names.iter().zip(&worst) {
+        eprintln!(
+            "arm26 {name}: {} states; {} not wrapped in OpenSim: length within {:.1e} m, moment arms {:.1e} m; \
+             {} wrapped: length within {:.1e} m, moment arms within {:.1e} m of OpenSim's length's \
+             derivative, {:.1e} m of its computeMomentArm",
+            w.states,
+            w.states - w.wrapped,
+            w.straight_length,
+            w.straight_arm,
+            w.wrapped,
+            w.length,
+            w.arm_derivative,
+            w.arm_solver
+        );
+    }
+    for (name, w) in names.iter().zip(&worst) {
+        if name != "BICshort" {
+            // the cylinder's muscles wrap somewhere, and not everywhere: the choice is exercised
+            assert!(
+                w.wrapped > 20 && w.wrapped + 20 < w.states,
+                "{name}: {}",
+                w.wrapped
+            );
+        }
+        // where OpenSim's path does not wrap, ours does not either: the same straight
+        // pieces, to round-off
+        assert!(
+            w.straight_length < 1e-12,
+            "{name}: {:e} m",
+            w.straight_length
+        );
+        assert!(w.straight_arm < 1e-12, "{name}: {:e} m", w.straight_arm);
+        // wrapped: the issue's bound for arm26, 1e-4 m.  Our helix's tangent points are
+        // exact; OpenSim slides its own until their angle is within a tolerance, so its
+        // length is a little longer and its computeMomentArm (the path's geometry at its
+        // tangent points) differs from the derivative of its own length by up to 1.5e-4 m
+        // (BRA, fully extended: the fixture's fd_moment_arms): the moment arms are held to
+        // that derivative, the reported computeMomentArm deviation is larger
+        assert!(
+            w.length < 1e-4,
+            "{name}: length differs by {:e} m",
+            w.length
+        );
+        assert!(
+            w.arm_derivative < 1e-4,
+            "{name}: moment arm differs by {:e} m",
+            w.arm_derivative
+        );
+    }
+}
+
+#[test]
+fn moment_arms_are_the_lengths_derivatives() {
+    // central differences of the generated length, away from the wrap's switches
+    let g = fixture();
+    let p = arm26::Params::default();
+    let inputs = [0.0; arm26::NI];
+    let h = 1e-6;
+    let mut worst = 0.0f64;
+    for case in g["grid"].as_array().unwrap() {
+        let q = state(case);
+        let r = arm26::moment_arms(0.0, &p, &q, &inputs);
+        for k in 0..arm26::NQ {
+            let (mut a, mut b) = (q, q);
+            a[k] += h;
+            b[k] -= h;
+            let la = arm26::muscle_lengths(0.0, &p, &a, &inputs);
+            let lb = arm26::muscle_lengths(0.0, &p, &b, &inputs);
+            for i in 0..arm26::NM {
+                let fd = -(la[i] - lb[i]) / (2.0 * h);
+                let d = (fd - r[i][k]).abs() / r[i][k].abs().max(1e-3);
+                worst = worst.max(d);
+            }
+        }
+    }
+    eprintln!("arm26 moment arms against differences of the length: within {worst:.2e} relative");
+    assert!(worst < 1e-6, "{worst:e}");
+}
