@@ -308,6 +308,55 @@ fn the_stiff_solver_lands_the_leg_with_fewer_evaluations_than_dopri5() {
     }
 }
 
+/// The drop landing to 0.4 s with the shipped friction (0.2 m/s): for each dopri5 run at
+/// tolerance 1e-3, 1e-4 and 1e-5, the cheapest bdf run of the same sweep that is at least as
+/// accurate.  Measured: 12.2x, 10.5x and 10.1x fewer evaluations (docs/performance.md);
+/// asserted with a margin for rounding changes of the generated code, 8x.
+#[test]
+fn bdf_lands_the_leg_with_ten_times_fewer_evaluations_than_dopri5_at_moderate_accuracy() {
+    let m = drop_landing::Model::default();
+    let sys = ModelSystem::new(&m, Inputs::Constant(vec![])).unwrap();
+    let x0 = m.default_state();
+    let run = |solver, tol: f64| {
+        let opts = SolverOptions::new(1e-4, 0.4).with_tolerances(tol, tol);
+        let mut last = LastSample::default();
+        let s = simulate(&sys, solver, &x0, 0.0, &opts, &mut last).unwrap();
+        (last.x, s.rhs_evaluations)
+    };
+    let reference = {
+        let opts = SolverOptions::new(1e-6, 0.4).with_tolerances(1e-12, 1e-12);
+        let mut last = LastSample::default();
+        simulate(&sys, SolverKind::Radau5, &x0, 0.0, &opts, &mut last).unwrap();
+        last.x
+    };
+    let error = |x: &[f64]| {
+        x.iter()
+            .zip(&reference)
+            .take(3)
+            .fold(0.0f64, |e, (a, b)| e.max((a - b).abs()))
+    };
+    let bdf: Vec<(f64, usize)> = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7]
+        .iter()
+        .map(|&tol| {
+            let (x, n) = run(SolverKind::Bdf, tol);
+            (error(&x), n)
+        })
+        .collect();
+    for tol in [1e-3, 1e-4, 1e-5] {
+        let (x, nd) = run(SolverKind::Dopri5, tol);
+        let ed = error(&x);
+        let nb = bdf
+            .iter()
+            .filter(|(e, _)| *e <= ed)
+            .map(|(_, n)| *n)
+            .min()
+            .expect("a bdf run at least as accurate");
+        let ratio = nd as f64 / nb as f64;
+        eprintln!("dopri5 at {tol:e}: error {ed:.1e}, {nd} RHS; bdf as accurate: {nb} RHS ({ratio:.1}x fewer)");
+        assert!(ratio > 8.0, "dopri5 {nd} against bdf {nb} at error {ed:e}");
+    }
+}
+
 /// The drop landing's declared events (`events { heel_strike, toe_strike }`) are
 /// reported where the contacts' penetrations cross zero, and the run goes on.
 #[test]

@@ -113,7 +113,7 @@ pub fn solvers(o: &ExperimentOptions) -> Result<Report, ExperimentError> {
     )?);
     r.notes.push(
         "The stiffness is the friction's regularisation: dopri5 is held to steps of about 0.5 ms \
-         (0.2 m/s) or 0.04 ms (0.01 m/s) whatever its tolerance; radau5's steps follow the \
+         (0.2 m/s) or 0.04 ms (0.01 m/s) whatever its tolerance; radau5's and bdf's steps follow the \
          accuracy asked. Backward Euler's full Newton from the previous state does not converge \
          at touchdown with the stiffer friction."
             .into(),
