@@ -282,6 +282,62 @@ impl<S: OdeSystem> OdeSystem for NoJacobian<S> {
     }
 }
 
+/// `x0' = 1`, `x1' = NaN`: a right-hand side that is not finite in its second
+/// component, for the solvers' reports of which state is at fault.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NanRhs;
+
+impl OdeSystem for NanRhs {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        dx[0] = 1.0;
+        dx[1] = f64::NAN;
+        Ok(())
+    }
+}
+
+/// `x' = -x` (two components) whose Jacobian has a NaN in column 1: a finite `f`
+/// with a non-finite Jacobian.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NanJacobian;
+
+impl OdeSystem for NanJacobian {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        dx[0] = -x[0];
+        dx[1] = -x[1];
+        Ok(())
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64], j: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        j.fill(0.0);
+        j[(0, 1)] = f64::NAN;
+        Ok(true)
+    }
+}
+
+/// The wrapped system with a wrong "analytic" Jacobian, zero: on a stiff problem a
+/// simplified Newton iteration is then a fixed-point iteration that converges only
+/// for small steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZeroJacobian<S>(pub S);
+
+impl<S: OdeSystem> OdeSystem for ZeroJacobian<S> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        self.0.rhs(t, x, dx)
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64], j: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        j.fill(0.0);
+        Ok(true)
+    }
+}
+
 /// Mass on a linear spring pushed by an input force: `m q'' = -k q + F(t)`.
 ///
 /// A minimal hand-written [`Model`] (what the code generator produces for real

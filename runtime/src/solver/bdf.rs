@@ -891,78 +891,13 @@ impl super::AdaptiveStepper for Bdf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::ModelError;
+    use crate::solver::testing::{max_error, mixed_error, run};
     use crate::solver::{AdaptiveStepper, Dopri5, Radau5};
     use crate::system::Counted;
     use crate::test_problems::{
-        ActivatedOscillator, BlowUp, ExponentialDecay, HarmonicOscillator, NoJacobian, Robertson,
-        StiffRelaxation, StiffVanDerPol,
+        ActivatedOscillator, BlowUp, ExponentialDecay, HarmonicOscillator, NanJacobian, NanRhs,
+        NoJacobian, Robertson, StiffRelaxation, StiffVanDerPol, ZeroJacobian,
     };
-
-    #[derive(Debug)]
-    struct Run {
-        x: Vec<f64>,
-        steps: usize,
-        rejected: usize,
-        rhs_calls: usize,
-        jacobian_calls: usize,
-    }
-
-    /// Integrate from `(0, x0)` to `t_end` as the driver does (automatic first step,
-    /// the last step stretched or shrunk to land on `t_end`); `each` sees every
-    /// accepted step `(solver, t_old, t_new, x_new)`.
-    fn run<S: AdaptiveStepper>(
-        solver: &mut S,
-        system: &dyn OdeSystem,
-        x0: &[f64],
-        t_end: f64,
-        mut each: impl FnMut(&S, f64, f64, &[f64]),
-    ) -> Result<Run, StepFailure> {
-        let counted = Counted::new(system);
-        let mut x = x0.to_vec();
-        let mut t = 0.0;
-        let mut h = solver.initial_step(&counted, t, &x, t_end)?;
-        let (mut steps, mut rejected) = (0, 0);
-        while t < t_end {
-            let remaining = t_end - t;
-            let last = h * 1.01 >= remaining;
-            let h_try = if last { remaining } else { h };
-            let acc = AdaptiveStepper::step(solver, &counted, t, &mut x, h_try)?;
-            let t_new = if last && acc.h == h_try {
-                t_end
-            } else {
-                t + acc.h
-            };
-            each(solver, t, t_new, &x);
-            t = t_new;
-            h = acc.h_next;
-            steps += 1;
-            rejected += acc.rejected;
-            assert!(steps < 20_000_000, "runaway integration at t = {t}");
-        }
-        Ok(Run {
-            x,
-            steps,
-            rejected,
-            rhs_calls: counted.rhs_calls(),
-            jacobian_calls: counted.jacobian_calls(),
-        })
-    }
-
-    /// Largest `|x_i - ref_i| / (atol + rtol |ref_i|)`: the error in units of the tolerance.
-    fn mixed_error(x: &[f64], reference: &[f64], atol: f64, rtol: f64) -> f64 {
-        x.iter()
-            .zip(reference)
-            .map(|(a, r)| (a - r).abs() / (atol + rtol * r.abs()))
-            .fold(0.0, f64::max)
-    }
-
-    fn max_error(x: &[f64], reference: &[f64]) -> f64 {
-        x.iter()
-            .zip(reference)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
-    }
 
     /// Start `b` at order `k` from the exact solution at `0, -h, .., -k h` (backward
     /// differences of exact values), accepting every step as given.
@@ -1427,18 +1362,6 @@ mod tests {
     }
 
     /// `f = NaN` in one component (a model evaluated outside its domain).
-    struct NanRhs;
-    impl OdeSystem for NanRhs {
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
-            dx[0] = 1.0;
-            dx[1] = f64::NAN;
-            Ok(())
-        }
-    }
-
     #[test]
     fn a_nan_derivative_is_reported_as_such() {
         let mut b = Bdf::new(2, &SolverOptions::default());
@@ -1457,24 +1380,6 @@ mod tests {
         }
     }
 
-    /// A finite `f` with a NaN Jacobian entry.
-    struct NanJacobian;
-    impl OdeSystem for NanJacobian {
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
-            dx[0] = -x[0];
-            dx[1] = -x[1];
-            Ok(())
-        }
-        fn jacobian(&self, _t: f64, _x: &[f64], j: &mut DMatrix<f64>) -> Result<bool, ModelError> {
-            j.fill(0.0);
-            j[(0, 1)] = f64::NAN;
-            Ok(true)
-        }
-    }
-
     #[test]
     fn a_nan_jacobian_is_reported_with_its_column() {
         let mut b = Bdf::new(2, &SolverOptions::default());
@@ -1486,22 +1391,6 @@ mod tests {
             other => panic!("expected NonFiniteJacobian, got {other:?}"),
         }
         assert_eq!(x, [1.0, 2.0], "a failed step leaves the state alone");
-    }
-
-    /// A stiff system whose "analytic" Jacobian is wrong (zero): simplified Newton is
-    /// then a fixed-point iteration that converges only for `h lambda / alpha` below 1.
-    struct ZeroJacobian(StiffRelaxation);
-    impl OdeSystem for ZeroJacobian {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
-            self.0.rhs(t, x, dx)
-        }
-        fn jacobian(&self, _t: f64, _x: &[f64], j: &mut DMatrix<f64>) -> Result<bool, ModelError> {
-            j.fill(0.0);
-            Ok(true)
-        }
     }
 
     #[test]

@@ -16,6 +16,8 @@ pub mod euler;
 pub mod radau5;
 pub mod rk4;
 pub mod semi_implicit_euler;
+#[cfg(test)]
+mod testing;
 
 pub use backward_euler::BackwardEuler;
 pub use bdf::Bdf;
