@@ -67,14 +67,9 @@ pub(super) fn piece(
     } else {
         around
     };
-    let wrapped = tape.define(&format!("{name}_wrapped"), wrapped);
-    let on = tape.select(wraps.clone(), wrapped.clone(), straight.clone());
-    let on = tape.define(&format!("{name}_wrapped_or_straight"), on);
-    let l = tape.select(c.outside.clone(), on, straight.clone());
     Piece {
-        length: tape.define(&format!("{name}_piece"), l),
         straight,
-        wrapped,
+        wrapped: tape.define(&format!("{name}_wrapped"), wrapped),
         wraps,
         outside: c.outside,
         cuts: c.cuts,

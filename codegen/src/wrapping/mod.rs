@@ -21,8 +21,6 @@ use symbolica::atom::{Atom, AtomCore};
 
 /// One piece's wrap over a surface, as the surface kinds give it.
 pub(super) struct Piece {
-    /// the piece's length: wrapped where it wraps, else straight
-    pub length: Atom,
     pub straight: Atom,
     /// the wrapped length (valid where `wraps > 0`)
     pub wrapped: Atom,
@@ -53,7 +51,12 @@ pub fn path_length(
 ) -> Atom {
     let name = sy.surfaces[surface.0][surface.1].name.clone();
     if let [from, to] = points {
-        return piece(sy, *from, *to, surface, &name, tape).length;
+        // wrapped where it wraps and both points are outside, else straight
+        let pc = piece(sy, *from, *to, surface, &name, tape);
+        let on = tape.select(pc.wraps, pc.wrapped, pc.straight.clone());
+        let on = tape.define(&format!("{name}_wrapped_or_straight"), on);
+        let l = tape.select(pc.outside, on, pc.straight);
+        return tape.define(&format!("{name}_piece"), l);
     }
     let pieces: Vec<Piece> = points
         .windows(2)

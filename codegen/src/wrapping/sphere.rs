@@ -30,14 +30,9 @@ pub(super) fn piece(name: &str, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Tape
     let sy = cross / rho_p.clone();
     let c = arc(name, [rho_p, Atom::num(0)], [sx, sy], &r, false, tape);
     let straight = tape.define(&format!("{name}_straight"), distance(p, q));
-    let around = tape.define(&format!("{name}_around"), c.a_p + r * c.theta + c.a_s);
-    let on = tape.select(c.wraps.clone(), around.clone(), straight.clone());
-    let on = tape.define(&format!("{name}_wrapped_or_straight"), on);
-    let l = tape.select(c.outside.clone(), on, straight.clone());
     Piece {
-        length: tape.define(&format!("{name}_piece"), l),
         straight,
-        wrapped: around,
+        wrapped: tape.define(&format!("{name}_around"), c.a_p + r * c.theta + c.a_s),
         wraps: c.wraps,
         outside: c.outside,
         cuts: c.cuts,
