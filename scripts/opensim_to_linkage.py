@@ -86,6 +86,7 @@ class Model:
         self.inputs = []
         self.omit = set(omit)
         self.omitted = []  # (muscle, why)
+        self.wrap_objects = {}  # name -> (body, tag)
 
     # ---- functions of coordinates ------------------------------------------------
     def function(self, f, arg):
@@ -160,7 +161,6 @@ class Model:
 
     def read_wrap_objects(self, b):
         """A body's wrap objects: cylinders and spheres become its surfaces."""
-        self.wrap_objects = getattr(self, "wrap_objects", {})
         objs = b.find("WrapObjectSet/objects")
         for w in (objs if objs is not None else []):
             name = w.get("name")
