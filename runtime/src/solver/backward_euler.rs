@@ -8,7 +8,7 @@
 //! linear problems, which is why it suits stiff systems; first order.
 
 use super::{all_finite, check_derivative, FixedStepper, ImplicitStats};
-use crate::error::{NamedState, StepFailure};
+use crate::error::StepFailure;
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::{DMatrix, DVector};
 
@@ -90,17 +90,8 @@ impl FixedStepper for BackwardEuler {
             // f is finite here: a failed or non-finite update from a non-finite
             // Jacobian is reported as that, not as non-convergence.
             let dx_finite = dx.as_ref().is_some_and(|d| d.iter().all(|v| v.is_finite()));
-            if !dx_finite && !self.jac.iter().all(|v| v.is_finite()) {
-                let names = system.state_names();
-                let columns = (0..n)
-                    .filter(|&j| !self.jac.column(j).iter().all(|v| v.is_finite()))
-                    .map(|j| names.get(j).cloned().unwrap_or_else(|| format!("x{j}")))
-                    .collect();
-                return Err(StepFailure::NonFiniteJacobian {
-                    t: t1,
-                    state: NamedState::new(&names, &self.x1),
-                    columns,
-                });
+            if !dx_finite {
+                super::check_jacobian(system, t1, &self.x1, &self.jac)?;
             }
             let dx = dx.ok_or(StepFailure::SingularNewtonMatrix)?;
             // Convergence test on the update, scaled by the size of the state.

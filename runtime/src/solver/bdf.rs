@@ -72,7 +72,7 @@
 //! LU is computed in place in a preallocated matrix.
 
 use super::{all_finite, check_derivative, max_abs, AcceptedStep, SolverOptions};
-use crate::error::{NamedState, StepFailure};
+use crate::error::StepFailure;
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::DMatrix;
 
@@ -472,18 +472,9 @@ impl Bdf {
         self.jacobian_evaluations += 1;
         self.lu_gamma = None;
         self.rate = None;
-        if !self.jac.iter().all(|v| v.is_finite()) {
+        if let Err(e) = super::check_jacobian(system, t, x, &self.jac) {
             self.jac_valid = false;
-            let names = system.state_names();
-            let columns = (0..self.n)
-                .filter(|&j| !self.jac.column(j).iter().all(|v| v.is_finite()))
-                .map(|j| names.get(j).cloned().unwrap_or_else(|| format!("x{j}")))
-                .collect();
-            return Err(StepFailure::NonFiniteJacobian {
-                t,
-                state: NamedState::new(&names, x),
-                columns,
-            });
+            return Err(e);
         }
         self.jac_valid = true;
         self.jac_fresh = true;

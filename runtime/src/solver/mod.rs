@@ -391,6 +391,29 @@ pub(crate) fn check_derivative(
     })
 }
 
+/// A [`StepFailure::NonFiniteJacobian`] naming the columns of `jac`, the Jacobian at
+/// `(t, x)`, that have a NaN or infinite entry (the names are looked up only then).
+pub(crate) fn check_jacobian(
+    system: &dyn OdeSystem,
+    t: f64,
+    x: &[f64],
+    jac: &nalgebra::DMatrix<f64>,
+) -> Result<(), StepFailure> {
+    if jac.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let names = system.state_names();
+    let columns = (0..jac.ncols())
+        .filter(|&j| !jac.column(j).iter().all(|v| v.is_finite()))
+        .map(|j| names.get(j).cloned().unwrap_or_else(|| format!("x{j}")))
+        .collect();
+    Err(StepFailure::NonFiniteJacobian {
+        t,
+        state: NamedState::new(&names, x),
+        columns,
+    })
+}
+
 /// Largest `|x_i|` (for reporting how large a state has grown).
 pub(crate) fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0, |m, v| f64::max(m, v.abs()))

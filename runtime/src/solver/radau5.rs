@@ -17,7 +17,7 @@
 
 use super::dopri5::AcceptedStep;
 use super::{all_finite, check_derivative, max_abs, SolverOptions};
-use crate::error::{NamedState, StepFailure};
+use crate::error::StepFailure;
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::{Complex, DMatrix, DVector, Dyn, LU};
 
@@ -446,18 +446,9 @@ impl Radau5 {
         }
         self.jacobian_evaluations += 1;
         self.lu_h = None;
-        if !self.jac.iter().all(|v| v.is_finite()) {
+        if let Err(e) = super::check_jacobian(system, t, x, &self.jac) {
             self.jac_valid = false;
-            let names = system.state_names();
-            let columns = (0..self.n)
-                .filter(|&j| !self.jac.column(j).iter().all(|v| v.is_finite()))
-                .map(|j| names.get(j).cloned().unwrap_or_else(|| format!("x{j}")))
-                .collect();
-            return Err(StepFailure::NonFiniteJacobian {
-                t,
-                state: NamedState::new(&names, x),
-                columns,
-            });
+            return Err(e);
         }
         self.jac_valid = true;
         self.jac_fresh = true;
