@@ -882,12 +882,12 @@ impl super::AdaptiveStepper for Bdf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::testing::{max_error, mixed_error, run};
+    use crate::solver::testing::{self, max_error, mixed_error, run};
     use crate::solver::{AdaptiveStepper, Dopri5, Radau5};
     use crate::system::Counted;
     use crate::test_problems::{
-        ActivatedOscillator, BlowUp, ExponentialDecay, HarmonicOscillator, NanJacobian, NanRhs,
-        NoJacobian, Robertson, StiffRelaxation, StiffVanDerPol, ZeroJacobian,
+        ActivatedOscillator, BlowUp, ExponentialDecay, HarmonicOscillator, NoJacobian, Robertson,
+        StiffRelaxation, StiffVanDerPol, ZeroJacobian,
     };
 
     /// Start `b` at order `k` from the exact solution at `0, -h, .., -k h` (backward
@@ -1355,33 +1355,12 @@ mod tests {
     /// `f = NaN` in one component (a model evaluated outside its domain).
     #[test]
     fn a_nan_derivative_is_reported_as_such() {
-        let mut b = Bdf::new(2, &SolverOptions::default());
-        let mut x = [0.5, 1.0];
-        for e in [
-            b.initial_step(&NanRhs, 0.0, &x, 1.0).unwrap_err(),
-            b.step(&NanRhs, 0.0, &mut x, 0.1).unwrap_err(),
-        ] {
-            match e {
-                StepFailure::NonFiniteDerivative { t, derivative, .. } => {
-                    assert_eq!(t, 0.0);
-                    assert_eq!(derivative.non_finite(), vec!["x1"]);
-                }
-                other => panic!("expected NonFiniteDerivative, got {other:?}"),
-            }
-        }
+        testing::reports_a_nan_derivative(&mut Bdf::new(2, &SolverOptions::default()));
     }
 
     #[test]
     fn a_nan_jacobian_is_reported_with_its_column() {
-        let mut b = Bdf::new(2, &SolverOptions::default());
-        let mut x = [1.0, 2.0];
-        match b.step(&NanJacobian, 0.5, &mut x, 0.1) {
-            Err(StepFailure::NonFiniteJacobian { t, columns, .. }) => {
-                assert_eq!((t, columns), (0.5, vec!["x1".to_string()]));
-            }
-            other => panic!("expected NonFiniteJacobian, got {other:?}"),
-        }
-        assert_eq!(x, [1.0, 2.0], "a failed step leaves the state alone");
+        testing::reports_a_nan_jacobian(&mut Bdf::new(2, &SolverOptions::default()));
     }
 
     #[test]

@@ -726,12 +726,12 @@ impl Radau5 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::testing::{mixed_error, run};
+    use crate::solver::testing::{self, mixed_error, run};
     use crate::solver::Dopri5;
     use crate::system::{jacobian_mismatch, Counted};
     use crate::test_problems::{
-        ActivatedOscillator, ExponentialDecay, HarmonicOscillator, NanJacobian, NanRhs, NoJacobian,
-        Robertson, StiffRelaxation, StiffVanDerPol, ZeroJacobian,
+        ActivatedOscillator, ExponentialDecay, HarmonicOscillator, NoJacobian, Robertson,
+        StiffRelaxation, StiffVanDerPol, ZeroJacobian,
     };
 
     /// The Radau IIA matrix from its closed form (Hairer & Wanner IV.5, Table 5.6).
@@ -1172,34 +1172,12 @@ mod tests {
     /// `f = NaN` everywhere (a model evaluated outside its domain).
     #[test]
     fn a_nan_derivative_is_reported_as_such() {
-        let opts = SolverOptions::default();
-        let mut r = Radau5::new(2, &opts);
-        let mut x = [0.5, 1.0];
-        for e in [
-            r.initial_step(&NanRhs, 0.0, &x, 1.0).unwrap_err(),
-            r.step(&NanRhs, 0.0, &mut x, 0.1).unwrap_err(),
-        ] {
-            match e {
-                StepFailure::NonFiniteDerivative { t, derivative, .. } => {
-                    assert_eq!(t, 0.0);
-                    assert_eq!(derivative.non_finite(), vec!["x1"]);
-                }
-                other => panic!("expected NonFiniteDerivative, got {other:?}"),
-            }
-        }
+        testing::reports_a_nan_derivative(&mut Radau5::new(2, &SolverOptions::default()));
     }
 
     #[test]
     fn a_nan_jacobian_is_reported_with_its_column() {
-        let mut r = Radau5::new(2, &SolverOptions::default());
-        let mut x = [1.0, 2.0];
-        match r.step(&NanJacobian, 0.5, &mut x, 0.1) {
-            Err(StepFailure::NonFiniteJacobian { t, columns, .. }) => {
-                assert_eq!((t, columns), (0.5, vec!["x1".to_string()]));
-            }
-            other => panic!("expected NonFiniteJacobian, got {other:?}"),
-        }
-        assert_eq!(x, [1.0, 2.0], "a failed step leaves the state alone");
+        testing::reports_a_nan_jacobian(&mut Radau5::new(2, &SolverOptions::default()));
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 use super::{AdaptiveStepper, StepFailure};
 use crate::system::{Counted, OdeSystem};
+use crate::test_problems::{NanJacobian, NanRhs};
 
 #[derive(Debug)]
 pub struct Run {
@@ -68,4 +69,35 @@ pub fn max_error(x: &[f64], reference: &[f64]) -> f64 {
         .zip(reference)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max)
+}
+
+/// A NaN in `f` (a model evaluated outside its domain) is reported as such, naming the
+/// state at fault, from the first step's estimate and from a step.
+pub fn reports_a_nan_derivative(solver: &mut dyn AdaptiveStepper) {
+    let mut x = [0.5, 1.0];
+    for e in [
+        solver.initial_step(&NanRhs, 0.0, &x, 1.0).unwrap_err(),
+        solver.step(&NanRhs, 0.0, &mut x, 0.1).unwrap_err(),
+    ] {
+        match e {
+            StepFailure::NonFiniteDerivative { t, derivative, .. } => {
+                assert_eq!(t, 0.0);
+                assert_eq!(derivative.non_finite(), vec!["x1"]);
+            }
+            other => panic!("expected NonFiniteDerivative, got {other:?}"),
+        }
+    }
+}
+
+/// A NaN in the Jacobian is reported with its column, and the failed step leaves the
+/// state alone.
+pub fn reports_a_nan_jacobian(solver: &mut dyn AdaptiveStepper) {
+    let mut x = [1.0, 2.0];
+    match solver.step(&NanJacobian, 0.5, &mut x, 0.1) {
+        Err(StepFailure::NonFiniteJacobian { t, columns, .. }) => {
+            assert_eq!((t, columns), (0.5, vec!["x1".to_string()]));
+        }
+        other => panic!("expected NonFiniteJacobian, got {other:?}"),
+    }
+    assert_eq!(x, [1.0, 2.0], "a failed step leaves the state alone");
 }
