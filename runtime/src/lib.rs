@@ -23,6 +23,8 @@
 //!   that is the same for all.
 //! - [`reactions`]: joint reaction forces as models report them.
 //! - [`test_problems`]: problems with known solutions for tests.
+//! - [`wrapping`]: muscle-path wraps computed at run time (the ellipsoid), as jets of
+//!   the length and its derivatives.
 
 pub mod csv_sink;
 pub mod error;
@@ -48,6 +50,7 @@ pub mod state_jacobian;
 pub mod step_halving;
 pub mod system;
 pub mod test_problems;
+pub mod wrapping;
 
 pub use csv_sink::{CsvSink, Truncate};
 pub use error::{

@@ -1,0 +1,216 @@
+//! The point of an ellipsoid (or an ellipse) closest to a given point: the root of
+//! Eberly's polynomial in the Lagrange multiplier `t` (Graphics Gems IV), the method
+//! OpenSim's `WrapEllipsoid::findClosestPoint` uses, with its special cases for points
+//! on a coordinate plane.
+//!
+//! The root is found by Newton's method on the values (`f64`) from OpenSim's starting
+//! guess, then refined by two Newton steps in the jet type `T`: at a converged root one
+//! step gives the exact first derivatives of `t` (the implicit function theorem), the
+//! second the exact second derivatives, so the closest point carries exact
+//! derivatives with respect to whatever the point depends on.
+
+use super::Jet;
+
+/// OpenSim's `ROUNDOFF_ERROR`: a coordinate this close to zero is on its plane.
+const ON_PLANE: f64 = 2e-13;
+
+/// Newton steps in `f64` before giving up (OpenSim stops at 64, |f| < 1e-9; the root is
+/// polished past that here, to the last bits).
+const MAX_STEPS: usize = 100;
+
+/// The point of the ellipsoid `sum (x_i / a_i)^2 = 1` closest to `u`.  A point on a
+/// coordinate plane reduces to the ellipse in that plane, the one with the smaller
+/// radii where it is on several (OpenSim's rule); `plane` forces that reduction on
+/// plane `k` (OpenSim's `specialCaseAxis`).
+pub fn on_ellipsoid<T: Jet>(a: [f64; 3], u: [T; 3], plane: Option<usize>) -> [T; 3] {
+    let plane = plane.or_else(|| {
+        (0..3)
+            .filter(|&i| u[i].re().abs() <= ON_PLANE)
+            .min_by(|&i, &j| others(a, i).total_cmp(&others(a, j)))
+    });
+    if let Some(k) = plane {
+        let (i, j) = match k {
+            0 => (1, 2),
+            1 => (2, 0),
+            _ => (0, 1),
+        };
+        let [x, y] = on_ellipse(a[i], a[j], u[i], u[j]);
+        let mut out = u;
+        out[i] = x;
+        out[j] = y;
+        return out;
+    }
+    let a2 = a.map(|x| x * x);
+    let ur = u.map(|x| x.re());
+    let inside = (0..3).map(|i| (ur[i] / a[i]).powi(2)).sum::<f64>() < 1.0;
+    let amax = a.iter().copied().fold(0.0, f64::max);
+    let mut t = if inside {
+        0.0
+    } else {
+        amax * ur.iter().map(|x| x * x).sum::<f64>().sqrt()
+    };
+    newton_f64(&mut t, |t| sextic(t, &ur, a2));
+    let mut tt = T::from(t);
+    for _ in 0..2 {
+        let (f, fp) = sextic(tt, &u, a2);
+        tt -= f / fp;
+    }
+    [0, 1, 2].map(|i| u[i] * a2[i] / (tt + a2[i]))
+}
+
+/// The sum of the radii other than `i` (OpenSim picks the narrowest cross-section).
+fn others(a: [f64; 3], i: usize) -> f64 {
+    a.iter().sum::<f64>() - a[i]
+}
+
+/// The point of the ellipse `(x/a)^2 + (y/b)^2 = 1` closest to `(u, v)`
+/// (OpenSim's `closestPointToEllipse`, with its cases for points on an axis).
+pub fn on_ellipse<T: Jet>(a: f64, b: f64, u: T, v: T) -> [T; 2] {
+    let (a2, b2) = (a * a, b * b);
+    let near_x = u.re().abs() <= ON_PLANE;
+    let near_y = v.re().abs() <= ON_PLANE;
+    if near_x && near_y {
+        return if a < b {
+            [T::from(if u.re() < 0.0 { -a } else { a }), v]
+        } else {
+            [u, T::from(if v.re() < 0.0 { -b } else { b })]
+        };
+    }
+    if near_x {
+        if a >= b || v.re().abs() >= b - a2 / b {
+            return [u, T::from(if v.re() >= 0.0 { b } else { -b })];
+        }
+        let y = v * (b2 / (b2 - a2));
+        let r = y / b;
+        return [(T::from(1.0) - r * r).abs().sqrt() * a, y];
+    }
+    if near_y {
+        if b >= a || u.re().abs() >= a - b2 / a {
+            return [T::from(if u.re() >= 0.0 { a } else { -a }), v];
+        }
+        let x = u * (a2 / (a2 - b2));
+        let r = x / a;
+        return [x, (T::from(1.0) - r * r).abs().sqrt() * b];
+    }
+    let (ur, vr) = (u.re(), v.re());
+    let inside = (ur / a).powi(2) + (vr / b).powi(2) < 1.0;
+    let mut t = if inside {
+        0.0
+    } else {
+        a.max(b) * (ur * ur + vr * vr).sqrt()
+    };
+    newton_f64(&mut t, |t| quartic(t, ur, vr, a2, b2));
+    let mut tt = T::from(t);
+    for _ in 0..2 {
+        let (f, fp) = quartic(tt, u, v, a2, b2);
+        tt -= f / fp;
+    }
+    [u * a2 / (tt + a2), v * b2 / (tt + b2)]
+}
+
+/// Eberly's sextic in `t` for the point `u` (`a2`: squared radii) and its derivative.
+fn sextic<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
+    let p = [t + a2[0], t + a2[1], t + a2[2]];
+    let sq = p.map(|x| x * x);
+    let k = [
+        u[0] * u[0] * a2[0],
+        u[1] * u[1] * a2[1],
+        u[2] * u[2] * a2[2],
+    ];
+    let f =
+        sq[0] * sq[1] * sq[2] - k[0] * sq[1] * sq[2] - k[1] * sq[0] * sq[2] - k[2] * sq[0] * sq[1];
+    let (pq, pr, qr) = (p[0] * p[1], p[0] * p[2], p[1] * p[2]);
+    let pqr = pq * p[2];
+    let fp = (pqr * (qr + pr + pq)
+        - k[0] * qr * (p[1] + p[2])
+        - k[1] * pr * (p[0] + p[2])
+        - k[2] * pq * (p[0] + p[1]))
+        * 2.0;
+    (f, fp)
+}
+
+/// The ellipse's quartic in `t` for the point `(u, v)` and its derivative.
+fn quartic<T: Jet>(t: T, u: T, v: T, a2: f64, b2: f64) -> (T, T) {
+    let (p, q) = (t + a2, t + b2);
+    let (ku, kv) = (u * u * a2, v * v * b2);
+    let f = p * p * q * q - ku * q * q - kv * p * p;
+    let fp = (p * q * (p + q) - ku * q - kv * p) * 2.0;
+    (f, fp)
+}
+
+/// Newton's method on `f` from `t` until the step stops shrinking the residual.
+fn newton_f64(t: &mut f64, f: impl Fn(f64) -> (f64, f64)) {
+    for _ in 0..MAX_STEPS {
+        let (v, d) = f(*t);
+        if v == 0.0 || d == 0.0 {
+            return;
+        }
+        let step = v / d;
+        *t -= step;
+        if step.abs() <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
+            return;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closest point is on the ellipsoid, and the offset to it is along the
+    /// surface's normal there (the two conditions that define it).
+    #[test]
+    fn closest_points_are_on_the_surface_along_its_normal() {
+        let a = [1.4, 0.8, 0.8];
+        for u in [
+            [2.0f64, 0.3, -0.4],
+            [0.3, 0.2, 0.1],
+            [-0.5, 1.5, 0.7],
+            [0.1, -0.2, 0.05],
+        ] {
+            let x = on_ellipsoid(a, u, None);
+            let level: f64 = (0..3).map(|i| (x[i] / a[i]).powi(2)).sum();
+            assert!((level - 1.0).abs() < 1e-13, "{u:?}: level {level}");
+            let n = [0, 1, 2].map(|i| x[i] / (a[i] * a[i]));
+            let d = [0, 1, 2].map(|i| u[i] - x[i]);
+            let cross = [
+                n[1] * d[2] - n[2] * d[1],
+                n[2] * d[0] - n[0] * d[2],
+                n[0] * d[1] - n[1] * d[0],
+            ];
+            let scale = (d.iter().map(|x| x * x).sum::<f64>()
+                * n.iter().map(|x| x * x).sum::<f64>())
+            .sqrt();
+            for c in cross {
+                assert!(
+                    c.abs() <= 1e-12 * scale.max(1e-300),
+                    "{u:?}: not along the normal"
+                );
+            }
+        }
+    }
+
+    /// Brute force: no point of a fine grid on the ellipse is closer.
+    #[test]
+    fn closest_point_of_an_ellipse_beats_a_fine_sampling() {
+        let (a, b) = (1.3, 0.7);
+        for (u, v) in [
+            (2.0f64, 1.0f64),
+            (0.4, 0.2),
+            (-0.1, 0.5),
+            (1e-14, 0.3),
+            (0.5, 0.0),
+        ] {
+            let [x, y] = on_ellipse(a, b, u, v);
+            let d = ((x - u).powi(2) + (y - v).powi(2)).sqrt();
+            let best = (0..200_000)
+                .map(|k| {
+                    let th = k as f64 * std::f64::consts::TAU / 200_000.0;
+                    ((a * th.cos() - u).powi(2) + (b * th.sin() - v).powi(2)).sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= best + 1e-9, "({u}, {v}): {d} > {best}");
+            assert!(((x / a).powi(2) + (y / b).powi(2) - 1.0).abs() < 1e-12);
+        }
+    }
+}

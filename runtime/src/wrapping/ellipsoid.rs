@@ -1,0 +1,490 @@
+//! A path piece wrapped over an ellipsoid, as OpenSim's `WrapEllipsoid::wrapLine`
+//! chooses it (Peter Loan's method, OpenSim 4, Apache 2.0; the same decisions are
+//! made here, on our own code): the path lies in the plane through its two ends and a
+//! point `c1` of the ellipsoid found from the points of the surface nearest the
+//! straight line (the "fan", blended with the "Frans" cross-section for lines nearly
+//! along an axis), and in that plane it is the shortest path round the ellipse the
+//! plane cuts: tangent, arc, tangent.
+//!
+//! Where OpenSim walks the arc as a polyline of 1 mm pieces and finds the tangent
+//! points by an iteration, here both are exact (the ellipse is mapped to the unit
+//! circle, where tangent points are in closed form, and the arc's length is a
+//! Gauss–Legendre integral); the lengths agree to about 5e-6 m on arm26, the
+//! polyline's shortfall.  OpenSim's plane is kept rather than the geodesic (which
+//! differs by about 3e-4 m) so that models transcribed from it keep its lengths.
+//!
+//! Everything is generic over a [`DualNum`], so the length comes with its exact first
+//! and second derivatives with respect to the two points (the branches are taken on
+//! the values).
+
+use super::closest_point::on_ellipsoid;
+use super::Jet;
+use gauss_quad::legendre::GaussLegendre;
+use std::sync::OnceLock;
+
+/// 100% fan below this (OpenSim's `MU_BLEND_MIN`: above cos 45°).
+const MU_BLEND_MIN: f64 = 0.7073;
+/// 100% Frans above this (`MU_BLEND_MAX`).
+const MU_BLEND_MAX: f64 = 0.9;
+/// The fan's samples of the line inside the ellipsoid (`NUM_FAN_SAMPLES`).
+const FAN_SAMPLES: usize = 300;
+/// The ends of the line where the Frans point fades out (`SV_BOUNDARY_BLEND`).
+const SV_BOUNDARY_BLEND: f64 = 0.3;
+/// Gauss–Legendre nodes for the arc (its integrand is analytic and periodic; 48
+/// nodes take an arc of a 2:1 ellipse to round-off).
+const ARC_NODES: usize = 48;
+
+/// An ellipsoid at the origin of its frame along its axes, and the half it keeps the
+/// path on (OpenSim's `quadrant`: axis and sign), if any.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ellipsoid {
+    pub radii: [f64; 3],
+    pub side: Option<(usize, f64)>,
+}
+
+/// The piece's length and OpenSim's verdict on it.
+#[derive(Clone, Copy, Debug)]
+pub struct Wrap<T> {
+    /// the wrapped length where it wraps, else the straight one
+    pub length: T,
+    /// the straight line cuts the ellipsoid, so the piece wraps (`mandatoryWrap`)
+    pub wraps: bool,
+    /// both ends are outside the ellipsoid (else the piece is straight)
+    pub outside: bool,
+}
+
+type V<T> = [T; 3];
+
+fn sub<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn add<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale<T: Jet>(a: V<T>, s: T) -> V<T> {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+fn dot<T: Jet>(a: V<T>, b: V<T>) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn norm<T: Jet>(a: V<T>) -> T {
+    dot(a, a).sqrt()
+}
+fn unit<T: Jet>(a: V<T>) -> V<T> {
+    scale(a, norm(a).recip())
+}
+
+impl Ellipsoid {
+    /// The piece from `p1` to `p2` (points in the ellipsoid's frame).
+    pub fn wrap<T: Jet>(&self, p1: V<T>, p2: V<T>) -> Wrap<T> {
+        let straight = norm(sub(p1, p2));
+        let no = |outside: bool| Wrap {
+            length: straight,
+            wraps: false,
+            outside,
+        };
+        // OpenSim works in coordinates scaled to a mean radius of one
+        let f = 3.0 / self.radii.iter().sum::<f64>();
+        let a = self.radii.map(|r| r * f);
+        let (p1, p2) = (p1.map(|x| x * f), p2.map(|x| x * f));
+        let level = |p: V<T>| (0..3).map(|i| (p[i].re() / a[i]).powi(2)).sum::<f64>() - 1.0;
+        let (p1e, p2e) = (level(p1), level(p2));
+        if p1e < -1e-4 || p2e < -1e-4 {
+            return no(false);
+        }
+        // the two ends in line with the centre
+        let along = dot(unit(p1), unit(p2)).re() - 1.0;
+        if along.abs() < 1e-4 {
+            return no(true);
+        }
+        // where the line meets the ellipsoid: p2 + l (p1 - p2), l in (0, 1)
+        let p1p2 = sub(p1, p2);
+        let f1: V<T> = [0, 1, 2].map(|i| p1p2[i] / a[i]);
+        let f2: V<T> = [0, 1, 2].map(|i| p2[i] / a[i]);
+        let (aa, bb, cc) = (dot(f1, f1), dot(f1, f2) * 2.0, dot(f2, f2) - 1.0);
+        let disc = bb * bb - aa * cc * 4.0;
+        if disc.re() < 0.0 {
+            return no(true);
+        }
+        let l1 = (-bb + disc.sqrt()) / (aa * 2.0);
+        let l2 = (-bb - disc.sqrt()) / (aa * 2.0);
+        let inside = |l: T| 0.0 < l.re() && l.re() < 1.0;
+        if !inside(l1) || !inside(l2) {
+            return no(true);
+        }
+        let r1 = add(p2, scale(p1p2, l1));
+        let r2 = add(p2, scale(p1p2, l2));
+        let c1 = self.plane_point(a, p1p2, r1, sub(r2, r1));
+        let wrapped = planar_wrap(a, p1, p2, c1, p1e.abs() < 1e-4, p2e.abs() < 1e-4);
+        Wrap {
+            length: wrapped * (1.0 / f),
+            wraps: true,
+            outside: true,
+        }
+    }
+
+    /// OpenSim's point `c1` of the ellipsoid that, with the two ends, sets the plane of
+    /// the path (hybrid method): the chord `r1 -> r2` inside the ellipsoid is `r12`.
+    fn plane_point<T: Jet>(&self, a: [f64; 3], p1p2: V<T>, r1: V<T>, r12: V<T>) -> V<T> {
+        // (1) Frans: the axis the line is most nearly along, and the line's crossing of
+        // the plane across it, whose nearest point is in that cross-section's ellipse
+        let dir = unit(p1p2);
+        let mut best = 0;
+        for i in 1..3 {
+            if dir[i].re().abs() > dir[best].re().abs() {
+                best = i;
+            }
+        }
+        let mut mu = dir[best].abs();
+        let t = -r1[best] / r12[best];
+        let sv = add(r1, scale(r12, t));
+        let frans = on_ellipsoid(a, sv, Some(best));
+        if mu.re() > MU_BLEND_MIN {
+            // fade the Frans point out where it leaves the chord
+            let tr = t.re();
+            let s = if !(0.0..=1.0).contains(&tr) {
+                T::from(0.0)
+            } else if tr < SV_BOUNDARY_BLEND {
+                t / SV_BOUNDARY_BLEND
+            } else if tr > 1.0 - SV_BOUNDARY_BLEND {
+                (-t + 1.0) / SV_BOUNDARY_BLEND
+            } else {
+                T::from(1.0)
+            };
+            if s.re() < 1.0 {
+                mu = (mu - MU_BLEND_MIN) * s + MU_BLEND_MIN;
+            }
+        }
+        let mut c1 = frans;
+        let mut fan_weight: Option<T> = None;
+        if mu.re() < MU_BLEND_MAX {
+            // (2) the fan: the mean direction from the chord to the surface
+            let mut sum = [T::from(0.0); 3];
+            for i in 1..FAN_SAMPLES - 1 {
+                let x = add(r1, scale(r12, T::from(i as f64 / FAN_SAMPLES as f64)));
+                sum = add(sum, unit(sub(on_ellipsoid(a, x, None), x)));
+            }
+            let mid = add(r1, scale(r12, T::from(0.5)));
+            let towards = on_ellipsoid(a, add(mid, unit(sum)), None);
+            if mu.re() <= MU_BLEND_MIN {
+                c1 = towards;
+                fan_weight = Some(T::from(1.0));
+            } else {
+                let tt = (mu - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN);
+                let blend = add(scale(frans, tt), scale(towards, -tt + 1.0));
+                c1 = on_ellipsoid(a, blend, None);
+                fan_weight = Some(-tt + 1.0);
+            }
+        }
+        // a half-ellipsoid: a point on the wrong side is reflected, and moved towards
+        // the dividing plane as far as the fan has weight
+        if let Some((k, sign)) = self.side {
+            let on = if c1[k].re() >= 0.0 { 1.0 } else { -1.0 };
+            if on != sign {
+                c1[k] = -c1[k];
+                let w = fan_weight
+                    .unwrap_or_else(|| -(mu - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN) + 1.0);
+                let w = if w.re() > 1.0 { T::from(1.0) } else { w };
+                if w.re() > 0.0 {
+                    c1[k] = c1[k] * (-w + 1.0);
+                    c1 = on_ellipsoid(a, c1, None);
+                }
+            }
+        }
+        c1
+    }
+}
+
+/// The shortest path from `p1` to `p2` round the ellipse that the plane through them
+/// and `c1` cuts from the ellipsoid `a`, passing on `c1`'s side of the line `p1 p2`.
+/// An end on the surface (`on1`, `on2`) is its own tangent point.
+fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2: bool) -> T {
+    // the plane's orthonormal axes, from p1
+    let e1 = unit(sub(p1, p2));
+    let n = unit(cross(sub(p1, p2), sub(p1, c1)));
+    let e2 = cross(n, e1);
+    let inv2 = a.map(|r| 1.0 / (r * r));
+    let q = |u: V<T>, v: V<T>| (0..3).fold(T::from(0.0), |acc, i| acc + u[i] * v[i] * inv2[i]);
+    // the section |X|_A = 1 of X = p1 + s e1 + r e2: z^T Q z + 2 b.z + c = 0
+    let (q11, q12, q22) = (q(e1, e1), q(e1, e2), q(e2, e2));
+    let (b1, b2, c) = (q(e1, p1), q(e2, p1), q(p1, p1) - 1.0);
+    let det = q11 * q22 - q12 * q12;
+    // its centre, and (z - z0)^T Q (z - z0) = kappa
+    let z0 = [-(q22 * b1 - q12 * b2) / det, -(q11 * b2 - q12 * b1) / det];
+    let kappa = -(b1 * z0[0] + b2 * z0[1]) - c;
+    let root_k = kappa.sqrt();
+    // Q = L L^T; w = L^T (z - z0) / sqrt(kappa) maps the ellipse to the unit circle
+    let l11 = q11.sqrt();
+    let l21 = q12 / l11;
+    let l22 = (q22 - l21 * l21).sqrt();
+    let to_w = |z: [T; 2]| {
+        let (d1, d2) = (z[0] - z0[0], z[1] - z0[1]);
+        [(l11 * d1 + l21 * d2) / root_k, l22 * d2 / root_k]
+    };
+    let to_z = |w: [T; 2]| {
+        let d2 = w[1] * root_k / l22;
+        let d1 = (w[0] * root_k - l21 * d2) / l11;
+        [d1 + z0[0], d2 + z0[1]]
+    };
+    let plane = |x: V<T>| {
+        let d = sub(x, p1);
+        [dot(d, e1), dot(d, e2)]
+    };
+    let (z1, z2, zc) = (plane(p1), plane(p2), plane(c1));
+    let (w1, w2, wc) = (to_w(z1), to_w(z2), to_w(zc));
+    // which side of the line w1 -> w2 a point is on (c1's is the wrap's)
+    let side =
+        |x: [T; 2]| ((w2[0] - w1[0]) * (x[1] - w1[1]) - (w2[1] - w1[1]) * (x[0] - w1[0])).re();
+    let sense = if side(wc) >= 0.0 { 1.0 } else { -1.0 };
+    // the tangent point from an outside point w: w / rho^2 +- sqrt(rho^2 - 1) / rho^2 w_perp
+    let tangent = |w: [T; 2], on: bool| {
+        let rho2 = w[0] * w[0] + w[1] * w[1];
+        if on || rho2.re() <= 1.0 {
+            return [w[0] / rho2.sqrt(), w[1] / rho2.sqrt()];
+        }
+        let h = (rho2 - 1.0).sqrt() / rho2;
+        let base = [w[0] / rho2, w[1] / rho2];
+        let plus = [base[0] - h * w[1], base[1] + h * w[0]];
+        let minus = [base[0] + h * w[1], base[1] - h * w[0]];
+        if side(plus) * sense >= side(minus) * sense {
+            plus
+        } else {
+            minus
+        }
+    };
+    let (t1, t2) = (tangent(w1, on1), tangent(w2, on2));
+    // the arc from t1 to t2 on c1's side
+    let th1 = t1[1].atan2(t1[0]);
+    let th2 = t2[1].atan2(t2[0]);
+    let tau = std::f64::consts::TAU;
+    let mut sweep = th2 - th1;
+    while sweep.re() < 0.0 {
+        sweep += tau;
+    }
+    while sweep.re() >= tau {
+        sweep -= tau;
+    }
+    let mid = (th1 + sweep * 0.5).re();
+    if side([T::from(mid.cos()), T::from(mid.sin())]) * sense < 0.0 {
+        sweep -= tau;
+    }
+    // |dz/dtheta| = sqrt(kappa) |L^-T (-sin, cos)|
+    let speed = |th: T| {
+        let (s, co) = th.sin_cos();
+        let y2 = co / l22;
+        let y1 = (-s - l21 * y2) / l11;
+        (y1 * y1 + y2 * y2).sqrt() * root_k
+    };
+    let half = sweep * 0.5;
+    let mut arc = T::from(0.0);
+    for &(x, w) in gauss_legendre() {
+        arc += speed(th1 + half * (x + 1.0)) * w;
+    }
+    let arc = arc * half.abs();
+    let (zt1, zt2) = (to_z(t1), to_z(t2));
+    // (an end on the surface is its tangent point: no segment, and no derivative of
+    // a square root at zero)
+    let dist = |u: [T; 2], v: [T; 2]| {
+        let d2 = (u[0] - v[0]) * (u[0] - v[0]) + (u[1] - v[1]) * (u[1] - v[1]);
+        if d2.re() > 0.0 {
+            d2.sqrt()
+        } else {
+            T::from(0.0)
+        }
+    };
+    dist(z1, zt1) + arc + dist(zt2, z2)
+}
+
+/// The arc's quadrature rule on `[-1, 1]`, computed once.
+fn gauss_legendre() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    RULE.get_or_init(|| {
+        let n = std::num::NonZeroUsize::new(ARC_NODES).expect("nodes");
+        GaussLegendre::new(n).iter().copied().collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wrapping::{ellipsoid_jet, hessian_part, ELLIPSOID_ARGS, WRAPS_PART};
+
+    fn len(e: &Ellipsoid, p1: [f64; 3], p2: [f64; 3]) -> f64 {
+        e.wrap::<f64>(p1, p2).length
+    }
+
+    /// On a sphere the plane holds the centre: the wrap is the great circle's,
+    /// `sqrt(p1^2 - R^2) + sqrt(p2^2 - R^2) + R (angle - acos(R/p1) - acos(R/p2))`.
+    #[test]
+    fn a_sphere_wraps_on_its_great_circle() {
+        let r = 0.02;
+        let e = Ellipsoid {
+            radii: [r; 3],
+            side: None,
+        };
+        for (p1, p2) in [
+            ([0.05, 0.01, 0.003], [-0.04, 0.012, -0.002]),
+            ([0.03, -0.025, 0.01], [-0.02, 0.03, 0.004]),
+            ([0.001, 0.06, 0.02], [0.003, -0.05, 0.01]),
+        ] {
+            let w = e.wrap::<f64>(p1, p2);
+            assert!(w.wraps && w.outside);
+            let n1 = p1.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let n2 = p2.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let cosang = (0..3).map(|i| p1[i] * p2[i]).sum::<f64>() / (n1 * n2);
+            let exact = (n1 * n1 - r * r).sqrt()
+                + (n2 * n2 - r * r).sqrt()
+                + r * (cosang.acos() - (r / n1).acos() - (r / n2).acos());
+            assert!(
+                (w.length - exact).abs() < 1e-12,
+                "{p1:?} {p2:?}: {} vs {exact}",
+                w.length
+            );
+        }
+    }
+
+    /// In a plane of symmetry the wrap is round that plane's ellipse; against tangent
+    /// points found by bisection on the tangency condition and a polyline of 10^6
+    /// pieces for the arc.
+    #[test]
+    fn a_path_in_a_plane_of_symmetry_wraps_its_ellipse() {
+        let (a, b) = (0.035, 0.02);
+        let e = Ellipsoid {
+            radii: [a, b, 0.02],
+            side: None,
+        };
+        let (p1, p2) = ([0.05, 0.012, 0.0], [-0.045, 0.01, 0.0]);
+        let w = e.wrap::<f64>(p1, p2);
+        assert!(w.wraps);
+        // the ellipse point at angle s; tangency from p: (x - p) . normal(x) = 0
+        let at = |s: f64| [a * s.cos(), b * s.sin()];
+        let tangent_from = |p: [f64; 3], lo: f64, hi: f64| {
+            let g = |s: f64| {
+                let x = at(s);
+                (x[0] - p[0]) * x[0] / (a * a) + (x[1] - p[1]) * x[1] / (b * b)
+            };
+            let (mut lo, mut hi) = (lo, hi);
+            assert!(g(lo) * g(hi) < 0.0);
+            for _ in 0..200 {
+                let m = 0.5 * (lo + hi);
+                if g(lo) * g(m) <= 0.0 {
+                    hi = m
+                } else {
+                    lo = m
+                }
+            }
+            0.5 * (lo + hi)
+        };
+        // the path passes over the top (y > 0): p1's tangent point right of the
+        // top, p2's left of it
+        let s1 = tangent_from(p1, 0.0, 1.5);
+        let s2 = tangent_from(p2, 1.6, 3.1);
+        let n = 1_000_000;
+        let mut arc = 0.0;
+        for k in 0..n {
+            let (u, v) = (
+                at(s1 + (s2 - s1) * k as f64 / n as f64),
+                at(s1 + (s2 - s1) * (k + 1) as f64 / n as f64),
+            );
+            arc += ((v[0] - u[0]).powi(2) + (v[1] - u[1]).powi(2)).sqrt();
+        }
+        let d = |p: [f64; 3], t: [f64; 2]| ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2)).sqrt();
+        let exact = d(p1, at(s1)) + arc + d(p2, at(s2));
+        assert!((w.length - exact).abs() < 1e-11, "{} vs {exact}", w.length);
+    }
+
+    #[test]
+    fn a_line_that_misses_is_straight_and_an_end_inside_does_not_wrap() {
+        let e = Ellipsoid {
+            radii: [0.03, 0.02, 0.02],
+            side: None,
+        };
+        let w = e.wrap::<f64>([0.05, 0.04, 0.0], [-0.05, 0.04, 0.0]);
+        assert!(!w.wraps && w.outside);
+        assert!((w.length - 0.1).abs() < 1e-15);
+        let w = e.wrap::<f64>([0.01, 0.0, 0.0], [-0.05, 0.04, 0.0]);
+        assert!(!w.wraps && !w.outside);
+    }
+
+    /// The jet's gradient and Hessian equal central differences of the value and the
+    /// gradient, through the fan, the Frans blend and the half-ellipsoid's reflection.
+    #[test]
+    fn jets_equal_finite_differences() {
+        let cases: [([f64; 3], Option<(usize, f64)>, [f64; 6]); 4] = [
+            // the fan (a line across the long axis)
+            (
+                [0.035, 0.02, 0.02],
+                None,
+                [0.01, 0.045, 0.012, -0.004, -0.05, 0.02],
+            ),
+            // nearly along the long axis (Frans, blended)
+            (
+                [0.035, 0.02, 0.02],
+                None,
+                [0.06, 0.012, 0.004, -0.055, -0.002, 0.008],
+            ),
+            // arm26's BIClonghh-like, kept on -y
+            (
+                [0.025, 0.02, 0.02],
+                Some((1, -1.0)),
+                [0.02, 0.03, 0.01, -0.01, -0.03, 0.015],
+            ),
+            (
+                [0.025, 0.02, 0.02],
+                Some((1, -1.0)),
+                [0.04, 0.008, 0.02, -0.03, 0.01, -0.02],
+            ),
+        ];
+        for (radii, side, x) in cases {
+            let mut args = [0.0; ELLIPSOID_ARGS];
+            args[..3].copy_from_slice(&radii);
+            args[3] = side.map_or(-1.0, |s| s.0 as f64);
+            args[4] = side.map_or(0.0, |s| s.1);
+            args[5..].copy_from_slice(&x);
+            let jet = ellipsoid_jet(&args, 2);
+            assert_eq!(jet[WRAPS_PART], 1.0, "{x:?} wraps");
+            let at = |dx: [f64; 6], order: u8| {
+                let mut a = args;
+                for i in 0..6 {
+                    a[5 + i] += dx[i];
+                }
+                ellipsoid_jet(&a, order)
+            };
+            let h = 1e-6;
+            for i in 0..6 {
+                let mut d = [0.0; 6];
+                d[i] = h;
+                let (up, down) = (at(d, 1), at(d.map(|v| -v), 1));
+                let fd = (up[0] - down[0]) / (2.0 * h);
+                assert!(
+                    (jet[1 + i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{x:?}: dL/dx{i} {} vs {fd}",
+                    jet[1 + i]
+                );
+                for j in 0..6 {
+                    let fd2 = (up[1 + j] - down[1 + j]) / (2.0 * h);
+                    let an = jet[hessian_part(i, j)];
+                    assert!(
+                        (an - fd2).abs() < 1e-4 * (1.0 + fd2.abs()),
+                        "{x:?}: d2L/dx{i}dx{j} {an} vs {fd2}"
+                    );
+                }
+            }
+            assert_eq!(
+                len(
+                    &Ellipsoid { radii, side },
+                    [x[0], x[1], x[2]],
+                    [x[3], x[4], x[5]]
+                ),
+                jet[0]
+            );
+        }
+    }
+}
