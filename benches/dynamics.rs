@@ -153,6 +153,39 @@ fn musculoskeletal(c: &mut Criterion) {
         BenchmarkId::from_parameter("leg6dof9musc_pelvis_locked"),
         |b| b.iter(|| leg::jacobian(black_box(&p), 0.0, black_box(&x), &inputs)),
     );
+    // arm26, whose BIClong wraps an ellipsoid computed at run time: states along the
+    // elbow's range, cycled so that the per-thread cache of wrap jets (which answers a
+    // state's repeated requests) is missed, as in a simulation
+    {
+        use models::arm26;
+        let p = arm26::Params::default();
+        let states: Vec<[f64; arm26::NS]> = (0..64)
+            .map(|k| {
+                let mut x = arm26::DEFAULT_STATE;
+                x[0] = 0.3;
+                x[1] = 0.1 + 2.0 * k as f64 / 63.0;
+                x
+            })
+            .collect();
+        let inputs = [0.2; arm26::NI];
+        let mut k = 0;
+        c.benchmark_group("state_derivative").bench_function(
+            BenchmarkId::from_parameter("arm26"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 1) % states.len();
+                    arm26::state_derivative(black_box(&p), 0.0, black_box(&states[k]), &inputs)
+                })
+            },
+        );
+        c.benchmark_group("jacobian")
+            .bench_function(BenchmarkId::from_parameter("arm26"), |b| {
+                b.iter(|| {
+                    k = (k + 1) % states.len();
+                    arm26::jacobian(black_box(&p), 0.0, black_box(&states[k]), &inputs)
+                })
+            });
+    }
     let model = models::by_name("leg6dof9musc_pelvis_locked").unwrap();
     // every joint's reaction: the state derivative, the muscle elements, then the
     // generated Newton-Euler of the subtrees with the paths' wrenches

@@ -33,17 +33,19 @@ Plain Python (xml.etree only; OpenSim is not needed).  What it reads and how it 
 
 - WrapCylinder -> a `cylinder` surface of its body (centre, radius, length; its axis
   and the side of a `quadrant` are the wrap frame's z and x/y axes, from
-  `xyz_body_rotation`, body-fixed x-y-z); WrapSphere -> a `sphere` (no quadrant).
+  `xyz_body_rotation`, body-fixed x-y-z); WrapSphere -> a `sphere` (no quadrant);
+  WrapEllipsoid -> an `ellipsoid` (centre, radii, the angles as its `orientation`, a
+  `quadrant` as the `side` along one of its axes; the hybrid method only).
   PathWrap -> the surface between two path points where its `range` is one piece, else
   a `wrap: [BODY.SURFACE]` entry (the whole path) or `BODY.SURFACE(FROM, TO)` (part of
   it), which choose the piece as OpenSim does.
 - A massless body welded to its parent that carries other bodies (arm26's `base`)
   stays a massless welded segment.
 
-Not read (reported on stderr if present): other wrap objects (WrapEllipsoid, WrapTorus),
-other muscle and force types, other constraints, contact geometry, markers.  A muscle
-whose path wraps over an ellipsoid, or over several surfaces on the same piece, is an
-error unless `--omit` leaves it out (the file's header then says so).
+Not read (reported on stderr if present): other wrap objects (WrapTorus), other muscle
+and force types, other constraints, contact geometry, markers.  A muscle whose path
+wraps over several surfaces on the same piece is an error unless `--omit` leaves it
+out (the file's header then says so).
 """
 import math
 import re
@@ -185,6 +187,18 @@ class Model:
                 if length is not None:
                     fields.append(f"length: {num(float(length))}")
                 kind = "cylinder"
+            elif w.tag == "WrapEllipsoid":
+                angles = floats(w.findtext("xyz_body_rotation") or "0 0 0")
+                radii = floats(w.findtext("dimensions"))
+                fields = [f"center: {vec(centre)}", f"radii: {vec(radii)}",
+                          f"orientation: {vec(angles)}"]
+                if quadrant not in ("all", "x", "+x", "-x", "y", "+y", "-y", "z", "+z", "-z"):
+                    raise SystemExit(f"{name}: an ellipsoid's quadrant {quadrant} is not supported")
+                if quadrant != "all":
+                    k = "xyz".index(quadrant[-1])
+                    sign = -1.0 if quadrant.startswith("-") else 1.0
+                    fields.append(f"side: {vec([sign * rot[i][k] for i in range(3)])}")
+                kind = "ellipsoid"
             elif w.tag == "WrapSphere":
                 if quadrant != "all":
                     raise SystemExit(f"{name}: a sphere's quadrant {quadrant} is not supported")
@@ -201,8 +215,6 @@ class Model:
         kinds = [self.wrap_objects.get(pw.findtext("wrap_object").strip(), (None, None))[1]
                  for pw in (objs if objs is not None else [])]
         why = []
-        if "WrapEllipsoid" in kinds:
-            why.append("its path wraps over an ellipsoid")
         if len(kinds) > 1:
             why.append(f"over {len(kinds)} surfaces in turn")
         return "left out (`--omit`)" + (": " + ", ".join(why) + ", not transcribed" if why else "")
@@ -215,7 +227,7 @@ class Model:
         for pw in (objs if objs is not None else []):
             wname = pw.findtext("wrap_object").strip()
             body, tag = self.wrap_objects.get(wname, (None, None))
-            if tag not in ("WrapCylinder", "WrapSphere"):
+            if tag not in ("WrapCylinder", "WrapSphere", "WrapEllipsoid"):
                 raise SystemExit(f"{name}: its path wraps over {tag or 'an unknown object'} {wname}, "
                                  "which is not transcribed; leave the muscle out with --omit")
             lo, hi = [int(v) for v in floats(pw.findtext("range") or "-1 -1")]
@@ -223,6 +235,10 @@ class Model:
             last = len(path) - 1 if hi < 1 else hi - 1
             if any(p.startswith("conditional(") for p in path[first:last + 1]):
                 raise SystemExit(f"{name}: a wrap over conditional path points is not supported")
+            method = (pw.findtext("method") or "hybrid").strip()
+            if tag == "WrapEllipsoid" and method != "hybrid":
+                raise SystemExit(f"{name}: an ellipsoid's wrap method {method} is not supported "
+                                 "(hybrid is); leave the muscle out with --omit")
             if any(a < last and first < b for a, b, _ in pieces):
                 raise SystemExit(f"{name}: several wrap objects over the same piece of its path "
                                  "(OpenSim iterates over them) are not supported; leave it out with --omit")

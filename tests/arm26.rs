@@ -1,9 +1,11 @@
 //! OpenSim's arm26, transcribed by scripts/opensim_to_linkage.py, against OpenSim 4.6 on
 //! the same file (fixture by scripts/fixtures/arm26_opensim.py): the lengths and moment
 //! arms of the muscles it transcribes (TRIlat, TRImed and BRA wrap the humerus's `TRI`
-//! cylinder over their whole paths, OpenSim's choice of piece; BICshort runs through via
-//! points) over both coordinates' ranges.  TRIlong and BIClong (ellipsoids) are not
-//! transcribed yet: the test checks that they are the ones missing.
+//! cylinder over their whole paths, OpenSim's choice of piece; BIClong wraps the
+//! humerus's head, the ellipsoid `BIClonghh`, between its second and third points;
+//! BICshort runs through via points) over both coordinates' ranges.  TRIlong (three
+//! surfaces in turn on one piece) is not transcribed yet: the test checks that it is
+//! the one missing.
 
 mod common;
 
@@ -32,7 +34,7 @@ fn state(case: &Value) -> [f64; arm26::NQ] {
 }
 
 #[test]
-fn the_transcribed_muscles_are_opensims_but_the_ellipsoid_wrapped() {
+fn the_transcribed_muscles_are_opensims_but_the_one_over_three_surfaces() {
     let g = fixture();
     let ours = arm26::Model::default().muscle_names();
     let theirs: Vec<String> = g["muscles"]
@@ -42,7 +44,7 @@ fn the_transcribed_muscles_are_opensims_but_the_ellipsoid_wrapped() {
         .map(|m| m.as_str().unwrap().to_string())
         .collect();
     let missing: Vec<&String> = theirs.iter().filter(|m| !ours.contains(m)).collect();
-    assert_eq!(missing, ["TRIlong", "BIClong"]);
+    assert_eq!(missing, ["TRIlong"]);
     assert!(ours.iter().all(|m| theirs.contains(m)));
     assert_eq!(arm26::COORDINATES, ["r_shoulder_elev", "r_elbow_flex"]);
 }
@@ -123,7 +125,7 @@ fn wrapped_and_via_point_paths_equal_opensims() {
     }
     for (name, w) in names.iter().zip(&worst) {
         if name != "BICshort" {
-            // the cylinder's muscles wrap somewhere, and not everywhere: the choice is exercised
+            // the wrapped muscles wrap somewhere, and not everywhere: the choice is exercised
             assert!(
                 w.wrapped > 20 && w.wrapped + 20 < w.states,
                 "{name}: {}",
@@ -138,7 +140,8 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             w.straight_length
         );
         assert!(w.straight_arm < 1e-12, "{name}: {:e} m", w.straight_arm);
-        // wrapped: the bound for arm26, 1e-4 m.  Our helix's tangent points are
+        // wrapped: the bound for arm26, 1e-4 m.  (The ellipsoid's arc is exact
+        // where OpenSim walks a polyline of 1 mm pieces: a few 1e-6 m shorter.)  Our helix's tangent points are
         // exact; OpenSim slides its own until their angle is within a tolerance, so its
         // length is a little longer and its computeMomentArm (the path's geometry at its
         // tangent points) differs from the derivative of its own length by up to 1.5e-4 m

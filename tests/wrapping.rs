@@ -33,7 +33,7 @@ fn muscles(m: &dyn Model) -> Vec<String> {
 
 /// At every state of a knee sweep (the other coordinates at `others`), each moment arm
 /// equals central differences of the length (step 1e-6, within 1e-7 relative to the
-/// arm and 1e-9 m for the differences' round-off), except within a step of a switch,
+/// arm and 1e-9 m for the differences' round-off, 1e-8 m over an ellipsoid), except within a step of a switch,
 /// which is where the two one-sided differences disagree; returns how many states were
 /// skipped so.
 fn arms_equal_differences(m: &dyn Model, others: &[f64], knee: usize, from: f64, to: f64) -> usize {
@@ -67,8 +67,16 @@ fn arms_equal_differences(m: &dyn Model, others: &[f64], knee: usize, from: f64,
                     continue;
                 }
                 let fd = -(lp - lm) / (2.0 * h);
+                // the differences' round-off: a closed-form length is good to a few
+                // 1e-16 m; an ellipsoid's (fan of 298 closest points, a quadrature)
+                // to about 3e-15 m (measured), which over 2h is up to 1.5e-9
+                let floor = if mu.starts_with("capsule") {
+                    1e-8
+                } else {
+                    1e-9
+                };
                 assert!(
-                    (arm - fd).abs() < 1e-7 * arm.abs() + 1e-9,
+                    (arm - fd).abs() < 1e-7 * arm.abs() + floor,
                     "{mu} about {c} at q_k = {}: {arm} against differences {fd}",
                     x[knee]
                 );
@@ -87,6 +95,43 @@ fn wrapped_moment_arms_equal_differences_of_the_length() {
     let spatial = muscle_wrap_spatial::Model::default();
     let skipped = arms_equal_differences(&spatial, &[0.2, 0.4], 2, -0.6, 2.2);
     assert!(skipped <= 6, "spatial: {skipped} states at switches");
+}
+
+/// The ellipsoid's muscles (checked against differences above) wrap over part of the
+/// knee's range and run straight over the rest, and the half-ellipsoid changes the
+/// path where the whole one would pass on its other side.
+#[test]
+fn the_ellipsoid_wraps_over_part_of_the_range_and_its_half_over_less() {
+    let m = muscle_wrap_spatial::Model::default();
+    let (mut wrapped, mut straight, mut sided) = (0, 0, 0);
+    let n = 241;
+    for i in 0..n {
+        let mut x = m.default_state();
+        x[..2].copy_from_slice(&[0.2, 0.4]);
+        x[2] = -0.6 + 2.8 * i as f64 / (n - 1) as f64;
+        let o = outputs(&m, &x);
+        let line = distance(
+            point(&o, "thigh_vas_origin", 3),
+            point(&o, "shank_tuberosity", 3),
+        );
+        let (whole, half) = (o["capsule_L_m"], o["capsule_half_L_m"]);
+        // a wrapped path is longer than the straight line, never shorter
+        assert!(whole >= line - 1e-15 && half >= line - 1e-15);
+        if whole > line + 1e-9 {
+            wrapped += 1;
+        } else {
+            straight += 1;
+        }
+        if (whole - half).abs() > 1e-9 {
+            sided += 1;
+        }
+    }
+    eprintln!("ellipsoid: {wrapped} of {n} states wrapped, {straight} straight, {sided} on the kept half's other path");
+    assert!(
+        wrapped >= 20 && straight >= 20,
+        "{wrapped} wrapped, {straight} straight"
+    );
+    assert!(sided >= 10, "{sided}");
 }
 
 /// The pulley: round the condyles, a cylinder centred on the knee's axis, the moment
@@ -190,7 +235,7 @@ fn spatial_wrapping_against_opensims() {
     );
     let (mut cyl_l, mut cyl_r, mut exact): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut wrapped_cylinder = 0;
-    for c in &all {
+    for c in all.iter().filter(|c| !c.muscle.starts_with("capsule")) {
         let (x, o, mu, theirs, arm_diff) = (&c.x, &c.o, c.muscle.as_str(), c.theirs, c.arm_diff);
         let ours = o[&format!("{mu}_L_m")];
         // the piece's straight line, to tell where ours wraps
@@ -221,6 +266,56 @@ fn spatial_wrapping_against_opensims() {
         "cylinders: length {cyl_l:e} m, moment arm {cyl_r:e} m"
     );
     assert!(exact < 1e-9, "sphere and straight pieces: {exact:e} m");
+}
+
+/// The ellipsoids (whole and kept to its `-x` half) against OpenSim's WrapEllipsoid on
+/// the same leg: lengths within 1e-5 m (ours has the exact arc and tangent points,
+/// OpenSim a polyline of 1 mm pieces, a little shorter), moment arms within 1e-4 m of
+/// the derivative of OpenSim's length (central differences in the fixture), which its
+/// computeMomentArm is not for an ellipsoid (it takes the plane's heuristic point as
+/// fixed): that deviation is reported.
+#[test]
+fn spatial_ellipsoids_against_opensims() {
+    let m = muscle_wrap_spatial::Model::default();
+    let path = format!(
+        "{}/tests/fixtures/muscles/muscle_wrap_spatial.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let coords = ["q_p", "q_h", "q_k"];
+    let (mut dl, mut darm, mut dsolver) = (0.0f64, 0.0f64, 0.0f64);
+    let mut wrapped = 0;
+    for case in fx["cases"].as_array().unwrap() {
+        let mut x = m.default_state();
+        for (k, q) in case["q"].as_array().unwrap().iter().enumerate() {
+            x[k] = q.as_f64().unwrap();
+        }
+        let o = outputs(&m, &x);
+        let line = distance(
+            point(&o, "thigh_vas_origin", 3),
+            point(&o, "shank_tuberosity", 3),
+        );
+        for mu in ["capsule", "capsule_half"] {
+            let ours = o[&format!("{mu}_L_m")];
+            if ours > line + 1e-9 {
+                wrapped += 1;
+            }
+            let theirs = case["lengths"][mu].as_f64().unwrap();
+            dl = dl.max((ours - theirs).abs());
+            for (k, c) in coords.iter().enumerate() {
+                let arm = o[&format!("{mu}_moment_arm_{c}")];
+                let fd = case["fd_moment_arms"][mu][k].as_f64().unwrap();
+                let solver = case["moment_arms"][mu][k].as_f64().unwrap();
+                darm = darm.max((arm - fd).abs());
+                dsolver = dsolver.max((arm - solver).abs());
+            }
+        }
+    }
+    eprintln!("ellipsoids against OpenSim: lengths within {dl:.1e} m, moment arms within {darm:.1e} m of its length's derivative ({dsolver:.1e} m of its computeMomentArm); {wrapped} wrapped");
+    assert!(wrapped >= 20, "{wrapped} wrapped states");
+    assert!(dl < 1e-5, "lengths {dl:e} m");
+    assert!(darm < 1e-4, "moment arms {darm:e} m");
 }
 
 /// The chapter's knee extension with the vasti on a path (`models/knee_extension_path.rs`):

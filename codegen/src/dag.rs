@@ -5,7 +5,18 @@
 //! common subexpressions are shared by construction, across all outputs of a model;
 //! the emitter then only decides which shared nodes become named locals.
 
+use biomotion_runtime::wrapping::{ellipsoid_jet, ELLIPSOID_ARGS, WRAPS_PART};
 use std::collections::HashMap;
+
+/// The order of derivative a jet must be computed to for its part `part`.
+pub fn jet_order(part: u8) -> u8 {
+    match part as usize {
+        0 => 0,
+        1..=6 => 1,
+        p if p < WRAPS_PART => 2,
+        _ => 0,
+    }
+}
 
 pub type NodeId = u32;
 
@@ -67,6 +78,12 @@ pub enum Fun {
         id: u32,
         order: u8,
     },
+    /// part `part` of the jet of a wrap computed at run time (the length over an
+    /// ellipsoid and its derivatives; `biomotion_runtime::wrapping`), of the arguments
+    /// radii, side, first end, second end
+    WrapJet {
+        part: u8,
+    },
 }
 
 impl Fun {
@@ -83,6 +100,7 @@ impl Fun {
             Fun::Sign => "signum",
             Fun::Select => "select",
             Fun::Spline { .. } => "at",
+            Fun::WrapJet { .. } => "wrap",
         }
     }
     pub fn latex(self) -> &'static str {
@@ -98,6 +116,7 @@ impl Fun {
             Fun::Sign => "\\operatorname{sgn}",
             Fun::Select => "\\operatorname{select}",
             Fun::Spline { .. } => "S",
+            Fun::WrapJet { .. } => "\\mathcal{W}",
         }
     }
 }
@@ -186,7 +205,7 @@ impl Dag {
                             a[2]
                         }
                     }
-                    Fun::Spline { .. } => return None,
+                    Fun::Spline { .. } | Fun::WrapJet { .. } => return None,
                 })
             }
         }
@@ -250,6 +269,10 @@ impl Dag {
                     Fun::Spline { id, order } => {
                         let (xs, ys) = &self.splines[*id as usize];
                         linkage_spec::spline::value(xs, ys, x(&a[0]), *order)
+                    }
+                    Fun::WrapJet { part } => {
+                        let args: [f64; ELLIPSOID_ARGS] = std::array::from_fn(|i| x(&a[i]));
+                        ellipsoid_jet(&args, jet_order(*part))[*part as usize]
                     }
                 },
             };

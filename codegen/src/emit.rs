@@ -137,11 +137,21 @@ fn emit_with(
     }
 
     // --- print ----------------------------------------------------------------
+    // a run-time wrap's jet is computed to the highest order any of its parts here
+    // needs (the runtime answers the other parts from its cache)
+    let mut jet_orders: HashMap<Vec<NodeId>, u8> = HashMap::new();
+    for &id in &order {
+        if let Node::Call(Fun::WrapJet { part }, args) = dag.node(id) {
+            let o = jet_orders.entry(args.clone()).or_default();
+            *o = (*o).max(crate::dag::jet_order(*part));
+        }
+    }
     let mut p = Printer {
         dag,
         syntax,
         names: &names,
         is_local: &is_local,
+        jet_orders: &jet_orders,
         ops: 0,
     };
     let local_index: HashMap<NodeId, usize> = order
@@ -228,6 +238,7 @@ struct Printer<'a> {
     syntax: Syntax,
     names: &'a HashMap<NodeId, String>,
     is_local: &'a HashSet<NodeId>,
+    jet_orders: &'a HashMap<Vec<NodeId>, u8>,
     ops: usize,
 }
 
@@ -385,6 +396,23 @@ impl Printer<'_> {
                             Syntax::Latex => {
                                 let d = "'".repeat(order as usize);
                                 format!("S_{{{}}}{d}\\left({a}\\right)", id + 1)
+                            }
+                        };
+                        (s, Prec::Atom)
+                    }
+                    (syntax, Fun::WrapJet { part }) => {
+                        let a: Vec<String> = args
+                            .iter()
+                            .map(|&x| self.expr(x, Prec::Top, false))
+                            .collect();
+                        let order = self.jet_orders.get(&args).copied().unwrap_or(2);
+                        let s = match syntax {
+                            Syntax::Rust => {
+                                format!("ellipsoid_jet(&[{}], {order})[{part}]", a.join(", "))
+                            }
+                            Syntax::Text => format!("ellipsoid_wrap{part}({})", a.join(", ")),
+                            Syntax::Latex => {
+                                format!("\\mathcal{{W}}_{{{part}}}\\left({}\\right)", a.join(", "))
                             }
                         };
                         (s, Prec::Atom)

@@ -151,6 +151,10 @@ impl<'t> Lowerer<'t> {
                 };
                 self.dag.intern(Node::Call(f, vec![a]))
             }
+            Some(Rule::Jet { part, args }) => {
+                let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
+                self.dag.intern(Node::Call(Fun::WrapJet { part: *part }, a))
+            }
             None | Some(Rule::Invariant) => {
                 let e = q.expr.clone();
                 self.lower(&e)
@@ -231,6 +235,19 @@ impl<'t> Lowerer<'t> {
                             };
                             let arg = self.view(a[2]);
                             return self.dag.intern(Node::Call(f, vec![arg]));
+                        }
+                        "bm_wrapjet" => {
+                            // (part, arguments...)
+                            let a: Vec<AtomView> = f.iter().collect();
+                            let part = match a[0] {
+                                AtomView::Num(n) => match n.get_coeff_view() {
+                                    CoefficientView::Natural(k, 1, _, _) => k as u8,
+                                    _ => unreachable!("a jet's part is an integer"),
+                                },
+                                _ => unreachable!("a jet's part is a number"),
+                            };
+                            let args: Vec<NodeId> = a[1..].iter().map(|x| self.view(*x)).collect();
+                            return self.dag.intern(Node::Call(Fun::WrapJet { part }, args));
                         }
                         other => panic!("function {other} has no Rust form"),
                     }

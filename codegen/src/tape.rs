@@ -12,7 +12,7 @@
 
 use crate::dag::Leaf;
 use std::collections::HashMap;
-use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+use symbolica::atom::{Atom, AtomCore, AtomView, FunctionBuilder, Symbol};
 use symbolica::{function, symbol};
 
 /// How a quantity differentiates when its expression is not left to Symbolica.
@@ -34,6 +34,10 @@ pub enum Rule {
     /// `select(cond, a, b)`: `a` where `cond > 0`, else `b`; its derivative is the
     /// same switch of the branches' derivatives (the switch itself is a jump)
     Select { cond: Atom, a: Atom, b: Atom },
+    /// part `part` of a run-time wrap's jet of `args` (radii, side, first end, second
+    /// end: `biomotion_runtime::wrapping`); its derivative is the jet's next parts
+    /// times the ends' derivatives
+    Jet { part: u8, args: Vec<Atom> },
     /// a quantity the motion keeps constant (a quaternion's squared length, which
     /// `q' = q (x) [0, omega] / 2` keeps for any `q`): zero derivative along time,
     /// the definition's derivative in every other direction
@@ -66,6 +70,9 @@ pub struct Tape {
     pub splines: Vec<(Vec<f64>, Vec<f64>)>,
     /// spline quantities by (spline, order, argument), so each is evaluated once
     spline_memo: HashMap<(usize, u8, String), Atom>,
+    /// jet parts by (part, arguments), with the name of their wrap
+    jet_memo: HashMap<(u8, String), Atom>,
+    jet_names: HashMap<String, String>,
     counter: usize,
     prefix: String,
 }
@@ -79,6 +86,8 @@ impl Tape {
             memo: HashMap::new(),
             splines: Vec::new(),
             spline_memo: HashMap::new(),
+            jet_memo: HashMap::new(),
+            jet_names: HashMap::new(),
             counter: 0,
             prefix: prefix.to_string(),
         }
@@ -238,6 +247,54 @@ impl Tape {
         self.push("select", e, Some(Rule::Select { cond, a, b }))
     }
 
+    /// The length of a piece wrapped at run time (part 0 of its jet, see [`Rule::Jet`])
+    /// and its flags (`+-1`): the piece wraps, both ends are outside.  `name` names
+    /// the quantities (`L_name`, `dL_name_d1`, ...).
+    pub fn wrap_jet(&mut self, name: &str, args: Vec<Atom>) -> (Atom, Atom, Atom) {
+        use biomotion_runtime::wrapping::{OUTSIDE_PART, WRAPS_PART};
+        let key: String = args.iter().map(|a| a.to_string() + ";").collect();
+        self.jet_names
+            .entry(key)
+            .or_insert_with(|| name.to_string());
+        (
+            self.jet_part(0, &args),
+            self.jet_part(WRAPS_PART as u8, &args),
+            self.jet_part(OUTSIDE_PART as u8, &args),
+        )
+    }
+
+    fn jet_part(&mut self, part: u8, args: &[Atom]) -> Atom {
+        use biomotion_runtime::wrapping::{OUTSIDE_PART, WRAPS_PART};
+        let key: String = args.iter().map(|a| a.to_string() + ";").collect();
+        if let Some(a) = self.jet_memo.get(&(part, key.clone())) {
+            return a.clone();
+        }
+        let wrap = self.jet_names.get(&key).cloned().unwrap_or_default();
+        let name = match part as usize {
+            0 => format!("L_{wrap}"),
+            p if p <= 6 => format!("dL_{wrap}_d{}", p - 1),
+            WRAPS_PART => format!("{wrap}_wraps"),
+            OUTSIDE_PART => format!("{wrap}_outside"),
+            p => format!("d2L_{wrap}_{p}"),
+        };
+        let mut e =
+            FunctionBuilder::new(symbol!("bm_wrapjet")).add_arg(&Atom::num(i64::from(part)));
+        for x in args {
+            e = e.add_arg(x);
+        }
+        let e = e.finish();
+        let a = self.push(
+            &name,
+            e,
+            Some(Rule::Jet {
+                part,
+                args: args.to_vec(),
+            }),
+        );
+        self.jet_memo.insert((part, key), a.clone());
+        a
+    }
+
     /// atan2(y, x) as a quantity with its derivative rule.
     pub fn atan2(&mut self, y: Atom, x: Atom) -> Atom {
         let e = function!(symbol!("bm_atan2"), y.clone(), x.clone());
@@ -303,6 +360,10 @@ impl Tape {
                 let db = self.derive(&b, dir);
                 self.select(cond, da, db)
             }
+            Some(Rule::Jet { part, args }) => {
+                let (part, args) = (*part, args.clone());
+                self.derive_jet(part, &args, dir)
+            }
             Some(Rule::Invariant) if dir.along_motion => Atom::num(0),
             Some(Rule::Invariant) => self.derive(&q.expr, dir),
             Some(Rule::Atan2 { y, x }) => {
@@ -316,6 +377,40 @@ impl Tape {
         let d = self.define(&name, raw);
         self.memo.insert(key, d.clone());
         d
+    }
+
+    /// `D(part)` of a jet: `sum_k part_k' D(end_k)` over the ends' six coordinates.
+    fn derive_jet(&mut self, part: u8, args: &[Atom], dir: &Dir) -> Atom {
+        use biomotion_runtime::wrapping::{hessian_part, ELLIPSOID_ARGS, WRAPS_PART};
+        assert_eq!(args.len(), ELLIPSOID_ARGS);
+        let p = part as usize;
+        if p >= WRAPS_PART {
+            return Atom::num(0);
+        }
+        for a in &args[..5] {
+            assert!(
+                self.derive(a, dir).is_zero(),
+                "an ellipsoid wrap's derivative with respect to its radii is not available"
+            );
+        }
+        assert!(
+            p <= 6,
+            "an ellipsoid wrap's length has derivatives to the second order only (a third was asked for)"
+        );
+        let mut out = Atom::num(0);
+        for k in 0..6 {
+            let dk = self.derive(&args[5 + k], dir);
+            if dk.is_zero() {
+                continue;
+            }
+            let next = if p == 0 {
+                1 + k
+            } else {
+                hessian_part(p - 1, k)
+            };
+            out = out + self.jet_part(next as u8, args) * dk;
+        }
+        out
     }
 
     /// Substitute every quantity by its definition (for small models: the equations

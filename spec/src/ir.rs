@@ -348,12 +348,17 @@ pub struct Surface {
     pub shape: SurfaceShape,
     /// centre in the segment frame
     pub center: Vector,
-    pub radius: Expr,
+    /// the radius (cylinder, sphere), or an ellipsoid's three along its axes
+    pub radii: Vec<Expr>,
+    /// the surface's axes in the segment frame, as columns (an ellipsoid's; identity
+    /// for the others, whose direction is `axis`)
+    pub rotation: [[f64; 3]; 3],
     /// a cylinder's unit axis in the segment frame (`[0, 0, 1]`, the plane's normal, in
     /// a planar model)
     pub axis: [f64; 3],
     /// the unit direction, in the segment frame and perpendicular to the axis, of the
-    /// side the path passes (OpenSim's `quadrant`); `None`: the shorter way round
+    /// side the path passes (OpenSim's `quadrant`); `None`: the shorter way round (an
+    /// ellipsoid's is one of its axes, either way: the half it keeps the path on)
     pub side: Option<[f64; 3]>,
     /// a spatial cylinder's length along its axis, centred (`None`: unbounded)
     pub length: Option<Expr>,
@@ -363,15 +368,22 @@ pub struct Surface {
 pub enum SurfaceShape {
     Cylinder,
     Sphere,
+    /// spatial models only; its path is computed at run time (OpenSim's `WrapEllipsoid`)
+    Ellipsoid,
 }
 
 impl SurfaceShape {
-    pub const ALL: [SurfaceShape; 2] = [SurfaceShape::Cylinder, SurfaceShape::Sphere];
+    pub const ALL: [SurfaceShape; 3] = [
+        SurfaceShape::Cylinder,
+        SurfaceShape::Sphere,
+        SurfaceShape::Ellipsoid,
+    ];
 
     pub fn keyword(self) -> &'static str {
         match self {
             SurfaceShape::Cylinder => "cylinder",
             SurfaceShape::Sphere => "sphere",
+            SurfaceShape::Ellipsoid => "ellipsoid",
         }
     }
 }

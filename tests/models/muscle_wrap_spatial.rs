@@ -1,7 +1,8 @@
 //! The spatial leg of `muscle_path_spatial.rs` with wrapping surfaces on the thigh: a
 //! cylinder on the knee's axis, a tilted one the path must pass on its front (`side`),
-//! both of finite length, and a sphere; the points lie off the cylinders' cross
-//! sections, so the wrapped pieces are helices.  `tests/wrapping.rs` holds the moment
+//! both of finite length, a sphere, and a turned ellipsoid (whole, and kept to one
+//! half); the points lie off the cylinders' cross sections, so the wrapped pieces are
+//! helices.  `tests/wrapping.rs` holds the moment
 //! arms against finite differences and OpenSim.
 use crate::linkage;
 
@@ -22,6 +23,8 @@ linkage! {
                 condyles: cylinder { center: [0.0, 0.01, -l_t], radius: 0.035, axis: [0.1, -1.0, 0.0], length: 0.2 },
                 front: cylinder { center: [0.02, 0.0, -0.40], radius: 0.02, axis: [0.0, 1.0, 0.3], side: [1.0, 0.0, 0.0], length: 0.2 },
                 ball: sphere { center: [0.01, 0.0, -0.39], radius: 0.03 },
+                hood: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5] },
+                half: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5], side: [-0.83838664, -0.41834537, -0.34942093] },
             }
         }
         shank { mass: m_s, inertia: [0.05, 0.05, 0.01], com: [0.0, 0.0, -0.17], points { tuberosity: [0.045, 0.005, -0.07], ham_insertion: [-0.03, 0.02, -0.06] } }
@@ -35,6 +38,8 @@ linkage! {
         pulley: hill { path: [thigh.vas_origin, thigh.condyles, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         sided: hill { path: [thigh.vas_origin, thigh.front, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         ball: hill { path: [thigh.vas_origin, thigh.ball, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
+        capsule: hill { path: [thigh.vas_origin, thigh.hood, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
+        capsule_half: hill { path: [thigh.vas_origin, thigh.half, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         hamstrings: hill { path: [pelvis.ham_origin, thigh.condyles, shank.ham_insertion], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_h, see_strain: strain, eccentric: hyperbola }
     }
     initial { q_h: 0.3, q_k: 0.6 }

@@ -54,6 +54,18 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
         "#[allow(unused_imports)]\nuse ::nalgebra::{{SMatrix, SVector}};"
     );
     let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::{{ModelError, ParamInfo, SimSettings}};\n");
+    let ellipsoids = model.segments.iter().any(|s| {
+        s.surfaces
+            .iter()
+            .any(|x| x.shape == linkage_spec::ir::SurfaceShape::Ellipsoid)
+    });
+    if ellipsoids {
+        // the wraps computed at run time (their length and its derivatives, as jets)
+        let _ = writeln!(
+            w,
+            "#[allow(unused_imports)]\nuse ::biomotion_runtime::wrapping::ellipsoid_jet;\n"
+        );
+    }
     if has_m {
         // the force elements' types each muscle model's element names
         let tabled: Vec<&str> = linkage_spec::ir::TabledMuscle::ALL

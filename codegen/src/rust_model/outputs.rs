@@ -245,7 +245,10 @@ fn check_params_fn(w: &mut String, model: &ir::Model) {
     // wrapping surfaces: radius and length positive
     for seg in &model.segments {
         for s in &seg.surfaces {
-            let rules = std::iter::once(("radius", &s.radius))
+            let rules = s
+                .radii
+                .iter()
+                .map(|r| ("radius", r))
                 .chain(s.length.iter().map(|l| ("length", l)));
             for (what, e) in rules {
                 param_rule(

@@ -5,13 +5,15 @@
 //! less its centre); each surface kind ([`cylinder`], [`sphere`]) reduces its wrap to
 //! the path round a circle in a plane ([`arc`]), where the tangent points are in
 //! closed form, and is a switch (`Tape::select`) between the wrapped and the straight
-//! length.  The length is continuous and smooth through lift-off (the arc's angle goes
+//! length.  An [`ellipsoid`]'s path has no closed form: its length and derivatives
+//! are a jet the runtime computes from the two points (`Tape::wrap_jet`).  The length is continuous and smooth through lift-off (the arc's angle goes
 //! to zero there), so the moment arms `-dL/dq` are continuous too; the only jumps are
 //! where a point enters the surface (no wrap, as OpenSim) and, on a cylinder with a
 //! side, where the path's sense round it turns over.
 
 mod arc;
 mod cylinder;
+mod ellipsoid;
 mod sphere;
 
 use crate::symbols::Symbols;
@@ -119,7 +121,7 @@ fn piece(
         .cloned()
         .expect("segment frames built before the muscle lengths");
     let centre: Vec<Atom> = s.center.iter().map(|e| sy.expr(e, tape)).collect();
-    let radius = sy.expr(&s.radius, tape);
+    let radius = sy.expr(&s.radii[0], tape);
     // a point relative to the surface's centre, in its segment's frame: R^T (p - o) - c
     let mut local = |pt: (usize, Option<usize>), end: &str| -> Vec<Atom> {
         let g = &sy.points[pt.0][pt.1.map_or(0, |p| p + 1)];
@@ -138,6 +140,7 @@ fn piece(
     match s.shape {
         SurfaceShape::Cylinder => cylinder::piece(&s, name, &p, &q, radius, sy, tape),
         SurfaceShape::Sphere => sphere::piece(name, &p, &q, radius, tape),
+        SurfaceShape::Ellipsoid => ellipsoid::piece(&s, name, &p, &q, sy, tape),
     }
 }
 

@@ -1,12 +1,14 @@
-//! The point of an ellipsoid (or an ellipse) closest to a given point: the root of
-//! Eberly's polynomial in the Lagrange multiplier `t` (Graphics Gems IV), the method
-//! OpenSim's `WrapEllipsoid::findClosestPoint` uses, with its special cases for points
-//! on a coordinate plane.
+//! The point of an ellipsoid (or an ellipse) closest to a given point, OpenSim's
+//! `WrapEllipsoid::findClosestPoint` (after Eberly, Graphics Gems IV), with its special
+//! cases for points on a coordinate plane.
 //!
-//! The root is found by Newton's method on the values (`f64`) from OpenSim's starting
-//! guess, then refined by two Newton steps in the jet type `T`: at a converged root one
-//! step gives the exact first derivatives of `t` (the implicit function theorem), the
-//! second the exact second derivatives, so the closest point carries exact
+//! The closest point is `x_i = a_i^2 u_i / (t + a_i^2)` at the root of the secular
+//! function `F(t) = sum (a_i u_i / (t + a_i^2))^2 - 1`, which is convex and decreasing
+//! on `t > -min a_i^2` and has exactly one root there: Newton's method kept inside a
+//! bracket finds it from any start (the fan's samples start from their neighbour's
+//! root).  In a jet type the root is then refined by Newton steps (one per order of
+//! derivative): from a converged root each step makes one more order of derivatives of
+//! `t` exact (the implicit function theorem), so the closest point carries exact
 //! derivatives with respect to whatever the point depends on.
 
 use super::Jet;
@@ -23,6 +25,37 @@ const MAX_STEPS: usize = 100;
 /// radii where it is on several (OpenSim's rule); `plane` forces that reduction on
 /// plane `k` (OpenSim's `specialCaseAxis`).
 pub fn on_ellipsoid<T: Jet>(a: [f64; 3], u: [T; 3], plane: Option<usize>) -> [T; 3] {
+    on_ellipsoid_from(a, u, plane, &mut Guess::default())
+}
+
+/// The multipliers of the points before, along a line of evenly spaced points: the
+/// next one starts from their linear extrapolation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Guess {
+    last: Option<f64>,
+    before: Option<f64>,
+}
+
+impl Guess {
+    fn start(&self) -> Option<f64> {
+        match (self.last, self.before) {
+            (Some(a), Some(b)) => Some(2.0 * a - b),
+            (a, _) => a,
+        }
+    }
+    fn push(&mut self, t: Option<f64>) {
+        self.before = self.last;
+        self.last = t;
+    }
+}
+
+/// [`on_ellipsoid`] starting from `guess`, which it updates.
+pub fn on_ellipsoid_from<T: Jet>(
+    a: [f64; 3],
+    u: [T; 3],
+    plane: Option<usize>,
+    guess: &mut Guess,
+) -> [T; 3] {
     let plane = plane.or_else(|| {
         (0..3)
             .filter(|&i| u[i].re().abs() <= ON_PLANE)
@@ -38,24 +71,74 @@ pub fn on_ellipsoid<T: Jet>(a: [f64; 3], u: [T; 3], plane: Option<usize>) -> [T;
         let mut out = u;
         out[i] = x;
         out[j] = y;
+        guess.push(None);
         return out;
     }
     let a2 = a.map(|x| x * x);
     let ur = u.map(|x| x.re());
-    let inside = (0..3).map(|i| (ur[i] / a[i]).powi(2)).sum::<f64>() < 1.0;
-    let amax = a.iter().copied().fold(0.0, f64::max);
-    let mut t = if inside {
-        0.0
-    } else {
-        amax * ur.iter().map(|x| x * x).sum::<f64>().sqrt()
-    };
-    newton_f64(&mut t, |t| sextic(t, &ur, a2));
+    let t = secular_root(&ur, a2, guess.start());
+    guess.push(Some(t));
     let mut tt = T::from(t);
-    for _ in 0..2 {
-        let (f, fp) = sextic(tt, &u, a2);
+    for _ in 0..T::NDERIV {
+        let (f, fp) = secular(tt, &u, a2);
         tt -= f / fp;
     }
     [0, 1, 2].map(|i| u[i] * a2[i] / (tt + a2[i]))
+}
+
+/// `F(t)` and `F'(t)` for the point `u` (`a2`: squared radii).
+fn secular<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
+    let mut f = T::from(-1.0);
+    let mut fp = T::from(0.0);
+    for i in 0..3 {
+        let r = (t + a2[i]).recip();
+        let k = u[i] * r;
+        let k2 = k * k * a2[i];
+        f += k2;
+        fp -= k2 * r * 2.0;
+    }
+    (f, fp)
+}
+
+/// The root of `F` on `t > -min a2`: Newton's method from `start` (or OpenSim's guess),
+/// falling back to bisection wherever a step leaves the bracket.
+fn secular_root(u: &[f64; 3], a2: [f64; 3], start: Option<f64>) -> f64 {
+    let amin2 = a2.iter().copied().fold(f64::INFINITY, f64::min);
+    let amax = a2.iter().copied().fold(0.0, f64::max).sqrt();
+    let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // F(hi) <= 0: every t + a_i^2 >= amax |u| >= a_i |u_i|
+    let (mut lo, mut hi) = (-amin2, amax * norm);
+    let inside = (0..3).map(|i| u[i] * u[i] / a2[i]).sum::<f64>() < 1.0;
+    let mut t = start.unwrap_or(if inside { 0.0 } else { hi });
+    if !(t > lo && t <= hi) {
+        t = 0.5 * (lo.max(-amin2) + hi);
+    }
+    for _ in 0..MAX_STEPS {
+        let (f, fp) = secular(t, u, a2);
+        if f == 0.0 {
+            return t;
+        }
+        if f > 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        let step = f / fp;
+        // converged (before the bracket test: at the root, round-off may put the
+        // step's end a hair outside the bracket)
+        if step.abs() <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
+            return t - step;
+        }
+        let mut next = t - step;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if hi - lo <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
+            return next;
+        }
+        t = next;
+    }
+    t
 }
 
 /// The sum of the radii other than `i` (OpenSim picks the narrowest cross-section).
@@ -101,32 +184,11 @@ pub fn on_ellipse<T: Jet>(a: f64, b: f64, u: T, v: T) -> [T; 2] {
     };
     newton_f64(&mut t, |t| quartic(t, ur, vr, a2, b2));
     let mut tt = T::from(t);
-    for _ in 0..2 {
+    for _ in 0..T::NDERIV {
         let (f, fp) = quartic(tt, u, v, a2, b2);
         tt -= f / fp;
     }
     [u * a2 / (tt + a2), v * b2 / (tt + b2)]
-}
-
-/// Eberly's sextic in `t` for the point `u` (`a2`: squared radii) and its derivative.
-fn sextic<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
-    let p = [t + a2[0], t + a2[1], t + a2[2]];
-    let sq = p.map(|x| x * x);
-    let k = [
-        u[0] * u[0] * a2[0],
-        u[1] * u[1] * a2[1],
-        u[2] * u[2] * a2[2],
-    ];
-    let f =
-        sq[0] * sq[1] * sq[2] - k[0] * sq[1] * sq[2] - k[1] * sq[0] * sq[2] - k[2] * sq[0] * sq[1];
-    let (pq, pr, qr) = (p[0] * p[1], p[0] * p[2], p[1] * p[2]);
-    let pqr = pq * p[2];
-    let fp = (pqr * (qr + pr + pq)
-        - k[0] * qr * (p[1] + p[2])
-        - k[1] * pr * (p[0] + p[2])
-        - k[2] * pq * (p[0] + p[1]))
-        * 2.0;
-    (f, fp)
 }
 
 /// The ellipse's quartic in `t` for the point `(u, v)` and its derivative.

@@ -17,7 +17,7 @@
 //! and second derivatives with respect to the two points (the branches are taken on
 //! the values).
 
-use super::closest_point::on_ellipsoid;
+use super::closest_point::{on_ellipsoid, on_ellipsoid_from, Guess};
 use super::Jet;
 use gauss_quad::legendre::GaussLegendre;
 use std::sync::OnceLock;
@@ -167,9 +167,11 @@ impl Ellipsoid {
         if mu.re() < MU_BLEND_MAX {
             // (2) the fan: the mean direction from the chord to the surface
             let mut sum = [T::from(0.0); 3];
+            // each sample's root starts from its neighbours'
+            let mut guess = Guess::default();
             for i in 1..FAN_SAMPLES - 1 {
                 let x = add(r1, scale(r12, T::from(i as f64 / FAN_SAMPLES as f64)));
-                sum = add(sum, unit(sub(on_ellipsoid(a, x, None), x)));
+                sum = add(sum, unit(sub(on_ellipsoid_from(a, x, None, &mut guess), x)));
             }
             let mid = add(r1, scale(r12, T::from(0.5)));
             let towards = on_ellipsoid(a, add(mid, unit(sum)), None);
@@ -260,19 +262,20 @@ fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2
         }
     };
     let (t1, t2) = (tangent(w1, on1), tangent(w2, on2));
-    // the arc from t1 to t2 on c1's side
+    // the arc from t1 to t2 on c1's side: the one that does not pass the cap the line
+    // cuts off on the other side, whose middle is the circle's point -d (d the line's
+    // unit normal towards c1; a test of the arc's own middle fails where the line
+    // nearly grazes the circle)
     let th1 = t1[1].atan2(t1[0]);
     let th2 = t2[1].atan2(t2[0]);
     let tau = std::f64::consts::TAU;
+    let turn = |x: f64| x.rem_euclid(tau);
     let mut sweep = th2 - th1;
-    while sweep.re() < 0.0 {
-        sweep += tau;
-    }
-    while sweep.re() >= tau {
-        sweep -= tau;
-    }
-    let mid = (th1 + sweep * 0.5).re();
-    if side([T::from(mid.cos()), T::from(mid.sin())]) * sense < 0.0 {
+    let whole = turn(sweep.re());
+    sweep += whole - sweep.re();
+    let (ux, uy) = ((w2[0] - w1[0]).re(), (w2[1] - w1[1]).re());
+    let cap = (-sense * ux).atan2(sense * uy);
+    if turn(cap - th1.re()) < whole {
         sweep -= tau;
     }
     // |dz/dtheta| = sqrt(kappa) |L^-T (-sin, cos)|

@@ -18,9 +18,8 @@ pub mod ellipsoid;
 
 pub use ellipsoid::{Ellipsoid, Wrap};
 
-use nalgebra::SVector;
-use num_dual::DualNum;
-use num_dual::{gradient, hessian, Dual2SVec64, DualSVec64};
+use nalgebra::{Const, U1};
+use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
 use std::cell::RefCell;
 
 /// A number the wraps compute with: `f64`, or a dual number carrying derivatives
@@ -83,27 +82,40 @@ fn compute(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS] {
         radii: [args[0], args[1], args[2]],
         side,
     };
-    let x = SVector::<f64, 6>::from_fn(|i, _| args[5 + i]);
+    let x: [f64; 6] = std::array::from_fn(|i| args[5 + i]);
     let mut out = [0.0; JET_PARTS];
+    // the value and the flags always from the plain run, so that they do not depend on
+    // the order asked for first (a dual run's value can differ in the last bit)
     let w = e.wrap([x[0], x[1], x[2]], [x[3], x[4], x[5]]);
     out[0] = w.length;
     out[WRAPS_PART] = if w.wraps { 1.0 } else { -1.0 };
     out[OUTSIDE_PART] = if w.outside { 1.0 } else { -1.0 };
-    if order == 1 {
-        let (_, g) = gradient(
-            |v: SVector<DualSVec64<6>, 6>| e.wrap([v[0], v[1], v[2]], [v[3], v[4], v[5]]).length,
-            &x,
-        );
-        out[1..7].copy_from_slice(g.as_slice());
-    } else if order >= 2 {
-        let (_, g, h) = hessian(
-            |v: SVector<Dual2SVec64<6>, 6>| e.wrap([v[0], v[1], v[2]], [v[3], v[4], v[5]]).length,
-            &x,
-        );
-        out[1..7].copy_from_slice(g.as_slice());
-        for i in 0..6 {
-            for j in i..6 {
-                out[hessian_part(i, j)] = h[(i, j)];
+    match order {
+        0 => {}
+        1 => {
+            let v: [DualSVec64<6>; 6] = std::array::from_fn(|i| {
+                let mut d = DualSVec64::from_re(x[i]);
+                d.eps = Derivative::derivative_generic(Const::<6>, U1, i);
+                d
+            });
+            let w = e.wrap([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+            let g = w.length.eps.unwrap_generic(Const::<6>, U1);
+            out[1..7].copy_from_slice(g.as_slice());
+        }
+        _ => {
+            let v: [Dual2SVec64<6>; 6] = std::array::from_fn(|i| {
+                let mut d = Dual2SVec64::from_re(x[i]);
+                d.v1 = Derivative::derivative_generic(U1, Const::<6>, i);
+                d
+            });
+            let w = e.wrap([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+            let g = w.length.v1.unwrap_generic(U1, Const::<6>);
+            let h = w.length.v2.unwrap_generic(Const::<6>, Const::<6>);
+            out[1..7].copy_from_slice(g.as_slice());
+            for i in 0..6 {
+                for j in i..6 {
+                    out[hessian_part(i, j)] = h[(i, j)];
+                }
             }
         }
     }

@@ -1,5 +1,10 @@
 //! Wrapping surfaces: `surfaces { NAME: cylinder { center: [..], radius: R, axis: [..],
-//! side: [..], length: L }, NAME: sphere { center: [..], radius: R } }` in a segment.
+//! side: [..], length: L }, NAME: sphere { center: [..], radius: R }, NAME: ellipsoid {
+//! center: [..], radii: [A, B, C], orientation: [X, Y, Z], side: [..] } }` in a segment.
+//!
+//! An ellipsoid (spatial models) has its radii along its own axes, turned from the
+//! segment's by the body-fixed angles `orientation` (OpenSim's `xyz_body_rotation`,
+//! constants); its `side` (OpenSim's `quadrant`) must be one of those axes, either way.
 //!
 //! The centre, radius and length are expressions of the parameters (the centre in the
 //! segment frame, default its origin); the axis (a spatial cylinder's, default `z` as
@@ -15,9 +20,14 @@ use crate::ir;
 use crate::names::{list, suggestion};
 use syn::{Error, Expr, Member, Result};
 
-const FIELDS: [(&str, &str); 5] = [
+const FIELDS: [(&str, &str); 7] = [
     ("center", "centre in the segment frame (default its origin)"),
     ("radius", "radius (required)"),
+    ("radii", "an ellipsoid's radii along its axes (required)"),
+    (
+        "orientation",
+        "an ellipsoid's body-fixed x-y-z angles (default none)",
+    ),
     ("axis", "a spatial cylinder's axis (default [0, 0, 1])"),
     (
         "side",
@@ -32,8 +42,9 @@ pub(super) fn surface(
     scope: &Scope,
     defaults: &[(Option<f64>, Option<&Expr>)],
 ) -> Result<ir::Surface> {
-    let form = "write `NAME: cylinder { center: [..], radius: R, side: [..] }` or \
-                `NAME: sphere { center: [..], radius: R }`";
+    let form = "write `NAME: cylinder { center: [..], radius: R, side: [..] }`, \
+                `NAME: sphere { center: [..], radius: R }` or \
+                `NAME: ellipsoid { center: [..], radii: [A, B, C], orientation: [..] }`";
     let Expr::Struct(st) = strip(e) else {
         return Err(Error::new_spanned(
             e,
@@ -54,7 +65,10 @@ pub(super) fn surface(
             &st.path,
             format!(
                 "unknown surface `{kind}`; the surfaces are {}{}",
-                keywords.map(|k| format!("`{k}`")).join(" and "),
+                {
+                    let k = keywords.map(|k| format!("`{k}`"));
+                    format!("{} and {}", k[..k.len() - 1].join(", "), k[k.len() - 1])
+                },
                 suggestion(&kind, keywords)
             ),
         ));
@@ -71,18 +85,28 @@ pub(super) fn surface(
         let allowed: Vec<&str> = FIELDS
             .iter()
             .map(|f| f.0)
-            .filter(|&f| {
-                shape == ir::SurfaceShape::Cylinder
-                    && (scope.dim == 3 || f != "axis" && f != "length")
-                    || f == "center"
-                    || f == "radius"
+            .filter(|&f| match shape {
+                ir::SurfaceShape::Cylinder => {
+                    f != "radii"
+                        && f != "orientation"
+                        && (scope.dim == 3 || f != "axis" && f != "length")
+                }
+                ir::SurfaceShape::Sphere => f == "center" || f == "radius",
+                ir::SurfaceShape::Ellipsoid => {
+                    matches!(f, "center" | "radii" | "orientation" | "side")
+                }
             })
             .collect();
         if !allowed.contains(&key.as_str()) {
             return Err(Error::new_spanned(
                 id,
                 format!(
-                    "a {}{kind} takes {}; not `{key}`{}",
+                    "{} {}{kind} takes {}; not `{key}`{}",
+                    if scope.dim == 3 && shape == ir::SurfaceShape::Ellipsoid {
+                        "an"
+                    } else {
+                        "a"
+                    },
                     if scope.dim == 3 {
                         ""
                     } else {
@@ -100,6 +124,12 @@ pub(super) fn surface(
             ));
         }
         fields.push((key, &f.expr));
+    }
+    if shape == ir::SurfaceShape::Ellipsoid && scope.dim != 3 {
+        return Err(Error::new_spanned(
+            &st.path,
+            format!("surface `{name}`: an ellipsoid needs a spatial model (3-D vectors)"),
+        ));
     }
     let get = |k: &str| fields.iter().find(|(f, _)| f == k).map(|(_, e)| *e);
     let params = |e: &Expr, place: &'static str| {
@@ -124,13 +154,54 @@ pub(super) fn surface(
         }
         Ok(v)
     };
-    let Some(r) = get("radius") else {
-        return Err(Error::new_spanned(
-            st,
-            format!("surface `{name}` has no `radius`; add `radius: EXPR`"),
-        ));
+    let radii = if shape == ir::SurfaceShape::Ellipsoid {
+        let Some(r) = get("radii") else {
+            return Err(Error::new_spanned(
+                st,
+                format!("surface `{name}` has no `radii`; add `radii: [A, B, C]`"),
+            ));
+        };
+        let Expr::Array(a) = strip(r) else {
+            return Err(Error::new_spanned(
+                r,
+                "expected an ellipsoid's three radii `[A, B, C]`",
+            ));
+        };
+        if a.elems.len() != 3 {
+            return Err(Error::new_spanned(
+                r,
+                format!("expected three radii, not {}", a.elems.len()),
+            ));
+        }
+        a.elems
+            .iter()
+            .map(|e| positive(e, "radius", "an ellipsoid's radius"))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        let Some(r) = get("radius") else {
+            return Err(Error::new_spanned(
+                st,
+                format!("surface `{name}` has no `radius`; add `radius: EXPR`"),
+            ));
+        };
+        vec![positive(r, "radius", "a surface's radius")?]
     };
-    let radius = positive(r, "radius", "a surface's radius")?;
+    let rotation = match get("orientation") {
+        None => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        Some(o) => {
+            let c = vector_exprs(o, scope, |x| {
+                expr::constant(x, scope, "an ellipsoid's orientation").map(ir::Expr::Num)
+            })?;
+            let v: Vec<f64> = c
+                .iter()
+                .map(|x| match x {
+                    ir::Expr::Num(x) => *x,
+                    _ => 0.0,
+                })
+                .collect();
+            body_fixed_xyz(v[0], v[1], v[2])
+        }
+    };
     let length = get("length")
         .map(|e| positive(e, "length", "a cylinder's length"))
         .transpose()?;
@@ -144,6 +215,23 @@ pub(super) fn surface(
     };
     let side = match get("side") {
         None => None,
+        Some(s) if shape == ir::SurfaceShape::Ellipsoid => {
+            let v = unit(s, scope, "side")?;
+            let along = (0..3).find(|&k| {
+                let c: f64 = (0..3).map(|i| v[i] * rotation[i][k]).sum();
+                (c.abs() - 1.0).abs() < 1e-6
+            });
+            let Some(k) = along else {
+                return Err(Error::new_spanned(
+                    s,
+                    "an ellipsoid's `side` must be one of its axes (either way; in the \
+                     segment frame, the columns of its orientation): it names the half of \
+                     the ellipsoid the path passes over",
+                ));
+            };
+            let sign: f64 = (0..3).map(|i| v[i] * rotation[i][k]).sum::<f64>().signum();
+            Some([0, 1, 2].map(|i| sign * rotation[i][k]))
+        }
         Some(s) => {
             let v = unit(s, scope, "side")?;
             // the side's part across the axis
@@ -164,11 +252,26 @@ pub(super) fn surface(
         name: name.to_string(),
         shape,
         center,
-        radius,
+        radii,
+        rotation,
         axis,
         side,
         length,
     })
+}
+
+/// `Rx(a) Ry(b) Rz(c)`: body-fixed rotations about x, the turned y, the twice turned z.
+fn body_fixed_xyz(a: f64, b: f64, c: f64) -> [[f64; 3]; 3] {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    let (sc, cc) = c.sin_cos();
+    let rx = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]];
+    let ry = [[cb, 0.0, sb], [0.0, 1.0, 0.0], [-sb, 0.0, cb]];
+    let rz = [[cc, -sc, 0.0], [sc, cc, 0.0], [0.0, 0.0, 1.0]];
+    let mul = |x: [[f64; 3]; 3], y: [[f64; 3]; 3]| {
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| x[i][k] * y[k][j]).sum()))
+    };
+    mul(mul(rx, ry), rz)
 }
 
 /// A vector of the model's dimension, each component converted by `conv`.
