@@ -18,8 +18,8 @@ use biomotion::runtime::{
 mod degroote_knee;
 
 /// The shipped models with muscles (Hill, Thelen 2003; De Groote 2016 in
-/// `degroote_knee`).
-const MODELS: [&str; 7] = [
+/// `degroote_knee`), arm26 with a path over an ellipsoid.
+const MODELS: [&str; 8] = [
     "knee_extension",
     "knee_extension_path",
     "knee_activation",
@@ -27,6 +27,8 @@ const MODELS: [&str; 7] = [
     "muscle_ramp",
     "leg6dof9musc_pelvis_locked",
     "leg6dof9musc",
+    // BIClong over an ellipsoid: its jet's Hessian in the Jacobian
+    "arm26",
 ];
 
 /// Excitations of 0.3 where a model has inputs (the leg's `e_NAME`), so its muscles
@@ -51,7 +53,7 @@ fn states(name: &str, m: &dyn Model) -> Vec<(f64, Vec<f64>)> {
         .expect("equilibrium");
     let sys = ModelSystem::new(m, Inputs::Constant(inputs)).expect("system");
     // the chapter models over their declared runs (the ramps start at 1 s)
-    let t_end = if name.contains("leg") {
+    let t_end = if name.contains("leg") || name == "arm26" {
         0.1
     } else {
         m.default_settings().t_end
