@@ -186,6 +186,31 @@ fn musculoskeletal(c: &mut Criterion) {
                 })
             });
     }
+    // one ellipsoid wrap's jet by order (0: the length; 1: and its gradient; 2: and its
+    // Hessian), for a line across the long axis (OpenSim's fan of 298 closest points)
+    // and one nearly along it (its cross-section, no fan); the ends move a little from
+    // call to call, so the jet cache is missed
+    {
+        use biomotion::runtime::wrapping::ellipsoid_jet;
+        let across = [0.045, 0.03, 0.025, -1.0, 0.0, 0.035, 0.03, 0.03, -0.03, -0.035, -0.028];
+        let along = [0.045, 0.03, 0.025, -1.0, 0.0, 0.06, 0.012, 0.004, -0.055, -0.002, 0.008];
+        for (label, args) in [("fan", across), ("cross_section", along)] {
+            for order in [0u8, 1, 2] {
+                let mut k = 0u32;
+                c.benchmark_group("ellipsoid_jet").bench_function(
+                    BenchmarkId::from_parameter(format!("{label}_order{order}")),
+                    |b| {
+                        b.iter(|| {
+                            k = k.wrapping_add(1);
+                            let mut a = args;
+                            a[5] += f64::from(k % 1024) * 1e-9;
+                            ellipsoid_jet(black_box(&a), order)[1]
+                        })
+                    },
+                );
+            }
+        }
+    }
     let model = models::by_name("leg6dof9musc_pelvis_locked").unwrap();
     // every joint's reaction: the state derivative, the muscle elements, then the
     // generated Newton-Euler of the subtrees with the paths' wrenches
