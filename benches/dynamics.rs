@@ -192,8 +192,12 @@ fn musculoskeletal(c: &mut Criterion) {
     // call to call, so the jet cache is missed
     {
         use biomotion::runtime::wrapping::ellipsoid_jet;
-        let across = [0.045, 0.03, 0.025, -1.0, 0.0, 0.035, 0.03, 0.03, -0.03, -0.035, -0.028];
-        let along = [0.045, 0.03, 0.025, -1.0, 0.0, 0.06, 0.012, 0.004, -0.055, -0.002, 0.008];
+        let across = [
+            0.045, 0.03, 0.025, -1.0, 0.0, 0.035, 0.03, 0.03, -0.03, -0.035, -0.028,
+        ];
+        let along = [
+            0.045, 0.03, 0.025, -1.0, 0.0, 0.06, 0.012, 0.004, -0.055, -0.002, 0.008,
+        ];
         for (label, args) in [("fan", across), ("cross_section", along)] {
             for order in [0u8, 1, 2] {
                 let mut k = 0u32;

@@ -86,6 +86,36 @@ pub fn on_ellipsoid_from<T: Jet>(
     [0, 1, 2].map(|i| u[i] * a2[i] / (tt + a2[i]))
 }
 
+/// The closest point to `y` (not on a coordinate plane: `None` there) and its Jacobian
+/// `dx/dy`, in `f64`: `x_k = a_k^2 y_k / (t + a_k^2)` with `dt/dy` from `F(t, y) = 0`.
+pub fn on_ellipsoid_with_jacobian(
+    a: [f64; 3],
+    y: [f64; 3],
+    guess: &mut Guess,
+) -> Option<([f64; 3], [[f64; 3]; 3])> {
+    if y.iter().any(|v| v.abs() <= ON_PLANE) {
+        return None;
+    }
+    let a2 = a.map(|x| x * x);
+    let t = secular_root(&y, a2, guess.start());
+    guess.push(Some(t));
+    let r = a2.map(|v| 1.0 / (t + v));
+    let x = [0, 1, 2].map(|k| a2[k] * y[k] * r[k]);
+    // F_t = -2 sum a^2 y^2 r^3, F_y_j = 2 a_j^2 y_j r_j^2
+    let ft: f64 = -2.0
+        * (0..3)
+            .map(|i| a2[i] * y[i] * y[i] * r[i].powi(3))
+            .sum::<f64>();
+    let dt: [f64; 3] = [0, 1, 2].map(|j| -2.0 * a2[j] * y[j] * r[j] * r[j] / ft);
+    let jac = std::array::from_fn(|k| {
+        std::array::from_fn(|j| {
+            let diag = if k == j { a2[k] * r[k] } else { 0.0 };
+            diag - a2[k] * y[k] * r[k] * r[k] * dt[j]
+        })
+    });
+    Some((x, jac))
+}
+
 /// `F(t)` and `F'(t)` for the point `u` (`a2`: squared radii).
 fn secular<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
     let mut f = T::from(-1.0);

@@ -17,9 +17,11 @@
 //! and second derivatives with respect to the two points (the branches are taken on
 //! the values).
 
-use super::closest_point::{on_ellipsoid, on_ellipsoid_from, Guess};
+use super::closest_point::{on_ellipsoid, on_ellipsoid_from, on_ellipsoid_with_jacobian, Guess};
 use super::Jet;
 use gauss_quad::legendre::GaussLegendre;
+use nalgebra::{Const, U1};
+use num_dual::{Derivative, Dual2SVec64, DualSVec64};
 use std::sync::OnceLock;
 
 /// 100% fan below this (OpenSim's `MU_BLEND_MIN`: above cos 45°).
@@ -30,9 +32,12 @@ const MU_BLEND_MAX: f64 = 0.9;
 const FAN_SAMPLES: usize = 300;
 /// The ends of the line where the Frans point fades out (`SV_BOUNDARY_BLEND`).
 const SV_BOUNDARY_BLEND: f64 = 0.3;
-/// Gauss–Legendre nodes for the arc (its integrand is analytic and periodic; 48
-/// nodes take an arc of a 2:1 ellipse to round-off).
-const ARC_NODES: usize = 48;
+/// Gauss–Legendre rules for the arc by the ellipsoid's largest ratio of radii (which
+/// bounds its sections'): the arc's integrand is analytic, and these take a section's
+/// arc of up to 1.2 turns to within 1e-13 relative (1.3: 2e-15 with 24 nodes; 1.8: 1e-13
+/// with 32; 3: 4e-12 with 48); a rule chosen by the ellipsoid, never by the state, so
+/// the length has no jumps.
+const ARC_RULES: [(f64, usize); 4] = [(1.3, 24), (1.8, 32), (3.0, 48), (f64::INFINITY, 96)];
 
 /// An ellipsoid at the origin of its frame along its axes, and the half it keeps the
 /// path on (OpenSim's `quadrant`: axis and sign), if any.
@@ -166,13 +171,13 @@ impl Ellipsoid {
         let mut fan_weight: Option<T> = None;
         if mu.re() < MU_BLEND_MAX {
             // (2) the fan: the mean direction from the chord to the surface
-            let mut sum = [T::from(0.0); 3];
-            // each sample's root starts from its neighbours'
-            let mut guess = Guess::default();
-            for i in 1..FAN_SAMPLES - 1 {
-                let x = add(r1, scale(r12, T::from(i as f64 / FAN_SAMPLES as f64)));
-                sum = add(sum, unit(sub(on_ellipsoid_from(a, x, None, &mut guess), x)));
-            }
+            let sum = if T::NDERIV == 1 {
+                fan_linear(a, r1, r12)
+            } else if T::NDERIV == 2 {
+                fan_quadratic(a, r1, r12)
+            } else {
+                fan(a, r1, r12)
+            };
             let mid = add(r1, scale(r12, T::from(0.5)));
             let towards = on_ellipsoid(a, add(mid, unit(sum)), None);
             if mu.re() <= MU_BLEND_MIN {
@@ -202,6 +207,136 @@ impl Ellipsoid {
         }
         c1
     }
+}
+
+/// The fan's sum of unit vectors from the chord `r1 + s r12` (its 298 inner samples) to
+/// the surface, in `T` throughout.
+fn fan<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
+    let mut sum = [T::from(0.0); 3];
+    // each sample's root starts from its neighbours'
+    let mut guess = Guess::default();
+    for i in 1..FAN_SAMPLES - 1 {
+        let x = add(r1, scale(r12, T::from(i as f64 / FAN_SAMPLES as f64)));
+        sum = add(sum, unit(sub(on_ellipsoid_from(a, x, None, &mut guess), x)));
+    }
+    sum
+}
+
+/// [`fan`] to first order: each sample's value and Jacobian in `f64` (a dual number per sample would
+/// carry the six derivatives through every operation), summed, then applied to the
+/// chord's derivatives once.
+fn fan_linear<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
+    let (r1f, r12f) = (r1.map(|v| v.re()), r12.map(|v| v.re()));
+    let mut sum = [0.0; 3];
+    // d sum / d r1 and d sum / d r12
+    let (mut d1, mut d12) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let mut guess = Guess::default();
+    for i in 1..FAN_SAMPLES - 1 {
+        let s = i as f64 / FAN_SAMPLES as f64;
+        let y: [f64; 3] = std::array::from_fn(|k| r1f[k] + s * r12f[k]);
+        let (u, ju) = match on_ellipsoid_with_jacobian(a, y, &mut guess) {
+            Some((x, jx)) => {
+                // u = d / |d|, d = x - y: du = (I - u u^T) / |d| (dx/dy - I) dy
+                let d: [f64; 3] = std::array::from_fn(|k| x[k] - y[k]);
+                let n = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+                let u = d.map(|v| v / n);
+                let ju: [[f64; 3]; 3] = std::array::from_fn(|k| {
+                    std::array::from_fn(|j| {
+                        (0..3)
+                            .map(|m| {
+                                let p = if k == m { 1.0 } else { 0.0 } - u[k] * u[m];
+                                p * (jx[m][j] - if m == j { 1.0 } else { 0.0 })
+                            })
+                            .sum::<f64>()
+                            / n
+                    })
+                });
+                (u, ju)
+            }
+            None => {
+                // on a coordinate plane (OpenSim's special case): by dual numbers
+                let yd: [DualSVec64<3>; 3] = std::array::from_fn(|k| {
+                    let mut v = DualSVec64::from_re(y[k]);
+                    v.eps = Derivative::derivative_generic(Const::<3>, U1, k);
+                    v
+                });
+                let u = unit(sub(on_ellipsoid_from(a, yd, None, &mut guess), yd));
+                let ju = std::array::from_fn(|k| {
+                    let g = u[k].eps.unwrap_generic(Const::<3>, U1);
+                    [g[0], g[1], g[2]]
+                });
+                (u.map(|v| v.re), ju)
+            }
+        };
+        for k in 0..3 {
+            sum[k] += u[k];
+            for j in 0..3 {
+                d1[k][j] += ju[k][j];
+                d12[k][j] += s * ju[k][j];
+            }
+        }
+    }
+    // the value plus the chord's variations (each less its value) through the sums
+    let dr1 = r1.map(|v| v - v.re());
+    let dr12 = r12.map(|v| v - v.re());
+    std::array::from_fn(|k| {
+        let mut out = T::from(sum[k]);
+        for j in 0..3 {
+            out += dr1[j] * d1[k][j] + dr12[j] * d12[k][j];
+        }
+        out
+    })
+}
+
+/// The fan's sum to second order: each sample's value, gradient and Hessian with
+/// respect to its point (dual numbers in three directions), summed with the weights of
+/// `x = r1 + s r12`, then the sum's Taylor polynomial evaluated in `T` (whose arithmetic
+/// makes it exact to second order, the chain rule included).
+fn fan_quadratic<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
+    let (r1f, r12f) = (r1.map(|v| v.re()), r12.map(|v| v.re()));
+    let mut sum = [0.0; 3];
+    // per component: gradients in r1 and r12, Hessian blocks (r1 r1, r1 r12, r12 r12)
+    let mut g = [[[0.0; 3]; 3]; 2];
+    let mut h = [[[[0.0; 3]; 3]; 3]; 3];
+    let mut guess = Guess::default();
+    for i in 1..FAN_SAMPLES - 1 {
+        let s = i as f64 / FAN_SAMPLES as f64;
+        let y: [Dual2SVec64<3>; 3] = std::array::from_fn(|k| {
+            let mut v = Dual2SVec64::from_re(r1f[k] + s * r12f[k]);
+            v.v1 = Derivative::derivative_generic(U1, Const::<3>, k);
+            v
+        });
+        let u = unit(sub(on_ellipsoid_from(a, y, None, &mut guess), y));
+        let w = [1.0, s, s * s];
+        for k in 0..3 {
+            sum[k] += u[k].re;
+            let gk = u[k].v1.unwrap_generic(U1, Const::<3>);
+            let hk = u[k].v2.unwrap_generic(Const::<3>, Const::<3>);
+            for j in 0..3 {
+                g[0][k][j] += gk[j];
+                g[1][k][j] += s * gk[j];
+                for m in 0..3 {
+                    for b in 0..3 {
+                        h[b][k][j][m] += w[b] * hk[(j, m)];
+                    }
+                }
+            }
+        }
+    }
+    let dr1 = r1.map(|v| v - v.re());
+    let dr12 = r12.map(|v| v - v.re());
+    std::array::from_fn(|k| {
+        let mut out = T::from(sum[k]);
+        for j in 0..3 {
+            out += dr1[j] * g[0][k][j] + dr12[j] * g[1][k][j];
+            for m in 0..3 {
+                out += dr1[j] * dr1[m] * (0.5 * h[0][k][j][m])
+                    + dr1[j] * dr12[m] * h[1][k][j][m]
+                    + dr12[j] * dr12[m] * (0.5 * h[2][k][j][m]);
+            }
+        }
+        out
+    })
 }
 
 /// The shortest path from `p1` to `p2` round the ellipse that the plane through them
@@ -287,7 +422,9 @@ fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2
     };
     let half = sweep * 0.5;
     let mut arc = T::from(0.0);
-    for &(x, w) in gauss_legendre() {
+    let ratio =
+        a.iter().copied().fold(0.0, f64::max) / a.iter().copied().fold(f64::INFINITY, f64::min);
+    for &(x, w) in gauss_legendre(ratio) {
         arc += speed(th1 + half * (x + 1.0)) * w;
     }
     let arc = arc * half.abs();
@@ -305,11 +442,16 @@ fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2
     dist(z1, zt1) + arc + dist(zt2, z2)
 }
 
-/// The arc's quadrature rule on `[-1, 1]`, computed once.
-fn gauss_legendre() -> &'static [(f64, f64)] {
-    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
-    RULE.get_or_init(|| {
-        let n = std::num::NonZeroUsize::new(ARC_NODES).expect("nodes");
+/// The arc's quadrature rule on `[-1, 1]` for an ellipsoid of that ratio of radii,
+/// each computed once.
+fn gauss_legendre(ratio: f64) -> &'static [(f64, f64)] {
+    static RULES: [OnceLock<Vec<(f64, f64)>>; 4] = [const { OnceLock::new() }; 4];
+    let k = ARC_RULES
+        .iter()
+        .position(|&(r, _)| ratio <= r)
+        .unwrap_or(ARC_RULES.len() - 1);
+    RULES[k].get_or_init(|| {
+        let n = std::num::NonZeroUsize::new(ARC_RULES[k].1).expect("nodes");
         GaussLegendre::new(n).iter().copied().collect()
     })
 }
@@ -414,6 +556,62 @@ mod tests {
         assert!((w.length - 0.1).abs() < 1e-15);
         let w = e.wrap::<f64>([0.01, 0.0, 0.0], [-0.05, 0.04, 0.0]);
         assert!(!w.wraps && !w.outside);
+    }
+
+    /// The fan's sum accumulated per sample (to first and second order) equals the sum
+    /// carried in dual numbers throughout, value and derivatives.
+    #[test]
+    fn the_accumulated_fan_equals_the_dual_fan() {
+        let a = [1.35, 0.9, 0.75];
+        let r1 = [0.5, 0.4, 0.45];
+        let r12 = [-1.0, -0.85, -0.85];
+        let x: [f64; 6] = [r1[0], r1[1], r1[2], r12[0], r12[1], r12[2]];
+        let close = |u: f64, v: f64| (u - v).abs() <= 1e-11 * (1.0 + u.abs().max(v.abs()));
+        let d1: [DualSVec64<6>; 6] = std::array::from_fn(|i| {
+            let mut d = DualSVec64::from_re(x[i]);
+            d.eps = Derivative::derivative_generic(Const::<6>, U1, i);
+            d
+        });
+        let (p, q) = ([d1[0], d1[1], d1[2]], [d1[3], d1[4], d1[5]]);
+        let (lin, full) = (fan_linear(a, p, q), fan(a, p, q));
+        for k in 0..3 {
+            assert!(close(lin[k].re, full[k].re));
+            let (gl, gf) = (
+                lin[k].eps.unwrap_generic(Const::<6>, U1),
+                full[k].eps.unwrap_generic(Const::<6>, U1),
+            );
+            for i in 0..6 {
+                assert!(
+                    close(gl[i], gf[i]),
+                    "d sum{k}/dx{i}: {} vs {}",
+                    gl[i],
+                    gf[i]
+                );
+            }
+        }
+        let d2: [Dual2SVec64<6>; 6] = std::array::from_fn(|i| {
+            let mut d = Dual2SVec64::from_re(x[i]);
+            d.v1 = Derivative::derivative_generic(U1, Const::<6>, i);
+            d
+        });
+        let (p, q) = ([d2[0], d2[1], d2[2]], [d2[3], d2[4], d2[5]]);
+        let (quad, full) = (fan_quadratic(a, p, q), fan(a, p, q));
+        for k in 0..3 {
+            let (hq, hf) = (
+                quad[k].v2.unwrap_generic(Const::<6>, Const::<6>),
+                full[k].v2.unwrap_generic(Const::<6>, Const::<6>),
+            );
+            for i in 0..6 {
+                for j in 0..6 {
+                    assert!(
+                        close(hq[(i, j)], hf[(i, j)]),
+                        "d2 sum{k}/dx{i}dx{j}: {} vs {}",
+                        hq[(i, j)],
+                        hf[(i, j)]
+                    );
+                }
+            }
+        }
     }
 
     /// The jet's gradient and Hessian equal central differences of the value and the
