@@ -494,12 +494,7 @@ fn muscles_over_a_ball_joint_have_moment_arms_about_its_speeds() {
 #[test]
 fn splines_equal_opensims_simm_spline() {
     let m = spline_lengths::Model::default();
-    let path = format!(
-        "{}/tests/fixtures/muscles/splines.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let fx: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let fx = common::fixtures::json("muscles/splines.json");
     let splines = fx["splines"].as_object().unwrap();
     assert_eq!(splines.len(), 6);
     let mut worst: f64 = 0.0;

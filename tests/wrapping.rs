@@ -277,12 +277,7 @@ fn spatial_wrapping_against_opensims() {
 #[test]
 fn spatial_ellipsoids_against_opensims() {
     let m = muscle_wrap_spatial::Model::default();
-    let path = format!(
-        "{}/tests/fixtures/muscles/muscle_wrap_spatial.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let fx: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let fx = common::fixtures::json("muscles/muscle_wrap_spatial.json");
     let coords = ["q_p", "q_h", "q_k"];
     let (mut dl, mut darm, mut dsolver) = (0.0f64, 0.0f64, 0.0f64);
     let mut wrapped = 0;

@@ -8,11 +8,14 @@ use serde_json::Value;
 
 /// The fixture `tests/fixtures/spatial/NAME.json`.
 pub fn fixture(name: &str) -> Value {
-    let path = format!(
-        "{}/tests/fixtures/spatial/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON")
+    json(&format!("spatial/{name}.json"))
+}
+
+/// The JSON file `tests/fixtures/PATH`.
+pub fn json(path: &str) -> Value {
+    let path = format!("{}/tests/fixtures/{path}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// A JSON array of numbers.
