@@ -207,7 +207,7 @@ fn musculoskeletal(c: &mut Criterion) {
                         b.iter(|| {
                             k = k.wrapping_add(1);
                             let mut a = args;
-                            a[5] += f64::from(k % 1024) * 1e-9;
+                            a[6] += f64::from(k % 1024) * 1e-9;
                             ellipsoid_jet(black_box(&a), order)[1]
                         })
                     },

@@ -35,7 +35,8 @@ Plain Python (xml.etree only; OpenSim is not needed).  What it reads and how it 
   and the side of a `quadrant` are the wrap frame's z and x/y axes, from
   `xyz_body_rotation`, body-fixed x-y-z); WrapSphere -> a `sphere` (no quadrant);
   WrapEllipsoid -> an `ellipsoid` (centre, radii, the angles as its `orientation`, a
-  `quadrant` as the `side` along one of its axes; the hybrid method only).
+  `quadrant` as the `side` along one of its axes, the muscles' PathWrap `method`, which
+  must agree between the muscles that use it).
   PathWrap -> the surface between two path points where its `range` is one piece, else
   a `wrap: [BODY.SURFACE]` entry (the whole path) or `BODY.SURFACE(FROM, TO)` (part of
   it), which choose the piece as OpenSim does.
@@ -192,6 +193,19 @@ class Model:
                 radii = floats(w.findtext("dimensions"))
                 fields = [f"center: {vec(centre)}", f"radii: {vec(radii)}",
                           f"orientation: {vec(angles)}"]
+                # the PathWrap method of the muscles (not left out) that use it: ours is
+                # the surface's, so they must agree
+                methods = {(pw.findtext("method") or "hybrid").strip()
+                           for m in self.root.iter("Thelen2003Muscle") if m.get("name") not in self.omit
+                           for pw in m.iter("PathWrap") if (pw.findtext("wrap_object") or "").strip() == name}
+                if len(methods) > 1:
+                    raise SystemExit(f"{name}: muscles wrap it by different methods {sorted(methods)}, "
+                                     "which one surface cannot hold; leave some out with --omit")
+                method = methods.pop() if methods else "hybrid"
+                if method not in ("hybrid", "midpoint", "axial"):
+                    raise SystemExit(f"{name}: the wrap method {method} is not one of OpenSim's")
+                if method != "hybrid":
+                    fields.append(f"method: {method}")
                 if quadrant not in ("all", "x", "+x", "-x", "y", "+y", "-y", "z", "+z", "-z"):
                     raise SystemExit(f"{name}: an ellipsoid's quadrant {quadrant} is not supported")
                 if quadrant != "all":
@@ -235,10 +249,6 @@ class Model:
             last = len(path) - 1 if hi < 1 else hi - 1
             if any(p.startswith("conditional(") for p in path[first:last + 1]):
                 raise SystemExit(f"{name}: a wrap over conditional path points is not supported")
-            method = (pw.findtext("method") or "hybrid").strip()
-            if tag == "WrapEllipsoid" and method != "hybrid":
-                raise SystemExit(f"{name}: an ellipsoid's wrap method {method} is not supported "
-                                 "(hybrid is); leave the muscle out with --omit")
             if any(a < last and first < b for a, b, _ in pieces):
                 raise SystemExit(f"{name}: several wrap objects over the same piece of its path "
                                  "(OpenSim iterates over them) are not supported; leave it out with --omit")

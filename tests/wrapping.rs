@@ -268,8 +268,9 @@ fn spatial_wrapping_against_opensims() {
     assert!(exact < 1e-9, "sphere and straight pieces: {exact:e} m");
 }
 
-/// The ellipsoids (whole and kept to its `-x` half) against OpenSim's WrapEllipsoid on
-/// the same leg: lengths within 1e-5 m (ours has the exact arc and tangent points,
+/// The ellipsoids (whole and kept to its `-x` half by the hybrid method, whole by the
+/// midpoint method, halved by the axial one) against OpenSim's WrapEllipsoid on the same
+/// leg: lengths within 1e-5 m (ours has the exact arc and tangent points,
 /// OpenSim a polyline of 1 mm pieces, a little shorter), moment arms within 1e-4 m of
 /// the derivative of OpenSim's length (central differences in the fixture), which its
 /// computeMomentArm is not for an ellipsoid (it takes the plane's heuristic point as
@@ -291,7 +292,7 @@ fn spatial_ellipsoids_against_opensims() {
             point(&o, "thigh_vas_origin", 3),
             point(&o, "shank_tuberosity", 3),
         );
-        for mu in ["capsule", "capsule_half"] {
+        for mu in ["capsule", "capsule_half", "capsule_mid", "capsule_axial"] {
             let ours = o[&format!("{mu}_L_m")];
             if ours > line + 1e-9 {
                 wrapped += 1;

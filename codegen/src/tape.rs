@@ -381,13 +381,15 @@ impl Tape {
 
     /// `D(part)` of a jet: `sum_k part_k' D(end_k)` over the ends' six coordinates.
     fn derive_jet(&mut self, part: u8, args: &[Atom], dir: &Dir) -> Atom {
-        use biomotion_runtime::wrapping::{hessian_part, ELLIPSOID_ARGS, WRAPS_PART};
+        use biomotion_runtime::wrapping::{
+            hessian_part, ELLIPSOID_ARGS, ELLIPSOID_ENDS_AT as ENDS, WRAPS_PART,
+        };
         assert_eq!(args.len(), ELLIPSOID_ARGS);
         let p = part as usize;
         if p >= WRAPS_PART {
             return Atom::num(0);
         }
-        for a in &args[..5] {
+        for a in &args[..ENDS] {
             assert!(
                 self.derive(a, dir).is_zero(),
                 "an ellipsoid wrap's derivative with respect to its radii is not available"
@@ -399,7 +401,7 @@ impl Tape {
         );
         let mut out = Atom::num(0);
         for k in 0..6 {
-            let dk = self.derive(&args[5 + k], dir);
+            let dk = self.derive(&args[ENDS + k], dir);
             if dk.is_zero() {
                 continue;
             }

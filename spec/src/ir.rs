@@ -362,6 +362,28 @@ pub struct Surface {
     pub side: Option<[f64; 3]>,
     /// a spatial cylinder's length along its axis, centred (`None`: unbounded)
     pub length: Option<Expr>,
+    /// how an ellipsoid's path plane is chosen (OpenSim's `PathWrap` method)
+    pub method: WrapMethod,
+}
+
+/// OpenSim's `PathWrap` methods for an ellipsoid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WrapMethod {
+    #[default]
+    Hybrid,
+    Midpoint,
+    Axial,
+}
+
+impl WrapMethod {
+    pub const ALL: [WrapMethod; 3] = [WrapMethod::Hybrid, WrapMethod::Midpoint, WrapMethod::Axial];
+    pub fn keyword(self) -> &'static str {
+        match self {
+            WrapMethod::Hybrid => "hybrid",
+            WrapMethod::Midpoint => "midpoint",
+            WrapMethod::Axial => "axial",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

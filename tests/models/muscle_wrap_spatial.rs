@@ -1,7 +1,7 @@
 //! The spatial leg of `muscle_path_spatial.rs` with wrapping surfaces on the thigh: a
 //! cylinder on the knee's axis, a tilted one the path must pass on its front (`side`),
-//! both of finite length, a sphere, and a turned ellipsoid (whole, and kept to one
-//! half); the points lie off the cylinders' cross sections, so the wrapped pieces are
+//! both of finite length, a sphere, and a turned ellipsoid (whole and kept to one half
+//! by OpenSim's hybrid method, whole by its midpoint method, halved by its axial one); the points lie off the cylinders' cross sections, so the wrapped pieces are
 //! helices.  `tests/wrapping.rs` holds the moment
 //! arms against finite differences and OpenSim.
 use crate::linkage;
@@ -25,6 +25,8 @@ linkage! {
                 ball: sphere { center: [0.01, 0.0, -0.39], radius: 0.03 },
                 hood: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5] },
                 half: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5], side: [-0.83838664, -0.41834537, -0.34942093] },
+                hood_mid: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5], method: midpoint },
+                half_axial: ellipsoid { center: [0.01, 0.0, -0.38], radii: [0.045, 0.03, 0.025], orientation: [0.2, -0.3, 0.5], side: [-0.83838664, -0.41834537, -0.34942093], method: axial },
             }
         }
         shank { mass: m_s, inertia: [0.05, 0.05, 0.01], com: [0.0, 0.0, -0.17], points { tuberosity: [0.045, 0.005, -0.07], ham_insertion: [-0.03, 0.02, -0.06] } }
@@ -40,6 +42,8 @@ linkage! {
         ball: hill { path: [thigh.vas_origin, thigh.ball, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         capsule: hill { path: [thigh.vas_origin, thigh.hood, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         capsule_half: hill { path: [thigh.vas_origin, thigh.half, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
+        capsule_mid: hill { path: [thigh.vas_origin, thigh.hood_mid, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
+        capsule_axial: hill { path: [thigh.vas_origin, thigh.half_axial, shank.tuberosity], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_v, see_strain: strain, eccentric: hyperbola }
         hamstrings: hill { path: [pelvis.ham_origin, thigh.condyles, shank.ham_insertion], f_max: f_max, l_ce_opt: l_opt, width: width, l_slack: slack_h, see_strain: strain, eccentric: hyperbola }
     }
     initial { q_h: 0.3, q_k: 0.6 }

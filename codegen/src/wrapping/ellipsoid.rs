@@ -7,7 +7,8 @@
 use super::{distance, Piece};
 use crate::symbols::{number, Symbols};
 use crate::tape::Tape;
-use linkage_spec::ir::Surface;
+use biomotion_runtime::wrapping::Method;
+use linkage_spec::ir::{Surface, WrapMethod};
 use symbolica::atom::Atom;
 
 pub(super) fn piece(
@@ -50,6 +51,12 @@ pub(super) fn piece(
     let mut args: Vec<Atom> = s.radii.iter().map(|r| sy.expr(r, tape)).collect();
     args.push(number(axis));
     args.push(number(sign));
+    let method = match s.method {
+        WrapMethod::Hybrid => Method::Hybrid,
+        WrapMethod::Midpoint => Method::Midpoint,
+        WrapMethod::Axial => Method::Axial,
+    };
+    args.push(number(method.code()));
     args.extend(pe);
     args.extend(qe);
     let (length, wraps, outside) = tape.wrap_jet(name, args);

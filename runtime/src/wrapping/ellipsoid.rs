@@ -39,12 +39,45 @@ const SV_BOUNDARY_BLEND: f64 = 0.3;
 /// the length has no jumps.
 const ARC_RULES: [(f64, usize); 4] = [(1.3, 24), (1.8, 32), (3.0, 48), (f64::INFINITY, 96)];
 
-/// An ellipsoid at the origin of its frame along its axes, and the half it keeps the
-/// path on (OpenSim's `quadrant`: axis and sign), if any.
+/// An ellipsoid at the origin of its frame along its axes, the half it keeps the path
+/// on (OpenSim's `quadrant`: axis and sign), if any, and how the path's plane is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ellipsoid {
     pub radii: [f64; 3],
     pub side: Option<(usize, f64)>,
+    pub method: Method,
+}
+
+/// How the point that sets the path's plane is found (OpenSim's `PathWrap` methods).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    /// the fan, blended with the cross-section's point for lines nearly along an axis
+    #[default]
+    Hybrid,
+    /// the surface's point nearest the chord's middle
+    Midpoint,
+    /// the cross-section's point of the axis the line is most nearly along
+    Axial,
+}
+
+impl Method {
+    /// The number that stands for the method among a jet's arguments.
+    pub const fn code(self) -> f64 {
+        match self {
+            Method::Hybrid => 0.0,
+            Method::Midpoint => 1.0,
+            Method::Axial => 2.0,
+        }
+    }
+    pub fn from_code(c: f64) -> Method {
+        if c == 1.0 {
+            Method::Midpoint
+        } else if c == 2.0 {
+            Method::Axial
+        } else {
+            Method::Hybrid
+        }
+    }
 }
 
 /// The piece's length and OpenSim's verdict on it.
@@ -148,10 +181,33 @@ impl Ellipsoid {
             }
         }
         let mut mu = dir[best].abs();
+        let mut fan_weight: Option<T> = None;
+        let c1 = match self.method {
+            Method::Hybrid => self.hybrid(a, r1, r12, best, &mut mu, &mut fan_weight),
+            Method::Axial => {
+                let t = -r1[best] / r12[best];
+                on_ellipsoid(a, add(r1, scale(r12, t)), Some(best))
+            }
+            Method::Midpoint => on_ellipsoid(a, add(r1, scale(r12, T::from(0.5))), None),
+        };
+        self.keep_side(a, c1, mu, fan_weight)
+    }
+
+    /// The hybrid method's point (which also sets the fan's weight, for the side).
+    fn hybrid<T: Jet>(
+        &self,
+        a: [f64; 3],
+        r1: V<T>,
+        r12: V<T>,
+        best: usize,
+        mu: &mut T,
+        fan_weight: &mut Option<T>,
+    ) -> V<T> {
         let t = -r1[best] / r12[best];
         let sv = add(r1, scale(r12, t));
         let frans = on_ellipsoid(a, sv, Some(best));
-        if mu.re() > MU_BLEND_MIN {
+        let mut mu_b = *mu;
+        if mu_b.re() > MU_BLEND_MIN {
             // fade the Frans point out where it leaves the chord
             let tr = t.re();
             let s = if !(0.0..=1.0).contains(&tr) {
@@ -164,12 +220,11 @@ impl Ellipsoid {
                 T::from(1.0)
             };
             if s.re() < 1.0 {
-                mu = (mu - MU_BLEND_MIN) * s + MU_BLEND_MIN;
+                mu_b = (mu_b - MU_BLEND_MIN) * s + MU_BLEND_MIN;
             }
         }
         let mut c1 = frans;
-        let mut fan_weight: Option<T> = None;
-        if mu.re() < MU_BLEND_MAX {
+        if mu_b.re() < MU_BLEND_MAX {
             // (2) the fan: the mean direction from the chord to the surface
             let sum = if T::NDERIV == 1 {
                 fan_linear(a, r1, r12)
@@ -180,18 +235,24 @@ impl Ellipsoid {
             };
             let mid = add(r1, scale(r12, T::from(0.5)));
             let towards = on_ellipsoid(a, add(mid, unit(sum)), None);
-            if mu.re() <= MU_BLEND_MIN {
+            if mu_b.re() <= MU_BLEND_MIN {
                 c1 = towards;
-                fan_weight = Some(T::from(1.0));
+                *fan_weight = Some(T::from(1.0));
             } else {
-                let tt = (mu - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN);
+                let tt = (mu_b - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN);
                 let blend = add(scale(frans, tt), scale(towards, -tt + 1.0));
                 c1 = on_ellipsoid(a, blend, None);
-                fan_weight = Some(-tt + 1.0);
+                *fan_weight = Some(-tt + 1.0);
             }
         }
-        // a half-ellipsoid: a point on the wrong side is reflected, and moved towards
-        // the dividing plane as far as the fan has weight
+        *mu = mu_b;
+        c1
+    }
+
+    /// A half-ellipsoid: a point on the wrong side is reflected, and moved towards the
+    /// dividing plane as far as the fan has weight (`mu`: how nearly the line is along
+    /// its axis, which sets the weight where the method has no fan).
+    fn keep_side<T: Jet>(&self, a: [f64; 3], mut c1: V<T>, mu: T, fan_weight: Option<T>) -> V<T> {
         if let Some((k, sign)) = self.side {
             let on = if c1[k].re() >= 0.0 { 1.0 } else { -1.0 };
             if on != sign {
@@ -459,7 +520,9 @@ fn gauss_legendre(ratio: f64) -> &'static [(f64, f64)] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wrapping::{ellipsoid_jet, hessian_part, ELLIPSOID_ARGS, WRAPS_PART};
+    use crate::wrapping::{
+        ellipsoid_jet, hessian_part, ELLIPSOID_ARGS, ELLIPSOID_ENDS_AT, WRAPS_PART,
+    };
 
     fn len(e: &Ellipsoid, p1: [f64; 3], p2: [f64; 3]) -> f64 {
         e.wrap::<f64>(p1, p2).length
@@ -473,6 +536,7 @@ mod tests {
         let e = Ellipsoid {
             radii: [r; 3],
             side: None,
+            method: Method::Hybrid,
         };
         for (p1, p2) in [
             ([0.05, 0.01, 0.003], [-0.04, 0.012, -0.002]),
@@ -504,6 +568,7 @@ mod tests {
         let e = Ellipsoid {
             radii: [a, b, 0.02],
             side: None,
+            method: Method::Hybrid,
         };
         let (p1, p2) = ([0.05, 0.012, 0.0], [-0.045, 0.01, 0.0]);
         let w = e.wrap::<f64>(p1, p2);
@@ -550,6 +615,7 @@ mod tests {
         let e = Ellipsoid {
             radii: [0.03, 0.02, 0.02],
             side: None,
+            method: Method::Hybrid,
         };
         let w = e.wrap::<f64>([0.05, 0.04, 0.0], [-0.05, 0.04, 0.0]);
         assert!(!w.wraps && w.outside);
@@ -618,47 +684,74 @@ mod tests {
     /// gradient, through the fan, the Frans blend and the half-ellipsoid's reflection.
     #[test]
     fn jets_equal_finite_differences() {
-        let cases: [([f64; 3], Option<(usize, f64)>, [f64; 6]); 4] = [
-            // the fan (a line across the long axis)
+        type Case = ([f64; 3], Option<(usize, f64)>, Method, [f64; 6]);
+        let (e1, e2) = ([0.045, 0.03, 0.025], [0.035, 0.02, 0.02]);
+        let fan = [0.035, 0.03, 0.03, -0.03, -0.035, -0.028];
+        let off = [0.04, 0.035, 0.01, -0.03, -0.02, 0.02];
+        let cases: [Case; 10] = [
+            // the fan alone (a line along no axis: every |direction| component below 0.7073)
+            (e1, None, Method::Hybrid, fan),
+            (e1, Some((2, 1.0)), Method::Hybrid, fan),
+            // fan and Frans blended (the largest component 0.82)
             (
-                [0.035, 0.02, 0.02],
+                e1,
                 None,
+                Method::Hybrid,
+                [0.045, 0.02, 0.015, -0.04, -0.03, -0.018],
+            ),
+            // Frans alone (across the long axis, nearly along y)
+            (
+                e2,
+                None,
+                Method::Hybrid,
                 [0.01, 0.045, 0.012, -0.004, -0.05, 0.02],
             ),
-            // nearly along the long axis (Frans, blended)
+            // nearly along the long axis
             (
-                [0.035, 0.02, 0.02],
+                e2,
                 None,
+                Method::Hybrid,
                 [0.06, 0.012, 0.004, -0.055, -0.002, 0.008],
             ),
             // arm26's BIClonghh-like, kept on -y
             (
                 [0.025, 0.02, 0.02],
                 Some((1, -1.0)),
+                Method::Hybrid,
                 [0.02, 0.03, 0.01, -0.01, -0.03, 0.015],
             ),
             (
                 [0.025, 0.02, 0.02],
                 Some((1, -1.0)),
+                Method::Hybrid,
                 [0.04, 0.008, 0.02, -0.03, 0.01, -0.02],
             ),
+            // the other methods, with and without a side (a line off the centre: the
+            // midpoint of a chord through it has no single nearest point)
+            (e1, None, Method::Midpoint, off),
+            (e1, Some((0, -1.0)), Method::Midpoint, off),
+            (e1, Some((2, 1.0)), Method::Axial, off),
         ];
-        for (radii, side, x) in cases {
+        for (radii, side, method, x) in cases {
             let mut args = [0.0; ELLIPSOID_ARGS];
             args[..3].copy_from_slice(&radii);
             args[3] = side.map_or(-1.0, |s| s.0 as f64);
             args[4] = side.map_or(0.0, |s| s.1);
-            args[5..].copy_from_slice(&x);
+            args[5] = method.code();
+            args[ELLIPSOID_ENDS_AT..].copy_from_slice(&x);
             let jet = ellipsoid_jet(&args, 2);
             assert_eq!(jet[WRAPS_PART], 1.0, "{x:?} wraps");
             let at = |dx: [f64; 6], order: u8| {
                 let mut a = args;
                 for i in 0..6 {
-                    a[5 + i] += dx[i];
+                    a[ELLIPSOID_ENDS_AT + i] += dx[i];
                 }
                 ellipsoid_jet(&a, order)
             };
-            let h = 1e-6;
+            // small steps: near a grazing line the curvature changes fast (in the blended
+            // case h = 1e-6 is 8e-4 off in the Hessian, 1e-7 within 1e-5 of the converged
+            // value; the length's round-off, about 3e-15 m, allows it)
+            let h = 1e-7;
             for i in 0..6 {
                 let mut d = [0.0; 6];
                 d[i] = h;
@@ -680,7 +773,11 @@ mod tests {
             }
             assert_eq!(
                 len(
-                    &Ellipsoid { radii, side },
+                    &Ellipsoid {
+                        radii,
+                        side,
+                        method
+                    },
                     [x[0], x[1], x[2]],
                     [x[3], x[4], x[5]]
                 ),

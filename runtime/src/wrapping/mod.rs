@@ -16,7 +16,7 @@
 pub mod closest_point;
 pub mod ellipsoid;
 
-pub use ellipsoid::{Ellipsoid, Wrap};
+pub use ellipsoid::{Ellipsoid, Method, Wrap};
 
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
@@ -34,8 +34,11 @@ pub const WRAPS_PART: usize = 28;
 /// The part holding `+-1`: both ends are outside the surface.
 pub const OUTSIDE_PART: usize = 29;
 /// An ellipsoid jet's arguments: radii (3), the side's axis (`0..3`, or `-1` for
-/// none) and sign, the first end (3), the second end (3).
-pub const ELLIPSOID_ARGS: usize = 11;
+/// none) and sign, the method ([`Method::code`]), the first end (3), the second end (3).
+pub const ELLIPSOID_ARGS: usize = 12;
+/// Where the ends' six coordinates start among the arguments (those before are
+/// constants of the surface).
+pub const ELLIPSOID_ENDS_AT: usize = 6;
 
 /// The part of `d2L / dx_i dx_j` (`i, j < 6`, either order).
 pub const fn hessian_part(i: usize, j: usize) -> usize {
@@ -81,8 +84,9 @@ fn compute(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS] {
     let e = Ellipsoid {
         radii: [args[0], args[1], args[2]],
         side,
+        method: Method::from_code(args[5]),
     };
-    let x: [f64; 6] = std::array::from_fn(|i| args[5 + i]);
+    let x: [f64; 6] = std::array::from_fn(|i| args[ELLIPSOID_ENDS_AT + i]);
     let mut out = [0.0; JET_PARTS];
     // the value and the flags always from the plain run, so that they do not depend on
     // the order asked for first (a dual run's value can differ in the last bit)

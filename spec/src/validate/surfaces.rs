@@ -1,10 +1,12 @@
 //! Wrapping surfaces: `surfaces { NAME: cylinder { center: [..], radius: R, axis: [..],
 //! side: [..], length: L }, NAME: sphere { center: [..], radius: R }, NAME: ellipsoid {
-//! center: [..], radii: [A, B, C], orientation: [X, Y, Z], side: [..] } }` in a segment.
+//! center: [..], radii: [A, B, C], orientation: [X, Y, Z], side: [..], method: M } }` in a
+//! segment.
 //!
 //! An ellipsoid (spatial models) has its radii along its own axes, turned from the
 //! segment's by the body-fixed angles `orientation` (OpenSim's `xyz_body_rotation`,
-//! constants); its `side` (OpenSim's `quadrant`) must be one of those axes, either way.
+//! constants); its `side` (OpenSim's `quadrant`) must be one of those axes, either way;
+//! its `method` is OpenSim's PathWrap method (`hybrid`, the default, `midpoint`, `axial`).
 //!
 //! The centre, radius and length are expressions of the parameters (the centre in the
 //! segment frame, default its origin); the axis (a spatial cylinder's, default `z` as
@@ -20,7 +22,7 @@ use crate::ir;
 use crate::names::{list, suggestion};
 use syn::{Error, Expr, Member, Result};
 
-const FIELDS: [(&str, &str); 7] = [
+const FIELDS: [(&str, &str); 8] = [
     ("center", "centre in the segment frame (default its origin)"),
     ("radius", "radius (required)"),
     ("radii", "an ellipsoid's radii along its axes (required)"),
@@ -34,6 +36,10 @@ const FIELDS: [(&str, &str); 7] = [
         "the side the path passes (default: the shorter way)",
     ),
     ("length", "a spatial cylinder's length (default unbounded)"),
+    (
+        "method",
+        "how an ellipsoid's path plane is chosen: hybrid (default), midpoint or axial",
+    ),
 ];
 
 pub(super) fn surface(
@@ -89,11 +95,12 @@ pub(super) fn surface(
                 ir::SurfaceShape::Cylinder => {
                     f != "radii"
                         && f != "orientation"
+                        && f != "method"
                         && (scope.dim == 3 || f != "axis" && f != "length")
                 }
                 ir::SurfaceShape::Sphere => f == "center" || f == "radius",
                 ir::SurfaceShape::Ellipsoid => {
-                    matches!(f, "center" | "radii" | "orientation" | "side")
+                    matches!(f, "center" | "radii" | "orientation" | "side" | "method")
                 }
             })
             .collect();
@@ -248,6 +255,32 @@ pub(super) fn surface(
             Some(w.map(|x| x / n))
         }
     };
+    let method = match get("method") {
+        None => ir::WrapMethod::Hybrid,
+        Some(m) => {
+            let word = match strip(m) {
+                Expr::Path(p) => p.path.get_ident().map(|i| i.to_string()),
+                _ => None,
+            };
+            let keywords = ir::WrapMethod::ALL.map(ir::WrapMethod::keyword);
+            match ir::WrapMethod::ALL
+                .into_iter()
+                .find(|k| Some(k.keyword()) == word.as_deref())
+            {
+                Some(k) => k,
+                None => {
+                    return Err(Error::new_spanned(
+                        m,
+                        format!(
+                            "an ellipsoid's `method` is one of {} (OpenSim's PathWrap methods){}",
+                            list(&keywords),
+                            suggestion(word.as_deref().unwrap_or(""), keywords)
+                        ),
+                    ))
+                }
+            }
+        }
+    };
     Ok(ir::Surface {
         name: name.to_string(),
         shape,
@@ -257,6 +290,7 @@ pub(super) fn surface(
         axis,
         side,
         length,
+        method,
     })
 }
 
