@@ -191,13 +191,25 @@ fn musculoskeletal(c: &mut Criterion) {
     // and one nearly along it (its cross-section, no fan); the ends move a little from
     // call to call, so the jet cache is missed
     {
-        use biomotion::runtime::wrapping::ellipsoid_jet;
-        let across = [
-            0.045, 0.03, 0.025, -1.0, 0.0, 0.035, 0.03, 0.03, -0.03, -0.035, -0.028,
-        ];
-        let along = [
-            0.045, 0.03, 0.025, -1.0, 0.0, 0.06, 0.012, 0.004, -0.055, -0.002, 0.008,
-        ];
+        use biomotion::runtime::wrapping::{
+            ellipsoid_jet, Method, ELLIPSOID_ARGS, ELLIPSOID_ENDS_AT,
+        };
+        // radii, no side, the hybrid method, then the ends
+        let jet_args = |ends: [f64; 6]| {
+            let mut a = [0.0; ELLIPSOID_ARGS];
+            a[..ELLIPSOID_ENDS_AT].copy_from_slice(&[
+                0.045,
+                0.03,
+                0.025,
+                -1.0,
+                0.0,
+                Method::Hybrid.code(),
+            ]);
+            a[ELLIPSOID_ENDS_AT..].copy_from_slice(&ends);
+            a
+        };
+        let across = jet_args([0.035, 0.03, 0.03, -0.03, -0.035, -0.028]);
+        let along = jet_args([0.06, 0.012, 0.004, -0.055, -0.002, 0.008]);
         for (label, args) in [("fan", across), ("cross_section", along)] {
             for order in [0u8, 1, 2] {
                 let mut k = 0u32;
@@ -207,7 +219,7 @@ fn musculoskeletal(c: &mut Criterion) {
                         b.iter(|| {
                             k = k.wrapping_add(1);
                             let mut a = args;
-                            a[6] += f64::from(k % 1024) * 1e-9;
+                            a[ELLIPSOID_ENDS_AT] += f64::from(k % 1024) * 1e-9;
                             ellipsoid_jet(black_box(&a), order)[1]
                         })
                     },

@@ -101,7 +101,7 @@ fn wrapped_moment_arms_equal_differences_of_the_length() {
 /// knee's range and run straight over the rest, and the half-ellipsoid changes the
 /// path where the whole one would pass on its other side.
 #[test]
-fn the_ellipsoid_wraps_over_part_of_the_range_and_its_half_over_less() {
+fn the_ellipsoid_wraps_over_part_of_the_range_and_its_half_changes_the_path() {
     let m = muscle_wrap_spatial::Model::default();
     let (mut wrapped, mut straight, mut sided) = (0, 0, 0);
     let n = 241;

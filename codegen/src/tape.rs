@@ -252,9 +252,8 @@ impl Tape {
     /// the quantities (`L_name`, `dL_name_d1`, ...).
     pub fn wrap_jet(&mut self, name: &str, args: Vec<Atom>) -> (Atom, Atom, Atom) {
         use biomotion_runtime::wrapping::{OUTSIDE_PART, WRAPS_PART};
-        let key: String = args.iter().map(|a| a.to_string() + ";").collect();
         self.jet_names
-            .entry(key)
+            .entry(jet_key(&args))
             .or_insert_with(|| name.to_string());
         (
             self.jet_part(0, &args),
@@ -265,7 +264,7 @@ impl Tape {
 
     fn jet_part(&mut self, part: u8, args: &[Atom]) -> Atom {
         use biomotion_runtime::wrapping::{OUTSIDE_PART, WRAPS_PART};
-        let key: String = args.iter().map(|a| a.to_string() + ";").collect();
+        let key = jet_key(args);
         if let Some(a) = self.jet_memo.get(&(part, key.clone())) {
             return a.clone();
         }
@@ -437,6 +436,11 @@ impl Tape {
         }
         cur
     }
+}
+
+/// A jet's arguments as one key (the memo of its parts, its wrap's name).
+fn jet_key(args: &[Atom]) -> String {
+    args.iter().map(|a| a.to_string() + ";").collect()
 }
 
 /// The value of a numeric atom (an integer or a ratio of integers, as Symbolica

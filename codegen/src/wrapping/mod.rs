@@ -6,10 +6,11 @@
 //! the path round a circle in a plane ([`arc`]), where the tangent points are in
 //! closed form, and is a switch (`Tape::select`) between the wrapped and the straight
 //! length.  An [`ellipsoid`]'s path has no closed form: its length and derivatives
-//! are a jet the runtime computes from the two points (`Tape::wrap_jet`).  The length is continuous and smooth through lift-off (the arc's angle goes
-//! to zero there), so the moment arms `-dL/dq` are continuous too; the only jumps are
-//! where a point enters the surface (no wrap, as OpenSim) and, on a cylinder with a
-//! side, where the path's sense round it turns over.
+//! are a jet the runtime computes from the two points (`Tape::wrap_jet`).  The length
+//! is continuous and smooth through lift-off (the arc's angle goes to zero there), so
+//! the moment arms `-dL/dq` are continuous too; the only jumps are where a point
+//! enters the surface (no wrap, as OpenSim) and, on a cylinder with a side, where the
+//! path's sense round it turns over.
 
 mod arc;
 mod cylinder;
@@ -121,6 +122,7 @@ fn piece(
         .cloned()
         .expect("segment frames built before the muscle lengths");
     let centre: Vec<Atom> = s.center.iter().map(|e| sy.expr(e, tape)).collect();
+    // (an ellipsoid's first radius, unused there: its jet takes all three)
     let radius = sy.expr(&s.radii[0], tape);
     // a point relative to the surface's centre, in its segment's frame: R^T (p - o) - c
     let mut local = |pt: (usize, Option<usize>), end: &str| -> Vec<Atom> {

@@ -2,7 +2,8 @@
 //! `WrapEllipsoid::findClosestPoint` (after Eberly, Graphics Gems IV), with its special
 //! cases for points on a coordinate plane.
 //!
-//! The closest point is `x_i = a_i^2 u_i / (t + a_i^2)` at the root of the secular
+//! The closest point (of an ellipsoid, or in two components of an ellipse) is
+//! `x_i = a_i^2 u_i / (t + a_i^2)` at the root of the secular
 //! function `F(t) = sum (a_i u_i / (t + a_i^2))^2 - 1`, which is convex and decreasing
 //! on `t > -min a_i^2` and has exactly one root there: Newton's method kept inside a
 //! bracket finds it from any start (the fan's samples start from their neighbour's
@@ -16,8 +17,8 @@ use super::Jet;
 /// OpenSim's `ROUNDOFF_ERROR`: a coordinate this close to zero is on its plane.
 const ON_PLANE: f64 = 2e-13;
 
-/// Newton steps in `f64` before giving up (OpenSim stops at 64, |f| < 1e-9; the root is
-/// polished past that here, to the last bits).
+/// Newton steps in `f64` before giving up (OpenSim stops at 64, |f| < 1e-9 on its
+/// polynomial; the root is polished past that here, to the last bits).
 const MAX_STEPS: usize = 100;
 
 /// The point of the ellipsoid `sum (x_i / a_i)^2 = 1` closest to `u`.  A point on a
@@ -116,11 +117,12 @@ pub fn on_ellipsoid_with_jacobian(
     Some((x, jac))
 }
 
-/// `F(t)` and `F'(t)` for the point `u` (`a2`: squared radii).
-fn secular<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
+/// `F(t)` and `F'(t)` for the point `u` (`a2`: squared radii; three for an
+/// ellipsoid, two for an ellipse).
+fn secular<T: Jet, const N: usize>(t: T, u: &[T; N], a2: [f64; N]) -> (T, T) {
     let mut f = T::from(-1.0);
     let mut fp = T::from(0.0);
-    for i in 0..3 {
+    for i in 0..N {
         let r = (t + a2[i]).recip();
         let k = u[i] * r;
         let k2 = k * k * a2[i];
@@ -132,16 +134,16 @@ fn secular<T: Jet>(t: T, u: &[T; 3], a2: [f64; 3]) -> (T, T) {
 
 /// The root of `F` on `t > -min a2`: Newton's method from `start` (or OpenSim's guess),
 /// falling back to bisection wherever a step leaves the bracket.
-fn secular_root(u: &[f64; 3], a2: [f64; 3], start: Option<f64>) -> f64 {
+fn secular_root<const N: usize>(u: &[f64; N], a2: [f64; N], start: Option<f64>) -> f64 {
     let amin2 = a2.iter().copied().fold(f64::INFINITY, f64::min);
     let amax = a2.iter().copied().fold(0.0, f64::max).sqrt();
     let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
     // F(hi) <= 0: every t + a_i^2 >= amax |u| >= a_i |u_i|
     let (mut lo, mut hi) = (-amin2, amax * norm);
-    let inside = (0..3).map(|i| u[i] * u[i] / a2[i]).sum::<f64>() < 1.0;
+    let inside = (0..N).map(|i| u[i] * u[i] / a2[i]).sum::<f64>() < 1.0;
     let mut t = start.unwrap_or(if inside { 0.0 } else { hi });
     if !(t > lo && t <= hi) {
-        t = 0.5 * (lo.max(-amin2) + hi);
+        t = 0.5 * (lo + hi);
     }
     for _ in 0..MAX_STEPS {
         let (f, fp) = secular(t, u, a2);
@@ -205,44 +207,15 @@ pub fn on_ellipse<T: Jet>(a: f64, b: f64, u: T, v: T) -> [T; 2] {
         let r = x / a;
         return [x, (T::from(1.0) - r * r).abs().sqrt() * b];
     }
-    let (ur, vr) = (u.re(), v.re());
-    let inside = (ur / a).powi(2) + (vr / b).powi(2) < 1.0;
-    let mut t = if inside {
-        0.0
-    } else {
-        a.max(b) * (ur * ur + vr * vr).sqrt()
-    };
-    newton_f64(&mut t, |t| quartic(t, ur, vr, a2, b2));
+    // the same secular root as the ellipsoid's, in two components
+    let (uv, a2s) = ([u, v], [a2, b2]);
+    let t = secular_root(&[u.re(), v.re()], a2s, None);
     let mut tt = T::from(t);
     for _ in 0..T::NDERIV {
-        let (f, fp) = quartic(tt, u, v, a2, b2);
+        let (f, fp) = secular(tt, &uv, a2s);
         tt -= f / fp;
     }
     [u * a2 / (tt + a2), v * b2 / (tt + b2)]
-}
-
-/// The ellipse's quartic in `t` for the point `(u, v)` and its derivative.
-fn quartic<T: Jet>(t: T, u: T, v: T, a2: f64, b2: f64) -> (T, T) {
-    let (p, q) = (t + a2, t + b2);
-    let (ku, kv) = (u * u * a2, v * v * b2);
-    let f = p * p * q * q - ku * q * q - kv * p * p;
-    let fp = (p * q * (p + q) - ku * q - kv * p) * 2.0;
-    (f, fp)
-}
-
-/// Newton's method on `f` from `t` until the step stops shrinking the residual.
-fn newton_f64(t: &mut f64, f: impl Fn(f64) -> (f64, f64)) {
-    for _ in 0..MAX_STEPS {
-        let (v, d) = f(*t);
-        if v == 0.0 || d == 0.0 {
-            return;
-        }
-        let step = v / d;
-        *t -= step;
-        if step.abs() <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
-            return;
-        }
-    }
 }
 
 #[cfg(test)]

@@ -169,7 +169,8 @@ impl Ellipsoid {
     }
 
     /// OpenSim's point `c1` of the ellipsoid that, with the two ends, sets the plane of
-    /// the path (hybrid method): the chord `r1 -> r2` inside the ellipsoid is `r12`.
+    /// the path (by the ellipsoid's method): the chord `r1 -> r2` inside the ellipsoid
+    /// is `r12`.
     fn plane_point<T: Jet>(&self, a: [f64; 3], p1p2: V<T>, r1: V<T>, r12: V<T>) -> V<T> {
         // (1) Frans: the axis the line is most nearly along, and the line's crossing of
         // the plane across it, whose nearest point is in that cross-section's ellipse
