@@ -225,13 +225,7 @@ class Model:
                 (ident(name), f"{kind} {{ " + ", ".join(fields) + " }"))
 
     def why_omitted(self, m):
-        objs = m.find("GeometryPath/PathWrapSet/objects")
-        kinds = [self.wrap_objects.get(pw.findtext("wrap_object").strip(), (None, None))[1]
-                 for pw in (objs if objs is not None else [])]
-        why = []
-        if len(kinds) > 1:
-            why.append(f"over {len(kinds)} surfaces in turn")
-        return "left out (`--omit`)" + (": " + ", ".join(why) + ", not transcribed" if why else "")
+        return "left out (`--omit`)"
 
     def path_wraps(self, m, path):
         """A muscle's PathWraps: the path with surfaces between points, and `wrap` entries."""
@@ -249,14 +243,14 @@ class Model:
             last = len(path) - 1 if hi < 1 else hi - 1
             if any(p.startswith("conditional(") for p in path[first:last + 1]):
                 raise SystemExit(f"{name}: a wrap over conditional path points is not supported")
-            if any(a < last and first < b for a, b, _ in pieces):
-                raise SystemExit(f"{name}: several wrap objects over the same piece of its path "
-                                 "(OpenSim iterates over them) are not supported; leave it out with --omit")
             pieces.append((first, last, f"{body}.{ident(wname)}"))
+        # surfaces whose ranges share a piece are all `wrap` entries, in the file's order
+        # (OpenSim's passes take them in turn)
+        shared = any(a < d and c < b for i, (a, b, _) in enumerate(pieces) for c, d, _ in pieces[:i])
         wraps = []
         between = {}
         for first, last, ref in pieces:
-            if last == first + 1:
+            if last == first + 1 and not shared:
                 between[first] = ref
             elif first == 0 and last == len(path) - 1:
                 wraps.append(ref)

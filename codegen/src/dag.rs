@@ -5,7 +5,9 @@
 //! common subexpressions are shared by construction, across all outputs of a model;
 //! the emitter then only decides which shared nodes become named locals.
 
-use biomotion_runtime::wrapping::{ellipsoid_jet, ELLIPSOID_ARGS, WRAPS_PART};
+use biomotion_runtime::wrapping::{
+    ellipsoid_jet, path_jet, path_tangent, PathSurface, WrapPath, ELLIPSOID_ARGS, WRAPS_PART,
+};
 use std::collections::HashMap;
 
 /// The order of derivative a jet must be computed to for its part `part`.
@@ -84,6 +86,35 @@ pub enum Fun {
     WrapJet {
         part: u8,
     },
+    /// part `part` of the jet of path `path` over several surfaces (`Dag::paths`), in
+    /// its coordinates
+    PathJet {
+        path: u16,
+        part: u8,
+    },
+    /// path `path`'s length and derivative along its inputs' variations (part 1)
+    PathTangent {
+        path: u16,
+    },
+}
+
+/// A path over several surfaces as the generated code describes it (`WRAP_PATHS`).
+#[derive(Clone, Debug)]
+pub struct PathInfo {
+    pub name: String,
+    pub points: usize,
+    pub surfaces: Vec<PathSurface>,
+    pub coordinates: usize,
+}
+
+impl PathInfo {
+    pub fn runtime(&self) -> WrapPath<'_> {
+        WrapPath {
+            points: self.points,
+            surfaces: &self.surfaces,
+            coordinates: self.coordinates,
+        }
+    }
 }
 
 impl Fun {
@@ -100,7 +131,7 @@ impl Fun {
             Fun::Sign => "signum",
             Fun::Select => "select",
             Fun::Spline { .. } => "at",
-            Fun::WrapJet { .. } => "wrap",
+            Fun::WrapJet { .. } | Fun::PathJet { .. } | Fun::PathTangent { .. } => "wrap",
         }
     }
     pub fn latex(self) -> &'static str {
@@ -116,7 +147,7 @@ impl Fun {
             Fun::Sign => "\\operatorname{sgn}",
             Fun::Select => "\\operatorname{select}",
             Fun::Spline { .. } => "S",
-            Fun::WrapJet { .. } => "\\mathcal{W}",
+            Fun::WrapJet { .. } | Fun::PathJet { .. } | Fun::PathTangent { .. } => "\\mathcal{W}",
         }
     }
 }
@@ -129,6 +160,8 @@ pub struct Dag {
     pub names: HashMap<NodeId, String>,
     /// the splines' knots `(x, y)`, indexed by `Fun::Spline::id`
     pub splines: Vec<(Vec<f64>, Vec<f64>)>,
+    /// the paths over several surfaces, indexed by `Fun::PathJet::path`
+    pub paths: Vec<PathInfo>,
 }
 
 impl Dag {
@@ -205,7 +238,10 @@ impl Dag {
                             a[2]
                         }
                     }
-                    Fun::Spline { .. } | Fun::WrapJet { .. } => return None,
+                    Fun::Spline { .. }
+                    | Fun::WrapJet { .. }
+                    | Fun::PathJet { .. }
+                    | Fun::PathTangent { .. } => return None,
                 })
             }
         }
@@ -273,6 +309,14 @@ impl Dag {
                     Fun::WrapJet { part } => {
                         let args: [f64; ELLIPSOID_ARGS] = std::array::from_fn(|i| x(&a[i]));
                         ellipsoid_jet(&args, jet_order(*part))[*part as usize]
+                    }
+                    Fun::PathJet { path, part } => {
+                        let args: Vec<f64> = a.iter().map(x).collect();
+                        path_jet(&self.paths[*path as usize].runtime(), &args)[*part as usize]
+                    }
+                    Fun::PathTangent { path } => {
+                        let args: Vec<f64> = a.iter().map(x).collect();
+                        path_tangent(&self.paths[*path as usize].runtime(), &args)[1]
                     }
                 },
             };

@@ -417,6 +417,42 @@ impl Printer<'_> {
                         };
                         (s, Prec::Atom)
                     }
+                    (syntax, Fun::PathJet { path, part }) => {
+                        let a: Vec<String> = args
+                            .iter()
+                            .map(|&x| self.expr(x, Prec::Top, false))
+                            .collect();
+                        let s = match syntax {
+                            Syntax::Rust => {
+                                format!(
+                                    "path_jet(&WRAP_PATHS[{path}], &[{}])[{part}]",
+                                    a.join(", ")
+                                )
+                            }
+                            Syntax::Text => format!("wrap_path{path}_{part}({})", a.join(", ")),
+                            Syntax::Latex => format!(
+                                "\\mathcal{{P}}_{{{path},{part}}}\\left({}\\right)",
+                                a.join(", ")
+                            ),
+                        };
+                        (s, Prec::Atom)
+                    }
+                    (syntax, Fun::PathTangent { path }) => {
+                        let a: Vec<String> = args
+                            .iter()
+                            .map(|&x| self.expr(x, Prec::Top, false))
+                            .collect();
+                        let s = match syntax {
+                            Syntax::Rust => {
+                                format!("path_tangent(&WRAP_PATHS[{path}], &[{}])[1]", a.join(", "))
+                            }
+                            Syntax::Text => format!("wrap_path{path}_tangent({})", a.join(", ")),
+                            Syntax::Latex => {
+                                format!("\\mathcal{{P}}'_{{{path}}}\\left({}\\right)", a.join(", "))
+                            }
+                        };
+                        (s, Prec::Atom)
+                    }
                     (syntax, Fun::Select) => {
                         let c = self.expr(args[0], Prec::Top, false);
                         let a = self.expr(args[1], Prec::Top, false);

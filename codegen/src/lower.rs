@@ -19,6 +19,16 @@ impl<'t> Lowerer<'t> {
     pub fn new(tape: &'t Tape) -> Self {
         let mut dag = Dag::default();
         dag.splines = tape.splines.clone();
+        dag.paths = tape
+            .paths
+            .iter()
+            .map(|p| crate::dag::PathInfo {
+                name: p.name.clone(),
+                points: p.points,
+                surfaces: p.surfaces.clone(),
+                coordinates: p.coords.len(),
+            })
+            .collect();
         Lowerer {
             tape,
             dag,
@@ -155,6 +165,19 @@ impl<'t> Lowerer<'t> {
                 let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
                 self.dag.intern(Node::Call(Fun::WrapJet { part: *part }, a))
             }
+            Some(Rule::PathJet { path, part, args }) => {
+                let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
+                let f = Fun::PathJet {
+                    path: *path as u16,
+                    part: *part,
+                };
+                self.dag.intern(Node::Call(f, a))
+            }
+            Some(Rule::PathTangent { path, args }) => {
+                let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
+                let f = Fun::PathTangent { path: *path as u16 };
+                self.dag.intern(Node::Call(f, a))
+            }
             None | Some(Rule::Invariant) => {
                 let e = q.expr.clone();
                 self.lower(&e)
@@ -248,6 +271,27 @@ impl<'t> Lowerer<'t> {
                             };
                             let args: Vec<NodeId> = a[1..].iter().map(|x| self.view(*x)).collect();
                             return self.dag.intern(Node::Call(Fun::WrapJet { part }, args));
+                        }
+                        "bm_pathjet" | "bm_pathtangent" => {
+                            // (path, [part,] arguments...)
+                            let a: Vec<AtomView> = f.iter().collect();
+                            let int = |v: AtomView| match v {
+                                AtomView::Num(n) => match n.get_coeff_view() {
+                                    CoefficientView::Natural(k, 1, _, _) => k,
+                                    _ => unreachable!("a path's index is an integer"),
+                                },
+                                _ => unreachable!("a path's index is a number"),
+                            };
+                            let path = int(a[0]) as u16;
+                            let (fun, from) = if s.get_name().ends_with("bm_pathjet") {
+                                let part = int(a[1]) as u8;
+                                (Fun::PathJet { path, part }, 2)
+                            } else {
+                                (Fun::PathTangent { path }, 1)
+                            };
+                            let args: Vec<NodeId> =
+                                a[from..].iter().map(|x| self.view(*x)).collect();
+                            return self.dag.intern(Node::Call(fun, args));
                         }
                         other => panic!("function {other} has no Rust form"),
                     }

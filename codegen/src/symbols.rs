@@ -32,6 +32,8 @@ pub struct Symbols {
     pub frames: Vec<(Vec<Atom>, Vec<Vec<Atom>>)>,
     /// per segment: its wrapping surfaces
     pub surfaces: Vec<Vec<ir::Surface>>,
+    /// per segment: the segment its joint hangs it from (`None`: the ground)
+    pub parents: Vec<Option<usize>>,
     /// the model's dimension (2 or 3)
     pub dim: usize,
 }
@@ -83,6 +85,15 @@ impl Symbols {
             points: Vec::new(),
             frames: Vec::new(),
             surfaces: model.segments.iter().map(|s| s.surfaces.clone()).collect(),
+            parents: (0..model.segments.len())
+                .map(|s| {
+                    model
+                        .joints
+                        .iter()
+                        .find(|j| j.child == s)
+                        .and_then(|j| j.parent)
+                })
+                .collect(),
             dim: model.dim,
         }
     }
@@ -176,9 +187,7 @@ impl Symbols {
                     .expect("checked against the dimension");
                 pk[i].clone()
             }
-            Expr::Wrap { points, surface } => {
-                crate::wrapping::path_length(self, points, *surface, tape)
-            }
+            Expr::Wrap { points, wraps } => crate::wrapping::path_length(self, points, wraps, tape),
             Expr::Call(f, args) => {
                 let a: Vec<Atom> = args.iter().map(|x| self.expr(x, tape)).collect();
                 match f {

@@ -38,6 +38,19 @@ pub enum Rule {
     /// end: `biomotion_runtime::wrapping`); its derivative is the jet's next parts
     /// times the ends' derivatives
     Jet { part: u8, args: Vec<Atom> },
+    /// part `part` of the run-time jet of path `path` (of [`Tape::paths`]) over several
+    /// surfaces, a jet in the path's coordinates, of `args` (the path's sizes and
+    /// inputs, with their derivatives as far as the part's order needs); its
+    /// derivative is the jet's next parts times the coordinates' derivatives
+    PathJet {
+        path: usize,
+        part: u8,
+        args: Vec<Atom>,
+    },
+    /// the derivative of path `path`'s length along a variation of its inputs that
+    /// is not the coordinates' (`args`: sizes, inputs, the inputs' variations); not
+    /// differentiated further
+    PathTangent { path: usize, args: Vec<Atom> },
     /// a quantity the motion keeps constant (a quaternion's squared length, which
     /// `q' = q (x) [0, omega] / 2` keeps for any `q`): zero derivative along time,
     /// the definition's derivative in every other direction
@@ -61,6 +74,44 @@ pub struct Dir {
     pub along_motion: bool,
 }
 
+/// A path over several surfaces computed at run time: its description, the
+/// coordinates its jet is in, and its arguments: sizes and inputs (`values`), the
+/// inputs' derivatives in the coordinates (input by input) and their second
+/// derivatives (upper triangle, input by input).
+pub struct PathJet {
+    pub name: String,
+    pub points: usize,
+    pub surfaces: Vec<biomotion_runtime::wrapping::PathSurface>,
+    pub coords: Vec<Atom>,
+    pub sizes: usize,
+    pub values: Vec<Atom>,
+    pub grads: Vec<Atom>,
+    pub hessians: Vec<Atom>,
+}
+
+impl PathJet {
+    /// The run time's description of the path.
+    pub fn runtime(&self) -> biomotion_runtime::wrapping::WrapPath<'_> {
+        biomotion_runtime::wrapping::WrapPath {
+            points: self.points,
+            surfaces: &self.surfaces,
+            coordinates: self.coords.len(),
+        }
+    }
+
+    /// The arguments a part of order `order` reads.
+    fn args(&self, order: u8) -> Vec<Atom> {
+        let mut a = self.values.clone();
+        if order >= 1 {
+            a.extend(self.grads.iter().cloned());
+        }
+        if order >= 2 {
+            a.extend(self.hessians.iter().cloned());
+        }
+        a
+    }
+}
+
 pub struct Tape {
     pub quantities: Vec<Quantity>,
     pub by_symbol: HashMap<Symbol, usize>,
@@ -73,6 +124,9 @@ pub struct Tape {
     /// jet parts by (part, arguments), with the name of their wrap
     jet_memo: HashMap<(u8, String), Atom>,
     jet_names: HashMap<String, String>,
+    /// the paths over several surfaces the quantities of [`Rule::PathJet`] read
+    pub paths: Vec<PathJet>,
+    path_memo: HashMap<(usize, u8), Atom>,
     counter: usize,
     prefix: String,
 }
@@ -88,6 +142,8 @@ impl Tape {
             spline_memo: HashMap::new(),
             jet_memo: HashMap::new(),
             jet_names: HashMap::new(),
+            paths: Vec::new(),
+            path_memo: HashMap::new(),
             counter: 0,
             prefix: prefix.to_string(),
         }
@@ -294,6 +350,88 @@ impl Tape {
         a
     }
 
+    /// The length of a path over several surfaces computed at run time (part 0 of its
+    /// jet, see [`Rule::PathJet`]).
+    pub fn path_jet(&mut self, path: PathJet) -> Atom {
+        self.paths.push(path);
+        self.path_part(self.paths.len() - 1, 0)
+    }
+
+    fn path_part(&mut self, path: usize, part: u8) -> Atom {
+        use biomotion_runtime::wrapping::{PATH_PASSES_PART, PATH_WRAPS_PART};
+        if let Some(a) = self.path_memo.get(&(path, part)) {
+            return a.clone();
+        }
+        let wrap = self.paths[path].name.clone();
+        let name = match part as usize {
+            0 => format!("L_{wrap}"),
+            p if p <= 6 => format!("dL_{wrap}_d{}", p - 1),
+            PATH_WRAPS_PART => format!("{wrap}_wraps"),
+            PATH_PASSES_PART => format!("{wrap}_passes"),
+            p => format!("d2L_{wrap}_{p}"),
+        };
+        let args = self.paths[path].args(crate::dag::jet_order(part));
+        let mut e = FunctionBuilder::new(symbol!("bm_pathjet"))
+            .add_arg(&Atom::num(path as i64))
+            .add_arg(&Atom::num(i64::from(part)));
+        for x in &args {
+            e = e.add_arg(x);
+        }
+        let e = e.finish();
+        let a = self.push(&name, e, Some(Rule::PathJet { path, part, args }));
+        self.path_memo.insert((path, part), a.clone());
+        a
+    }
+
+    /// `D(part)` of a path's jet: in a direction that moves the path only through the
+    /// coordinates, `sum_a part_a' D(c_a)`; in another (a virtual motion of a body, a
+    /// parameter), the run time's derivative along the inputs' variations.
+    fn derive_path(&mut self, path: usize, part: u8, dir: &Dir) -> Atom {
+        use biomotion_runtime::wrapping::{hessian_part, PATH_WRAPS_PART};
+        let p = part as usize;
+        if p >= PATH_WRAPS_PART {
+            return Atom::num(0);
+        }
+        let through_coordinates = dir.seeds.keys().all(|s| {
+            !self.by_symbol.contains_key(s) && !matches!(self.leaves.get(s), Some(Leaf::Param(_)))
+        });
+        if !through_coordinates {
+            assert!(
+                p == 0,
+                "a path over several surfaces is differentiated along a body's motion once only"
+            );
+            let inputs: Vec<Atom> = self.paths[path].values[self.paths[path].sizes..].to_vec();
+            let mut args = self.paths[path].values.clone();
+            for x in &inputs {
+                args.push(self.derive(x, dir));
+            }
+            let name = format!("dL_{}_d{}", self.paths[path].name, dir.key);
+            let e =
+                FunctionBuilder::new(symbol!("bm_pathtangent")).add_arg(&Atom::num(path as i64));
+            let e = args.iter().fold(e, |e, x| e.add_arg(x)).finish();
+            return self.push(&name, e, Some(Rule::PathTangent { path, args }));
+        }
+        assert!(
+            crate::dag::jet_order(part) < 2,
+            "a path over several surfaces has derivatives to the second order only (a third was asked for)"
+        );
+        let coords = self.paths[path].coords.clone();
+        let mut out = Atom::num(0);
+        for (a, c) in coords.iter().enumerate() {
+            let dc = self.derive(c, dir);
+            if dc.is_zero() {
+                continue;
+            }
+            let next = if p == 0 {
+                1 + a
+            } else {
+                hessian_part(p - 1, a)
+            };
+            out = out + self.path_part(path, next as u8) * dc;
+        }
+        out
+    }
+
     /// atan2(y, x) as a quantity with its derivative rule.
     pub fn atan2(&mut self, y: Atom, x: Atom) -> Atom {
         let e = function!(symbol!("bm_atan2"), y.clone(), x.clone());
@@ -362,6 +500,13 @@ impl Tape {
             Some(Rule::Jet { part, args }) => {
                 let (part, args) = (*part, args.clone());
                 self.derive_jet(part, &args, dir)
+            }
+            Some(Rule::PathJet { path, part, .. }) => {
+                let (path, part) = (*path, *part);
+                self.derive_path(path, part, dir)
+            }
+            Some(Rule::PathTangent { .. }) => {
+                panic!("a path's derivative along a body's motion is not differentiated again")
             }
             Some(Rule::Invariant) if dir.along_motion => Atom::num(0),
             Some(Rule::Invariant) => self.derive(&q.expr, dir),

@@ -34,15 +34,27 @@ pub enum Expr {
         component: PointComponent,
     },
     /// the length of a run of a path's straight pieces through `points` (two or more
-    /// fixed points), one of which wraps over surface `surface` (segment, index in its
-    /// `surfaces`) where the straight line would cut it, else the straight distance (a
-    /// muscle length only).  With more than two points the piece is chosen as
+    /// fixed points) wrapped over surfaces (a muscle length only).  One surface over
+    /// all the points: one piece wraps over it where the straight line would cut it,
+    /// else the path is straight; with more than two points the piece is chosen as
     /// OpenSim's `PathWrap` over a range chooses it: the first whose line cuts the
-    /// surface, else the one a side makes wrap that lengthens the path least.
+    /// surface, else the one a side makes wrap that lengthens the path least.  Several
+    /// surfaces whose ranges share pieces: OpenSim's passes over them in turn
+    /// (`GeometryPath::applyWrapObjects`), each wrapping the path the others left.
     Wrap {
         points: Vec<(usize, Option<usize>)>,
-        surface: (usize, usize),
+        wraps: Vec<PathWrap>,
     },
+}
+
+/// A surface a path wraps over, from its fixed point `first` to `last` (indices
+/// into the `points` of its [`Expr::Wrap`]; OpenSim's `PathWrap` and its `range`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathWrap {
+    /// (segment, index in its `surfaces`)
+    pub surface: (usize, usize),
+    pub first: usize,
+    pub last: usize,
 }
 
 /// Which kinematic quantity of a point an expression uses.

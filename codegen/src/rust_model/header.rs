@@ -74,7 +74,15 @@ pub(super) fn header(w: &mut String, cx: &Ctx, source: &str) {
             .collect();
         let _ = writeln!(w, "#[allow(unused_imports)]\nuse ::biomotion_runtime::muscle::{{Activation, Eccentric, EvalMode, HillMuscle, MuscleElement, MuscleEval, QuadraticSpring, {}}};\n", tabled.join(", "));
     }
+    if !cx.lw.dag.paths.is_empty() {
+        // the paths over several surfaces computed at run time (as jets)
+        let _ = writeln!(
+            w,
+            "#[allow(unused_imports)]\nuse ::biomotion_runtime::wrapping::{{path_jet, path_tangent}};\n"
+        );
+    }
     super::splines::table(w, &cx.lw.dag.splines, "");
+    super::wrap_paths::table(w, &cx.lw.dag.paths, "");
     let _ = writeln!(
         w,
         "/// Model name.\npub const NAME: &str = {:?};",

@@ -10,6 +10,7 @@ mod model_impl;
 mod muscles;
 mod outputs;
 mod splines;
+mod wrap_paths;
 
 use crate::dag::NodeId;
 use crate::emit::Emitted;
@@ -139,6 +140,7 @@ pub fn cross_check_module(
     };
     let mut table = String::new();
     splines::table(&mut table, &lw.dag.splines, "    ");
+    wrap_paths::table(&mut table, &lw.dag.paths, "    ");
     format!(
         "\n/// The same model derived by the other method (`{method}`), to check the two agree.\npub mod cross_check {{\n    use super::*;\n{table}    /// Method of this derivation.\n    pub const METHOD: &str = {method:?};\n    /// Operations of this derivation's mass matrix + forcing.\n    pub const OP_COUNT: usize = {};\n    /// Mass matrix and forcing of the other method.\n    #[allow(non_snake_case, unused_variables, clippy::all)]\n    pub fn mass_matrix_and_forcing(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{}) -> (SMatrix<f64, NV, NV>, SVector<f64, NV>) {{\n        let mut __m = SMatrix::<f64, NV, NV>::zeros();\n        let mut __f = SVector::<f64, NV>::zeros();\n{}        (__m, __f)\n    }}\n}}\n",
         e.ops,

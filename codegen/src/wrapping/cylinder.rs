@@ -78,7 +78,7 @@ pub(super) fn piece(
 }
 
 /// A unit direction across `axis` (the plane's `x` when no side is declared).
-fn across(axis: &[f64; 3]) -> [f64; 3] {
+pub(super) fn across(axis: &[f64; 3]) -> [f64; 3] {
     let k = (0..3)
         .min_by(|&i, &j| axis[i].abs().total_cmp(&axis[j].abs()))
         .expect("three components");

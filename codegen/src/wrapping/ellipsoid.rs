@@ -37,16 +37,9 @@ pub(super) fn piece(
     };
     let pe = turn(p, tape, "pe");
     let qe = turn(q, tape, "se");
-    // the half it keeps the path on: the axis `side` is, and which way
-    let (axis, sign) = match s.side {
+    let (axis, sign) = match side(s) {
         None => (-1.0, 0.0),
-        Some(v) => {
-            let along = |k: usize| (0..3).map(|i| v[i] * s.rotation[i][k]).sum::<f64>();
-            let k = (0..3)
-                .max_by(|&i, &j| along(i).abs().total_cmp(&along(j).abs()))
-                .expect("three axes");
-            (k as f64, along(k).signum())
-        }
+        Some((k, sign)) => (k as f64, sign),
     };
     let mut args: Vec<Atom> = s.radii.iter().map(|r| sy.expr(r, tape)).collect();
     args.push(number(axis));
@@ -68,4 +61,15 @@ pub(super) fn piece(
         cuts: wraps,
         on_length: None,
     }
+}
+
+/// The half an ellipsoid keeps the path on: the axis its `side` is along, and which way.
+pub(super) fn side(s: &Surface) -> Option<(usize, f64)> {
+    s.side.map(|v| {
+        let along = |k: usize| (0..3).map(|i| v[i] * s.rotation[i][k]).sum::<f64>();
+        let k = (0..3)
+            .max_by(|&i, &j| along(i).abs().total_cmp(&along(j).abs()))
+            .expect("three axes");
+        (k, along(k).signum())
+    })
 }

@@ -10,16 +10,18 @@
 //! is continuous and smooth through lift-off (the arc's angle goes to zero there), so
 //! the moment arms `-dL/dq` are continuous too; the only jumps are where a point
 //! enters the surface (no wrap, as OpenSim) and, on a cylinder with a side, where the
-//! path's sense round it turns over.
+//! path's sense round it turns over.  Several surfaces whose ranges share pieces are
+//! one [`path`] computed at run time, OpenSim's passes over them in turn.
 
 mod arc;
 mod cylinder;
 mod ellipsoid;
+mod path;
 mod sphere;
 
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use linkage_spec::ir::SurfaceShape;
+use linkage_spec::ir::{self, SurfaceShape};
 use symbolica::atom::{Atom, AtomCore};
 
 /// One piece's wrap over a surface, as the surface kinds give it.
@@ -38,7 +40,8 @@ pub(super) struct Piece {
 }
 
 /// The length of the run of pieces through `points` (segment, point or `None` for
-/// the centre of mass) of which one wraps over surface `surface` (segment, index).
+/// the centre of mass) wrapped over `wraps`: one surface (segment, index) over all of
+/// them is wrapped here, several go to [`path`].
 ///
 /// Two points: their piece wraps wherever it would cut the surface.  More (a `wrap`
 /// over a range of the path): the piece is chosen as OpenSim's `PathWrap` chooses
@@ -49,9 +52,13 @@ pub(super) struct Piece {
 pub fn path_length(
     sy: &Symbols,
     points: &[(usize, Option<usize>)],
-    surface: (usize, usize),
+    wraps: &[ir::PathWrap],
     tape: &mut Tape,
 ) -> Atom {
+    let surface = match wraps {
+        [w] if w.first == 0 && w.last + 1 == points.len() => w.surface,
+        _ => return path::length(sy, points, wraps, tape),
+    };
     let name = sy.surfaces[surface.0][surface.1].name.clone();
     if let [from, to] = points {
         // wrapped where it wraps and both points are outside, else straight

@@ -17,8 +17,9 @@
 //! and second derivatives with respect to the two points (the branches are taken on
 //! the values).
 
+use super::circle::Verdict;
 use super::closest_point::{on_ellipsoid, on_ellipsoid_from, on_ellipsoid_with_jacobian, Guess};
-use super::Jet;
+use super::{Jet, Over};
 use gauss_quad::legendre::GaussLegendre;
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual2SVec64, DualSVec64};
@@ -122,12 +123,41 @@ fn unit<T: Jet>(a: V<T>) -> V<T> {
 impl Ellipsoid {
     /// The piece from `p1` to `p2` (points in the ellipsoid's frame).
     pub fn wrap<T: Jet>(&self, p1: V<T>, p2: V<T>) -> Wrap<T> {
-        let straight = norm(sub(p1, p2));
-        let no = |outside: bool| Wrap {
-            length: straight,
-            wraps: false,
-            outside,
-        };
+        match self.cut(p1, p2) {
+            Ok(w) => Wrap {
+                length: w.total,
+                wraps: true,
+                outside: true,
+            },
+            Err(verdict) => Wrap {
+                length: norm(sub(p1, p2)),
+                wraps: false,
+                outside: verdict != Verdict::Inside,
+            },
+        }
+    }
+
+    /// The piece from `p1` to `p2` with its tangent points, for a path over several
+    /// surfaces (OpenSim's verdict: an end inside, the line misses, or it cuts).
+    pub fn over<T: Jet>(&self, p1: V<T>, p2: V<T>) -> Over<T> {
+        match self.cut(p1, p2) {
+            Ok(w) => Over {
+                verdict: Verdict::Cuts,
+                r1: w.t1,
+                r2: w.t2,
+                arc: w.arc,
+            },
+            Err(verdict) => Over {
+                verdict,
+                r1: p1,
+                r2: p2,
+                arc: T::from(0.0),
+            },
+        }
+    }
+
+    /// The wrapped piece where the straight line cuts the ellipsoid, else why not.
+    fn cut<T: Jet>(&self, p1: V<T>, p2: V<T>) -> Result<Planar<T>, Verdict> {
         // OpenSim works in coordinates scaled to a mean radius of one
         let f = 3.0 / self.radii.iter().sum::<f64>();
         let a = self.radii.map(|r| r * f);
@@ -135,12 +165,12 @@ impl Ellipsoid {
         let level = |p: V<T>| (0..3).map(|i| (p[i].re() / a[i]).powi(2)).sum::<f64>() - 1.0;
         let (p1e, p2e) = (level(p1), level(p2));
         if p1e < -1e-4 || p2e < -1e-4 {
-            return no(false);
+            return Err(Verdict::Inside);
         }
         // the two ends in line with the centre
         let along = dot(unit(p1), unit(p2)).re() - 1.0;
         if along.abs() < 1e-4 {
-            return no(true);
+            return Err(Verdict::Misses);
         }
         // where the line meets the ellipsoid: p2 + l (p1 - p2), l in (0, 1)
         let p1p2 = sub(p1, p2);
@@ -149,23 +179,26 @@ impl Ellipsoid {
         let (aa, bb, cc) = (dot(f1, f1), dot(f1, f2) * 2.0, dot(f2, f2) - 1.0);
         let disc = bb * bb - aa * cc * 4.0;
         if disc.re() < 0.0 {
-            return no(true);
+            return Err(Verdict::Misses);
         }
         let l1 = (-bb + disc.sqrt()) / (aa * 2.0);
         let l2 = (-bb - disc.sqrt()) / (aa * 2.0);
         let inside = |l: T| 0.0 < l.re() && l.re() < 1.0;
         if !inside(l1) || !inside(l2) {
-            return no(true);
+            return Err(Verdict::Misses);
         }
         let r1 = add(p2, scale(p1p2, l1));
         let r2 = add(p2, scale(p1p2, l2));
         let c1 = self.plane_point(a, p1p2, r1, sub(r2, r1));
-        let wrapped = planar_wrap(a, p1, p2, c1, p1e.abs() < 1e-4, p2e.abs() < 1e-4);
-        Wrap {
-            length: wrapped * (1.0 / f),
-            wraps: true,
-            outside: true,
-        }
+        let w = planar_wrap(a, p1, p2, c1, p1e.abs() < 1e-4, p2e.abs() < 1e-4);
+        // back to the ellipsoid's size
+        let g = 1.0 / f;
+        Ok(Planar {
+            total: w.total * g,
+            arc: w.arc * g,
+            t1: w.t1.map(|x| x * g),
+            t2: w.t2.map(|x| x * g),
+        })
     }
 
     /// OpenSim's point `c1` of the ellipsoid that, with the two ends, sets the plane of
@@ -404,7 +437,14 @@ fn fan_quadratic<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
 /// The shortest path from `p1` to `p2` round the ellipse that the plane through them
 /// and `c1` cuts from the ellipsoid `a`, passing on `c1`'s side of the line `p1 p2`.
 /// An end on the surface (`on1`, `on2`) is its own tangent point.
-fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2: bool) -> T {
+fn planar_wrap<T: Jet>(
+    a: [f64; 3],
+    p1: V<T>,
+    p2: V<T>,
+    c1: V<T>,
+    on1: bool,
+    on2: bool,
+) -> Planar<T> {
     // the plane's orthonormal axes, from p1
     let e1 = unit(sub(p1, p2));
     let n = unit(cross(sub(p1, p2), sub(p1, c1)));
@@ -501,7 +541,21 @@ fn planar_wrap<T: Jet>(a: [f64; 3], p1: V<T>, p2: V<T>, c1: V<T>, on1: bool, on2
             T::from(0.0)
         }
     };
-    dist(z1, zt1) + arc + dist(zt2, z2)
+    let space = |z: [T; 2]| add(p1, add(scale(e1, z[0]), scale(e2, z[1])));
+    Planar {
+        total: dist(z1, zt1) + arc + dist(zt2, z2),
+        arc,
+        t1: space(zt1),
+        t2: space(zt2),
+    }
+}
+
+/// A wrapped piece in a plane: its whole length, the arc's, and the tangent points.
+struct Planar<T> {
+    total: T,
+    arc: T,
+    t1: V<T>,
+    t2: V<T>,
 }
 
 /// The arc's quadrature rule on `[-1, 1]` for an ellipsoid of that ratio of radii,

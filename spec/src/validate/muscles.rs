@@ -475,14 +475,43 @@ pub(super) fn path_length(e: &Expr, wrap: Option<&Expr>, scope: &Scope) -> Resul
         None => Vec::new(),
         Some(w) => wrap_ranges(w, &a.elems, &points, scope)?,
     };
+    // each range its own stretch, unless two share a piece: then one stretch over all
+    // of them (OpenSim's passes take every surface of the path in turn)
+    let shared = ranges.iter().enumerate().any(|(i, r)| {
+        ranges[..i]
+            .iter()
+            .any(|o| r.first < o.last && o.first < r.last)
+    });
+    let stretches: Vec<(usize, usize, Vec<&WrapRange>)> = if shared {
+        let first = ranges.iter().map(|r| r.first).min().expect("two ranges");
+        let last = ranges.iter().map(|r| r.last).max().expect("two ranges");
+        if let Some(k) =
+            (first..=last).find(|&k| points[k].surface.is_some() || points[k].when.is_some())
+        {
+            return Err(Error::new_spanned(
+                &a.elems[k],
+                "a path wrapped over several surfaces that share pieces has fixed points only from the first surface's range to the last's (no conditional points, no surface between points)",
+            ));
+        }
+        vec![(first, last, ranges.iter().collect())]
+    } else {
+        ranges.iter().map(|r| (r.first, r.last, vec![r])).collect()
+    };
     let mut total: Option<ir::Expr> = None;
     for w in fixed.windows(2) {
         let (from, to) = (w[0], w[1]);
-        if let Some(r) = ranges.iter().find(|r| r.first <= from && to <= r.last) {
-            if from == r.first {
+        if let Some((first, last, over)) = stretches.iter().find(|r| r.0 <= from && to <= r.1) {
+            if from == *first {
                 let stretch = ir::Expr::Wrap {
-                    points: (r.first..=r.last).map(|k| points[k].at).collect(),
-                    surface: r.surface,
+                    points: (*first..=*last).map(|k| points[k].at).collect(),
+                    wraps: over
+                        .iter()
+                        .map(|r| ir::PathWrap {
+                            surface: r.surface,
+                            first: r.first - first,
+                            last: r.last - first,
+                        })
+                        .collect(),
                 };
                 total = Some(match total {
                     None => stretch,
@@ -509,7 +538,11 @@ pub(super) fn path_length(e: &Expr, wrap: Option<&Expr>, scope: &Scope) -> Resul
             }
             ir::Expr::Wrap {
                 points: vec![points[from].at, points[to].at],
-                surface,
+                wraps: vec![ir::PathWrap {
+                    surface,
+                    first: 0,
+                    last: 1,
+                }],
             }
         } else {
             // on(c) = step(q - lo) step(hi - q)
@@ -566,8 +599,8 @@ struct WrapRange {
 /// The `wrap` field: `[SEGMENT.SURFACE, SEGMENT.SURFACE(FROM, TO), ..]`, each over the
 /// whole path or from point `FROM` to point `TO` of it (OpenSim's `PathWrap` and its
 /// `range`).  Its points must be fixed (conditional points would make the pieces
-/// themselves switch) and the ranges must not share a piece: OpenSim wraps a piece
-/// over several surfaces by iterating over them, which is not derived here.
+/// themselves switch).  Ranges that share a piece are wrapped together, by OpenSim's
+/// passes over the surfaces in turn.
 fn wrap_ranges(
     w: &Expr,
     elems: &syn::punctuated::Punctuated<Expr, syn::token::Comma>,
@@ -674,10 +707,10 @@ fn wrap_ranges(
                 ));
             }
         }
-        if out.iter().any(|r| first < r.last && r.first < last) {
+        if out.iter().any(|r| r.surface == surface) {
             return Err(Error::new_spanned(
                 entry,
-                "two wrapping surfaces over the same piece of the path: OpenSim's iteration over several surfaces is not supported; give each surface its own range of points",
+                "this surface is already in the path's `wrap` list; a path wraps over each surface once",
             ));
         }
         out.push(WrapRange {
