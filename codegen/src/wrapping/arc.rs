@@ -9,12 +9,8 @@
 //! line cuts the circle; at lift-off the angle is zero and the wrapped length meets the
 //! straight one with the same slope.
 //!
-//! A `side` (the plane's `+x`: the path must pass the circle there, OpenSim's
-//! quadrant) fixes the sense: counterclockwise where `S` is above `P` (`y_S > y_P`),
-//! passing `+x` going up.  A line that passes on the far side of the centre between
-//! the points then makes the path go round the long way (angle past pi); a line that
-//! clears the circle on the right side, or whose closest approach to the centre is
-//! outside the piece, does not wrap.
+//! (A cylinder with a side follows OpenSim's sign rules, which are computed at run time:
+//! `biomotion_runtime::wrapping::cylinder`.)
 
 use crate::tape::Tape;
 use symbolica::atom::{Atom, AtomCore};
@@ -29,20 +25,12 @@ pub(super) struct Arc {
     pub wraps: Atom,
     /// positive while both points are outside the circle
     pub outside: Atom,
-    /// positive where the straight line cuts the circle between the points (with a
-    /// side: passing it on that side), OpenSim's `mandatoryWrap`; where the path wraps
-    /// and this is not positive, it goes the long way round (OpenSim's `wrapped`)
+    /// positive where the straight line cuts the circle between the points, OpenSim's
+    /// `mandatoryWrap`
     pub cuts: Atom,
 }
 
-pub(super) fn arc(
-    name: &str,
-    p: [Atom; 2],
-    s: [Atom; 2],
-    r: &Atom,
-    side: bool,
-    tape: &mut Tape,
-) -> Arc {
+pub(super) fn arc(name: &str, p: [Atom; 2], s: [Atom; 2], r: &Atom, tape: &mut Tape) -> Arc {
     let half = Atom::num(1) / Atom::num(2);
     let rho2_p = tape.define(
         &format!("{name}_rho2_p"),
@@ -72,32 +60,11 @@ pub(super) fn arc(
         p[0].clone() * s[0].clone() + p[1].clone() * s[1].clone(),
     );
     // the sense's cross product: the centre lies to the left of the path (P x S > 0)
-    // going counterclockwise
-    let sense_cross = if side {
-        let sense = tape.sign(s[1].clone() - p[1].clone());
-        tape.define(&format!("{name}_cross_sensed"), sense * cross)
-    } else {
-        tape.abs(cross)
-    };
-    let phi = tape.atan2(sense_cross.clone(), dot.clone());
+    // going counterclockwise, whichever way is shorter
+    let sense_cross = tape.abs(cross);
+    let phi = tape.atan2(sense_cross, dot);
     let theta0 = tape.define(&format!("{name}_theta0"), phi - beta_p - beta_s);
-    let (theta, wraps) = if side {
-        let two_pi = Atom::num(2) * crate::symbols::number(std::f64::consts::PI);
-        // the closest approach's place along the piece, 0 at P and 1 at S
-        let d2 = rho2_p.clone() + rho2_s.clone() - Atom::num(2) * dot.clone();
-        let t = tape.define(&format!("{name}_t"), (rho2_p.clone() - dot) / d2);
-        let between = tape.select(t.clone(), Atom::num(1) - t.clone(), t);
-        let between = tape.define(&format!("{name}_between"), between);
-        let neg = -sense_cross;
-        let theta = tape.select(neg.clone(), theta0.clone() + two_pi, theta0.clone());
-        let wraps = tape.select(neg, between, theta0.clone());
-        (
-            tape.define(&format!("{name}_theta"), theta),
-            tape.define(&format!("{name}_wraps"), wraps),
-        )
-    } else {
-        (theta0.clone(), theta0.clone())
-    };
+    let (theta, wraps) = (theta0.clone(), theta0.clone());
     let outside = {
         let rp = rho2_p - r2.clone();
         let rs = rho2_s - r2;

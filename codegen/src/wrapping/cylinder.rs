@@ -21,8 +21,9 @@ pub(super) fn piece(
     tape: &mut Tape,
 ) -> Piece {
     let dim = p.len();
-    // the plane's axes: x along the side (or any direction across the axis), y = axis x x
-    let e1 = s.side.unwrap_or_else(|| across(&s.axis));
+    // the plane's axes: x any direction across the axis, y = axis x x (a cylinder with
+    // a side is wrapped at run time, `super::path`)
+    let e1 = across(&s.axis);
     let a = s.axis;
     let e2 = [
         a[1] * e1[2] - a[2] * e1[1],
@@ -37,7 +38,7 @@ pub(super) fn piece(
     };
     let pp = plane(p, tape, "p");
     let qq = plane(q, tape, "s");
-    let c = arc(name, pp, qq, &r, s.side.is_some(), tape);
+    let c = arc(name, pp, qq, &r, tape);
     let around = tape.define(
         &format!("{name}_around"),
         c.a_p.clone() + r.clone() * c.theta.clone() + c.a_s.clone(),

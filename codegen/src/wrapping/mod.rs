@@ -9,9 +9,10 @@
 //! are a jet the runtime computes from the two points (`Tape::wrap_jet`).  The length
 //! is continuous and smooth through lift-off (the arc's angle goes to zero there), so
 //! the moment arms `-dL/dq` are continuous too; the only jumps are where a point
-//! enters the surface (no wrap, as OpenSim) and, on a cylinder with a side, where the
-//! path's sense round it turns over.  Several surfaces whose ranges share pieces are
-//! one [`path`] computed at run time, OpenSim's passes over them in turn.
+//! enters the surface (no wrap, as OpenSim).  Several surfaces whose ranges share
+//! pieces are one [`path`] computed at run time, OpenSim's passes over them in turn;
+//! so is a cylinder with a side, whose OpenSim rules are sign tests of its tangent
+//! points rather than one sense of travel.
 
 mod arc;
 mod cylinder;
@@ -45,18 +46,24 @@ pub(super) struct Piece {
 ///
 /// Two points: their piece wraps wherever it would cut the surface.  More (a `wrap`
 /// over a range of the path): the piece is chosen as OpenSim's `PathWrap` chooses
-/// it (`GeometryPath::applyWrapObjects` with one surface): the first piece whose
-/// straight line cuts the surface; where none does, of the pieces a cylinder's side
-/// makes wrap the long way round, the one that lengthens the path least; else none.
-/// The choice is a chain of switches, so the moment arms are the chosen piece's.
+/// it (`GeometryPath::applyWrapObjects` with one surface, no side): the first piece
+/// whose straight line cuts the surface, else none.  The choice is a chain of
+/// switches, so the moment arms are the chosen piece's.
 pub fn path_length(
     sy: &Symbols,
     points: &[(usize, Option<usize>)],
     wraps: &[ir::PathWrap],
     tape: &mut Tape,
 ) -> Atom {
+    // a cylinder with a side goes to the run-time path too, even alone: OpenSim's side
+    // rules (`WrapCylinder::wrapLine`) choose tangent points by their signs in ways the
+    // closed form's single sense of travel does not follow (11% of random pieces)
+    let sided = |w: &ir::PathWrap| {
+        let s = &sy.surfaces[w.surface.0][w.surface.1];
+        s.shape == SurfaceShape::Cylinder && s.side.is_some()
+    };
     let surface = match wraps {
-        [w] if w.first == 0 && w.last + 1 == points.len() => w.surface,
+        [w] if w.first == 0 && w.last + 1 == points.len() && !sided(w) => w.surface,
         _ => return path::length(sy, points, wraps, tape),
     };
     let name = sy.surfaces[surface.0][surface.1].name.clone();
@@ -74,7 +81,7 @@ pub fn path_length(
         .map(|(k, w)| piece(sy, w[0], w[1], surface, &format!("{name}{}", k + 1), tape))
         .collect();
     let mut straight = Atom::num(0);
-    // (where it cuts, where it wraps only the long way round, the added length)
+    // (where it cuts, the added length)
     let mut choices = Vec::new();
     for (k, pc) in pieces.into_iter().enumerate() {
         let tag = format!("{name}{}", k + 1);
@@ -84,27 +91,14 @@ pub fn path_length(
             cuts = tape.select(on, cuts, Atom::num(-1));
         }
         let cuts = tape.define(&format!("{tag}_cuts"), cuts);
-        let wraps = tape.select(pc.outside, pc.wraps, Atom::num(-1));
-        let long_way = tape.select(cuts.clone(), Atom::num(-1), wraps);
-        let long_way = tape.define(&format!("{tag}_long_way"), long_way);
         let added = tape.define(&format!("{tag}_added"), pc.wrapped - pc.straight);
-        choices.push((cuts, long_way, added));
+        choices.push((cuts, added));
     }
-    // the long-way wraps: the least added length, the first of equals (OpenSim's `<`)
-    let (mut any, mut least) = (Atom::num(-1), Atom::num(0));
-    for (k, (_, long_way, added)) in choices.iter().enumerate() {
-        let pick = if k == 0 {
-            added.clone()
-        } else {
-            let better = tape.select(least.clone() - added.clone(), added.clone(), least.clone());
-            tape.select(any.clone(), better, added.clone())
-        };
-        least = tape.select(long_way.clone(), pick, least);
-        any = tape.select(long_way.clone(), Atom::num(1), any);
-    }
-    // the first piece that cuts the surface comes before them
-    let mut added = least;
-    for (cuts, _, a) in choices.iter().rev() {
+    // the first piece that cuts the surface wraps over it (no side here: only a
+    // cylinder's side makes a piece go the long way round, and those are wrapped at
+    // run time)
+    let mut added = Atom::num(0);
+    for (cuts, a) in choices.iter().rev() {
         added = tape.select(cuts.clone(), a.clone(), added);
     }
     let added = tape.define(&format!("{name}_added"), added);

@@ -28,7 +28,7 @@ pub(super) fn piece(name: &str, p: &[Atom], q: &[Atom], r: Atom, tape: &mut Tape
     let cross = tape.define(&format!("{name}_pxs"), cross);
     let sx = pdots / rho_p.clone();
     let sy = cross / rho_p.clone();
-    let c = arc(name, [rho_p, Atom::num(0)], [sx, sy], &r, false, tape);
+    let c = arc(name, [rho_p, Atom::num(0)], [sx, sy], &r, tape);
     let straight = tape.define(&format!("{name}_straight"), distance(p, q));
     Piece {
         straight,

@@ -24,8 +24,9 @@ pub struct Cylinder {
 
 impl Cylinder {
     /// The piece from `p` to `s` over the cylinder of radius `r` and half length
-    /// `half` (if finite).
-    pub fn over<T: Jet>(&self, r: f64, half: f64, p: [T; 3], s: [T; 3]) -> Over<T> {
+    /// `half` (if finite); `several`: in a path over several surfaces, where OpenSim
+    /// slides the tangent points to tangency (alone, it leaves them on the apex plane).
+    pub fn over<T: Jet>(&self, r: f64, half: f64, p: [T; 3], s: [T; 3], several: bool) -> Over<T> {
         let (pp, ss) = ([p[0], p[1]], [s[0], s[1]]);
         let c = if self.sided {
             sided(pp, ss, r)
@@ -56,7 +57,7 @@ impl Cylinder {
         if self.finite && r1[2].re().abs() > half && r2[2].re().abs() > half {
             verdict = Verdict::Misses;
         }
-        let arc = spiral(p, s, r, &mut r1, &mut r2, c.spin);
+        let arc = spiral(p, s, r, &mut r1, &mut r2, c.spin, several);
         Over {
             verdict,
             r1,
@@ -141,18 +142,27 @@ const SPIRAL_PIECE: f64 = 0.002;
 
 /// OpenSim's spiral from `r1` to `r2` (`WrapCylinder::_make_spiral_path`, in a path of
 /// several surfaces): turning by `spin` about the axis and rising evenly, of length
-/// `sqrt((R theta)^2 + rise^2)`; where the spiral is two pieces or more, each tangent
+/// `sqrt((R theta)^2 + rise^2)`; in a path over several surfaces, where the spiral is two
+/// pieces or more, each tangent
 /// point is slid along the axis (by 1.5 times the way to where the line from its end
 /// through the spiral's first piece meets its line) until the line to it is within
 /// 0.1 degree of the spiral's direction.  Returns the spiral's length.
-fn spiral<T: Jet>(p: V<T>, s: V<T>, r: f64, r1: &mut V<T>, r2: &mut V<T>, spin: T) -> T {
+fn spiral<T: Jet>(
+    p: V<T>,
+    s: V<T>,
+    r: f64,
+    r1: &mut V<T>,
+    r2: &mut V<T>,
+    spin: T,
+    several: bool,
+) -> T {
     let dn = [T::from(0.0), T::from(0.0), T::from(1.0)];
     let mut iterations = 0;
     loop {
         let rise = r2[2] - r1[2];
         let length = ((spin * r) * (spin * r) + rise * rise).sqrt();
         let pieces = (length.re() / SPIRAL_PIECE) as usize;
-        if pieces < 2 || iterations >= SPIRAL_ITERATIONS {
+        if !several || pieces < 2 || iterations >= SPIRAL_ITERATIONS {
             return length;
         }
         let at = |from: V<T>, t: f64| -> V<T> {
@@ -345,7 +355,7 @@ mod tests {
             finite: false,
         };
         let (r, p, s) = (0.3, [1.0, 0.2, -0.4], [-0.9, 0.1, 0.7]);
-        let w = cyl.over(r, 0.0, p, s);
+        let w = cyl.over(r, 0.0, p, s, true);
         assert_eq!(w.verdict, Verdict::Cuts);
         // unrolled, the shortest path is the straight line; OpenSim's tangent points are
         // within 0.1 degree of tangency, which lengthens it by at most about
@@ -373,10 +383,16 @@ mod tests {
             sided: false,
             finite: true,
         };
-        assert_eq!(short.over(r, 2.0, p, s).verdict, Verdict::Cuts);
+        assert_eq!(short.over(r, 2.0, p, s, true).verdict, Verdict::Cuts);
         let high = ([1.0, 0.2, 1.0], [-0.9, 0.1, 1.2]);
-        assert_eq!(short.over(r, 2.0, high.0, high.1).verdict, Verdict::Cuts);
-        assert_eq!(short.over(r, 0.5, high.0, high.1).verdict, Verdict::Misses);
+        assert_eq!(
+            short.over(r, 2.0, high.0, high.1, true).verdict,
+            Verdict::Cuts
+        );
+        assert_eq!(
+            short.over(r, 0.5, high.0, high.1, true).verdict,
+            Verdict::Misses
+        );
     }
 
     #[test]
@@ -387,23 +403,90 @@ mod tests {
         };
         let r = 0.5;
         // both ends off the side: round the side whatever the line does
-        let far = cyl.over(r, 0.0, [-2.0, -1.0, 0.0], [-2.0, 1.0, 0.0]);
+        let far = cyl.over(r, 0.0, [-2.0, -1.0, 0.0], [-2.0, 1.0, 0.0], true);
         assert_eq!(far.verdict, Verdict::LongWay);
         assert!(far.r1[0] > 0.0 && far.r2[0] > 0.0);
         // an end on the side and the line cutting: the piece wraps there
         assert_eq!(
-            cyl.over(r, 0.0, [0.3, -2.0, 0.0], [0.2, 2.0, 0.0]).verdict,
+            cyl.over(r, 0.0, [0.3, -2.0, 0.0], [0.2, 2.0, 0.0], true)
+                .verdict,
             Verdict::Cuts
         );
         // an end on the side, the line clearing the circle on it: straight
         assert_eq!(
-            cyl.over(r, 0.0, [1.0, -2.0, 0.0], [1.2, 2.0, 0.0]).verdict,
+            cyl.over(r, 0.0, [1.0, -2.0, 0.0], [1.2, 2.0, 0.0], true)
+                .verdict,
             Verdict::Misses
         );
         // ends on opposite sides, the line's closest approach off the side: round it
         assert_eq!(
-            cyl.over(r, 0.0, [1.0, -2.0, 0.0], [-3.0, 2.0, 0.0]).verdict,
+            cyl.over(r, 0.0, [1.0, -2.0, 0.0], [-3.0, 2.0, 0.0], true)
+                .verdict,
             Verdict::LongWay
         );
+    }
+
+    /// OpenSim's WrapCylinder at random ends (`scripts/fixtures/sided_cylinder_opensim.py`,
+    /// OpenSim 4.6): sides `+x` and `-y` and a short cylinder with none, each a path
+    /// over that one surface.
+    #[test]
+    fn one_cylinder_equals_opensims() {
+        use crate::fixture_json::parse_json;
+        use crate::wrapping::{PathSurface, Pose, Shape, WrapPath};
+        const FIXTURE: &str = include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../tests/fixtures/muscles/sided_cylinder.json"
+        ));
+        let root = parse_json(FIXTURE);
+        for cyl in root.get("cylinders").arr() {
+            let quadrant = cyl.get("quadrant").str();
+            // the surface's axes as the generator sets them: x along the side, z along
+            // the cylinder's axis, y = z x x
+            let e1: [f64; 3] = match quadrant {
+                "+x" => [1.0, 0.0, 0.0],
+                "-y" => [0.0, -1.0, 0.0],
+                _ => [1.0, 0.0, 0.0],
+            };
+            let e2 = [-e1[1], e1[0], 0.0];
+            let rotation = std::array::from_fn(|i| [e1[i], e2[i], [0.0, 0.0, 1.0][i]]);
+            let surface = [PathSurface {
+                shape: Shape::Cylinder(Cylinder {
+                    sided: quadrant != "all",
+                    finite: true,
+                }),
+                first: 0,
+                last: 1,
+            }];
+            let path = WrapPath {
+                points: 2,
+                surfaces: &surface,
+                coordinates: 0,
+            };
+            let pose = Pose {
+                origin: [0.0; 3],
+                rotation,
+            };
+            let sizes = [cyl.get("radius").num(), cyl.get("length").num()];
+            let (mut wrapped, mut worst) = (0, 0.0f64);
+            for c in cyl.get("cases").arr() {
+                let end = |k: &str| -> [f64; 3] {
+                    let v = c.get(k).arr();
+                    [v[0].num(), v[1].num(), v[2].num()]
+                };
+                let l = path.length(&sizes, &[end("p"), end("s")], &[pose]);
+                let theirs = c.get("path_points").num() > 2.0;
+                assert_eq!(
+                    l.wraps > 0,
+                    theirs,
+                    "{quadrant}: {:?} {:?}",
+                    end("p"),
+                    end("s")
+                );
+                wrapped += usize::from(theirs);
+                worst = worst.max((l.length - c.get("length").num()).abs());
+            }
+            eprintln!("cylinder {quadrant}: {wrapped} of 300 wrap, lengths within {worst:.1e} m of OpenSim's");
+            assert!(wrapped > 20 && worst < 1e-12, "{quadrant}: {worst:e}");
+        }
     }
 }

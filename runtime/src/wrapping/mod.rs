@@ -84,7 +84,9 @@ pub fn ellipsoid_jet(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS
         {
             return e.jet;
         }
-        let jet = compute(args, order);
+        // a lower order's entry for the same arguments gives the plain run's results
+        let plain = c.entries.iter().find(|e| e.args == *args).map(|e| e.jet);
+        let jet = compute(args, order, plain);
         let slot = c.next;
         c.next = (c.next + 1) % CACHE_ENTRIES;
         if c.entries.len() < CACHE_ENTRIES {
@@ -104,7 +106,11 @@ pub fn ellipsoid_jet(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS
     })
 }
 
-fn compute(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS] {
+fn compute(
+    args: &[f64; ELLIPSOID_ARGS],
+    order: u8,
+    plain: Option<[f64; JET_PARTS]>,
+) -> [f64; JET_PARTS] {
     let side = (args[3] >= 0.0).then(|| (args[3] as usize, args[4]));
     let e = Ellipsoid {
         radii: [args[0], args[1], args[2]],
@@ -115,10 +121,19 @@ fn compute(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS] {
     let mut out = [0.0; JET_PARTS];
     // the value and the flags always from the plain run, so that they do not depend on
     // the order asked for first (a dual run's value can differ in the last bit)
-    let w = e.wrap([x[0], x[1], x[2]], [x[3], x[4], x[5]]);
-    out[0] = w.length;
-    out[WRAPS_PART] = if w.wraps { 1.0 } else { -1.0 };
-    out[OUTSIDE_PART] = if w.outside { 1.0 } else { -1.0 };
+    match plain {
+        Some(p) => {
+            out[0] = p[0];
+            out[WRAPS_PART] = p[WRAPS_PART];
+            out[OUTSIDE_PART] = p[OUTSIDE_PART];
+        }
+        None => {
+            let w = e.wrap([x[0], x[1], x[2]], [x[3], x[4], x[5]]);
+            out[0] = w.length;
+            out[WRAPS_PART] = if w.wraps { 1.0 } else { -1.0 };
+            out[OUTSIDE_PART] = if w.outside { 1.0 } else { -1.0 };
+        }
+    }
     match order {
         0 => {}
         1 => {
@@ -219,7 +234,13 @@ pub fn path_jet(path: &WrapPath, args: &[f64]) -> [f64; JET_PARTS] {
         {
             return e.jet;
         }
-        let jet = path_compute(path, args, order);
+        // a lower order's entry for the same state gives the plain run's results
+        let plain = c
+            .entries
+            .iter()
+            .find(|e| e.key == key && e.values[..] == args[..values])
+            .map(|e| e.jet);
+        let jet = path_compute(path, args, order, plain);
         let entry = PathEntry {
             key,
             values: args[..values].to_vec(),
@@ -237,15 +258,30 @@ pub fn path_jet(path: &WrapPath, args: &[f64]) -> [f64; JET_PARTS] {
     })
 }
 
-fn path_compute(path: &WrapPath, args: &[f64], order: u8) -> [f64; JET_PARTS] {
+fn path_compute(
+    path: &WrapPath,
+    args: &[f64],
+    order: u8,
+    plain: Option<[f64; JET_PARTS]>,
+) -> [f64; JET_PARTS] {
     let nsizes = path.sizes();
     let (sizes, rest) = args.split_at(nsizes);
     let mut out = [0.0; JET_PARTS];
-    // the value and the counts from the plain run (as for the ellipsoid)
-    let plain = path_run(path, sizes, |i| rest[i]);
-    out[0] = plain.length;
-    out[PATH_WRAPS_PART] = plain.wraps as f64;
-    out[PATH_PASSES_PART] = plain.passes as f64;
+    // the value and the counts from the plain run (as for the ellipsoid), unless a
+    // lower order's has them
+    match plain {
+        Some(p) => {
+            out[0] = p[0];
+            out[PATH_WRAPS_PART] = p[PATH_WRAPS_PART];
+            out[PATH_PASSES_PART] = p[PATH_PASSES_PART];
+        }
+        None => {
+            let plain = path_run(path, sizes, |i| rest[i]);
+            out[0] = plain.length;
+            out[PATH_WRAPS_PART] = plain.wraps as f64;
+            out[PATH_PASSES_PART] = plain.passes as f64;
+        }
+    }
     if order == 0 {
         return out;
     }

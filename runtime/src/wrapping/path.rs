@@ -274,7 +274,7 @@ impl WrapPath<'_> {
                 } else {
                     f64::INFINITY
                 };
-                c.over(sizes[0], half, p, s)
+                c.over(sizes[0], half, p, s, self.surfaces.len() > 1)
             }
             Shape::Sphere => sphere::over(sizes[0], p, s),
             Shape::Ellipsoid(e) => Ellipsoid {
