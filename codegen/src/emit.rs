@@ -400,56 +400,41 @@ impl Printer<'_> {
                         };
                         (s, Prec::Atom)
                     }
-                    (syntax, Fun::WrapJet { part }) => {
-                        let a: Vec<String> = args
+                    (
+                        syntax,
+                        f @ (Fun::WrapJet { .. } | Fun::PathJet { .. } | Fun::PathTangent { .. }),
+                    ) => {
+                        // a run-time wrap's call: (Rust, text, LaTeX) forms of its arguments
+                        let a = args
                             .iter()
                             .map(|&x| self.expr(x, Prec::Top, false))
-                            .collect();
-                        let order = self.jet_orders.get(&args).copied().unwrap_or(2);
-                        let s = match syntax {
-                            Syntax::Rust => {
-                                format!("ellipsoid_jet(&[{}], {order})[{part}]", a.join(", "))
-                            }
-                            Syntax::Text => format!("ellipsoid_wrap{part}({})", a.join(", ")),
-                            Syntax::Latex => {
-                                format!("\\mathcal{{W}}_{{{part}}}\\left({}\\right)", a.join(", "))
-                            }
-                        };
-                        (s, Prec::Atom)
-                    }
-                    (syntax, Fun::PathJet { path, part }) => {
-                        let a: Vec<String> = args
-                            .iter()
-                            .map(|&x| self.expr(x, Prec::Top, false))
-                            .collect();
-                        let s = match syntax {
-                            Syntax::Rust => {
-                                format!(
-                                    "path_jet(&WRAP_PATHS[{path}], &[{}])[{part}]",
-                                    a.join(", ")
+                            .collect::<Vec<String>>()
+                            .join(", ");
+                        let (rust, text, latex) = match f {
+                            Fun::WrapJet { part } => {
+                                let order = self.jet_orders.get(&args).copied().unwrap_or(2);
+                                (
+                                    format!("ellipsoid_jet(&[{a}], {order})[{part}]"),
+                                    format!("ellipsoid_wrap{part}({a})"),
+                                    format!("\\mathcal{{W}}_{{{part}}}\\left({a}\\right)"),
                                 )
                             }
-                            Syntax::Text => format!("wrap_path{path}_{part}({})", a.join(", ")),
-                            Syntax::Latex => format!(
-                                "\\mathcal{{P}}_{{{path},{part}}}\\left({}\\right)",
-                                a.join(", ")
+                            Fun::PathJet { path, part } => (
+                                format!("path_jet(&WRAP_PATHS[{path}], &[{a}])[{part}]"),
+                                format!("wrap_path{path}_{part}({a})"),
+                                format!("\\mathcal{{P}}_{{{path},{part}}}\\left({a}\\right)"),
                             ),
+                            Fun::PathTangent { path } => (
+                                format!("path_tangent(&WRAP_PATHS[{path}], &[{a}])[1]"),
+                                format!("wrap_path{path}_tangent({a})"),
+                                format!("\\mathcal{{P}}'_{{{path}}}\\left({a}\\right)"),
+                            ),
+                            _ => unreachable!("a run-time wrap's function"),
                         };
-                        (s, Prec::Atom)
-                    }
-                    (syntax, Fun::PathTangent { path }) => {
-                        let a: Vec<String> = args
-                            .iter()
-                            .map(|&x| self.expr(x, Prec::Top, false))
-                            .collect();
                         let s = match syntax {
-                            Syntax::Rust => {
-                                format!("path_tangent(&WRAP_PATHS[{path}], &[{}])[1]", a.join(", "))
-                            }
-                            Syntax::Text => format!("wrap_path{path}_tangent({})", a.join(", ")),
-                            Syntax::Latex => {
-                                format!("\\mathcal{{P}}'_{{{path}}}\\left({}\\right)", a.join(", "))
-                            }
+                            Syntax::Rust => rust,
+                            Syntax::Text => text,
+                            Syntax::Latex => latex,
                         };
                         (s, Prec::Atom)
                     }

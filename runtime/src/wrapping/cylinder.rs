@@ -10,6 +10,7 @@
 //! Coordinates are the cylinder's own: `z` along the axis, `+x` the side (if any).
 
 use super::circle::{round, Verdict};
+use super::vec3::{cross, dot, sub, unit_or_zero, V};
 use super::{Jet, Over};
 
 /// The shape's switches; its radius and length are values of the path's arguments
@@ -67,30 +68,6 @@ impl Cylinder {
     }
 }
 
-type V<T> = [T; 3];
-
-fn sub<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot<T: Jet>(a: V<T>, b: V<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn unit<T: Jet>(a: V<T>) -> V<T> {
-    let n = dot(a, a).sqrt();
-    if n.re() > 0.0 {
-        a.map(|x| x / n)
-    } else {
-        a
-    }
-}
-
 /// OpenSim's slide of the tangent points along the axis (`WrapCylinder::wrapLine`):
 /// the "apex" is the cylinder's point across the axis from where the line passes at
 /// the ends' weighted middle (`far`: the opposite one); each tangent point moves on
@@ -103,8 +80,11 @@ fn slide_to_apex_plane<T: Jet>(p: V<T>, s: V<T>, r: f64, r1: &mut V<T>, r2: &mut
     let mid: V<T> = [0, 1, 2].map(|i| p[i] + (s[i] - p[i]) * t);
     let zero = T::from(0.0);
     let axis_point = [zero, zero, mid[2]];
-    let normal = unit(cross(unit(sub(p, axis_point)), unit(sub(s, axis_point))));
-    let vert = unit(cross([zero, zero, T::from(1.0)], normal));
+    let normal = unit_or_zero(cross(
+        unit_or_zero(sub(p, axis_point)),
+        unit_or_zero(sub(s, axis_point)),
+    ));
+    let vert = unit_or_zero(cross([zero, zero, T::from(1.0)], normal));
     let apex1: V<T> = [0, 1, 2].map(|i| axis_point[i] + vert[i] * r);
     let apex2: V<T> = [0, 1, 2].map(|i| axis_point[i] - vert[i] * r);
     let (d1, d2) = (
@@ -116,7 +96,10 @@ fn slide_to_apex_plane<T: Jet>(p: V<T>, s: V<T>, r: f64, r1: &mut V<T>, r2: &mut
     } else {
         apex2
     };
-    let n = unit(cross(unit(sub(p, apex)), unit(sub(s, apex))));
+    let n = unit_or_zero(cross(
+        unit_or_zero(sub(p, apex)),
+        unit_or_zero(sub(s, apex)),
+    ));
     let d = -dot(p, n);
     if n[2].re().abs() < 1e-300 {
         return;
@@ -190,8 +173,8 @@ fn spiral<T: Jet>(
 /// tolerance in angle to the axis, slide `tp` along the axis past the line from `end`
 /// to `w`.
 fn adjust<T: Jet>(end: V<T>, dn: V<T>, tp: &mut V<T>, w: V<T>) -> bool {
-    let pr = unit(sub(*tp, end));
-    let rw = unit(sub(w, *tp));
+    let pr = unit_or_zero(sub(*tp, end));
+    let rw = unit_or_zero(sub(w, *tp));
     let alpha = dot(pr, dn).re().clamp(-1.0, 1.0).acos();
     let omega = dot(rw, dn).re().clamp(-1.0, 1.0).acos();
     if (alpha - omega).abs() <= TANGENCY {

@@ -19,6 +19,7 @@
 
 use super::circle::Verdict;
 use super::closest_point::{on_ellipsoid, on_ellipsoid_from, on_ellipsoid_with_jacobian, Guess};
+use super::vec3::{add, cross, dot, norm, scale, sub, unit, V};
 use super::{Jet, Over};
 use gauss_quad::legendre::GaussLegendre;
 use nalgebra::{Const, U1};
@@ -90,34 +91,6 @@ pub struct Wrap<T> {
     pub wraps: bool,
     /// both ends are outside the ellipsoid (else the piece is straight)
     pub outside: bool,
-}
-
-type V<T> = [T; 3];
-
-fn sub<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn add<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn scale<T: Jet>(a: V<T>, s: T) -> V<T> {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-fn dot<T: Jet>(a: V<T>, b: V<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross<T: Jet>(a: V<T>, b: V<T>) -> V<T> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm<T: Jet>(a: V<T>) -> T {
-    dot(a, a).sqrt()
-}
-fn unit<T: Jet>(a: V<T>) -> V<T> {
-    scale(a, norm(a).recip())
 }
 
 impl Ellipsoid {

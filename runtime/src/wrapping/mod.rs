@@ -27,6 +27,7 @@ pub mod cylinder;
 pub mod ellipsoid;
 pub mod path;
 pub mod sphere;
+mod vec3;
 
 pub use circle::Verdict;
 pub use cylinder::Cylinder;

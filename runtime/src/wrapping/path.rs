@@ -20,6 +20,7 @@
 use super::circle::Verdict;
 use super::cylinder::Cylinder;
 use super::ellipsoid::Ellipsoid;
+use super::vec3::distance;
 use super::{sphere, Jet, Over};
 
 /// The path's constant description: how many fixed points it has and its surfaces in
@@ -283,18 +284,6 @@ impl WrapPath<'_> {
             }
             .over(p, s),
         }
-    }
-}
-
-/// `|a - b|`, zero (and of zero derivative) where the points coincide: an end on a
-/// surface is its own tangent point.
-fn distance<T: Jet>(a: [T; 3], b: [T; 3]) -> T {
-    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if d2.re() > 0.0 {
-        d2.sqrt()
-    } else {
-        T::from(0.0)
     }
 }
 
