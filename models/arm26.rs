@@ -13,7 +13,6 @@
 //!
 //! What differs from the file: coupled coordinates are substituted by their coupler's
 //! function (their joints have no coordinate of their own);
-//! a cylinder's helix has exact tangent points (OpenSim's slide to 0.1 degree);
 //! each muscle's excitation is an input `e_NAME`. Conditional points switch at their range
 //! exactly (OpenSim allows 1e-5 rad either side).
 

@@ -424,8 +424,6 @@ class Model:
                 w.append(f"//! `{child}` (welded, inertia not positive definite, {mass} kg) is merged into its parent;")
         for muscle, why in self.omitted:
             w.append(f"//! muscle `{muscle}` is {why};")
-        if any(v["surfaces"] for v in self.bodies.values()):
-            w.append("//! a cylinder's helix has exact tangent points (OpenSim's slide to 0.1 degree);")
         w.append("//! each muscle's excitation is an input `e_NAME`. Conditional points switch at their range")
         w.append("//! exactly (OpenSim allows 1e-5 rad either side).")
         w.append("")

@@ -146,12 +146,11 @@ fn wrapped_and_via_point_paths_equal_opensims() {
         );
         assert!(w.straight_arm < 1e-12, "{name}: {:e} m", w.straight_arm);
         // wrapped: the bound for arm26, 1e-4 m.  (The ellipsoid's arc is exact
-        // where OpenSim walks a polyline of 1 mm pieces: a few 1e-6 m shorter.)  Our helix's tangent points are
-        // exact; OpenSim slides its own until their angle is within a tolerance, so its
-        // length is a little longer and its computeMomentArm (the path's geometry at its
-        // tangent points) differs from the derivative of its own length by up to 1.5e-4 m
-        // (BRA, fully extended: the fixture's fd_moment_arms): the moment arms are held to
-        // that derivative, the reported computeMomentArm deviation is larger
+        // where OpenSim walks a polyline of 1 mm pieces: a few 1e-6 m shorter.  The
+        // cylinder's tangent points are OpenSim's, on its apex plane, so those lengths
+        // agree to round-off; its computeMomentArm takes them as fixed and differs from
+        // its own length's derivative by up to 1.5e-4 m, BRA fully extended: the moment
+        // arms are held to that derivative, the computeMomentArm deviation is reported.)
         assert!(
             w.length < 1e-4,
             "{name}: length differs by {:e} m",

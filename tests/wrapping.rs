@@ -219,13 +219,13 @@ fn planar_wrapping_equals_opensims() {
     );
 }
 
-/// In space OpenSim's `WrapCylinder` slides its tangent points along the axis until
-/// the path is tangent to within 0.1 degree (`_adjust_tangent_point`), where ours are
-/// the exact shortest path (the helix of the unrolled cylinder).  So wherever a piece
-/// wraps a cylinder, ours is never longer than OpenSim's, which is another path round
-/// the same cylinder, and the two differ by OpenSim's tolerance: at most 1e-5 m in
-/// length and 1e-4 m in moment arm here (measured 4.9e-6 and 4.1e-5).  The sphere and
-/// the pieces that do not wrap agree to round-off.
+/// In space OpenSim's single wrap over a `WrapCylinder` puts its tangent points on the
+/// plane through the two points and the apex, which ours follows (symbolically; with a
+/// side, at run time): the lengths agree to round-off wherever a piece wraps a cylinder
+/// (they differed by up to 4.9e-6 m with the exact helix), the moment arms within
+/// 1e-4 m of OpenSim's computeMomentArm (measured 2.4e-5 m; it takes the tangent points
+/// as fixed, so it is not quite its length's derivative).  The sphere and the pieces
+/// that do not wrap agree to round-off.
 #[test]
 fn spatial_wrapping_against_opensims() {
     let all = opensim_paths(
@@ -248,21 +248,16 @@ fn spatial_wrapping_against_opensims() {
         let cylinder = mu != "ball";
         if cylinder && ours > line + 1e-12 {
             wrapped_cylinder += 1;
-            assert!(
-                ours <= theirs + 1e-12,
-                "{mu} at q_k = {}: ours {ours} is longer than OpenSim's {theirs}",
-                x[2]
-            );
-            cyl_l = cyl_l.max(theirs - ours);
+            cyl_l = cyl_l.max((theirs - ours).abs());
             cyl_r = cyl_r.max(arm_diff);
         } else {
             exact = exact.max((ours - theirs).abs()).max(arm_diff);
         }
     }
-    eprintln!("spatial wrapping against OpenSim: cylinders {cyl_l:e} m shorter at most, moment arms within {cyl_r:e} m ({wrapped_cylinder} wrapped); sphere and straight pieces within {exact:e} m");
+    eprintln!("spatial wrapping against OpenSim: cylinders' lengths within {cyl_l:e} m, moment arms within {cyl_r:e} m ({wrapped_cylinder} wrapped); sphere and straight pieces within {exact:e} m");
     assert!(wrapped_cylinder >= 40, "{wrapped_cylinder} wrapped states");
     assert!(
-        cyl_l < 1e-5 && cyl_r < 1e-4,
+        cyl_l < 1e-12 && cyl_r < 1e-4,
         "cylinders: length {cyl_l:e} m, moment arm {cyl_r:e} m"
     );
     assert!(exact < 1e-9, "sphere and straight pieces: {exact:e} m");
