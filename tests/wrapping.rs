@@ -236,7 +236,7 @@ fn spatial_wrapping_against_opensims() {
     let (mut cyl_l, mut cyl_r, mut exact): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut wrapped_cylinder = 0;
     for c in all.iter().filter(|c| !c.muscle.starts_with("capsule")) {
-        let (x, o, mu, theirs, arm_diff) = (&c.x, &c.o, c.muscle.as_str(), c.theirs, c.arm_diff);
+        let (o, mu, theirs, arm_diff) = (&c.o, c.muscle.as_str(), c.theirs, c.arm_diff);
         let ours = o[&format!("{mu}_L_m")];
         // the piece's straight line, to tell where ours wraps
         let (from, to) = if mu == "hamstrings" {

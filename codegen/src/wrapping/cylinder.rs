@@ -165,9 +165,9 @@ fn opensim_heights(
     let mid: [Atom; 3] =
         std::array::from_fn(|i| pp[i].clone() + t.clone() * (ss[i].clone() - pp[i].clone()));
     let axis_point = [Atom::num(0), Atom::num(0), mid[2].clone()];
-    let l1 = unit(sub(&pp, &axis_point), "apex_l1", tape);
-    let l2 = unit(sub(&ss, &axis_point), "apex_l2", tape);
-    let normal = unit(cross3(&l1, &l2), "apex_n", tape);
+    // (only directions matter below, so the normals need no normalising: OpenSim's
+    // unit vectors give the same apex and plane)
+    let normal = cross3(&sub(&pp, &axis_point), &sub(&ss, &axis_point));
     let vert = unit(
         [-normal[1].clone(), normal[0].clone(), Atom::num(0)],
         "apex_v",
@@ -184,9 +184,15 @@ fn opensim_heights(
     );
     let apex: [Atom; 3] =
         std::array::from_fn(|i| tape.select(nearer.clone(), apex1[i].clone(), apex2[i].clone()));
-    let u = unit(sub(&pp, &apex), "apex_u", tape);
-    let v = unit(sub(&ss, &apex), "apex_w", tape);
-    let n = unit(cross3(&u, &v), "apex_plane", tape);
+    let n: [Atom; 3] = {
+        let raw = cross3(&sub(&pp, &apex), &sub(&ss, &apex));
+        std::array::from_fn(|i| {
+            tape.define(
+                &format!("{name}_apex_plane{}", ["x", "y", "z"][i]),
+                raw[i].clone(),
+            )
+        })
+    };
     let d = -dot3(&pp, &n);
     // a tangent point's line along the axis meets the plane at z; kept where it moved
     // towards the other point (and within OpenSim's 10 m of its start)
