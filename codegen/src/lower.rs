@@ -19,16 +19,7 @@ impl<'t> Lowerer<'t> {
     pub fn new(tape: &'t Tape) -> Self {
         let mut dag = Dag::default();
         dag.splines = tape.splines.clone();
-        dag.paths = tape
-            .paths
-            .iter()
-            .map(|p| crate::dag::PathInfo {
-                name: p.name.clone(),
-                points: p.points,
-                surfaces: p.surfaces.clone(),
-                coordinates: p.coords.len(),
-            })
-            .collect();
+        dag.paths = tape.paths.iter().map(|p| p.info.clone()).collect();
         Lowerer {
             tape,
             dag,

@@ -79,9 +79,8 @@ pub struct Dir {
 /// inputs' derivatives in the coordinates (input by input) and their second
 /// derivatives (upper triangle, input by input).
 pub struct PathJet {
-    pub name: String,
-    pub points: usize,
-    pub surfaces: Vec<biomotion_runtime::wrapping::PathSurface>,
+    /// the description the generated code holds (`WRAP_PATHS`)
+    pub info: crate::dag::PathInfo,
     pub coords: Vec<Atom>,
     pub sizes: usize,
     pub values: Vec<Atom>,
@@ -90,15 +89,6 @@ pub struct PathJet {
 }
 
 impl PathJet {
-    /// The run time's description of the path.
-    pub fn runtime(&self) -> biomotion_runtime::wrapping::WrapPath<'_> {
-        biomotion_runtime::wrapping::WrapPath {
-            points: self.points,
-            surfaces: &self.surfaces,
-            coordinates: self.coords.len(),
-        }
-    }
-
     /// The arguments a part of order `order` reads.
     fn args(&self, order: u8) -> Vec<Atom> {
         let mut a = self.values.clone();
@@ -362,7 +352,7 @@ impl Tape {
         if let Some(a) = self.path_memo.get(&(path, part)) {
             return a.clone();
         }
-        let wrap = self.paths[path].name.clone();
+        let wrap = self.paths[path].info.name.clone();
         let name = match part as usize {
             0 => format!("L_{wrap}"),
             p if p <= 6 => format!("dL_{wrap}_d{}", p - 1),
@@ -400,12 +390,19 @@ impl Tape {
                 p == 0,
                 "a path over several surfaces is differentiated along a body's motion once only"
             );
-            let inputs: Vec<Atom> = self.paths[path].values[self.paths[path].sizes..].to_vec();
+            let nsizes = self.paths[path].sizes;
+            for size in self.paths[path].values[..nsizes].to_vec() {
+                assert!(
+                    self.derive(&size, dir).is_zero(),
+                    "a path over several surfaces has no derivative with respect to its surfaces' sizes"
+                );
+            }
+            let inputs: Vec<Atom> = self.paths[path].values[nsizes..].to_vec();
             let mut args = self.paths[path].values.clone();
             for x in &inputs {
                 args.push(self.derive(x, dir));
             }
-            let name = format!("dL_{}_d{}", self.paths[path].name, dir.key);
+            let name = format!("dL_{}_d{}", self.paths[path].info.name, dir.key);
             let e =
                 FunctionBuilder::new(symbol!("bm_pathtangent")).add_arg(&Atom::num(path as i64));
             let e = args.iter().fold(e, |e, x| e.add_arg(x)).finish();

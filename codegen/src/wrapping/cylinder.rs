@@ -27,13 +27,10 @@ pub(super) fn piece(
     let dim = p.len();
     // the plane's axes: x any direction across the axis, y = axis x x (a cylinder with
     // a side is wrapped at run time, `super::path`)
-    let e1 = across(&s.axis);
-    let a = s.axis;
-    let e2 = [
-        a[1] * e1[2] - a[2] * e1[1],
-        a[2] * e1[0] - a[0] * e1[2],
-        a[0] * e1[1] - a[1] * e1[0],
-    ];
+    let [e1, e2, a] = {
+        let m = axes(s);
+        [0, 1, 2].map(|j| [m[0][j], m[1][j], m[2][j]])
+    };
     let plane = |v: &[Atom], tape: &mut Tape, end: &str| -> [Atom; 2] {
         [
             tape.define(&format!("{name}_{end}1"), dot(v, &e1[..dim])),
@@ -88,8 +85,21 @@ pub(super) fn piece(
     }
 }
 
+/// A cylinder's axes in its segment's frame, as columns: `x` along its side (or across
+/// its axis), `y = z x x`, `z` its axis.
+pub(super) fn axes(s: &Surface) -> [[f64; 3]; 3] {
+    let e1 = s.side.unwrap_or_else(|| across(&s.axis));
+    let a = s.axis;
+    let e2 = [
+        a[1] * e1[2] - a[2] * e1[1],
+        a[2] * e1[0] - a[0] * e1[2],
+        a[0] * e1[1] - a[1] * e1[0],
+    ];
+    std::array::from_fn(|i| [e1[i], e2[i], a[i]])
+}
+
 /// A unit direction across `axis` (the plane's `x` when no side is declared).
-pub(super) fn across(axis: &[f64; 3]) -> [f64; 3] {
+fn across(axis: &[f64; 3]) -> [f64; 3] {
     let k = (0..3)
         .min_by(|&i, &j| axis[i].abs().total_cmp(&axis[j].abs()))
         .expect("three components");

@@ -10,7 +10,8 @@
 //! path rigidly and leave its length alone) are not among the jet's.  That assumes no
 //! coordinate above it also drives a joint below it (a coupler across it).
 
-use super::cylinder::across;
+use super::cylinder::axes as cylinder_axes;
+use crate::dag::PathInfo;
 use crate::symbols::{number, Symbols};
 use crate::tape::{PathJet, Tape};
 use biomotion_runtime::wrapping::{
@@ -80,17 +81,7 @@ pub(super) fn length(
         let axes: [[f64; 3]; 3] = match s.shape {
             SurfaceShape::Ellipsoid => s.rotation,
             SurfaceShape::Sphere => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-            SurfaceShape::Cylinder => {
-                // x along the side (or across the axis), z along the axis
-                let e1 = s.side.unwrap_or_else(|| across(&s.axis));
-                let a = s.axis;
-                let e2 = [
-                    a[1] * e1[2] - a[2] * e1[1],
-                    a[2] * e1[0] - a[0] * e1[2],
-                    a[0] * e1[1] - a[1] * e1[0],
-                ];
-                std::array::from_fn(|i| [e1[i], e2[i], a[i]])
-            }
+            SurfaceShape::Cylinder => cylinder_axes(s),
         };
         let centre = pad(&s
             .center
@@ -205,9 +196,12 @@ pub(super) fn length(
     let nsizes = sizes.len();
     sizes.extend(inputs);
     tape.path_jet(PathJet {
-        name,
-        points: points.len(),
-        surfaces,
+        info: PathInfo {
+            name,
+            points: points.len(),
+            surfaces,
+            coordinates: coords.len(),
+        },
         coords: coords.iter().map(|&k| sy.q[k].clone()).collect(),
         sizes: nsizes,
         values: sizes,

@@ -1,11 +1,12 @@
-//! A cylinder (OpenSim's `WrapCylinder`) in a path over several surfaces: across the
-//! axis the piece goes round the circle ([`super::circle`]); along the axis the
-//! shortest path is a helix, straight on the cylinder unrolled with the two tangent
-//! planes, so the whole piece is `sqrt((a_P + R theta + a_S)^2 + (z_S - z_P)^2)` and
-//! the tangent points rise along the axis in proportion.  A cylinder of finite
-//! length wraps while either tangent point lies on it.  The generator's symbolic
-//! form (`codegen/src/wrapping/cylinder.rs`) makes the same decisions for a single
-//! surface.
+//! A cylinder (OpenSim's `WrapCylinder`) at run time: every cylinder with a side, and
+//! every cylinder of a path over several surfaces.  Across the axis the piece goes
+//! round the circle: the shorter way without a side ([`super::circle`]), by OpenSim's
+//! sign rules with one ([`sided`]).  Along the axis the tangent points are OpenSim's:
+//! slid from their ends' heights to the plane through the ends and the apex (which
+//! decides whether a finite cylinder wraps) and, in a path over several surfaces, on to
+//! tangency; between them the piece is a spiral.  (A single cylinder without a side is
+//! wrapped symbolically by the generator, `codegen/src/wrapping/cylinder.rs`, with the
+//! same tangent points.)
 //!
 //! Coordinates are the cylinder's own: `z` along the axis, `+x` the side (if any).
 
