@@ -61,9 +61,12 @@ struct Worst {
     length: f64,
     arm_derivative: f64,
     arm_solver: f64,
-    /// wrapped states whose moment arms are over the issue's 1e-4 m from OpenSim's
-    /// length's derivative
-    arm_over: usize,
+    /// wrapped states within 0.01 rad of a jump of OpenSim's length (the fixture's
+    /// `jump_within`), and the largest moment-arm deviation there
+    near_jump: usize,
+    arm_near_jump: f64,
+    /// of those, the states whose moment arms are over 1e-4 m
+    near_jump_over: usize,
 }
 
 #[test]
@@ -103,9 +106,14 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             if case["path_points"][m].as_u64().unwrap() > fixed[i] {
                 w.wrapped += 1;
                 w.length = w.length.max(dl);
-                w.arm_derivative = w.arm_derivative.max(derivative);
-                w.arm_over += usize::from(derivative > 1e-4);
                 w.arm_solver = w.arm_solver.max(solver);
+                if case["jump_within"][m].is_null() {
+                    w.arm_derivative = w.arm_derivative.max(derivative);
+                } else {
+                    w.near_jump += 1;
+                    w.arm_near_jump = w.arm_near_jump.max(derivative);
+                    w.near_jump_over += usize::from(derivative > 1e-4);
+                }
             } else {
                 w.straight_length = w.straight_length.max(dl);
                 w.straight_arm = w.straight_arm.max(solver);
@@ -116,7 +124,8 @@ fn wrapped_and_via_point_paths_equal_opensims() {
         eprintln!(
             "arm26 {name}: {} states; {} not wrapped in OpenSim: length within {:.1e} m, moment arms {:.1e} m; \
              {} wrapped: length within {:.1e} m, moment arms within {:.1e} m of OpenSim's length's \
-             derivative ({} over 1e-4 m), {:.1e} m of its computeMomentArm",
+             derivative away from its jumps, {:.1e} m at the {} within 0.01 rad of one ({} over 1e-4 m), \
+             {:.1e} m of its computeMomentArm",
             w.states,
             w.states - w.wrapped,
             w.straight_length,
@@ -124,7 +133,9 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             w.wrapped,
             w.length,
             w.arm_derivative,
-            w.arm_over,
+            w.arm_near_jump,
+            w.near_jump,
+            w.near_jump_over,
             w.arm_solver
         );
     }
@@ -156,25 +167,30 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             "{name}: length differs by {:e} m",
             w.length
         );
-        if name == "TRIlong" {
-            // over three surfaces in turn each pass starts from the tangent points the
-            // last left, and OpenSim's length reads some where they were first found
-            // (its per-state cache of a point's place): its construction is followed,
-            // but its inexact tangent points (the ellipsoid's iteration) enter to first
-            // order, which leaves 2 of the 218 wrapped states over the 1e-4 m for the
-            // moment arms (1.4e-4 and 1.4e-3 m, where the shoulder's arm turns over)
-            assert!(w.arm_over <= 2, "{name}: {} states over 1e-4 m", w.arm_over);
-            assert!(
-                w.arm_derivative < 2e-3,
-                "{name}: moment arm differs by {:e} m",
-                w.arm_derivative
-            );
-        } else {
-            assert!(
-                w.arm_derivative < 1e-4,
-                "{name}: moment arm differs by {:e} m",
-                w.arm_derivative
-            );
+        // the moment arms: the issue's 1e-4 m from the derivative of OpenSim's length
+        // wherever that length is smooth within 0.01 rad.  Over several surfaces in turn
+        // (TRIlong) OpenSim's passes stop on a 0.5 mm change of length, so where a pass
+        // more or less is taken its length jumps (by up to 8e-4 m): the slopes either
+        // side belong to different constructions, and ours, which follows it with tangent
+        // points a few 1e-6 m from its iterated ones, switches within a few mrad of it.
+        assert!(
+            w.arm_derivative < 1e-4,
+            "{name}: moment arm differs by {:e} m",
+            w.arm_derivative
+        );
+        // near its jumps: 2 of TRIlong's 34 such states are over 1e-4 m (1.4e-4 and
+        // 1.4e-3 m, where the shoulder's arm turns over between two jumps)
+        assert!(
+            w.near_jump_over <= 2 && w.arm_near_jump < 2e-3,
+            "{name}: {} states near a jump over 1e-4 m, up to {:e} m",
+            w.near_jump_over,
+            w.arm_near_jump
+        );
+        if name != "TRIlong" {
+            // one surface or none: no passes, so no jumps but where OpenSim's ellipsoid
+            // lets go (BIClong, shoulder 0.5455 rad: its wrapped length is 1.7 mm over
+            // the straight one there, and ours follows it), next to an unwrapped state
+            assert!(w.near_jump <= 1, "{name}: {} states near a jump", w.near_jump);
         }
     }
 }
