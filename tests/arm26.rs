@@ -65,8 +65,6 @@ struct Worst {
     /// `jump_within`), and the largest moment-arm deviation there
     near_jump: usize,
     arm_near_jump: f64,
-    /// of those, the states whose moment arms are over 1e-4 m
-    near_jump_over: usize,
 }
 
 #[test]
@@ -112,7 +110,6 @@ fn wrapped_and_via_point_paths_equal_opensims() {
                 } else {
                     w.near_jump += 1;
                     w.arm_near_jump = w.arm_near_jump.max(derivative);
-                    w.near_jump_over += usize::from(derivative > 1e-4);
                 }
             } else {
                 w.straight_length = w.straight_length.max(dl);
@@ -124,7 +121,7 @@ fn wrapped_and_via_point_paths_equal_opensims() {
         eprintln!(
             "arm26 {name}: {} states; {} not wrapped in OpenSim: length within {:.1e} m, moment arms {:.1e} m; \
              {} wrapped: length within {:.1e} m, moment arms within {:.1e} m of OpenSim's length's \
-             derivative away from its jumps, {:.1e} m at the {} within 0.01 rad of one ({} over 1e-4 m), \
+             derivative away from its jumps, {:.1e} m at the {} within 0.01 rad of one, \
              {:.1e} m of its computeMomentArm",
             w.states,
             w.states - w.wrapped,
@@ -135,7 +132,6 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             w.arm_derivative,
             w.arm_near_jump,
             w.near_jump,
-            w.near_jump_over,
             w.arm_solver
         );
     }
@@ -167,25 +163,23 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             "{name}: length differs by {:e} m",
             w.length
         );
-        // the moment arms: the issue's 1e-4 m from the derivative of OpenSim's length
-        // wherever that length is smooth within 0.01 rad.  Over several surfaces in turn
-        // (TRIlong) OpenSim's passes stop on a 0.5 mm change of length, so where a pass
-        // more or less is taken its length jumps (by up to 8e-4 m): the slopes either
-        // side belong to different constructions, and ours, which follows it with tangent
-        // points a few 1e-6 m from its iterated ones, switches within a few mrad of it.
+        // the moment arms: the issue's 1e-4 m from the derivative of OpenSim's length,
+        // at every wrapped state.  Over several surfaces in turn (TRIlong) OpenSim's
+        // passes stop on a 0.5 mm change of length, so where a pass more or less is
+        // taken its length jumps (by up to 8e-4 m); the states within 0.01 rad of such a
+        // jump are counted apart, since there the slopes either side belong to different
+        // constructions and ours must switch where OpenSim's does.
         assert!(
-            w.arm_derivative < 1e-4,
-            "{name}: moment arm differs by {:e} m",
-            w.arm_derivative
-        );
-        // near its jumps: 2 of TRIlong's 34 such states are over 1e-4 m (1.4e-4 and
-        // 1.4e-3 m, where the shoulder's arm turns over between two jumps)
-        assert!(
-            w.near_jump_over <= 2 && w.arm_near_jump < 2e-3,
-            "{name}: {} states near a jump over 1e-4 m, up to {:e} m",
-            w.near_jump_over,
+            w.arm_derivative < 1e-4 && w.arm_near_jump < 1e-4,
+            "{name}: moment arm differs by {:e} m ({:e} m near a jump of OpenSim's length)",
+            w.arm_derivative,
             w.arm_near_jump
         );
+        if name == "TRIlong" {
+            // measured 4.3e-6 m, the ellipsoid's exact arc against OpenSim's polyline
+            // of 1 mm pieces: held closer than the issue's bound, against regressions
+            assert!(w.length < 1e-5, "{name}: length differs by {:e} m", w.length);
+        }
         if name != "TRIlong" {
             // one surface or none: no passes, so no jumps but where OpenSim's ellipsoid
             // lets go (BIClong, shoulder 0.5455 rad: its wrapped length is 1.7 mm over

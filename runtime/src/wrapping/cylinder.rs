@@ -130,7 +130,8 @@ const SPIRAL_PIECE: f64 = 0.002;
 /// pieces or more, each tangent
 /// point is slid along the axis (by 1.5 times the way to where the line from its end
 /// through the spiral's first piece meets its line) until the line to it is within
-/// 0.1 degree of the spiral's direction.  Returns the spiral's length.
+/// 0.1 degree of the spiral's direction, the first before the second's piece is
+/// placed.  Returns the spiral's length.
 fn spiral<T: Jet>(
     p: V<T>,
     s: V<T>,
@@ -159,8 +160,10 @@ fn spiral<T: Jet>(
         };
         let t = 1.0 / pieces as f64;
         let w1 = at(*r1, t);
-        let w2 = at(*r1, 1.0 - t);
         let a1 = adjust(p, dn, r1, w1);
+        // the far end's spiral point is taken from r1 as just slid (OpenSim's order;
+        // from the unslid r1, arm26's TRIlong is 6e-5 m off)
+        let w2 = at(*r1, 1.0 - t);
         let a2 = adjust(s, dn, r2, w2);
         if !(a1 || a2) {
             return length;
