@@ -125,14 +125,33 @@ pub fn sweep(
     let mut x = model.default_state();
     let mut out = vec![0.0; names.len()];
     let values: Vec<f64> = (0..steps)
-        .map(|i| from + (to - from) * i as f64 / (steps - 1) as f64)
+        // the ends exactly as asked (a range's end is inside it)
+        .map(|i| match i {
+            0 => from,
+            i if i == steps - 1 => to,
+            i => from + (to - from) * i as f64 / (steps - 1) as f64,
+        })
         .collect();
     let (mut lengths, mut arms) = (
         vec![Vec::new(); chosen.len()],
         vec![Vec::new(); chosen.len()],
     );
+    // a length that holds only over a range (a regression's) is not reported outside it
+    let ranges = model.valid_ranges();
     for &v in &values {
         x[k] = v;
+        for r in ranges
+            .iter()
+            .filter(|r| chosen.iter().any(|m| m == r.muscle))
+        {
+            crate::runtime::muscle::valid_range::check(std::slice::from_ref(r), &x).map_err(
+                |source| MomentArmError::Model {
+                    coordinate: coordinate.into(),
+                    value: v,
+                    source,
+                },
+            )?;
+        }
         model
             .outputs(0.0, &x, &inputs, &mut out)
             .map_err(|source| MomentArmError::Model {

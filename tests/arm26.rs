@@ -178,13 +178,20 @@ fn wrapped_and_via_point_paths_equal_opensims() {
         if name == "TRIlong" {
             // measured 4.3e-6 m, the ellipsoid's exact arc against OpenSim's polyline
             // of 1 mm pieces: held closer than the bound, against regressions
-            assert!(w.length < 1e-5, "{name}: length differs by {:e} m", w.length);
-        }
-        if name != "TRIlong" {
+            assert!(
+                w.length < 1e-5,
+                "{name}: length differs by {:e} m",
+                w.length
+            );
+        } else {
             // one surface or none: no passes, so no jumps but where OpenSim's ellipsoid
             // lets go (BIClong, shoulder 0.5455 rad: its wrapped length is 1.7 mm over
             // the straight one there, and ours follows it), next to an unwrapped state
-            assert!(w.near_jump <= 1, "{name}: {} states near a jump", w.near_jump);
+            assert!(
+                w.near_jump <= 1,
+                "{name}: {} states near a jump",
+                w.near_jump
+            );
         }
     }
 }

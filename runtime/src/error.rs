@@ -47,6 +47,16 @@ pub enum ModelError {
         requirement: &'static str,
         params: String,
     },
+    /// A coordinate left the range over which a muscle's length holds (`valid: [..]`,
+    /// a regression's fitted range): see [`crate::muscle::valid_range`].
+    #[error("muscle `{muscle}`: its length holds for `{coordinate}` from {from} to {to}, but `{coordinate}` = {value}")]
+    OutsideValidRange {
+        muscle: &'static str,
+        coordinate: &'static str,
+        value: f64,
+        from: f64,
+        to: f64,
+    },
     /// [`crate::system::ModelSystem::outputs`] computed a NaN or infinite output
     /// (typically a diverged run: a finite state whose kinetic energy overflows).
     #[error("output `{output}` is not finite ({value:?}) at t = {t}; state: {state}")]

@@ -154,6 +154,12 @@ pub trait Model: Send + Sync {
         Ok(())
     }
 
+    /// The coordinates' ranges over which the muscles' lengths hold (`valid: [..]`);
+    /// [`Model::check_state`] stops a run that leaves one.
+    fn valid_ranges(&self) -> &'static [crate::muscle::ValidRange] {
+        &[]
+    }
+
     /// Names of the declared stop conditions (`stop { .. }` in `linkage!`).
     fn stop_names(&self) -> Vec<String> {
         Vec::new()

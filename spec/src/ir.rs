@@ -724,6 +724,17 @@ pub struct Muscle {
     /// prefix of its state and output names: empty for a model's only muscle,
     /// `NAME_` otherwise (`L_CE` or `vastus_L_CE`)
     pub prefix: String,
+    /// the coordinates' ranges its length holds over (`valid: [..]`, a regression's
+    /// fitted ranges): a run that leaves one stops
+    pub valid: Vec<ValidRange>,
+}
+
+/// A coordinate's range `from <= q <= to` over which a muscle's length holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidRange {
+    pub coordinate: usize,
+    pub from: f64,
+    pub to: f64,
 }
 
 /// The muscle models, their properties expressions of the parameters.

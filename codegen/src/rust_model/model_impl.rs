@@ -117,7 +117,9 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
         } else {
             ""
         },
-        check_state = if has_m {
+        check_state = if has_m && cx.model.muscles.iter().any(|m| !m.valid.is_empty()) {
+            "\n    fn check_state(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<(), ModelError> {\n        let s = state_of(x)?;\n        ::biomotion_runtime::muscle::valid_range::check(&VALID_RANGES, &s[..NQ])?;\n        muscle_states(&self.params, t, &s, &inputs_of(inputs)?, EvalMode::Strict).map(|_| ())\n    }\n    fn valid_ranges(&self) -> &'static [::biomotion_runtime::muscle::ValidRange] {\n        &VALID_RANGES\n    }"
+        } else if has_m {
             "\n    fn check_state(&self, t: f64, x: &[f64], inputs: &[f64]) -> Result<(), ModelError> {\n        muscle_states(&self.params, t, &state_of(x)?, &inputs_of(inputs)?, EvalMode::Strict).map(|_| ())\n    }"
         } else {
             ""

@@ -178,6 +178,7 @@ pub fn muscle_states(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], mode
         })
         .collect();
     let layout = layout.join(", ");
+    let _ = write!(w, "{}", valid_ranges(model));
     let _ = writeln!(
         w,
         r#"/// Number of muscle states (each muscle's `L_CE`, then `A` with activation dynamics).
@@ -279,5 +280,30 @@ fn hill_element(name: &str, mu: &ir::HillMuscle, v: &dyn Fn(usize) -> String) ->
     format!(
         "MuscleElement::Hill(\n            HillMuscle {{\n                name: {:?},\n                f_max: {},\n                l_ce_opt: {},\n                width: {},\n                a_rel: {},\n                b_rel: {},\n                see: QuadraticSpring::from_strain_at_force({}, {}, {}),\n                pee: {pee},\n                eccentric: {ecc},\n                min_activation: {},\n            }},\n            {act},\n        )",
         name, v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(0), v(13)
+    )
+}
+
+/// `VALID_RANGES`, the coordinates' ranges the muscles' lengths hold over (`valid:
+/// [..]`), where any muscle declares one.
+fn valid_ranges(model: &ir::Model) -> String {
+    let ranges: Vec<String> = model
+        .muscles
+        .iter()
+        .flat_map(|m| {
+            m.valid.iter().map(move |r| {
+                format!(
+                    "    ::biomotion_runtime::muscle::ValidRange {{ muscle: {:?}, coordinate: {:?}, index: {}, from: {:?}, to: {:?} }},\n",
+                    m.name, model.coordinates[r.coordinate], r.coordinate, r.from, r.to
+                )
+            })
+        })
+        .collect();
+    if ranges.is_empty() {
+        return String::new();
+    }
+    format!(
+        "/// The coordinates' ranges the muscles' lengths hold over (`valid: [..]`): a run that\n/// leaves one stops (`check_state`).\npub const VALID_RANGES: [::biomotion_runtime::muscle::ValidRange; {}] = [\n{}];\n\n",
+        ranges.len(),
+        ranges.concat()
     )
 }

@@ -12,6 +12,7 @@
 //! - [`degroote`]: [`DeGroote2016`], De Groote et al. (2016) (elastic tendon, constant-thickness
 //!   pennation, fiber damping, smooth first-order activation dynamics), as SymPy's
 //!   `MusculotendonDeGroote2016` computes it.
+//! - [`valid_range`]: [`ValidRange`], the coordinates' ranges a fitted length holds over.
 //! - [`element`]: [`MuscleElement`], the one interface generated models call, over
 //!   the muscle models above.
 //!
@@ -27,6 +28,7 @@ pub mod force_length;
 pub mod force_velocity;
 pub mod hill;
 pub mod thelen;
+pub mod valid_range;
 
 pub use activation::Activation;
 pub use degroote::{DeGroote2016, DeGrooteEval};
@@ -36,3 +38,4 @@ pub use force_length::{force_length, force_length_derivative};
 pub use force_velocity::{Eccentric, ForceVelocity, ABORT_TOLERANCE, ECCENTRIC_CAP_FRACTION};
 pub use hill::{EvalMode, HillMuscle, MuscleEval};
 pub use thelen::{Thelen2003, ThelenEval};
+pub use valid_range::ValidRange;

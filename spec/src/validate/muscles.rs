@@ -6,7 +6,8 @@
 //! the length of its path: straight lines through named points of the segments, origin
 //! first, via points between, insertion last (its moment arms `-dL/dq` are derived from
 //! either); its excitation one of parameters, inputs and time; every other field uses
-//! parameters only.
+//! parameters only.  A `defaults: KIND { .. }` entry gives the muscles of that kind
+//! the fields they do not give themselves (all but the length, path and wraps).
 
 use super::{err, strip, Diag, Unique};
 use crate::expr::{self, single_ident, Allowed, Ctx, Scope};
@@ -29,6 +30,12 @@ const FIELDS: &[(&str, bool, Option<f64>, &str)] = &[
         false,
         None,
         "surfaces the path wraps over, as OpenSim's PathWrap: [SEGMENT.SURFACE, ..] over the whole path, SEGMENT.SURFACE(FROM_POINT, TO_POINT) over part of it",
+    ),
+    (
+        "valid",
+        false,
+        None,
+        "the coordinates' ranges the length holds over (a regression's): [range(COORDINATE, FROM, TO), ..]; a run that leaves one stops with an error",
     ),
     ("f_max", true, None, "maximal isometric force"),
     ("l_ce_opt", true, None, "optimal contractile-element length"),
@@ -75,6 +82,12 @@ const COMMON: &[(&str, bool, Option<f64>, &str)] = &[
         None,
         "surfaces the path wraps over, as OpenSim's PathWrap: [SEGMENT.SURFACE, ..] over the whole path, SEGMENT.SURFACE(FROM_POINT, TO_POINT) over part of it",
     ),
+    (
+        "valid",
+        false,
+        None,
+        "the coordinates' ranges the length holds over (a regression's): [range(COORDINATE, FROM, TO), ..]; a run that leaves one stops with an error",
+    ),
     ("excitation", false, Some(1.0), "neural excitation"),
 ];
 
@@ -108,10 +121,22 @@ fn kind_fields(kind: &str) -> Vec<(&'static str, bool, Option<f64>, &'static str
     }
 }
 
+/// The entry name that holds a kind's shared field values instead of a muscle:
+/// `defaults: thelen { activation_time_constant: 0.015, .. }`.
+const DEFAULTS: &str = "defaults";
+
+/// Fields that belong to one muscle and are not shared by `defaults`.
+const OWN: &[&str] = &["length", "path", "wrap"];
+
 pub(super) fn muscles(d: &mut Diag, entries: &[Entry], scope: &Scope) -> Vec<ir::Muscle> {
+    let (shared, entries): (Vec<&Entry>, Vec<&Entry>) =
+        entries.iter().partition(|e| e.name == DEFAULTS);
+    let defaults = shared_defaults(d, &shared, &entries);
     let mut out = Vec::new();
     let mut unique = Unique::default();
     let single = entries.len() == 1;
+    // a default's error is the same for every muscle that takes it: reported once
+    let mut reported: Vec<String> = Vec::new();
     for m in entries {
         let name = m.name.to_string();
         if !unique.first(&name) {
@@ -133,14 +158,103 @@ pub(super) fn muscles(d: &mut Diag, entries: &[Entry], scope: &Scope) -> Vec<ir:
             ));
             continue;
         }
-        if let Some(muscle) = d.ok(muscle(m, &kind, scope, if single { "" } else { &name })) {
-            out.push(muscle);
+        let shared = defaults.get(kind.as_str()).map_or(&[][..], |f| &f[..]);
+        match muscle(m, &kind, shared, scope, if single { "" } else { &name }) {
+            Ok(muscle) => out.push(muscle),
+            Err(e) => {
+                let text = e.to_string();
+                if !reported.contains(&text) {
+                    reported.push(text);
+                    d.push(e);
+                }
+            }
         }
     }
     out
 }
 
-fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir::Muscle> {
+/// The `defaults: KIND { .. }` entries by kind, checked: a known kind, at most one
+/// per kind, a muscle of that kind to take it, and only fields the kind takes that
+/// are not a muscle's own (its length, path and wraps).
+fn shared_defaults<'a>(
+    d: &mut Diag,
+    shared: &[&'a Entry],
+    muscles: &[&Entry],
+) -> std::collections::HashMap<String, Vec<&'a crate::parse::Field>> {
+    let mut out = std::collections::HashMap::new();
+    for e in shared {
+        let kind = e.kind.to_string();
+        if !kinds().contains(&kind.as_str()) {
+            d.push(err(
+                e.kind.span(),
+                format!(
+                    "unknown muscle kind `{kind}` for `{DEFAULTS}`; the muscle kinds are: {}{}",
+                    list(&kinds()),
+                    suggestion(&kind, kinds())
+                ),
+            ));
+            continue;
+        }
+        if out.contains_key(&kind) {
+            d.push(err(
+                e.kind.span(),
+                format!(
+                    "a second `{DEFAULTS}` for {kind} muscles; give each field once, in one block"
+                ),
+            ));
+            continue;
+        }
+        if !muscles.iter().any(|m| m.kind == kind.as_str()) {
+            d.push(err(
+                e.kind.span(),
+                format!("`{DEFAULTS}` for {kind} muscles, but the model has no {kind} muscle"),
+            ));
+            continue;
+        }
+        let fields = kind_fields(&kind);
+        let names: Vec<&str> = fields
+            .iter()
+            .map(|f| f.0)
+            .filter(|f| !OWN.contains(f))
+            .collect();
+        let mut fu = Unique::default();
+        let mut ok = Vec::new();
+        for f in &e.fields {
+            let k = f.key.to_string();
+            if OWN.contains(&k.as_str()) {
+                d.push(err(
+                    f.key.span(),
+                    format!("`{k}` is each muscle's own; `{DEFAULTS}` shares the other fields"),
+                ));
+            } else if !names.contains(&k.as_str()) {
+                d.push(err(
+                    f.key.span(),
+                    format!(
+                        "unknown field `{k}` for {kind} muscles' `{DEFAULTS}`; they take: {}{}",
+                        list(&names),
+                        suggestion(&k, names.iter().copied())
+                    ),
+                ));
+            } else if !fu.first(&k) {
+                d.push(err(f.key.span(), format!("duplicate field `{k}`")));
+            } else {
+                ok.push(f);
+            }
+        }
+        out.insert(kind, ok);
+    }
+    out
+}
+
+/// One muscle from its own fields and, for those it does not give, its kind's shared
+/// `defaults` (whose errors point at the default).
+fn muscle(
+    m: &Entry,
+    kind: &str,
+    shared: &[&crate::parse::Field],
+    scope: &Scope,
+    prefix_name: &str,
+) -> Result<ir::Muscle> {
     let name = m.name.to_string();
     let fields = kind_fields(kind);
     let field_names: Vec<&str> = fields.iter().map(|f| f.0).collect();
@@ -162,6 +276,11 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
             return Err(err(f.key.span(), format!("duplicate field `{k}`")));
         }
         given.insert(spec.0, &f.value);
+    }
+    for f in shared {
+        if let Some(spec) = fields.iter().find(|s| f.key == s.0) {
+            given.entry(spec.0).or_insert(&f.value);
+        }
     }
     for (f, required, _, what) in &fields {
         if *required && !given.contains_key(f) {
@@ -232,6 +351,10 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
         )?,
         None => ir::Expr::Num(1.0),
     };
+    let valid = match given.get("valid") {
+        None => Vec::new(),
+        Some(e) => valid_ranges(e, scope)?,
+    };
     let prefix = if prefix_name.is_empty() {
         String::new()
     } else {
@@ -249,6 +372,7 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
             excitation,
             model: ir::MuscleModel::Tabled(t, values),
             prefix,
+            valid,
         });
     }
     let pee = match (given.get("pee_slack"), given.get("pee_strain")) {
@@ -287,7 +411,80 @@ fn muscle(m: &Entry, kind: &str, scope: &Scope, prefix_name: &str) -> Result<ir:
             min_activation: params("min_activation")?,
         }),
         prefix,
+        valid,
     })
+}
+
+/// `valid: [range(COORDINATE, FROM, TO), ..]`: the ranges of the coordinates a length
+/// (a regression's) was fitted over, constants with `FROM < TO`, each coordinate once.
+fn valid_ranges(e: &Expr, scope: &Scope) -> Result<Vec<ir::ValidRange>> {
+    let usage = "write `valid: [range(COORDINATE, FROM, TO), ..]` (constants, FROM < TO): the ranges the length holds over";
+    let Expr::Array(a) = strip(e) else {
+        return Err(Error::new_spanned(e, format!("expected a list; {usage}")));
+    };
+    let mut out: Vec<ir::ValidRange> = Vec::new();
+    for item in &a.elems {
+        let call = match strip(item) {
+            Expr::Call(c) if single_ident(&c.func).is_some_and(|f| f == "range") => c,
+            _ => {
+                return Err(Error::new_spanned(
+                    item,
+                    format!("expected `range(..)`; {usage}"),
+                ))
+            }
+        };
+        if call.args.len() != 3 {
+            return Err(Error::new_spanned(
+                call,
+                format!("`range` takes three arguments; {usage}"),
+            ));
+        }
+        let coordinate = match single_ident(&call.args[0]) {
+            Some(id) => scope
+                .coords
+                .iter()
+                .position(|q| *q == id.to_string())
+                .ok_or_else(|| {
+                    Error::new_spanned(
+                        &call.args[0],
+                        format!(
+                            "unknown coordinate `{id}`; coordinates are: {}{}",
+                            list(scope.coords),
+                            suggestion(&id.to_string(), scope.coords.iter().map(String::as_str))
+                        ),
+                    )
+                })?,
+            None => {
+                return Err(Error::new_spanned(
+                    &call.args[0],
+                    format!("expected a coordinate; {usage}"),
+                ))
+            }
+        };
+        if out.iter().any(|r| r.coordinate == coordinate) {
+            return Err(Error::new_spanned(
+                &call.args[0],
+                format!("`{}` has a valid range already", scope.coords[coordinate]),
+            ));
+        }
+        let from = expr::constant(&call.args[1], scope, "a valid range's bound")?;
+        let to = expr::constant(&call.args[2], scope, "a valid range's bound")?;
+        if from >= to {
+            return Err(Error::new_spanned(
+                call,
+                format!("an empty valid range: from {from} to {to}; {usage}"),
+            ));
+        }
+        out.push(ir::ValidRange {
+            coordinate,
+            from,
+            to,
+        });
+    }
+    if out.is_empty() {
+        return Err(Error::new_spanned(e, format!("no ranges; {usage}")));
+    }
+    Ok(out)
 }
 
 /// A path point: a named point, and for a conditional one the coordinate and range
