@@ -198,28 +198,33 @@ fn wrapped_and_via_point_paths_equal_opensims() {
 
 #[test]
 fn moment_arms_are_the_lengths_derivatives() {
-    // central differences of the generated length, away from the wrap's switches
+    // fourth-order central differences of the generated length (h = 1e-4: its
+    // truncation error is below 1e-15 m and its rounding about 1e-12 m, where the
+    // two-point rule at 1e-6 rounds to 1e-10 m), at the grid's states, none of which
+    // is within 2e-4 rad of a switch
     let g = fixture();
     let p = arm26::Params::default();
     let inputs = [0.0; arm26::NI];
-    let h = 1e-6;
+    let h = 1e-4;
     let mut worst = 0.0f64;
     for case in g["grid"].as_array().unwrap() {
         let q = state(case);
         let r = arm26::moment_arms(0.0, &p, &q, &inputs);
         for k in 0..arm26::NQ {
-            let (mut a, mut b) = (q, q);
-            a[k] += h;
-            b[k] -= h;
-            let la = arm26::muscle_lengths(0.0, &p, &a, &inputs);
-            let lb = arm26::muscle_lengths(0.0, &p, &b, &inputs);
+            let at = |s: f64| {
+                let mut a = q;
+                a[k] += s * h;
+                arm26::muscle_lengths(0.0, &p, &a, &inputs)
+            };
+            let (l1, l2, lm1, lm2) = (at(1.0), at(2.0), at(-1.0), at(-2.0));
             for i in 0..arm26::NM {
-                let fd = -(la[i] - lb[i]) / (2.0 * h);
+                let fd = -(8.0 * (l1[i] - lm1[i]) - (l2[i] - lm2[i])) / (12.0 * h);
                 let d = (fd - r[i][k]).abs() / r[i][k].abs().max(1e-3);
                 worst = worst.max(d);
             }
         }
     }
     eprintln!("arm26 moment arms against differences of the length: within {worst:.2e} relative");
-    assert!(worst < 1e-6, "{worst:e}");
+    // the 1e-7 relative (measured 2.5e-9: the differences' rounding)
+    assert!(worst < 1e-7, "{worst:e}");
 }
