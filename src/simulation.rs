@@ -336,7 +336,9 @@ impl PreparedRun {
             )));
         }
         if let Some(rows) = prepared.expected_rows {
-            let columns = 1 + prepared.model.n_states() + prepared.model.output_names().len();
+            let outputs = prepared.model.output_names();
+            let work = crate::runtime::work::Work::new(&prepared.model.muscle_names(), &outputs);
+            let columns = 1 + prepared.model.n_states() + outputs.len() + work.names().len();
             let mb = rows as f64 * columns as f64 * BYTES_PER_VALUE / 1e6;
             if mb > limit {
                 return Err(RunError::Option(format!(

@@ -130,3 +130,74 @@ fn muscle_power_is_force_times_shortening_rate() {
         "power differs by {worst} W (largest {largest} W)"
     );
 }
+
+/// The CSV's `work` columns, the running integrals of the muscles' power, add up to the
+/// skeleton's change of mechanical energy: the muscles are the only forces on the knee
+/// that are not gravity's (what they deliver to the skeleton is the tendon's force times
+/// the shortening rate).  The difference is the trapezoidal rule's over the samples:
+/// it falls four times when the step halves.
+#[test]
+fn the_muscles_work_is_the_skeletons_change_of_energy() {
+    use biomotion::runtime::CsvSink;
+    let m = degroote_knee::Model::default();
+    let mut x = m.default_state();
+    let e = vec![0.6, 0.05];
+    for k in [3, 5] {
+        x[k] = 0.2;
+    }
+    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let sys = ModelSystem::new(&m, Inputs::Constant(e)).unwrap();
+    // the largest |change of energy - work| over a run sampled every step, and the
+    // largest change of energy
+    let run = |h: f64| {
+        let mut opts = SolverOptions::new(h, 0.1);
+        opts.output_interval = None;
+        let mut csv = Vec::new();
+        {
+            let mut sink = CsvSink::for_model(&mut csv, &sys).unwrap();
+            biomotion::runtime::simulate(&sys, SolverKind::Rk4, &x, 0.0, &opts, &mut sink).unwrap();
+        }
+        let text = String::from_utf8(csv).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let col = |n: &str| {
+            header
+                .iter()
+                .position(|c| c == n)
+                .unwrap_or_else(|| panic!("{n}"))
+        };
+        let (ek, ep, wv, wh) = (
+            col("kinetic_energy"),
+            col("potential_energy"),
+            col("vasti_work"),
+            col("hamstrings_work"),
+        );
+        // the work columns come after the model's outputs
+        assert_eq!(header.len(), 1 + m.n_states() + m.output_names().len() + 2);
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let e0 = rows[0][ek] + rows[0][ep];
+        assert_eq!((rows[0][wv], rows[0][wh]), (0.0, 0.0));
+        let (mut worst, mut largest) = (0.0f64, 0.0f64);
+        for row in &rows {
+            let de = row[ek] + row[ep] - e0;
+            worst = worst.max((de - row[wv] - row[wh]).abs());
+            largest = largest.max(de.abs());
+        }
+        (worst, largest)
+    };
+    let (coarse, largest) = run(1e-4);
+    let (fine, _) = run(5e-5);
+    eprintln!(
+        "muscles' work against the change of energy: within {coarse:.2e} J (h = 1e-4 s), \
+         {fine:.2e} J (5e-5 s) of {largest:.2e} J"
+    );
+    assert!(largest > 1.0, "the knee gains only {largest} J");
+    assert!(coarse < 1e-5 * largest, "{coarse} J");
+    let order = (coarse / fine).log2();
+    assert!(
+        (order - 2.0).abs() < 0.1,
+        "the difference falls as h^{order}"
+    );
+}

@@ -14,6 +14,9 @@
 //! destination (a plain [`File`]): a `BufWriter` would keep the failed bytes in
 //! its buffer and write them later.
 //!
+//! A model's CSV holds its states, its outputs, then each muscle's work so far
+//! ([`crate::work`]).
+//!
 //! Output columns must be finite: a NaN or infinite output (a diverged run whose
 //! state is still finite) is a [`SinkError::NonFiniteOutput`] naming the column,
 //! the time and the state, and the row is not written.
@@ -110,11 +113,21 @@ impl<'a, W: Write> CsvSink<'a, W> {
         truncate: Option<TruncateFn<W>>,
     ) -> Result<Self, SinkError> {
         use crate::system::OdeSystem;
+        // the model's outputs, then each muscle's work so far
+        let outputs = system.output_names();
+        let mut work = crate::work::Work::new(&system.muscle_names(), &outputs);
+        let n = outputs.len();
+        let columns: Vec<String> = outputs.iter().chain(work.names()).cloned().collect();
         Self::build(
             writer,
             &system.state_names(),
-            &system.output_names(),
-            Some(Box::new(move |t, x, out| system.outputs(t, x, out))),
+            &columns,
+            Some(Box::new(move |t, x, out| {
+                system.outputs(t, x, &mut out[..n])?;
+                let (model, work_out) = out.split_at_mut(n);
+                work.next(t, model, work_out);
+                Ok(())
+            })),
             truncate,
         )
     }

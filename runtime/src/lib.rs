@@ -50,6 +50,7 @@ pub mod state_jacobian;
 pub mod step_halving;
 pub mod system;
 pub mod test_problems;
+pub mod work;
 pub mod wrapping;
 
 pub use csv_sink::{CsvSink, Truncate};

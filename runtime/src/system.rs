@@ -317,6 +317,11 @@ impl<'a> ModelSystem<'a> {
     pub fn output_names(&self) -> Vec<String> {
         self.model.output_names()
     }
+
+    /// The model's muscles' names.
+    pub fn muscle_names(&self) -> Vec<String> {
+        self.model.muscle_names()
+    }
 }
 
 impl OdeSystem for ModelSystem<'_> {

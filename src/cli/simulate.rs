@@ -44,7 +44,7 @@ pub struct Args {
     /// Interpolation of the input table: linear (default) or cubic (natural spline).
     #[arg(long, value_name = "KIND")]
     pub interpolation: Option<String>,
-    /// CSV output file: t, coordinates, speeds (NAME_dot, or a ball or free joint's declared names), outputs; SI units.
+    /// CSV output file: t, coordinates, speeds (NAME_dot, or a ball or free joint's declared names), outputs, then each muscle's work so far (trapezoidal over the samples); SI units.
     #[arg(long, value_name = "FILE.csv", required_unless_present = "plot")]
     pub out: Option<PathBuf>,
     /// Write every K-th step of a fixed-step run.
