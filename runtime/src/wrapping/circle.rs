@@ -7,10 +7,9 @@
 //!
 //! With `rho = |P|` the tangent's length is `a = sqrt(rho^2 - R^2)` and `T1` lies
 //! `beta = acos(R / rho)` from `P`'s direction towards the sense of travel; the arc's
-//! angle is the angle from `P` to `S` in that sense less `beta_P + beta_S`.  With a
-//! side (the plane's `+x`, OpenSim's quadrant) the sense is counterclockwise where `S`
-//! is above `P`; a line passing the centre on the other side then goes the long way
-//! round (OpenSim's `wrapped`, where a cut is its `mandatoryWrap`).
+//! angle is the angle from `P` to `S` in that sense (the shorter way round) less
+//! `beta_P + beta_S`.  A side's rules (which sense, the long way round) are the
+//! cylinder's own (`cylinder.rs`, OpenSim's `WrapCylinder`); a sphere has none.
 
 use super::Jet;
 
@@ -45,8 +44,8 @@ pub struct Round<T> {
     pub verdict: Verdict,
 }
 
-/// The path from `p` to `s` round the circle of radius `r` (passing `+x` if `sided`).
-pub fn round<T: Jet>(p: [T; 2], s: [T; 2], r: T, sided: bool) -> Round<T> {
+/// The path from `p` to `s` round the circle of radius `r`, the shorter way.
+pub fn round<T: Jet>(p: [T; 2], s: [T; 2], r: T) -> Round<T> {
     let rho2_p = p[0] * p[0] + p[1] * p[1];
     let rho2_s = s[0] * s[0] + s[1] * s[1];
     let r2 = r * r;
@@ -68,31 +67,15 @@ pub fn round<T: Jet>(p: [T; 2], s: [T; 2], r: T, sided: bool) -> Round<T> {
     let beta_s = a_s.atan2(r);
     let cross = p[0] * s[1] - p[1] * s[0];
     let dot = p[0] * s[0] + p[1] * s[1];
-    // the sense of travel: counterclockwise (+1) or not
-    let sense = if sided {
-        // (as `f64::signum`, which the generated code uses: +0 is positive)
-        (s[1] - p[1]).re().signum()
+    // the sense of travel: counterclockwise (+1) or not (as `f64::signum`, which the
+    // generated code uses: +0 is positive)
+    let sense = cross.re().signum();
+    let phi = (cross * sense).atan2(dot);
+    let theta = phi - beta_p - beta_s;
+    let verdict = if theta.re() > 0.0 {
+        Verdict::Cuts
     } else {
-        cross.re().signum()
-    };
-    let sense_cross = cross * sense;
-    let phi = sense_cross.atan2(dot);
-    let theta0 = phi - beta_p - beta_s;
-    let (theta, verdict) = if theta0.re() > 0.0 {
-        (theta0, Verdict::Cuts)
-    } else if sided && sense_cross.re() < 0.0 {
-        // the closest approach's place along the piece, 0 at P and 1 at S: between
-        // the points, the long way round
-        let t = ((rho2_p - dot) / (rho2_p + rho2_s - dot * 2.0)).re();
-        let between = if t > 0.0 { 1.0 - t } else { t };
-        let verdict = if between > 0.0 {
-            Verdict::LongWay
-        } else {
-            Verdict::Misses
-        };
-        (theta0 + std::f64::consts::TAU, verdict)
-    } else {
-        (theta0, Verdict::Misses)
+        Verdict::Misses
     };
     let at = |x: [T; 2], turn: T| {
         let angle = x[1].atan2(x[0]) + turn;
@@ -116,15 +99,14 @@ mod tests {
     #[test]
     fn tangent_points_are_tangent_and_the_arc_joins_them() {
         let r = 0.5_f64;
-        let cases: [([f64; 2], [f64; 2], bool); 4] = [
-            ([2.0, 0.3], [-1.5, 0.4], false),
-            ([2.0, -0.3], [-1.5, -0.4], false),
-            ([0.3, -2.0], [0.2, 2.0], true),
-            // the centre on the far side: the long way round
-            ([-1.0, -2.0], [-1.2, 2.0], true),
+        let cases: [([f64; 2], [f64; 2]); 4] = [
+            ([2.0, 0.3], [-1.5, 0.4]),
+            ([2.0, -0.3], [-1.5, -0.4]),
+            ([0.3, -2.0], [0.2, 2.0]),
+            ([-0.2, -2.0], [0.1, 2.0]),
         ];
-        for (p, s, sided) in cases {
-            let w = round(p, s, r, sided);
+        for (p, s) in cases {
+            let w = round(p, s, r);
             assert!(w.verdict.wraps(), "{p:?} {s:?}");
             for (x, t) in [(p, w.t1), (s, w.t2)] {
                 // on the circle, and the piece to it perpendicular to the radius
@@ -135,26 +117,12 @@ mod tests {
             // the arc's angle takes T1 to T2 in the sense of travel
             let a1 = w.t1[1].atan2(w.t1[0]);
             let a2 = w.t2[1].atan2(w.t2[0]);
-            let sense = if sided {
-                (s[1] - p[1]).signum()
-            } else {
-                (p[0] * s[1] - p[1] * s[0]).signum()
-            };
+            let sense = (p[0] * s[1] - p[1] * s[0]).signum();
             let swept = (sense * (a2 - a1)).rem_euclid(std::f64::consts::TAU);
             let want = w.theta.rem_euclid(std::f64::consts::TAU);
             assert!((swept - want).abs() < 1e-12, "{swept} {want}");
         }
-        assert_eq!(
-            round([2.0, 0.0], [0.0, 2.0], r, false).verdict,
-            Verdict::Misses
-        );
-        assert_eq!(
-            round([0.3, 0.0], [0.0, 2.0], r, false).verdict,
-            Verdict::Inside
-        );
-        assert_eq!(
-            round([-1.0, 2.0], [-1.2, 2.5], r, true).verdict,
-            Verdict::Misses
-        );
+        assert_eq!(round([2.0, 0.0], [0.0, 2.0], r).verdict, Verdict::Misses);
+        assert_eq!(round([0.3, 0.0], [0.0, 2.0], r).verdict, Verdict::Inside);
     }
 }

@@ -33,7 +33,7 @@ impl Cylinder {
         let c = if self.sided {
             sided(pp, ss, r)
         } else {
-            let c = round(pp, ss, T::from(r), false);
+            let c = round(pp, ss, T::from(r));
             Side {
                 t1: c.t1,
                 t2: c.t2,
@@ -349,7 +349,7 @@ mod tests {
         // L (0.1 degree)^2 / 2
         let total = dist(p, w.r1) + w.arc + dist(w.r2, s);
         let around = {
-            let c = round([p[0], p[1]], [s[0], s[1]], r, false);
+            let c = round([p[0], p[1]], [s[0], s[1]], r);
             c.a_p + r * c.theta + c.a_s
         };
         let want = (around * around + (s[2] - p[2]).powi(2)).sqrt();

@@ -25,6 +25,7 @@ pub mod circle;
 pub mod closest_point;
 pub mod cylinder;
 pub mod ellipsoid;
+mod jet_cache;
 pub mod path;
 pub mod sphere;
 mod vec3;
@@ -34,6 +35,7 @@ pub use cylinder::Cylinder;
 pub use ellipsoid::{Ellipsoid, Method, Wrap};
 pub use path::{PathSurface, Pose, Shape, WrapPath, MAX_COORDINATES};
 
+use jet_cache::JetCache;
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
 use std::cell::RefCell;
@@ -78,31 +80,11 @@ pub const fn hessian_part(i: usize, j: usize) -> usize {
 pub fn ellipsoid_jet(args: &[f64; ELLIPSOID_ARGS], order: u8) -> [f64; JET_PARTS] {
     CACHE.with(|c| {
         let mut c = c.borrow_mut();
-        if let Some(e) = c
-            .entries
-            .iter()
-            .find(|e| e.order >= order && e.args == *args)
-        {
-            return e.jet;
+        if let Some(jet) = c.get(|k| k == args, order) {
+            return jet;
         }
-        // a lower order's entry for the same arguments gives the plain run's results
-        let plain = c.entries.iter().find(|e| e.args == *args).map(|e| e.jet);
-        let jet = compute(args, order, plain);
-        let slot = c.next;
-        c.next = (c.next + 1) % CACHE_ENTRIES;
-        if c.entries.len() < CACHE_ENTRIES {
-            c.entries.push(Entry {
-                args: *args,
-                order,
-                jet,
-            });
-        } else {
-            c.entries[slot] = Entry {
-                args: *args,
-                order,
-                jet,
-            };
-        }
+        let jet = compute(args, order, c.plain(|k| k == args));
+        c.put(*args, order, jet);
         jet
     })
 }
@@ -167,22 +149,8 @@ fn compute(
     out
 }
 
-const CACHE_ENTRIES: usize = 8;
-
-struct Entry {
-    args: [f64; ELLIPSOID_ARGS],
-    order: u8,
-    jet: [f64; JET_PARTS],
-}
-
-#[derive(Default)]
-struct Cache {
-    entries: Vec<Entry>,
-    next: usize,
-}
-
 thread_local! {
-    static CACHE: RefCell<Cache> = RefCell::new(Cache::default());
+    static CACHE: RefCell<JetCache<[f64; ELLIPSOID_ARGS]>> = RefCell::default();
 }
 
 /// The part of a path's jet holding how many surfaces it wraps.
@@ -226,35 +194,16 @@ pub fn path_jet(path: &WrapPath, args: &[f64]) -> [f64; JET_PARTS] {
         path as *const WrapPath as usize,
         path.surfaces.as_ptr() as usize,
     );
+    // a path's description (where it is) and its inputs' values
+    let same =
+        |k: &(usize, usize, Vec<f64>)| k.0 == key.0 && k.1 == key.1 && k.2[..] == args[..values];
     PATH_CACHE.with(|c| {
         let mut c = c.borrow_mut();
-        if let Some(e) = c
-            .entries
-            .iter()
-            .find(|e| e.key == key && e.order >= order && e.values[..] == args[..values])
-        {
-            return e.jet;
+        if let Some(jet) = c.get(same, order) {
+            return jet;
         }
-        // a lower order's entry for the same state gives the plain run's results
-        let plain = c
-            .entries
-            .iter()
-            .find(|e| e.key == key && e.values[..] == args[..values])
-            .map(|e| e.jet);
-        let jet = path_compute(path, args, order, plain);
-        let entry = PathEntry {
-            key,
-            values: args[..values].to_vec(),
-            order,
-            jet,
-        };
-        let slot = c.next;
-        c.next = (c.next + 1) % CACHE_ENTRIES;
-        if c.entries.len() < CACHE_ENTRIES {
-            c.entries.push(entry);
-        } else {
-            c.entries[slot] = entry;
-        }
+        let jet = path_compute(path, args, order, c.plain(same));
+        c.put((key.0, key.1, args[..values].to_vec()), order, jet);
         jet
     })
 }
@@ -367,21 +316,8 @@ fn path_derivatives<const K: usize>(
     }
 }
 
-struct PathEntry {
-    key: (usize, usize),
-    values: Vec<f64>,
-    order: u8,
-    jet: [f64; JET_PARTS],
-}
-
-#[derive(Default)]
-struct PathCache {
-    entries: Vec<PathEntry>,
-    next: usize,
-}
-
 thread_local! {
-    static PATH_CACHE: RefCell<PathCache> = RefCell::new(PathCache::default());
+    static PATH_CACHE: RefCell<JetCache<(usize, usize, Vec<f64>)>> = RefCell::default();
 }
 
 /// The derivative of a path over several surfaces along one variation of its inputs

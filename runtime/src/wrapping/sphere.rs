@@ -28,7 +28,7 @@ pub fn over<T: Jet>(r: f64, p: [T; 3], s: [T; 3]) -> Over<T> {
         let n = dot(v, v).sqrt();
         v.map(|x| x / n)
     };
-    let c = round([rho_p, T::from(0.0)], [sx, sy], T::from(r), false);
+    let c = round([rho_p, T::from(0.0)], [sx, sy], T::from(r));
     let at = |t: [T; 2]| [0, 1, 2].map(|i| e_a[i] * t[0] + e_b[i] * t[1]);
     Over {
         verdict: c.verdict,
