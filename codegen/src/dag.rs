@@ -99,7 +99,7 @@ pub enum Fun {
 }
 
 /// A path over several surfaces as the generated code describes it (`WRAP_PATHS`).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PathInfo {
     pub name: String,
     pub points: usize,

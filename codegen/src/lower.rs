@@ -13,18 +13,32 @@ pub struct Lowerer<'t> {
     memo: HashMap<usize, NodeId>,
     /// take common factors out of sums ([`Lowerer::sum`])
     pub factor: bool,
+    /// each tape path's entry in the table of descriptions (`dag.paths`): a path the
+    /// tape holds twice (a muscle's, again on the reactions' kinematics) is one entry
+    path_entry: Vec<u16>,
 }
 
 impl<'t> Lowerer<'t> {
     pub fn new(tape: &'t Tape) -> Self {
         let mut dag = Dag::default();
         dag.splines = tape.splines.clone();
-        dag.paths = tape.paths.iter().map(|p| p.info.clone()).collect();
+        let mut path_entry = Vec::new();
+        for p in &tape.paths {
+            let k = match dag.paths.iter().position(|q| *q == p.info) {
+                Some(k) => k,
+                None => {
+                    dag.paths.push(p.info.clone());
+                    dag.paths.len() - 1
+                }
+            };
+            path_entry.push(k as u16);
+        }
         Lowerer {
             tape,
             dag,
             memo: HashMap::new(),
             factor: false,
+            path_entry,
         }
     }
 
@@ -159,14 +173,16 @@ impl<'t> Lowerer<'t> {
             Some(Rule::PathJet { path, part, args }) => {
                 let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
                 let f = Fun::PathJet {
-                    path: *path as u16,
+                    path: self.path_entry[*path],
                     part: *part,
                 };
                 self.dag.intern(Node::Call(f, a))
             }
             Some(Rule::PathTangent { path, args }) => {
                 let a: Vec<NodeId> = args.iter().map(|x| self.lower(x)).collect();
-                let f = Fun::PathTangent { path: *path as u16 };
+                let f = Fun::PathTangent {
+                    path: self.path_entry[*path],
+                };
                 self.dag.intern(Node::Call(f, a))
             }
             None | Some(Rule::Invariant) => {
@@ -273,7 +289,7 @@ impl<'t> Lowerer<'t> {
                                 },
                                 _ => unreachable!("a path's index is a number"),
                             };
-                            let path = int(a[0]) as u16;
+                            let path = self.path_entry[int(a[0]) as usize];
                             let (fun, from) = if s.get_name().ends_with("bm_pathjet") {
                                 let part = int(a[1]) as u8;
                                 (Fun::PathJet { path, part }, 2)

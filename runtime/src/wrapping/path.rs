@@ -40,7 +40,7 @@ pub const MAX_COORDINATES: usize = 6;
 
 /// A surface of a [`WrapPath`] and the range of fixed points it wraps (first and
 /// last, inclusive: OpenSim's `PathWrap` `range`).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathSurface {
     pub shape: Shape,
     pub first: usize,
@@ -48,7 +48,7 @@ pub struct PathSurface {
 }
 
 /// A surface's kind and switches; its sizes are among the arguments.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// sizes: radius, and the length if finite
     Cylinder(Cylinder),
