@@ -13,6 +13,19 @@ use biomotion::runtime::{Inputs, Model, ModelSystem, SolverKind, SolverOptions, 
 #[path = "models/degroote_knee.rs"]
 mod degroote_knee;
 
+/// The knee with the vasti excited to 0.6 and the hamstrings to 0.05, both activations
+/// 0.2 and the fibers in static equilibrium.
+fn knee_start() -> (degroote_knee::Model, Vec<f64>, Vec<f64>) {
+    let m = degroote_knee::Model::default();
+    let mut x = m.default_state();
+    let e = vec![0.6, 0.05];
+    for k in [3, 5] {
+        x[k] = 0.2;
+    }
+    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    (m, x, e)
+}
+
 #[test]
 fn degroote_elements_carry_the_declared_properties() {
     let p = degroote_knee::Params::default();
@@ -33,13 +46,7 @@ fn degroote_elements_carry_the_declared_properties() {
 
 #[test]
 fn a_degroote_knee_starts_at_rest_in_equilibrium_and_moves_as_pulled() {
-    let m = degroote_knee::Model::default();
-    let mut x = m.default_state();
-    let e = vec![0.6, 0.05];
-    for k in [3, 5] {
-        x[k] = 0.2;
-    }
-    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let (m, x, e) = knee_start();
     let mut dx: Vec<f64> = vec![0.0; x.len()];
     m.state_derivative(0.0, &x, &e, &mut dx).unwrap();
     for k in [2, 4] {
@@ -96,13 +103,7 @@ fn a_degroote_knee_starts_at_rest_in_equilibrium_and_moves_as_pulled() {
 /// central differences of the muscle-tendon length along a run.
 #[test]
 fn muscle_power_is_force_times_shortening_rate() {
-    let m = degroote_knee::Model::default();
-    let mut x = m.default_state();
-    let e = vec![0.6, 0.05];
-    for k in [3, 5] {
-        x[k] = 0.2;
-    }
-    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let (m, x, e) = knee_start();
     let sys = ModelSystem::new(&m, Inputs::Constant(e.clone())).unwrap();
     // central differences of the samples are O(h^2): 1e-5 s leaves about 1e-7 of the power
     let h = 1e-5;
@@ -139,13 +140,7 @@ fn muscle_power_is_force_times_shortening_rate() {
 #[test]
 fn the_muscles_work_is_the_skeletons_change_of_energy() {
     use biomotion::runtime::CsvSink;
-    let m = degroote_knee::Model::default();
-    let mut x = m.default_state();
-    let e = vec![0.6, 0.05];
-    for k in [3, 5] {
-        x[k] = 0.2;
-    }
-    m.equilibrate_muscles(0.0, &mut x, &e).unwrap();
+    let (m, x, e) = knee_start();
     let sys = ModelSystem::new(&m, Inputs::Constant(e)).unwrap();
     // the largest |change of energy - work| over a run sampled every step, and the
     // largest change of energy
