@@ -152,36 +152,35 @@ fn wrapped_and_via_point_paths_equal_opensims() {
             w.straight_length
         );
         assert!(w.straight_arm < 1e-12, "{name}: {:e} m", w.straight_arm);
-        // wrapped: the bound for arm26, 1e-4 m.  (The ellipsoid's arc is exact
-        // where OpenSim walks a polyline of 1 mm pieces: a few 1e-6 m shorter.  The
-        // cylinder's tangent points are OpenSim's, on its apex plane, so those lengths
-        // agree to round-off; its computeMomentArm takes them as fixed and differs from
-        // its own length's derivative by up to 1.5e-4 m, BRA fully extended: the moment
-        // arms are held to that derivative, the computeMomentArm deviation is reported.)
+        // wrapped: the bound for arm26 is 1e-4 m; the wraps follow OpenSim's
+        // construction and arithmetic (the cylinder's tangent points on its apex
+        // plane, the ellipsoid's iterated tangent points, its fan's truncated Newton
+        // and its 1 mm polyline, the passes over several surfaces with OpenSim's
+        // cached tangent points), so the lengths agree to round-off.
         assert!(
-            w.length < 1e-4,
+            w.length < 1e-12,
             "{name}: length differs by {:e} m",
             w.length
         );
-        // the moment arms: the 1e-4 m from the derivative of OpenSim's length,
-        // at every wrapped state.  Over several surfaces in turn (TRIlong) OpenSim's
-        // passes stop on a 0.5 mm change of length, so where a pass more or less is
-        // taken its length jumps (by up to 8e-4 m); the states within 0.01 rad of such a
-        // jump are counted apart, since there the slopes either side belong to different
-        // constructions and ours must switch where OpenSim's does.
+        // the moment arms against the derivative of OpenSim's length (its central
+        // differences at 1e-6, which round to about 1e-10 m): OpenSim's computeMomentArm
+        // holds the tangent points fixed and differs from that derivative by up to
+        // 1.5e-4 m (BRA), 8.5e-4 m (BIClong) and 2e-2 m (TRIlong), so it is reported, not
+        // asserted.  Over several surfaces in turn (TRIlong) OpenSim's passes stop on a
+        // 0.5 mm change of length, so where a pass more or less is taken its length
+        // jumps (by up to 8e-4 m); the states within 0.01 rad of such a jump are counted
+        // apart, and agree as closely.
         assert!(
-            w.arm_derivative < 1e-4 && w.arm_near_jump < 1e-4,
+            w.arm_derivative < 1e-8 && w.arm_near_jump < 1e-8,
             "{name}: moment arm differs by {:e} m ({:e} m near a jump of OpenSim's length)",
             w.arm_derivative,
             w.arm_near_jump
         );
         if name == "TRIlong" {
-            // measured 4.3e-6 m, the ellipsoid's exact arc against OpenSim's polyline
-            // of 1 mm pieces: held closer than the bound, against regressions
             assert!(
-                w.length < 1e-5,
-                "{name}: length differs by {:e} m",
-                w.length
+                w.near_jump > 20,
+                "{name}: {} states near a jump",
+                w.near_jump
             );
         } else {
             // one surface or none: no passes, so no jumps but where OpenSim's ellipsoid
@@ -198,14 +197,16 @@ fn wrapped_and_via_point_paths_equal_opensims() {
 
 #[test]
 fn moment_arms_are_the_lengths_derivatives() {
-    // fourth-order central differences of the generated length (h = 1e-4: its
-    // truncation error is below 1e-15 m and its rounding about 1e-12 m, where the
-    // two-point rule at 1e-6 rounds to 1e-10 m), at the grid's states, none of which
-    // is within 2e-4 rad of a switch
+    // fourth-order central differences of the generated length (h = 3e-5: truncation
+    // below 1e-17 m, rounding about 3e-12 m, where the two-point rule at 1e-6 rounds
+    // to 1e-10 m), at the grid's states.  The length jumps where OpenSim's iterations
+    // (the ellipsoid's tangent points, its fan's closest points) take a step more or
+    // less and its polyline a piece more or less, by 1e-13 to 1e-7 m: with h = 1e-4
+    // such a jump falls inside the stencil at two TRIlong states (2.4e-7 relative)
     let g = fixture();
     let p = arm26::Params::default();
     let inputs = [0.0; arm26::NI];
-    let h = 1e-4;
+    let h = 3e-5;
     let mut worst = 0.0f64;
     for case in g["grid"].as_array().unwrap() {
         let q = state(case);
@@ -225,6 +226,6 @@ fn moment_arms_are_the_lengths_derivatives() {
         }
     }
     eprintln!("arm26 moment arms against differences of the length: within {worst:.2e} relative");
-    // the 1e-7 relative (measured 2.5e-9: the differences' rounding)
+    // the 1e-7 relative (measured 1.2e-8: the differences' rounding, at an arm of 0)
     assert!(worst < 1e-7, "{worst:e}");
 }

@@ -265,11 +265,11 @@ fn spatial_wrapping_against_opensims() {
 
 /// The ellipsoids (whole and kept to its `-x` half by the hybrid method, whole by the
 /// midpoint method, halved by the axial one) against OpenSim's WrapEllipsoid on the same
-/// leg: lengths within 1e-5 m (ours has the exact arc and tangent points,
-/// OpenSim a polyline of 1 mm pieces, a little shorter), moment arms within 1e-4 m of
-/// the derivative of OpenSim's length (central differences in the fixture), which its
-/// computeMomentArm is not for an ellipsoid (it takes the plane's heuristic point as
-/// fixed): that deviation is reported.
+/// leg: ours follows its arithmetic (iterated tangent points, the fan's truncated Newton,
+/// the 1 mm polyline), so the lengths agree to round-off (measured 2.2e-16 m) and the
+/// moment arms with the derivative of OpenSim's length to the fixture's central
+/// differences (1.3e-9 m), which its computeMomentArm is not for an ellipsoid (it takes
+/// the plane's heuristic point as fixed): that deviation is reported.
 #[test]
 fn spatial_ellipsoids_against_opensims() {
     let m = muscle_wrap_spatial::Model::default();
@@ -305,8 +305,8 @@ fn spatial_ellipsoids_against_opensims() {
     }
     eprintln!("ellipsoids against OpenSim: lengths within {dl:.1e} m, moment arms within {darm:.1e} m of its length's derivative ({dsolver:.1e} m of its computeMomentArm); {wrapped} wrapped");
     assert!(wrapped >= 20, "{wrapped} wrapped states");
-    assert!(dl < 1e-5, "lengths {dl:e} m");
-    assert!(darm < 1e-4, "moment arms {darm:e} m");
+    assert!(dl < 1e-12, "lengths {dl:e} m");
+    assert!(darm < 1e-8, "moment arms {darm:e} m");
 }
 
 /// The chapter's knee extension with the vasti on a path (`models/knee_extension_path.rs`):

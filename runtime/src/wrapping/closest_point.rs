@@ -1,62 +1,33 @@
-//! The point of an ellipsoid (or an ellipse) closest to a given point, OpenSim's
-//! `WrapEllipsoid::findClosestPoint` (after Eberly, Graphics Gems IV), with its special
-//! cases for points on a coordinate plane.
+//! The point of an ellipsoid (or an ellipse) closest to a given point, as OpenSim's
+//! `WrapEllipsoid::findClosestPoint` computes it (after Eberly, Graphics Gems IV),
+//! with its special cases for points on a coordinate plane.
 //!
-//! The closest point (of an ellipsoid, or in two components of an ellipse) is
-//! `x_i = a_i^2 u_i / (t + a_i^2)` at the root of the secular
-//! function `F(t) = sum (a_i u_i / (t + a_i^2))^2 - 1`, which is convex and decreasing
-//! on `t > -min a_i^2` and has exactly one root there: Newton's method kept inside a
-//! bracket finds it from any start (the fan's samples start from their neighbour's
-//! root).  In a jet type the root is then refined by Newton steps (one per order of
-//! derivative): from a converged root each step makes one more order of derivatives of
-//! `t` exact (the implicit function theorem), so the closest point carries exact
-//! derivatives with respect to whatever the point depends on.
+//! The closest point is `x_i = a_i^2 u_i / (t + a_i^2)` at the root `t` of the secular
+//! equation `sum (a_i u_i / (t + a_i^2))^2 = 1`.  OpenSim clears its denominators,
+//! `f(t) = prod P_i^2 - sum_i a_i^2 u_i^2 prod_{j != i} P_j^2` with `P_i = t + a_i^2`,
+//! and runs Newton's method on that polynomial from `t = 0` (a point inside) or
+//! `max a |u|` (outside), stopping as soon as `|f| < 1e-9`, at most 64 steps.  That
+//! stop leaves the point off the surface by `|f| / prod P_i^2` (in OpenSim's scaled
+//! coordinates, a radius about one: below 1e-9 for points outside, up to 1e-7 or so
+//! for points well inside, where the `P_i` are small).  The same truncated iteration is
+//! run here, in `T` throughout, so the point is OpenSim's and its derivatives are those
+//! of the function OpenSim computes (the number of steps is decided on the values: a
+//! piecewise smooth function).
 
 use super::Jet;
 
 /// OpenSim's `ROUNDOFF_ERROR`: a coordinate this close to zero is on its plane.
 const ON_PLANE: f64 = 2e-13;
 
-/// Newton steps in `f64` before giving up (OpenSim stops at 64, |f| < 1e-9 on its
-/// polynomial; the root is polished past that here, to the last bits).
-const MAX_STEPS: usize = 100;
+/// OpenSim's Newton steps at most, and its stop on the cleared polynomial.
+const MAX_STEPS: usize = 64;
+const F_TOL: f64 = 1e-9;
 
 /// The point of the ellipsoid `sum (x_i / a_i)^2 = 1` closest to `u`.  A point on a
 /// coordinate plane reduces to the ellipse in that plane, the one with the smaller
 /// radii where it is on several (OpenSim's rule); `plane` forces that reduction on
 /// plane `k` (OpenSim's `specialCaseAxis`).
 pub fn on_ellipsoid<T: Jet>(a: [f64; 3], u: [T; 3], plane: Option<usize>) -> [T; 3] {
-    on_ellipsoid_from(a, u, plane, &mut Guess::default())
-}
-
-/// The multipliers of the points before, along a line of evenly spaced points: the
-/// next one starts from their linear extrapolation.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Guess {
-    last: Option<f64>,
-    before: Option<f64>,
-}
-
-impl Guess {
-    fn start(&self) -> Option<f64> {
-        match (self.last, self.before) {
-            (Some(a), Some(b)) => Some(2.0 * a - b),
-            (a, _) => a,
-        }
-    }
-    fn push(&mut self, t: Option<f64>) {
-        self.before = self.last;
-        self.last = t;
-    }
-}
-
-/// [`on_ellipsoid`] starting from `guess`, which it updates.
-pub fn on_ellipsoid_from<T: Jet>(
-    a: [f64; 3],
-    u: [T; 3],
-    plane: Option<usize>,
-    guess: &mut Guess,
-) -> [T; 3] {
     let plane = plane.or_else(|| {
         (0..3)
             .filter(|&i| u[i].re().abs() <= ON_PLANE)
@@ -72,105 +43,54 @@ pub fn on_ellipsoid_from<T: Jet>(
         let mut out = u;
         out[i] = x;
         out[j] = y;
-        guess.push(None);
         return out;
     }
     let a2 = a.map(|x| x * x);
-    let ur = u.map(|x| x.re());
-    let t = secular_root(&ur, a2, guess.start());
-    guess.push(Some(t));
-    let mut tt = T::from(t);
-    for _ in 0..T::NDERIV {
-        let (f, fp) = secular(tt, &u, a2);
-        tt -= f / fp;
-    }
-    [0, 1, 2].map(|i| u[i] * a2[i] / (tt + a2[i]))
+    let c = [0, 1, 2].map(|i| u[i] * u[i] * a2[i]);
+    // f and f' of the cleared secular equation in three components
+    let poly = |t: T| {
+        let (p, q, r) = (t + a2[0], t + a2[1], t + a2[2]);
+        let (p2, q2, r2) = (p * p, q * q, r * r);
+        let f = p2 * q2 * r2 - c[0] * q2 * r2 - c[1] * p2 * r2 - c[2] * p2 * q2;
+        let (pq, pr, qr) = (p * q, p * r, q * r);
+        let fp = (pq * r * (qr + pr + pq)
+            - c[0] * qr * (q + r)
+            - c[1] * pr * (p + r)
+            - c[2] * pq * (p + q))
+            * 2.0;
+        (f, fp)
+    };
+    let t = truncated_newton(&u, a, poly);
+    [0, 1, 2].map(|i| u[i] * a2[i] / (t + a2[i]))
 }
 
-/// The closest point to `y` (not on a coordinate plane: `None` there) and its Jacobian
-/// `dx/dy`, in `f64`: `x_k = a_k^2 y_k / (t + a_k^2)` with `dt/dy` from `F(t, y) = 0`.
-pub fn on_ellipsoid_with_jacobian(
-    a: [f64; 3],
-    y: [f64; 3],
-    guess: &mut Guess,
-) -> Option<([f64; 3], [[f64; 3]; 3])> {
-    if y.iter().any(|v| v.abs() <= ON_PLANE) {
-        return None;
-    }
-    let a2 = a.map(|x| x * x);
-    let t = secular_root(&y, a2, guess.start());
-    guess.push(Some(t));
-    let r = a2.map(|v| 1.0 / (t + v));
-    let x = [0, 1, 2].map(|k| a2[k] * y[k] * r[k]);
-    // F_t = -2 sum a^2 y^2 r^3, F_y_j = 2 a_j^2 y_j r_j^2
-    let ft: f64 = -2.0
-        * (0..3)
-            .map(|i| a2[i] * y[i] * y[i] * r[i].powi(3))
-            .sum::<f64>();
-    let dt: [f64; 3] = [0, 1, 2].map(|j| -2.0 * a2[j] * y[j] * r[j] * r[j] / ft);
-    let jac = std::array::from_fn(|k| {
-        std::array::from_fn(|j| {
-            let diag = if k == j { a2[k] * r[k] } else { 0.0 };
-            diag - a2[k] * y[k] * r[k] * r[k] * dt[j]
-        })
-    });
-    Some((x, jac))
-}
-
-/// `F(t)` and `F'(t)` for the point `u` (`a2`: squared radii; three for an
-/// ellipsoid, two for an ellipse).
-fn secular<T: Jet, const N: usize>(t: T, u: &[T; N], a2: [f64; N]) -> (T, T) {
-    let mut f = T::from(-1.0);
-    let mut fp = T::from(0.0);
-    for i in 0..N {
-        let r = (t + a2[i]).recip();
-        let k = u[i] * r;
-        let k2 = k * k * a2[i];
-        f += k2;
-        fp -= k2 * r * 2.0;
-    }
-    (f, fp)
-}
-
-/// The root of `F` on `t > -min a2`: Newton's method from `start` (or OpenSim's guess),
-/// falling back to bisection wherever a step leaves the bracket.
-fn secular_root<const N: usize>(u: &[f64; N], a2: [f64; N], start: Option<f64>) -> f64 {
-    let amin2 = a2.iter().copied().fold(f64::INFINITY, f64::min);
-    let amax = a2.iter().copied().fold(0.0, f64::max).sqrt();
-    let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
-    // F(hi) <= 0: every t + a_i^2 >= amax |u| >= a_i |u_i|
-    let (mut lo, mut hi) = (-amin2, amax * norm);
-    let inside = (0..N).map(|i| u[i] * u[i] / a2[i]).sum::<f64>() < 1.0;
-    let mut t = start.unwrap_or(if inside { 0.0 } else { hi });
-    if !(t > lo && t <= hi) {
-        t = 0.5 * (lo + hi);
-    }
+/// OpenSim's Newton iteration on a cleared secular polynomial `poly` (`f`, `f'`) for
+/// the point `u` of an ellipsoid or ellipse of radii `a`: its start, its stop (tested
+/// before each step) and its limit.  Without convergence OpenSim's ellipse keeps the
+/// `t` before the last step (its ellipsoid leaves the output unset; the same `t` is
+/// used for both here).
+fn truncated_newton<T: Jet, const N: usize>(
+    u: &[T; N],
+    a: [f64; N],
+    poly: impl Fn(T) -> (T, T),
+) -> T {
+    let inside = (0..N).map(|i| (u[i].re() / a[i]).powi(2)).sum::<f64>() < 1.0;
+    let mut t = if inside {
+        T::from(0.0)
+    } else {
+        let amax = a.iter().copied().fold(0.0, f64::max);
+        (0..N).fold(T::from(0.0), |s, i| s + u[i] * u[i]).sqrt() * amax
+    };
+    let mut before = t;
     for _ in 0..MAX_STEPS {
-        let (f, fp) = secular(t, u, a2);
-        if f == 0.0 {
+        let (f, fp) = poly(t);
+        if f.re().abs() < F_TOL {
             return t;
         }
-        if f > 0.0 {
-            lo = t;
-        } else {
-            hi = t;
-        }
-        let step = f / fp;
-        // converged (before the bracket test: at the root, round-off may put the
-        // step's end a hair outside the bracket)
-        if step.abs() <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
-            return t - step;
-        }
-        let mut next = t - step;
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        if hi - lo <= 4.0 * f64::EPSILON * (1.0 + t.abs()) {
-            return next;
-        }
-        t = next;
+        before = t;
+        t -= f / fp;
     }
-    t
+    before
 }
 
 /// The sum of the radii other than `i` (OpenSim picks the narrowest cross-section).
@@ -207,25 +127,42 @@ pub fn on_ellipse<T: Jet>(a: f64, b: f64, u: T, v: T) -> [T; 2] {
         let r = x / a;
         return [x, (T::from(1.0) - r * r).abs().sqrt() * b];
     }
-    // the same secular root as the ellipsoid's, in two components
-    let (uv, a2s) = ([u, v], [a2, b2]);
-    let t = secular_root(&[u.re(), v.re()], a2s, None);
-    let mut tt = T::from(t);
-    for _ in 0..T::NDERIV {
-        let (f, fp) = secular(tt, &uv, a2s);
-        tt -= f / fp;
-    }
-    [u * a2 / (tt + a2), v * b2 / (tt + b2)]
+    // the same iteration in two components
+    let (cu, cv) = (u * u * a2, v * v * b2);
+    let poly = |t: T| {
+        let (p, q) = (t + a2, t + b2);
+        let (p2, q2) = (p * p, q * q);
+        let f = p2 * q2 - cu * q2 - cv * p2;
+        let fp = (p * q * (p + q) - cu * q - cv * p) * 2.0;
+        (f, fp)
+    };
+    let t = truncated_newton(&[u, v], [a, b], poly);
+    [u * a2 / (t + a2), v * b2 / (t + b2)]
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Const, U1};
+    use num_dual::{Derivative, DualSVec64};
 
-    /// The closest point is on the ellipsoid, and the offset to it is along the
-    /// surface's normal there (the two conditions that define it).
+    /// The multiplier `t` behind a point `x = a^2 u / (t + a^2)` off the planes, and
+    /// how far the point is from the surface, times `prod (t + a^2)^2`: OpenSim's
+    /// polynomial `|f|`, which its stop holds below 1e-9.
+    fn cleared_level<const N: usize>(a: [f64; N], u: [f64; N], x: [f64; N]) -> f64 {
+        let t = a[0] * a[0] * u[0] / x[0] - a[0] * a[0];
+        let level: f64 = (0..N).map(|i| (x[i] / a[i]).powi(2)).sum();
+        let prod: f64 = (0..N).map(|i| (t + a[i] * a[i]).powi(2)).product();
+        (level - 1.0).abs() * prod
+    }
+
+    /// The closest point is the truncated iteration's: off the surface by no more
+    /// than its stop allows (`|f| < 1e-9`; inside, where `t + a^2` is small, that is
+    /// far from the surface: 2e-7 for the second point), the offset to it along the
+    /// surface's normal there, and its derivatives those of the iteration (against
+    /// central differences, at points whose iteration count is the same nearby).
     #[test]
-    fn closest_points_are_on_the_surface_along_its_normal() {
+    fn closest_points_are_the_truncated_newtons() {
         let a = [1.4, 0.8, 0.8];
         for u in [
             [2.0f64, 0.3, -0.4],
@@ -234,8 +171,8 @@ mod tests {
             [0.1, -0.2, 0.05],
         ] {
             let x = on_ellipsoid(a, u, None);
-            let level: f64 = (0..3).map(|i| (x[i] / a[i]).powi(2)).sum();
-            assert!((level - 1.0).abs() < 1e-13, "{u:?}: level {level}");
+            let f = cleared_level(a, u, x);
+            assert!(f < 1e-9, "{u:?}: |f| {f}");
             let n = [0, 1, 2].map(|i| x[i] / (a[i] * a[i]));
             let d = [0, 1, 2].map(|i| u[i] - x[i]);
             let cross = [
@@ -252,10 +189,30 @@ mod tests {
                     "{u:?}: not along the normal"
                 );
             }
+            let ud: [DualSVec64<3>; 3] = std::array::from_fn(|k| {
+                let mut v = DualSVec64::from_re(u[k]);
+                v.eps = Derivative::derivative_generic(Const::<3>, U1, k);
+                v
+            });
+            let xd = on_ellipsoid(a, ud, None);
+            let h = 1e-6;
+            for j in 0..3 {
+                let (mut up, mut down) = (u, u);
+                up[j] += h;
+                down[j] -= h;
+                let (xu, xl) = (on_ellipsoid(a, up, None), on_ellipsoid(a, down, None));
+                for k in 0..3 {
+                    assert!((xd[k].re - x[k]).abs() < 1e-15);
+                    let fd = (xu[k] - xl[k]) / (2.0 * h);
+                    let an = xd[k].eps.unwrap_generic(Const::<3>, U1)[j];
+                    assert!((an - fd).abs() < 1e-7, "{u:?}: dx{k}/du{j} {an} vs {fd}");
+                }
+            }
         }
     }
 
-    /// Brute force: no point of a fine grid on the ellipse is closer.
+    /// Brute force: no point of a fine grid on the ellipse is closer (to within the
+    /// iteration's stop), and off the axes the point is within that stop of the curve.
     #[test]
     fn closest_point_of_an_ellipse_beats_a_fine_sampling() {
         let (a, b) = (1.3, 0.7);
@@ -275,7 +232,13 @@ mod tests {
                 })
                 .fold(f64::INFINITY, f64::min);
             assert!(d <= best + 1e-9, "({u}, {v}): {d} > {best}");
-            assert!(((x / a).powi(2) + (y / b).powi(2) - 1.0).abs() < 1e-12);
+            let level = (x / a).powi(2) + (y / b).powi(2) - 1.0;
+            if u.abs() > ON_PLANE && v.abs() > ON_PLANE {
+                assert!(cleared_level([a, b], [u, v], [x, y]) < 1e-9, "({u}, {v})");
+            } else {
+                // the cases on an axis are in closed form
+                assert!(level.abs() < 1e-12, "({u}, {v}): {level}");
+            }
         }
     }
 }

@@ -1,30 +1,35 @@
 //! A path piece wrapped over an ellipsoid, as OpenSim's `WrapEllipsoid::wrapLine`
-//! chooses it (Peter Loan's method, OpenSim 4, Apache 2.0; the same decisions are
-//! made here, on our own code): the path lies in the plane through its two ends and a
-//! point `c1` of the ellipsoid found from the points of the surface nearest the
-//! straight line (the "fan", blended with the "Frans" cross-section for lines nearly
-//! along an axis), and in that plane it is the shortest path round the ellipse the
-//! plane cuts: tangent, arc, tangent.
+//! computes it (Peter Loan's method, OpenSim 4, Apache 2.0; its algorithm, on our own
+//! code): the path lies in the plane through its two ends and a point `c1` of the
+//! ellipsoid found from the points of the surface nearest the straight line (the
+//! "fan", blended with the "Frans" cross-section for lines nearly along an axis); in
+//! that plane it runs tangent, over the surface, tangent.
 //!
-//! Where OpenSim walks the arc as a polyline of 1 mm pieces and finds the tangent
-//! points by an iteration, here both are exact (the ellipse is mapped to the unit
-//! circle, where tangent points are in closed form, and the arc's length is a
-//! Gauss–Legendre integral); the lengths agree to about 5e-6 m on arm26, the
-//! polyline's shortfall.  OpenSim's plane is kept rather than the geodesic (which
-//! differs by about 3e-4 m) so that models transcribed from it keep its lengths.
+//! OpenSim's arithmetic is followed where it is not exact, so that models transcribed
+//! from OpenSim keep its lengths and moment arms (to about 1e-15 m on arm26, where
+//! exact tangent points and an exact arc differ from it by up to 3e-6 m, and moment
+//! arms by up to 2e-4): the closest points are its truncated Newton iteration
+//! ([`closest_point`](super::closest_point)), the tangent points its damped iteration,
+//! stopped at a residual of 1e-8 and so slightly off the surface
+//! ([`tangent_point`](super::tangent_point)), and the length over the surface its
+//! polyline of 1 mm pieces ([`polyline`](super::polyline)), re-walked the long way
+//! round where a half-ellipsoid's path starts off the wrong way.  OpenSim's plane is
+//! kept rather than the geodesic (which differs by about 3e-4 m).
 //!
-//! Everything is generic over a [`DualNum`], so the length comes with its exact first
-//! and second derivatives with respect to the two points (the branches are taken on
-//! the values).
+//! Everything is generic over a [`DualNum`], and every iteration is run in it, with
+//! its branches and counts decided on the values: the length comes with the exact
+//! first and second derivatives of the function OpenSim computes.  That function is
+//! piecewise smooth: where an iteration's number of steps (or the polyline's number of
+//! pieces) changes, the length jumps by about 1e-7 m or less.
 
 use super::circle::Verdict;
-use super::closest_point::{on_ellipsoid, on_ellipsoid_from, on_ellipsoid_with_jacobian, Guess};
+use super::closest_point::on_ellipsoid;
+use super::polyline::walk;
+use super::tangent_point::tangent_point;
 use super::vec3::{add, cross, dot, norm, scale, sub, unit, V};
 use super::{Jet, Over};
-use gauss_quad::legendre::GaussLegendre;
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual2SVec64, DualSVec64};
-use std::sync::OnceLock;
 
 /// 100% fan below this (OpenSim's `MU_BLEND_MIN`: above cos 45°).
 const MU_BLEND_MIN: f64 = 0.7073;
@@ -34,13 +39,6 @@ const MU_BLEND_MAX: f64 = 0.9;
 const FAN_SAMPLES: usize = 300;
 /// The ends of the line where the Frans point fades out (`SV_BOUNDARY_BLEND`).
 const SV_BOUNDARY_BLEND: f64 = 0.3;
-/// Gauss–Legendre rules for the arc by the ellipsoid's largest ratio of radii (which
-/// bounds its sections'): the arc's integrand is analytic, and these take a section's
-/// arc of up to 1.2 turns to within 1e-13 relative (1.3: 2e-15 with 24 nodes; 1.8: 1e-13
-/// with 32; 3: 4e-12 with 48); a rule chosen by the ellipsoid, never by the state, so
-/// the length has no jumps.
-const ARC_RULES: [(f64, usize); 4] = [(1.3, 24), (1.8, 32), (3.0, 48), (f64::INFINITY, 96)];
-
 /// An ellipsoid at the origin of its frame along its axes, the half it keeps the path
 /// on (OpenSim's `quadrant`: axis and sign), if any, and how the path's plane is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -162,22 +160,63 @@ impl Ellipsoid {
         }
         let r1 = add(p2, scale(p1p2, l1));
         let r2 = add(p2, scale(p1p2, l2));
-        let c1 = self.plane_point(a, p1p2, r1, sub(r2, r1));
-        let w = planar_wrap(a, p1, p2, c1, p1e.abs() < 1e-4, p2e.abs() < 1e-4);
+        let (c1, start) = self.plane_point(a, p1p2, r1, sub(r2, r1));
+        // the iterations start from c1 (so that they stay on its side), or from where
+        // the line meets the surface (OpenSim's axial method off the chord)
+        let (s1, s2) = start.unwrap_or((r1, r2));
+        // the plane through p1, p2 and c1: vs.x + vs4 = 0
+        let vs = unit_or_zero(cross(p1p2, sub(p1, c1)));
+        let vs4 = -dot(vs, c1);
+        let t1 = tangent_point(p1e.abs() < 1e-4, s1, p1, a, vs, vs4);
+        let t2 = tangent_point(p2e.abs() < 1e-4, s2, p2, a, vs, vs4);
+        let mut over = walk(t1, t2, a, f, vs, vs4, false);
+        if self.side.is_some() {
+            // a half-ellipsoid's walk that sets off back towards an end goes the long
+            // way round instead (OpenSim's far-side wrap)
+            if let Some((w1, w2)) = over.inner {
+                let towards = |p: V<T>, t: V<T>, w: V<T>| {
+                    let re = |v: V<T>| v.map(|x| x.re());
+                    let (u, v) = (unit_or_zero(re(sub(p, t))), unit_or_zero(re(sub(w, t))));
+                    dot(u, v) > 0.0
+                };
+                if towards(p1, t1, w1) || towards(p2, t2, w2) {
+                    over = walk(t1, t2, a, f, vs, vs4, true);
+                }
+            }
+        }
+        // (an end on the surface is its tangent point: no segment, and no derivative
+        // of a square root at zero)
+        let dist = |u: V<T>, v: V<T>| {
+            let d = sub(u, v);
+            let d2 = dot(d, d);
+            if d2.re() > 0.0 {
+                d2.sqrt()
+            } else {
+                T::from(0.0)
+            }
+        };
         // back to the ellipsoid's size
         let g = 1.0 / f;
         Ok(Planar {
-            total: w.total * g,
-            arc: w.arc * g,
-            t1: w.t1.map(|x| x * g),
-            t2: w.t2.map(|x| x * g),
+            total: (dist(p1, t1) + over.length + dist(t2, p2)) * g,
+            arc: over.length * g,
+            t1: t1.map(|x| x * g),
+            t2: t2.map(|x| x * g),
         })
     }
 
     /// OpenSim's point `c1` of the ellipsoid that, with the two ends, sets the plane of
     /// the path (by the ellipsoid's method): the chord `r1 -> r2` inside the ellipsoid
-    /// is `r12`.
-    fn plane_point<T: Jet>(&self, a: [f64; 3], p1p2: V<T>, r1: V<T>, r12: V<T>) -> V<T> {
+    /// is `r12`.  With it, where the tangent points' iterations start (both at the
+    /// same point; `None`: each where the line meets the surface).
+    #[allow(clippy::type_complexity)]
+    fn plane_point<T: Jet>(
+        &self,
+        a: [f64; 3],
+        p1p2: V<T>,
+        r1: V<T>,
+        r12: V<T>,
+    ) -> (V<T>, Option<(V<T>, V<T>)>) {
         // (1) Frans: the axis the line is most nearly along, and the line's crossing of
         // the plane across it, whose nearest point is in that cross-section's ellipse
         let dir = unit(p1p2);
@@ -189,15 +228,22 @@ impl Ellipsoid {
         }
         let mut mu = dir[best].abs();
         let mut fan_weight: Option<T> = None;
+        let mut from_c1 = true;
         let c1 = match self.method {
             Method::Hybrid => self.hybrid(a, r1, r12, best, &mut mu, &mut fan_weight),
             Method::Axial => {
                 let t = -r1[best] / r12[best];
+                from_c1 = 0.0 < t.re() && t.re() < 1.0;
                 on_ellipsoid(a, add(r1, scale(r12, t)), Some(best))
             }
             Method::Midpoint => on_ellipsoid(a, add(r1, scale(r12, T::from(0.5))), None),
         };
-        self.keep_side(a, c1, mu, fan_weight)
+        let (c1, flipped) = self.keep_side(a, c1, mu, fan_weight);
+        let start = match flipped {
+            Some(x) => Some(x),
+            None => from_c1.then_some(c1),
+        };
+        (c1, start.map(|x| (x, x)))
     }
 
     /// The hybrid method's point (which also sets the fan's weight, for the side).
@@ -258,22 +304,31 @@ impl Ellipsoid {
 
     /// A half-ellipsoid: a point on the wrong side is reflected, and moved towards the
     /// dividing plane as far as the fan has weight (`mu`: how nearly the line is along
-    /// its axis, which sets the weight where the method has no fan).
-    fn keep_side<T: Jet>(&self, a: [f64; 3], mut c1: V<T>, mu: T, fan_weight: Option<T>) -> V<T> {
+    /// its axis, which sets the weight where the method has no fan).  With the
+    /// reflected point before that move, where it was reflected.
+    fn keep_side<T: Jet>(
+        &self,
+        a: [f64; 3],
+        mut c1: V<T>,
+        mu: T,
+        fan_weight: Option<T>,
+    ) -> (V<T>, Option<V<T>>) {
+        let mut flipped = None;
         if let Some((k, sign)) = self.side {
             let on = if c1[k].re() >= 0.0 { 1.0 } else { -1.0 };
             if on != sign {
                 c1[k] = -c1[k];
+                flipped = Some(c1);
                 let w = fan_weight
                     .unwrap_or_else(|| -(mu - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN) + 1.0);
                 let w = if w.re() > 1.0 { T::from(1.0) } else { w };
                 if w.re() > 0.0 {
-                    c1[k] = c1[k] * (-w + 1.0);
+                    c1[k] *= -w + 1.0;
                     c1 = on_ellipsoid(a, c1, None);
                 }
             }
         }
-        c1
+        (c1, flipped)
     }
 }
 
@@ -281,66 +336,36 @@ impl Ellipsoid {
 /// the surface, in `T` throughout.
 fn fan<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
     let mut sum = [T::from(0.0); 3];
-    // each sample's root starts from its neighbours'
-    let mut guess = Guess::default();
     for i in 1..FAN_SAMPLES - 1 {
         let x = add(r1, scale(r12, T::from(i as f64 / FAN_SAMPLES as f64)));
-        sum = add(sum, unit(sub(on_ellipsoid_from(a, x, None, &mut guess), x)));
+        sum = add(sum, unit(sub(on_ellipsoid(a, x, None), x)));
     }
     sum
 }
 
-/// [`fan`] to first order: each sample's value and Jacobian in `f64` (a dual number per sample would
-/// carry the six derivatives through every operation), summed, then applied to the
-/// chord's derivatives once.
+/// [`fan`] to first order: each sample's value and derivatives with respect to its
+/// point (a dual number in three directions: a dual number per sample in `T` would
+/// carry all the derivatives through every step of its iteration), summed, then
+/// applied to the chord's derivatives once.
 fn fan_linear<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
     let (r1f, r12f) = (r1.map(|v| v.re()), r12.map(|v| v.re()));
     let mut sum = [0.0; 3];
     // d sum / d r1 and d sum / d r12
     let (mut d1, mut d12) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-    let mut guess = Guess::default();
     for i in 1..FAN_SAMPLES - 1 {
         let s = i as f64 / FAN_SAMPLES as f64;
-        let y: [f64; 3] = std::array::from_fn(|k| r1f[k] + s * r12f[k]);
-        let (u, ju) = match on_ellipsoid_with_jacobian(a, y, &mut guess) {
-            Some((x, jx)) => {
-                // u = d / |d|, d = x - y: du = (I - u u^T) / |d| (dx/dy - I) dy
-                let d: [f64; 3] = std::array::from_fn(|k| x[k] - y[k]);
-                let n = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-                let u = d.map(|v| v / n);
-                let ju: [[f64; 3]; 3] = std::array::from_fn(|k| {
-                    std::array::from_fn(|j| {
-                        (0..3)
-                            .map(|m| {
-                                let p = if k == m { 1.0 } else { 0.0 } - u[k] * u[m];
-                                p * (jx[m][j] - if m == j { 1.0 } else { 0.0 })
-                            })
-                            .sum::<f64>()
-                            / n
-                    })
-                });
-                (u, ju)
-            }
-            None => {
-                // on a coordinate plane (OpenSim's special case): by dual numbers
-                let yd: [DualSVec64<3>; 3] = std::array::from_fn(|k| {
-                    let mut v = DualSVec64::from_re(y[k]);
-                    v.eps = Derivative::derivative_generic(Const::<3>, U1, k);
-                    v
-                });
-                let u = unit(sub(on_ellipsoid_from(a, yd, None, &mut guess), yd));
-                let ju = std::array::from_fn(|k| {
-                    let g = u[k].eps.unwrap_generic(Const::<3>, U1);
-                    [g[0], g[1], g[2]]
-                });
-                (u.map(|v| v.re), ju)
-            }
-        };
+        let y: [DualSVec64<3>; 3] = std::array::from_fn(|k| {
+            let mut v = DualSVec64::from_re(r1f[k] + s * r12f[k]);
+            v.eps = Derivative::derivative_generic(Const::<3>, U1, k);
+            v
+        });
+        let u = unit(sub(on_ellipsoid(a, y, None), y));
         for k in 0..3 {
-            sum[k] += u[k];
+            sum[k] += u[k].re;
+            let g = u[k].eps.unwrap_generic(Const::<3>, U1);
             for j in 0..3 {
-                d1[k][j] += ju[k][j];
-                d12[k][j] += s * ju[k][j];
+                d1[k][j] += g[j];
+                d12[k][j] += s * g[j];
             }
         }
     }
@@ -366,7 +391,6 @@ fn fan_quadratic<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
     // per component: gradients in r1 and r12, Hessian blocks (r1 r1, r1 r12, r12 r12)
     let mut g = [[[0.0; 3]; 3]; 2];
     let mut h = [[[[0.0; 3]; 3]; 3]; 3];
-    let mut guess = Guess::default();
     for i in 1..FAN_SAMPLES - 1 {
         let s = i as f64 / FAN_SAMPLES as f64;
         let y: [Dual2SVec64<3>; 3] = std::array::from_fn(|k| {
@@ -374,7 +398,7 @@ fn fan_quadratic<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
             v.v1 = Derivative::derivative_generic(U1, Const::<3>, k);
             v
         });
-        let u = unit(sub(on_ellipsoid_from(a, y, None, &mut guess), y));
+        let u = unit(sub(on_ellipsoid(a, y, None), y));
         let w = [1.0, s, s * s];
         for k in 0..3 {
             sum[k] += u[k].re;
@@ -407,122 +431,6 @@ fn fan_quadratic<T: Jet>(a: [f64; 3], r1: V<T>, r12: V<T>) -> V<T> {
     })
 }
 
-/// The shortest path from `p1` to `p2` round the ellipse that the plane through them
-/// and `c1` cuts from the ellipsoid `a`, passing on `c1`'s side of the line `p1 p2`.
-/// An end on the surface (`on1`, `on2`) is its own tangent point.
-fn planar_wrap<T: Jet>(
-    a: [f64; 3],
-    p1: V<T>,
-    p2: V<T>,
-    c1: V<T>,
-    on1: bool,
-    on2: bool,
-) -> Planar<T> {
-    // the plane's orthonormal axes, from p1
-    let e1 = unit(sub(p1, p2));
-    let n = unit(cross(sub(p1, p2), sub(p1, c1)));
-    let e2 = cross(n, e1);
-    let inv2 = a.map(|r| 1.0 / (r * r));
-    let q = |u: V<T>, v: V<T>| (0..3).fold(T::from(0.0), |acc, i| acc + u[i] * v[i] * inv2[i]);
-    // the section |X|_A = 1 of X = p1 + s e1 + r e2: z^T Q z + 2 b.z + c = 0
-    let (q11, q12, q22) = (q(e1, e1), q(e1, e2), q(e2, e2));
-    let (b1, b2, c) = (q(e1, p1), q(e2, p1), q(p1, p1) - 1.0);
-    let det = q11 * q22 - q12 * q12;
-    // its centre, and (z - z0)^T Q (z - z0) = kappa
-    let z0 = [-(q22 * b1 - q12 * b2) / det, -(q11 * b2 - q12 * b1) / det];
-    let kappa = -(b1 * z0[0] + b2 * z0[1]) - c;
-    let root_k = kappa.sqrt();
-    // Q = L L^T; w = L^T (z - z0) / sqrt(kappa) maps the ellipse to the unit circle
-    let l11 = q11.sqrt();
-    let l21 = q12 / l11;
-    let l22 = (q22 - l21 * l21).sqrt();
-    let to_w = |z: [T; 2]| {
-        let (d1, d2) = (z[0] - z0[0], z[1] - z0[1]);
-        [(l11 * d1 + l21 * d2) / root_k, l22 * d2 / root_k]
-    };
-    let to_z = |w: [T; 2]| {
-        let d2 = w[1] * root_k / l22;
-        let d1 = (w[0] * root_k - l21 * d2) / l11;
-        [d1 + z0[0], d2 + z0[1]]
-    };
-    let plane = |x: V<T>| {
-        let d = sub(x, p1);
-        [dot(d, e1), dot(d, e2)]
-    };
-    let (z1, z2, zc) = (plane(p1), plane(p2), plane(c1));
-    let (w1, w2, wc) = (to_w(z1), to_w(z2), to_w(zc));
-    // which side of the line w1 -> w2 a point is on (c1's is the wrap's)
-    let side =
-        |x: [T; 2]| ((w2[0] - w1[0]) * (x[1] - w1[1]) - (w2[1] - w1[1]) * (x[0] - w1[0])).re();
-    let sense = if side(wc) >= 0.0 { 1.0 } else { -1.0 };
-    // the tangent point from an outside point w: w / rho^2 +- sqrt(rho^2 - 1) / rho^2 w_perp
-    let tangent = |w: [T; 2], on: bool| {
-        let rho2 = w[0] * w[0] + w[1] * w[1];
-        if on || rho2.re() <= 1.0 {
-            return [w[0] / rho2.sqrt(), w[1] / rho2.sqrt()];
-        }
-        let h = (rho2 - 1.0).sqrt() / rho2;
-        let base = [w[0] / rho2, w[1] / rho2];
-        let plus = [base[0] - h * w[1], base[1] + h * w[0]];
-        let minus = [base[0] + h * w[1], base[1] - h * w[0]];
-        if side(plus) * sense >= side(minus) * sense {
-            plus
-        } else {
-            minus
-        }
-    };
-    let (t1, t2) = (tangent(w1, on1), tangent(w2, on2));
-    // the arc from t1 to t2 on c1's side: the one that does not pass the cap the line
-    // cuts off on the other side, whose middle is the circle's point -d (d the line's
-    // unit normal towards c1; a test of the arc's own middle fails where the line
-    // nearly grazes the circle)
-    let th1 = t1[1].atan2(t1[0]);
-    let th2 = t2[1].atan2(t2[0]);
-    let tau = std::f64::consts::TAU;
-    let turn = |x: f64| x.rem_euclid(tau);
-    let mut sweep = th2 - th1;
-    let whole = turn(sweep.re());
-    sweep += whole - sweep.re();
-    let (ux, uy) = ((w2[0] - w1[0]).re(), (w2[1] - w1[1]).re());
-    let cap = (-sense * ux).atan2(sense * uy);
-    if turn(cap - th1.re()) < whole {
-        sweep -= tau;
-    }
-    // |dz/dtheta| = sqrt(kappa) |L^-T (-sin, cos)|
-    let speed = |th: T| {
-        let (s, co) = th.sin_cos();
-        let y2 = co / l22;
-        let y1 = (-s - l21 * y2) / l11;
-        (y1 * y1 + y2 * y2).sqrt() * root_k
-    };
-    let half = sweep * 0.5;
-    let mut arc = T::from(0.0);
-    let ratio =
-        a.iter().copied().fold(0.0, f64::max) / a.iter().copied().fold(f64::INFINITY, f64::min);
-    for &(x, w) in gauss_legendre(ratio) {
-        arc += speed(th1 + half * (x + 1.0)) * w;
-    }
-    let arc = arc * half.abs();
-    let (zt1, zt2) = (to_z(t1), to_z(t2));
-    // (an end on the surface is its tangent point: no segment, and no derivative of
-    // a square root at zero)
-    let dist = |u: [T; 2], v: [T; 2]| {
-        let d2 = (u[0] - v[0]) * (u[0] - v[0]) + (u[1] - v[1]) * (u[1] - v[1]);
-        if d2.re() > 0.0 {
-            d2.sqrt()
-        } else {
-            T::from(0.0)
-        }
-    };
-    let space = |z: [T; 2]| add(p1, add(scale(e1, z[0]), scale(e2, z[1])));
-    Planar {
-        total: dist(z1, zt1) + arc + dist(zt2, z2),
-        arc,
-        t1: space(zt1),
-        t2: space(zt2),
-    }
-}
-
 /// A wrapped piece in a plane: its whole length, the arc's, and the tangent points.
 struct Planar<T> {
     total: T,
@@ -531,18 +439,14 @@ struct Planar<T> {
     t2: V<T>,
 }
 
-/// The arc's quadrature rule on `[-1, 1]` for an ellipsoid of that ratio of radii,
-/// each computed once.
-fn gauss_legendre(ratio: f64) -> &'static [(f64, f64)] {
-    static RULES: [OnceLock<Vec<(f64, f64)>>; 4] = [const { OnceLock::new() }; 4];
-    let k = ARC_RULES
-        .iter()
-        .position(|&(r, _)| ratio <= r)
-        .unwrap_or(ARC_RULES.len() - 1);
-    RULES[k].get_or_init(|| {
-        let n = std::num::NonZeroUsize::new(ARC_RULES[k].1).expect("nodes");
-        GaussLegendre::new(n).iter().copied().collect()
-    })
+/// `x / |x|`, or zero (OpenSim's `NormalizeOrZero`).
+fn unit_or_zero<T: Jet>(x: V<T>) -> V<T> {
+    let n = norm(x);
+    if n.re() > 0.0 {
+        x.map(|v| v / n)
+    } else {
+        x
+    }
 }
 
 #[cfg(test)]
@@ -556,10 +460,33 @@ mod tests {
         e.wrap::<f64>(p1, p2).length
     }
 
-    /// On a sphere the plane holds the centre: the wrap is the great circle's,
-    /// `sqrt(p1^2 - R^2) + sqrt(p2^2 - R^2) + R (angle - acos(R/p1) - acos(R/p2))`.
+    /// The ends' tangent points as the path has them (in the ellipsoid's frame), and
+    /// how far each is from tangency in OpenSim's scaled coordinates: from the plane
+    /// through the ends and the centre (for a plane known to hold it), from the
+    /// surface, and `n.(p - r)`.
+    fn tangency(e: &Ellipsoid, p1: [f64; 3], p2: [f64; 3]) -> [[f64; 3]; 2] {
+        let o = e.over::<f64>(p1, p2);
+        assert_eq!(o.verdict, Verdict::Cuts);
+        let f = 3.0 / e.radii.iter().sum::<f64>();
+        let a = e.radii.map(|r| r * f);
+        let vs = unit(cross(p1, p2));
+        [(p1, o.r1), (p2, o.r2)].map(|(p, r)| {
+            let (p, r) = (p.map(|x| x * f), r.map(|x| x * f));
+            let level = (0..3).map(|i| (r[i] / a[i]).powi(2)).sum::<f64>() - 1.0;
+            let n = [0, 1, 2].map(|i| 2.0 * r[i] / (a[i] * a[i]));
+            [dot(vs, r), level, dot(n, sub(p, r))]
+        })
+    }
+
+    /// On a sphere the plane holds the centre: the wrap is round the great circle,
+    /// whose arc OpenSim walks as a regular polygon of `N = floor(chord / 1 mm)`
+    /// sides.  Against `sqrt(p1^2 - R^2) + sqrt(p2^2 - R^2) + N 2 R sin(angle / 2N)`
+    /// (the angle between the exact tangent points), to within what the iteration's
+    /// tangent points (each residual within 1e-4, scaled) explain: the length is
+    /// stationary in where they are along the circle, and their offsets from it change
+    /// the polygon's end pieces (about 1e-8 m here).
     #[test]
-    fn a_sphere_wraps_on_its_great_circle() {
+    fn a_sphere_wraps_on_its_great_circle_as_a_polygon() {
         let r = 0.02;
         let e = Ellipsoid {
             radii: [r; 3],
@@ -573,25 +500,40 @@ mod tests {
         ] {
             let w = e.wrap::<f64>(p1, p2);
             assert!(w.wraps && w.outside);
+            let res = tangency(&e, p1, p2);
+            for res in res {
+                let ssq = res[0] * res[0] + res[1] * res[1] + 0.5 * res[2] * res[2];
+                assert!(ssq <= 1e-8, "{p1:?} {p2:?}: {res:?}");
+            }
             let n1 = p1.iter().map(|x| x * x).sum::<f64>().sqrt();
             let n2 = p2.iter().map(|x| x * x).sum::<f64>().sqrt();
             let cosang = (0..3).map(|i| p1[i] * p2[i]).sum::<f64>() / (n1 * n2);
-            let exact = (n1 * n1 - r * r).sqrt()
-                + (n2 * n2 - r * r).sqrt()
-                + r * (cosang.acos() - (r / n1).acos() - (r / n2).acos());
+            let theta = cosang.acos() - (r / n1).acos() - (r / n2).acos();
+            let pieces = ((2.0 * r * (theta / 2.0).sin() / 0.001) as usize).min(499) as f64;
+            let tangents = (n1 * n1 - r * r).sqrt() + (n2 * n2 - r * r).sqrt();
+            let polygon = tangents + pieces * 2.0 * r * (theta / (2.0 * pieces)).sin();
+            let exact = tangents + r * theta;
+            // a tangent point off the circle by dr (R level / 2) changes the first
+            // piece by about dr sin(dphi / 2), the tangent little (it is stationary)
+            let off: f64 = res.iter().map(|x| r * x[1].abs() / 2.0).sum();
+            let bound = off * (theta / (2.0 * pieces)).sin() * 1.5 + 1e-11;
             assert!(
-                (w.length - exact).abs() < 1e-12,
-                "{p1:?} {p2:?}: {} vs {exact}",
+                (w.length - polygon).abs() < bound,
+                "{p1:?} {p2:?}: {} vs {polygon} (exact {exact}, bound {bound:e})",
                 w.length
             );
+            // the polygon's shortfall, about R theta^3 / 24 N^2, is what OpenSim loses
+            let est = r * theta.powi(3) / (24.0 * pieces * pieces);
+            assert!(((exact - polygon) - est).abs() < 1e-2 * est);
         }
     }
 
-    /// In a plane of symmetry the wrap is round that plane's ellipse; against tangent
-    /// points found by bisection on the tangency condition and a polyline of 10^6
-    /// pieces for the arc.
+    /// In a plane of symmetry the wrap is round that plane's ellipse: against tangent
+    /// points found by bisection on the tangency condition, OpenSim's walk between
+    /// them (rays from the centre at even angles, `floor(chord / 1 mm)` pieces) and,
+    /// for its shortfall, a polyline of 10^6 pieces along the ellipse.
     #[test]
-    fn a_path_in_a_plane_of_symmetry_wraps_its_ellipse() {
+    fn a_path_in_a_plane_of_symmetry_walks_its_ellipse() {
         let (a, b) = (0.035, 0.02);
         let e = Ellipsoid {
             radii: [a, b, 0.02],
@@ -601,6 +543,10 @@ mod tests {
         let (p1, p2) = ([0.05, 0.012, 0.0], [-0.045, 0.01, 0.0]);
         let w = e.wrap::<f64>(p1, p2);
         assert!(w.wraps);
+        for res in tangency(&e, p1, p2) {
+            let ssq = res[0] * res[0] + res[1] * res[1] + 0.5 * res[2] * res[2];
+            assert!(ssq <= 1e-8, "{res:?}");
+        }
         // the ellipse point at angle s; tangency from p: (x - p) . normal(x) = 0
         let at = |s: f64| [a * s.cos(), b * s.sin()];
         let tangent_from = |p: [f64; 3], lo: f64, hi: f64| {
@@ -622,20 +568,77 @@ mod tests {
         };
         // the path passes over the top (y > 0): p1's tangent point right of the
         // top, p2's left of it
-        let s1 = tangent_from(p1, 0.0, 1.5);
-        let s2 = tangent_from(p2, 1.6, 3.1);
-        let n = 1_000_000;
-        let mut arc = 0.0;
-        for k in 0..n {
-            let (u, v) = (
-                at(s1 + (s2 - s1) * k as f64 / n as f64),
-                at(s1 + (s2 - s1) * (k + 1) as f64 / n as f64),
-            );
-            arc += ((v[0] - u[0]).powi(2) + (v[1] - u[1]).powi(2)).sqrt();
+        let (s1, s2) = (tangent_from(p1, 0.0, 1.5), tangent_from(p2, 1.6, 3.1));
+        let (x1, x2) = (at(s1), at(s2));
+        let d = |p: [f64; 2], t: [f64; 2]| ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2)).sqrt();
+        let tangents = d([p1[0], p1[1]], x1) + d([p2[0], p2[1]], x2);
+        // the walk: polar angles from the centre, the ellipse's radius along each ray
+        let pieces = (d(x1, x2) / 0.001) as usize;
+        let (g1, g2) = (x1[1].atan2(x1[0]), x2[1].atan2(x2[0]));
+        let ray = |g: f64| {
+            let rho = 1.0 / ((g.cos() / a).powi(2) + (g.sin() / b).powi(2)).sqrt();
+            [rho * g.cos(), rho * g.sin()]
+        };
+        let mut walk = 0.0;
+        let mut last = x1;
+        for k in 1..pieces {
+            let x = ray(g1 + (g2 - g1) * k as f64 / pieces as f64);
+            walk += d(last, x);
+            last = x;
         }
-        let d = |p: [f64; 3], t: [f64; 2]| ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2)).sqrt();
-        let exact = d(p1, at(s1)) + arc + d(p2, at(s2));
-        assert!((w.length - exact).abs() < 1e-11, "{} vs {exact}", w.length);
+        walk += d(last, x2);
+        assert!(
+            (w.length - (tangents + walk)).abs() < 1e-9,
+            "{} vs {}",
+            w.length,
+            tangents + walk
+        );
+        let n = 1_000_000;
+        let arc: f64 = (0..n)
+            .map(|k| {
+                let (u, v) = (
+                    at(s1 + (s2 - s1) * k as f64 / n as f64),
+                    at(s1 + (s2 - s1) * (k + 1) as f64 / n as f64),
+                );
+                d(u, v)
+            })
+            .sum();
+        // the walk falls short of the arc by a few 1e-7 m here
+        let short = arc - walk;
+        assert!(short > 1e-8 && short < 1e-6, "shortfall {short}");
+    }
+
+    /// A half-ellipsoid kept on the side away from both ends: the path goes the long
+    /// way round (OpenSim's far-side walk), where the whole ellipsoid's goes under.
+    #[test]
+    fn a_half_ellipsoid_away_from_the_ends_is_wrapped_the_long_way() {
+        let radii = [0.022, 0.02, 0.021];
+        let (p1, p2) = ([0.012, -0.019, 0.004], [-0.012, -0.019, 0.002]);
+        let whole = Ellipsoid {
+            radii,
+            side: None,
+            method: Method::Hybrid,
+        };
+        let half = Ellipsoid {
+            side: Some((1, 1.0)),
+            ..whole
+        };
+        let (under, over) = (whole.over::<f64>(p1, p2), half.over::<f64>(p1, p2));
+        // under: a short arc near the chord (which is 0.012 long inside)
+        assert!(under.arc < 0.006, "{}", under.arc);
+        // over: more than half round a section (at least pi 0.02), less than all
+        assert!(
+            over.arc > std::f64::consts::PI * 0.02 && over.arc < std::f64::consts::TAU * 0.02,
+            "{}",
+            over.arc
+        );
+        // its tangent points where the line from each end touches the upper side
+        assert!(
+            over.r1[0] > 0.015 && over.r2[0] < -0.015,
+            "{:?} {:?}",
+            over.r1,
+            over.r2
+        );
     }
 
     #[test]
@@ -716,7 +719,7 @@ mod tests {
         let (e1, e2) = ([0.045, 0.03, 0.025], [0.035, 0.02, 0.02]);
         let fan = [0.035, 0.03, 0.03, -0.03, -0.035, -0.028];
         let off = [0.04, 0.035, 0.01, -0.03, -0.02, 0.02];
-        let cases: [Case; 10] = [
+        let cases: [Case; 11] = [
             // the fan alone (a line along no axis: every |direction| component below 0.7073)
             (e1, None, Method::Hybrid, fan),
             (e1, Some((2, 1.0)), Method::Hybrid, fan),
@@ -754,6 +757,13 @@ mod tests {
                 Method::Hybrid,
                 [0.04, 0.008, 0.02, -0.03, 0.01, -0.02],
             ),
+            // kept on +y with both ends below: the long way round (OpenSim's far side)
+            (
+                [0.022, 0.02, 0.021],
+                Some((1, 1.0)),
+                Method::Hybrid,
+                [0.012, -0.019, 0.004, -0.012, -0.019, 0.002],
+            ),
             // the other methods, with and without a side (a line off the centre: the
             // midpoint of a chord through it has no single nearest point)
             (e1, None, Method::Midpoint, off),
@@ -776,10 +786,11 @@ mod tests {
                 }
                 ellipsoid_jet(&a, order)
             };
-            // small steps: near a grazing line the curvature changes fast (in the blended
-            // case h = 1e-6 is 8e-4 off in the Hessian, 1e-7 within 1e-5 of the converged
-            // value; the length's round-off, about 3e-15 m, allows it)
-            let h = 1e-7;
+            // small steps: near a grazing line the curvature changes fast, and OpenSim's
+            // damping of the tangent points' iteration (1 - cos^100) adds to it (in the
+            // blended case h = 1e-7 is 4e-4 off in the Hessian, 1e-8 within 3e-6 of the
+            // jet; the gradient's round-off, about 1e-15, allows it)
+            let h = 1e-8;
             for i in 0..6 {
                 let mut d = [0.0; 6];
                 d[i] = h;

@@ -5,6 +5,8 @@
 //!
 //! - [`ellipsoid`]: OpenSim's ellipsoid wrap.
 //! - [`closest_point`]: the point of an ellipsoid nearest a given point.
+//! - [`tangent_point`]: the tangent point from an end to an ellipsoid, in a plane.
+//! - [`polyline`]: the length over an ellipsoid between two tangent points.
 //! - [`path`]: a path over several surfaces in turn (OpenSim's iteration), with
 //!   [`circle`], [`cylinder`] and [`sphere`] for its pieces (a single cylinder or
 //!   sphere is wrapped symbolically by the generator instead).
@@ -27,7 +29,9 @@ pub mod cylinder;
 pub mod ellipsoid;
 mod jet_cache;
 pub mod path;
+pub mod polyline;
 pub mod sphere;
+pub mod tangent_point;
 mod vec3;
 
 pub use circle::Verdict;
