@@ -137,21 +137,19 @@ pub fn sweep(
         vec![Vec::new(); chosen.len()],
     );
     // a length that holds only over a range (a regression's) is not reported outside it
-    let ranges = model.valid_ranges();
+    let ranges: Vec<_> = (model.valid_ranges().iter())
+        .filter(|r| chosen.iter().any(|m| m == r.muscle))
+        .copied()
+        .collect();
     for &v in &values {
         x[k] = v;
-        for r in ranges
-            .iter()
-            .filter(|r| chosen.iter().any(|m| m == r.muscle))
-        {
-            crate::runtime::muscle::valid_range::check(std::slice::from_ref(r), &x).map_err(
-                |source| MomentArmError::Model {
-                    coordinate: coordinate.into(),
-                    value: v,
-                    source,
-                },
-            )?;
-        }
+        crate::runtime::muscle::valid_range::check(&ranges, &x).map_err(|source| {
+            MomentArmError::Model {
+                coordinate: coordinate.into(),
+                value: v,
+                source,
+            }
+        })?;
         model
             .outputs(0.0, &x, &inputs, &mut out)
             .map_err(|source| MomentArmError::Model {

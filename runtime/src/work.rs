@@ -10,8 +10,9 @@ pub struct Work {
     /// the power outputs' indices among the model's outputs
     power: Vec<usize>,
     names: Vec<String>,
-    /// the last sample's time and powers
-    last: Option<(f64, Vec<f64>)>,
+    /// the last sample's time (`None` before the first) and powers
+    last_t: Option<f64>,
+    last_power: Vec<f64>,
     total: Vec<f64>,
 }
 
@@ -32,12 +33,13 @@ impl Work {
                 names.push(format!("{prefix}work"));
             }
         }
-        let total = vec![0.0; power.len()];
+        let n = power.len();
         Work {
             power,
             names,
-            last: None,
-            total,
+            last_t: None,
+            last_power: vec![0.0; n],
+            total: vec![0.0; n],
         }
     }
 
@@ -49,14 +51,19 @@ impl Work {
     /// The work from the first sample to the sample at `t` whose model outputs are
     /// `outputs`, into `out` (one per muscle).  Samples come in time order.
     pub fn next(&mut self, t: f64, outputs: &[f64], out: &mut [f64]) {
-        let p: Vec<f64> = self.power.iter().map(|&i| outputs[i]).collect();
-        if let Some((t0, p0)) = &self.last {
-            for ((w, a), b) in self.total.iter_mut().zip(p0).zip(&p) {
-                *w += 0.5 * (a + b) * (t - t0);
+        for ((w, last), &i) in self
+            .total
+            .iter_mut()
+            .zip(&mut self.last_power)
+            .zip(&self.power)
+        {
+            if let Some(t0) = self.last_t {
+                *w += 0.5 * (*last + outputs[i]) * (t - t0);
             }
+            *last = outputs[i];
         }
         out.copy_from_slice(&self.total);
-        self.last = Some((t, p));
+        self.last_t = Some(t);
     }
 }
 

@@ -26,7 +26,7 @@ use super::circle::Verdict;
 use super::closest_point::on_ellipsoid;
 use super::polyline::walk;
 use super::tangent_point::tangent_point;
-use super::vec3::{add, cross, dot, norm, scale, sub, unit, V};
+use super::vec3::{add, cross, distance, dot, norm, scale, sub, unit, unit_or_zero, V};
 use super::{Jet, Over};
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, Dual2SVec64, DualSVec64};
@@ -186,19 +186,10 @@ impl Ellipsoid {
         }
         // (an end on the surface is its tangent point: no segment, and no derivative
         // of a square root at zero)
-        let dist = |u: V<T>, v: V<T>| {
-            let d = sub(u, v);
-            let d2 = dot(d, d);
-            if d2.re() > 0.0 {
-                d2.sqrt()
-            } else {
-                T::from(0.0)
-            }
-        };
         // back to the ellipsoid's size
         let g = 1.0 / f;
         Ok(Planar {
-            total: (dist(p1, t1) + over.length + dist(t2, p2)) * g,
+            total: (distance(p1, t1) + over.length + distance(t2, p2)) * g,
             arc: over.length * g,
             t1: t1.map(|x| x * g),
             t2: t2.map(|x| x * g),
@@ -437,16 +428,6 @@ struct Planar<T> {
     arc: T,
     t1: V<T>,
     t2: V<T>,
-}
-
-/// `x / |x|`, or zero (OpenSim's `NormalizeOrZero`).
-fn unit_or_zero<T: Jet>(x: V<T>) -> V<T> {
-    let n = norm(x);
-    if n.re() > 0.0 {
-        x.map(|v| v / n)
-    } else {
-        x
-    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! so it is kept.  The number of pieces is decided on the values: where it changes
 //! the length jumps (by the change in shortfall, about 1e-7 m or less).
 
-use super::vec3::{add, cross, dot, norm, scale, sub, V};
+use super::vec3::{add, cross, dot, norm, scale, sub, unit_or_zero, V};
 use super::Jet;
 
 /// OpenSim's piece length (`desiredSegLength`, m) and its most pieces.
@@ -51,14 +51,6 @@ pub fn walk<T: Jet>(
     }
     let mut a0 = [T::from(0.0); 3];
     a0[k] = -vs4 / vs[k];
-    let unit_or_zero = |x: V<T>| {
-        let n = norm(x);
-        if n.re() > 0.0 {
-            x.map(|v| v / n)
-        } else {
-            x
-        }
-    };
     let (ar1, ar2) = (unit_or_zero(sub(r1, a0)), unit_or_zero(sub(r2, a0)));
     let phi0 = dot(ar1, ar2).acos();
     let dphi = if far {

@@ -12,7 +12,7 @@
 //! on the values: the result is OpenSim's point, with the derivatives of the function
 //! that iteration computes.
 
-use super::vec3::{dot, sub, V};
+use super::vec3::{dot, sub, unit_or_zero, V};
 use super::Jet;
 
 /// OpenSim's stop: the sum of squared residuals (`ELLIPSOID_TINY`).
@@ -36,34 +36,14 @@ pub fn tangent_point<T: Jet>(
         return p;
     }
     let inv2 = a.map(|x| 1.0 / (x * x));
-    // residuals in T (for the step) and their sum of squares in f64 (for the decisions)
-    let residuals = |r: &V<T>, d: T| {
-        let n: V<T> = [0, 1, 2].map(|i| r[i] * (2.0 * inv2[i]));
-        let level = (0..3).fold(T::from(-1.0), |s, i| s + r[i] * r[i] * inv2[i]);
-        [dot(vs, *r) + vs4, level, dot(n, *r) + d, dot(n, p) + d]
-    };
+    // the residuals in T for the step; their sum of squares on the values for the
+    // decisions (the trials need no derivatives)
+    let (pf, vsf, vs4f) = (p.map(|x| x.re()), vs.map(|x| x.re()), vs4.re());
     let ssq_of = |r: &V<T>, d: T| {
-        let rv = r.map(|x| x.re());
-        let n = [0, 1, 2].map(|i| 2.0 * rv[i] * inv2[i]);
-        let dotf = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-        let vsf = vs.map(|x| x.re());
-        let pf = p.map(|x| x.re());
-        let level = (0..3).map(|i| rv[i] * rv[i] * inv2[i]).sum::<f64>() - 1.0;
-        let e = [
-            dotf(vsf, rv) + vs4.re(),
-            level,
-            dotf(n, rv) + d.re(),
-            dotf(n, pf) + d.re(),
-        ];
-        e.iter().map(|x| x * x).sum::<f64>()
-    };
-    let unit_or_zero = |x: V<T>| {
-        let n = dot(x, x).sqrt();
-        if n.re() > 0.0 {
-            x.map(|v| v / n)
-        } else {
-            x
-        }
+        residuals(&r.map(|x| x.re()), d.re(), pf, vsf, vs4f, inv2)
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
     };
     let mut r = start;
     let mut d = -(0..3).fold(T::from(0.0), |s, i| s + r[i] * r[i] * (2.0 * inv2[i]));
@@ -75,7 +55,7 @@ pub fn tangent_point<T: Jet>(
         if ssq <= TOLERANCE {
             break;
         }
-        let e = residuals(&r, d);
+        let e = residuals(&r, d, p, vs, vs4, inv2);
         // jac[k][m]: d e_m / d unknown_k (r_0, r_1, r_2, d)
         let mut jac = [[T::from(0.0); 4]; 4];
         for k in 0..3 {
@@ -130,6 +110,14 @@ pub fn tangent_point<T: Jet>(
         ssqo = ssq;
     }
     r
+}
+
+/// The four residuals at `(r, d)`: `r` in the path's plane `vs.x + vs4 = 0`, on the
+/// ellipsoid, on the tangent plane `n.x + d = 0` (`n = 2 r / a^2`), and `p` on it too.
+fn residuals<S: Jet>(r: &V<S>, d: S, p: V<S>, vs: V<S>, vs4: S, inv2: [f64; 3]) -> [S; 4] {
+    let n: V<S> = [0, 1, 2].map(|i| r[i] * (2.0 * inv2[i]));
+    let level = (0..3).fold(S::from(-1.0), |s, i| s + r[i] * r[i] * inv2[i]);
+    [dot(vs, *r) + vs4, level, dot(n, *r) + d, dot(n, p) + d]
 }
 
 fn add_step<T: Jet>(r: &mut V<T>, d: &mut T, step: &[T; 4], factor: f64) {

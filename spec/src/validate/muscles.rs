@@ -439,28 +439,7 @@ fn valid_ranges(e: &Expr, scope: &Scope) -> Result<Vec<ir::ValidRange>> {
                 format!("`range` takes three arguments; {usage}"),
             ));
         }
-        let coordinate = match single_ident(&call.args[0]) {
-            Some(id) => scope
-                .coords
-                .iter()
-                .position(|q| *q == id.to_string())
-                .ok_or_else(|| {
-                    Error::new_spanned(
-                        &call.args[0],
-                        format!(
-                            "unknown coordinate `{id}`; coordinates are: {}{}",
-                            list(scope.coords),
-                            suggestion(&id.to_string(), scope.coords.iter().map(String::as_str))
-                        ),
-                    )
-                })?,
-            None => {
-                return Err(Error::new_spanned(
-                    &call.args[0],
-                    format!("expected a coordinate; {usage}"),
-                ))
-            }
-        };
+        let coordinate = coordinate(&call.args[0], scope, usage)?;
         if out.iter().any(|r| r.coordinate == coordinate) {
             return Err(Error::new_spanned(
                 &call.args[0],
@@ -485,6 +464,30 @@ fn valid_ranges(e: &Expr, scope: &Scope) -> Result<Vec<ir::ValidRange>> {
         return Err(Error::new_spanned(e, format!("no ranges; {usage}")));
     }
     Ok(out)
+}
+
+/// The index of the coordinate `e` names (`usage` says what was expected).
+fn coordinate(e: &Expr, scope: &Scope, usage: &str) -> Result<usize> {
+    let Some(id) = single_ident(e) else {
+        return Err(Error::new_spanned(
+            e,
+            format!("expected a coordinate; {usage}"),
+        ));
+    };
+    scope
+        .coords
+        .iter()
+        .position(|q| *q == id.to_string())
+        .ok_or_else(|| {
+            Error::new_spanned(
+                e,
+                format!(
+                    "unknown coordinate `{id}`; coordinates are: {}{}",
+                    list(scope.coords),
+                    suggestion(&id.to_string(), scope.coords.iter().map(String::as_str))
+                ),
+            )
+        })
 }
 
 /// A path point: a named point, and for a conditional one the coordinate and range
@@ -543,27 +546,7 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
         ));
     }
     let at = expr::point_ref(&c.args[0], scope, cusage)?;
-    let coord = match single_ident(&c.args[1]) {
-        Some(id) => match scope.coords.iter().position(|q| *q == id.to_string()) {
-            Some(i) => ir::Expr::Coord(i),
-            None => {
-                return Err(Error::new_spanned(
-                    &c.args[1],
-                    format!(
-                        "unknown coordinate `{id}`; coordinates are: {}{}",
-                        list(scope.coords),
-                        suggestion(&id.to_string(), scope.coords.iter().map(String::as_str))
-                    ),
-                ))
-            }
-        },
-        None => {
-            return Err(Error::new_spanned(
-                &c.args[1],
-                format!("expected a coordinate; {cusage}"),
-            ))
-        }
-    };
+    let coord = ir::Expr::Coord(coordinate(&c.args[1], scope, cusage)?);
     let bound = |e: &Expr| {
         expr::convert(
             e,
