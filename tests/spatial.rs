@@ -193,3 +193,57 @@ fn a_parameter_that_makes_an_inertia_tensor_impossible_is_refused() {
     m.set_param("Ixx1", -0.01).unwrap();
     assert!(m.check_params().is_err());
 }
+
+/// `inverse_dynamics_partials` at accelerations that are not the model's own (the
+/// analytical derivatives' terms are made at rest and corrected for `a` by the
+/// runtime) against central differences of `tau = M(q) a - f(q, u)`.
+macro_rules! partials_hold_at_any_acceleration {
+    ($m:ident) => {{
+        use biomotion::models::$m::*;
+        let p = Params::default();
+        let inputs: [f64; NI] = std::array::from_fn(|i| 0.3 - 0.05 * i as f64);
+        let q: [f64; NQ] = std::array::from_fn(|i| (0.7 * i as f64 + 0.2).sin());
+        let u: [f64; NV] = std::array::from_fn(|i| (1.3 * i as f64 - 0.4).cos());
+        let a: [f64; NV] = std::array::from_fn(|i| 2.0 * (0.9 * i as f64 + 1.1).sin());
+        let tau = |q: &[f64; NQ], u: &[f64; NV]| {
+            let (m, f) = mass_matrix_and_forcing(&p, q, u, &inputs);
+            m * nalgebra::SVector::<f64, { NV }>::from(a) - f
+        };
+        let (m, dq, du) = inverse_dynamics_partials(&p, &q, &u, &a, &inputs);
+        let (m_ref, _) = mass_matrix_and_forcing(&p, &q, &u, &inputs);
+        assert!(
+            (m - m_ref).norm() < 1e-12 * m_ref.norm(),
+            "{}: M",
+            stringify!($m)
+        );
+        let h = 1e-6;
+        let mut worst: f64 = 0.0;
+        for k in 0..NQ {
+            let (mut qp, mut qm) = (q, q);
+            qp[k] += h;
+            qm[k] -= h;
+            let d = (tau(&qp, &u) - tau(&qm, &u)) / (2.0 * h);
+            worst = worst.max((d - dq.column(k)).norm() / dq.norm());
+        }
+        for k in 0..NV {
+            let (mut up, mut um) = (u, u);
+            up[k] += h;
+            um[k] -= h;
+            let d = (tau(&q, &up) - tau(&q, &um)) / (2.0 * h);
+            worst = worst.max((d - du.column(k)).norm() / du.norm());
+        }
+        assert!(
+            worst < 1e-7,
+            "{}: partials off by {worst:e}",
+            stringify!($m)
+        );
+    }};
+}
+
+#[test]
+fn the_inverse_dynamics_partials_hold_at_any_acceleration() {
+    partials_hold_at_any_acceleration!(chain3d_6);
+    partials_hold_at_any_acceleration!(chain3d_12);
+    partials_hold_at_any_acceleration!(chain3d_30);
+    partials_hold_at_any_acceleration!(nlink10);
+}

@@ -71,6 +71,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             .chain(&r.applied_dq)
             .chain(&r.applied_du)
             .flatten()
+            .chain(&r.rnea_at_rest)
             .copied()
             .collect();
         let analytic = emitted_ops(lw, terms) + 36 * nv * nv;
@@ -84,6 +85,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             r.dtau_dense = None;
         } else {
             r.rnea_terms.clear();
+            r.rnea_at_rest.clear();
             r.applied_dq.clear();
             r.applied_du.clear();
         }
@@ -170,6 +172,7 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
             .chain(&r.applied_dq)
             .chain(&r.applied_du)
             .flatten()
+            .chain(&r.rnea_at_rest)
             .copied()
             .collect();
         let jacobian = if partials.len() > r.mass.iter().flatten().count() {

@@ -4,6 +4,12 @@
 //! `d tau/d q`, `d tau/d u` and the mass matrix with one dot product per pair of speeds
 //! (`biomotion_runtime::rnea_derivatives`).
 //!
+//! The terms are made at zero accelerations, with the inverse dynamics there
+//! (`tau_0`): the runtime solves `u' = -M^-1 tau_0` with the mass matrix it pairs up and
+//! adds what the accelerations change (they enter the terms linearly: each body's
+//! acceleration by `S a` along the chain, its subtree's force by `Y` times that), so the
+//! Jacobian needs no articulated-body pass and shares the factor with its solve.
+//!
 //! Everything is in ground coordinates (Plücker, at the ground origin, angular part
 //! first), where moving the coordinate of joint `j` turns the whole subtree of `j` about
 //! the joint's axis `S_j`: each quantity of the subtree turns with it (a cross product
@@ -13,7 +19,8 @@
 //! - `j` an ancestor of `i` (or `i` itself): `d tau_i/d q_j = S_i . (Y_i psi''_j + B_i psi'_j)`
 //!   with `psi'_j = v_p x S_j`, `psi''_j = a_p x S_j + v_p x psi'_j`;
 //! - `i` an ancestor of `j`: `d tau_i/d q_j = S_i . (S_j x* F_j + Y_j psi''_j + B_j psi'_j)`;
-//! - the same for `u` with `(v_p + v_j) x S_j` for `psi''` and `S_j` for `psi'`;
+//! - the same for `u` with `psi_u = (v_p + v_j) x S_j = 2 psi'_j` for `psi''` and `S_j`
+//!   for `psi'`;
 //! - `M_ij = S_i . Y_i S_j` (`j` an ancestor of `i`).
 //!
 //! `B` is the composite of each body's `B x = -Y (v x x) + x x* (Y v) + v x* (Y x)`, the
@@ -38,20 +45,23 @@ type V3 = [Atom; 3];
 type M3 = [[Atom; 3]; 3];
 
 /// The per-speed terms, in the order the generated code stores them (a column of
-/// `RNEA_TERMS` numbers per speed) and the runtime reads them.
+/// `RNEA_TERMS` numbers per speed) and the runtime reads them: all at zero
+/// accelerations, which the runtime's `accelerate` adds (they enter linearly), so the
+/// Jacobian needs no articulated-body pass of its own; `Y` is the subtree's composite
+/// inertia, for that correction.
 pub const TERMS: [(&str, usize); 8] = [
     ("S", 6),
     ("YS", 6),
     ("BS", 3),
     ("psi_dd", 6),
-    ("psi_d", 3),
-    ("psi_u", 6),
+    ("psi_d", 6),
     ("G_q", 6),
     ("G_u", 6),
+    ("Y", 10),
 ];
 
 /// Numbers per speed.
-pub const RNEA_TERMS: usize = 42;
+pub const RNEA_TERMS: usize = 49;
 
 /// Trees with fewer speeds keep the forward-mode partials alone: there they have
 /// fewer operations than the terms and their pairing (chain3d_1 to chain3d_4).
@@ -88,17 +98,21 @@ pub struct Recursion<'a> {
     pub names: &'a [String],
 }
 
-/// The analytical derivatives' output: the terms per speed, and the loads' own
-/// partials `-dQ/dq` (nv x nq) and `-dQ/du` (nv x nv) that `tau = RNEA - Q` adds.
+/// The analytical derivatives' output: the terms per speed, the inverse dynamics at
+/// zero accelerations `tau_0 = RNEA(q, u, 0) - Q` (so `u' = -M^-1 tau_0`), and the
+/// loads' own partials `-dQ/dq` (nv x nq) and `-dQ/du` (nv x nv) that `tau = RNEA - Q`
+/// adds.
 pub struct Analytic {
     pub terms: Vec<Vec<Atom>>,
+    pub at_rest: Vec<Atom>,
     pub applied_dq: Vec<Vec<Atom>>,
     pub applied_du: Vec<Vec<Atom>>,
 }
 
 /// The analytical derivatives of the tree with generalized forces `applied` (the loads'
 /// and muscles', gravity `g` apart), or `None` where they do not hold ([`applies`]) or
-/// the tree has fewer than [`MIN_SPEEDS`] speeds.
+/// the tree has fewer than [`MIN_SPEEDS`] speeds or a body with more than one (the
+/// runtime's correction for the accelerations moves each speed's body alone).
 pub fn derive(
     rec: &Recursion,
     minimal: bool,
@@ -108,10 +122,19 @@ pub fn derive(
     tape: &mut Tape,
 ) -> Option<Analytic> {
     let nv = applied.len();
-    if nv < MIN_SPEEDS || !applies(minimal, rec.ob, sy, tape) {
+    if nv < MIN_SPEEDS
+        || rec.links.iter().any(|l| l.speeds.len() > 1)
+        || !applies(minimal, rec.ob, sy, tape)
+    {
         return None;
     }
-    let terms = self::terms(rec.links, rec.ob, rec.order, rec.names, sy, g, nv, tape);
+    let (terms, rnea) = self::terms(rec.links, rec.ob, rec.order, rec.names, sy, g, nv, tape);
+    let at_rest = rnea
+        .into_iter()
+        .zip(applied)
+        .enumerate()
+        .map(|(j, (r, q))| tape.define(&format!("tau0_{}", j + 1), r - q.clone()))
+        .collect();
     let (mut applied_dq, mut applied_du) = (Vec::new(), Vec::new());
     for q in applied {
         applied_dq.push(
@@ -123,6 +146,7 @@ pub fn derive(
     }
     Some(Analytic {
         terms,
+        at_rest,
         applied_dq,
         applied_du,
     })
@@ -314,7 +338,8 @@ fn add6(a: &V6, b: &V6) -> V6 {
 }
 
 /// The per-speed terms (`RNEA_TERMS` each, in [`TERMS`] order) of the inverse dynamics
-/// at the speeds' rates `a`, gravity `g` in ground components.
+/// at zero speeds' rates, gravity `g` in ground components, and per speed the inverse
+/// dynamics there, `S . F` (every body has at most one speed, [`derive`]).
 #[allow(clippy::too_many_arguments)]
 pub fn terms(
     links: &[Link],
@@ -325,7 +350,7 @@ pub fn terms(
     g: &V3,
     nv: usize,
     tape: &mut Tape,
-) -> Vec<Vec<Atom>> {
+) -> (Vec<Vec<Atom>>, Vec<Atom>) {
     let n = links.len();
     let zero3 = || -> V3 { std::array::from_fn(|_| Atom::num(0)) };
     let zero6 = || -> V6 { std::array::from_fn(|_| Atom::num(0)) };
@@ -383,13 +408,11 @@ pub fn terms(
             v = add6(&v, &s[j].clone().map(|e| e * sy.u[sp].clone()));
         }
         let v = name_n(tape, &format!("v0_{name}_"), v);
-        // a = a_p + sum S a_s + v x S u_s (each S moves with the body)
+        // a = a_p + sum S a_s + v x S u_s (each S moves with the body), here at a_s = 0
         let mut a = ap.clone();
         for (j, &sp) in l.speeds.iter().enumerate() {
             let vs = cross_m(&v, &s[j]);
-            a = std::array::from_fn(|i| {
-                a[i].clone() + s[j][i].clone() * sy.a[sp].clone() + vs[i].clone() * sy.u[sp].clone()
-            });
+            a = std::array::from_fn(|i| a[i].clone() + vs[i].clone() * sy.u[sp].clone());
         }
         let a = name_n(tape, &format!("a0_{name}_"), a);
         // inertia about the ground origin
@@ -480,6 +503,7 @@ pub fn terms(
     }
     // --- per speed -------------------------------------------------------------------
     let mut out = vec![Vec::new(); nv];
+    let mut rnea = vec![Atom::num(0); nv];
     for &b in order {
         let l = &links[b];
         let name = &names[b];
@@ -502,32 +526,27 @@ pub fn terms(
             let axs = cross_m(&ap, s);
             let vpsi = cross_m(&vp, &psi_d);
             let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));
-            // (v_p + v_j) x S_j; with one speed v_j x S_j = v_p x S_j (S_j x S_j = 0),
-            // which the symbols cannot see through the named v_j: 2 psi'_j
-            let psi_u = if l.speeds.len() == 1 {
-                psi_d.clone().map(|e| Atom::num(2) * e)
-            } else {
-                name_n(
-                    tape,
-                    &format!("psiu{tag}_"),
-                    cross_m(&add6(&vp, &body.v), s),
-                )
-            };
+            // psi_u = (v_p + v_j) x S_j = 2 psi'_j with one speed (S_j x S_j = 0), which
+            // the runtime doubles
+            let psi_u = psi_d.clone().map(|e| Atom::num(2) * e);
             let sf = cross_f(s, &fc[b]);
             let g_q = add6(&add6(&sf, &y.apply(&psi_dd)), &bb.apply(&psi_d));
             let g_u = add6(&y.apply(&psi_u), &bb.apply(s));
+            rnea[sp] = tape.define(&format!("tau_rest{tag}"), dot6(s, &fc[b]));
             let mut col: Vec<Atom> = Vec::with_capacity(RNEA_TERMS);
             col.extend(s.iter().cloned());
             col.extend(ys);
             col.extend(bs);
             col.extend(psi_dd);
-            col.extend(psi_d[..3].iter().cloned());
-            col.extend(psi_u);
+            col.extend(psi_d);
             col.extend(g_q);
             col.extend(g_u);
+            col.push(y.m.clone());
+            col.extend(y.h.iter().cloned());
+            col.extend(y.i.iter().cloned());
             debug_assert_eq!(col.len(), RNEA_TERMS);
             out[sp] = col;
         }
     }
-    out
+    (out, rnea)
 }

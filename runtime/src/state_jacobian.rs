@@ -24,13 +24,25 @@ pub fn state_jacobian_into<const NQ: usize, const NV: usize, const NX: usize>(
     rates: Option<RatePartials<'_, NQ, NV>>,
     out: &mut [f64],
 ) -> Result<(), ModelError> {
+    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
+    factored_state_jacobian_into(&chol, rows, rates, out);
+    Ok(())
+}
+
+/// [`state_jacobian_into`] with the mass matrix already factored (where the
+/// accelerations were solved with the same factor).
+pub fn factored_state_jacobian_into<const NQ: usize, const NV: usize, const NX: usize>(
+    chol: &Ldlt<NV>,
+    rows: &mut [[f64; NX]; NV],
+    rates: Option<RatePartials<'_, NQ, NV>>,
+    out: &mut [f64],
+) {
     assert_eq!(
         NX,
         NQ + NV,
         "state of {NX} for {NQ} coordinates and {NV} speeds"
     );
     assert_eq!(out.len(), NX * NX, "a Jacobian of {NX} x {NX}");
-    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     // the lower block -M^-1 d tau/d x, solved along the contiguous rows (and negated
     // as it is copied out)
     chol.solve_rows(rows);
@@ -54,7 +66,6 @@ pub fn state_jacobian_into<const NQ: usize, const NV: usize, const NX: usize>(
             *v = -row[c];
         }
     }
-    Ok(())
 }
 
 /// The muscles' part of a model's state Jacobian, from its generated muscle equations.
@@ -92,6 +103,27 @@ pub fn state_jacobian_with_muscles_into<
     muscles: &MusclePartials<'_, NQ, NV, NM>,
     out: &mut [f64],
 ) -> Result<(), ModelError> {
+    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
+    factored_state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(
+        &chol, rows, rates, muscles, out,
+    );
+    Ok(())
+}
+
+/// [`state_jacobian_with_muscles_into`] with the mass matrix already factored.
+pub fn factored_state_jacobian_with_muscles_into<
+    const NQ: usize,
+    const NV: usize,
+    const NX: usize,
+    const NS: usize,
+    const NM: usize,
+>(
+    chol: &Ldlt<NV>,
+    rows: &[[f64; NX]; NV],
+    rates: Option<RatePartials<'_, NQ, NV>>,
+    muscles: &MusclePartials<'_, NQ, NV, NM>,
+    out: &mut [f64],
+) {
     assert_eq!(
         NX,
         NQ + NV,
@@ -99,7 +131,6 @@ pub fn state_jacobian_with_muscles_into<
     );
     assert!(NS >= NX, "{NS} states, fewer than {NX}");
     assert_eq!(out.len(), NS * NS, "a Jacobian of {NS} x {NS}");
-    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     let mut ext = [[0.0; NS]; NV];
     for (e, r) in ext.iter_mut().zip(rows) {
         e[..NX].copy_from_slice(r);
@@ -162,5 +193,4 @@ pub fn state_jacobian_with_muscles_into<
             }
         }
     }
-    Ok(())
 }

@@ -58,6 +58,32 @@ pub(super) fn jacobian(w: &mut String, cx: &Ctx) -> usize {
     } else {
         "let dl = length_partials(t, p, &q, inputs);"
     };
+    // the analytical derivatives solve the accelerations with the mass matrix they
+    // assemble, and the Jacobian reuses its factor; the forward-mode partials take the
+    // accelerations from the model's own solve
+    let analytic = !roots.rnea_terms.is_empty();
+    let (partials, finish) = if analytic {
+        (
+            "let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    let chol = inverse_dynamics_partials_at_rates(p, &q, &u, inputs, &mut m, &mut rows)?;".to_string(),
+            format!("::biomotion_runtime::state_jacobian::factored_state_jacobian_into::<NQ, NV, NX>(&chol, &mut rows, {rates_arg}, out);\n    Ok(())"),
+        )
+    } else {
+        (
+            "let a = accelerations(p, &q, &u, inputs)?;\n    let mut a_arr = [0.0; NV];\n    a_arr.copy_from_slice(a.as_slice());\n    let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &mut m, &mut rows);".to_string(),
+            format!("::biomotion_runtime::state_jacobian::state_jacobian_into(&q, &m, &mut rows, {rates_arg}, out)"),
+        )
+    };
+    let (partials_muscles, finish_muscles) = if analytic {
+        (
+            "let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    let chol = inverse_dynamics_partials_at_rates(p, &q, &u, inputs, &fm, &mut m, &mut rows)?;".to_string(),
+            format!("::biomotion_runtime::state_jacobian::factored_state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(&chol, &rows, {rates_arg}, &muscles, out);\n    Ok(())"),
+        )
+    } else {
+        (
+            "let a = accelerations(p, &q, &u, inputs, &fm)?;\n    let mut a_arr = [0.0; NV];\n    a_arr.copy_from_slice(a.as_slice());\n    let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &fm, &mut m, &mut rows);".to_string(),
+            format!("::biomotion_runtime::state_jacobian::state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(&q, &m, &rows, {rates_arg}, &muscles, out)"),
+        )
+    };
     if has_jac && cx.has_m {
         let _ = writeln!(
             w,
@@ -80,16 +106,11 @@ pub fn jacobian_into(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI], out:
     xm.copy_from_slice(&x[NX..]);
     let vr = muscle_roots(p, &l, &xm, &e)?;
     let (fm, _, local) = muscle_dynamics_partials(p, &l, &xm, &e, &vr);
-    let a = accelerations(p, &q, &u, inputs, &fm)?;
-    let mut a_arr = [0.0; NV];
-    a_arr.copy_from_slice(a.as_slice());
-    let mut m = SMatrix::<f64, NV, NV>::zeros();
-    let mut rows = [[0.0; NX]; NV];
-    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &fm, &mut m, &mut rows);
+    {partials_muscles}
     let arms = moment_arms(t, p, &q, inputs);
     {length_dq}
     {rates_eval}let muscles = ::biomotion_runtime::state_jacobian::MusclePartials {{ arms: &arms, length_dq: &dl, local: &local, states: &MUSCLE_STATES }};
-    ::biomotion_runtime::state_jacobian::state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(&q, &m, &rows, {rates_arg}, &muscles, out)
+    {finish_muscles}
 }}
 
 /// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f(q, u)`
@@ -118,13 +139,8 @@ pub fn jacobian(p: &Params, x: &[f64; NX], inputs: &[f64; NI]) -> Result<SMatrix
 /// [`jacobian`] into `out` (`NX x NX`, column-major).
 pub fn jacobian_into(p: &Params, x: &[f64; NX], inputs: &[f64; NI], out: &mut [f64]) -> Result<(), ModelError> {{
     let (q, u) = split_state(x);
-    let a = accelerations(p, &q, &u, inputs)?;
-    let mut a_arr = [0.0; NV];
-    a_arr.copy_from_slice(a.as_slice());
-    let mut m = SMatrix::<f64, NV, NV>::zeros();
-    let mut rows = [[0.0; NX]; NV];
-    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &mut m, &mut rows);
-    {rates_eval}::biomotion_runtime::state_jacobian::state_jacobian_into(&q, &m, &mut rows, {rates_arg}, out)
+    {partials}
+    {rates_eval}{finish}
 }}
 
 /// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f(q, u)`
@@ -204,8 +220,46 @@ fn speed_tree(model: &ir::Model) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// Each speed's parent speed (the speed of the nearest joint above its own that has one;
+/// `None` at the ground) and the speeds ordered parents first: the analytical
+/// derivatives' trees have one speed per moving joint (`spatial_derivatives::derive`).
+fn speed_parents(model: &ir::Model) -> (Vec<Option<usize>>, Vec<usize>) {
+    let nv = model.speeds.len();
+    let seg_joint = model.segment_joint();
+    let mut joint_of = vec![0; nv];
+    for (j, joint) in model.joints.iter().enumerate() {
+        for &s in &joint.speeds {
+            joint_of[s] = j;
+        }
+    }
+    let parent: Vec<Option<usize>> = (0..nv)
+        .map(|i| {
+            let mut k = model.joints[joint_of[i]].parent.map(|p| seg_joint[p]);
+            while let Some(j) = k {
+                if let Some(&s) = model.joints[j].speeds.first() {
+                    return Some(s);
+                }
+                k = model.joints[j].parent.map(|p| seg_joint[p]);
+            }
+            None
+        })
+        .collect();
+    let depth = |mut i: usize| {
+        let mut d = 0;
+        while let Some(p) = parent[i] {
+            d += 1;
+            i = p;
+        }
+        d
+    };
+    let mut order: Vec<usize> = (0..nv).collect();
+    order.sort_by_key(|&i| (depth(i), i));
+    (parent, order)
+}
+
 /// `inverse_dynamics_partials` from the analytical derivatives' per-speed terms
-/// (`spatial_derivatives.rs`), assembled by the runtime; returns its operations.
+/// (`spatial_derivatives.rs`), made at zero accelerations and completed by the runtime;
+/// returns its operations.
 fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
     let (model, lw, roots, attrs) = (cx.model, cx.lw, cx.roots, cx.attrs);
     let mut ids = Vec::new();
@@ -215,6 +269,10 @@ fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
             ids.push(id);
             targets.push(format!("__rt[{c}][{sp}]"));
         }
+    }
+    for (sp, &id) in roots.rnea_at_rest.iter().enumerate() {
+        ids.push(id);
+        targets.push(format!("__tau0[{sp}]"));
     }
     for (offset, m) in [("", &roots.applied_dq), ("NQ + ", &roots.applied_du)] {
         for (j, row) in m.iter().enumerate() {
@@ -241,11 +299,21 @@ fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
             format!("    [{}],", r.join(", "))
         })
         .collect();
+    let (parent, order) = speed_parents(model);
+    let parent: Vec<String> = parent
+        .iter()
+        .map(|p| match p {
+            Some(p) => p.to_string(),
+            None => "NO_PARENT".into(),
+        })
+        .collect();
+    let order: Vec<String> = order.iter().map(|i| i.to_string()).collect();
     let k = crate::spatial_derivatives::RNEA_TERMS;
     let layout: Vec<String> = crate::spatial_derivatives::TERMS
         .iter()
         .map(|(name, len)| format!("{name} ({len})"))
         .collect();
+    let fm = if cx.fmp.is_empty() { "" } else { ", __fm" };
     let _ = writeln!(
         w,
         "/// Which formula gives each pair of speeds' entry of the analytical derivatives: 1\n/// where the column's joint is the row's or an ancestor of it, 2 where the row's joint\n/// is an ancestor of the column's, 0 for other branches.\npub const SPEED_TREE: [[u8; NV]; NV] = [\n{}\n];\n",
@@ -253,9 +321,19 @@ fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
     );
     let _ = writeln!(
         w,
-        "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f`\n/// with respect to `q` and `u`, at acceleration `a`: the analytical derivatives of\n/// recursive Newton-Euler (Carpentier and Mansard 2018), {k} terms per speed in ground\n/// coordinates ({}), which the runtime pairs up, plus the loads' own partials.\n{attrs}\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n    const _: () = assert!(::biomotion_runtime::rnea_derivatives::RNEA_TERMS == {k});\n    let mut __rt = [[0.0; NV]; {k}];\n{b}    ::biomotion_runtime::rnea_derivatives::assemble(&__rt, &SPEED_TREE, {ordered}, __m, __rows);\n}}\n",
+        "/// The speeds' tree for the runtime's pairing and its correction for the accelerations:\n/// each speed's parent speed, and the speeds parents first.\npub const SPEEDS: ::biomotion_runtime::rnea_derivatives::SpeedTree<NV> = {{\n    use ::biomotion_runtime::rnea_derivatives::NO_PARENT;\n    ::biomotion_runtime::rnea_derivatives::SpeedTree {{\n        relation: SPEED_TREE,\n        parent: [{}],\n        order: [{}],\n        ordered: {ordered},\n    }}\n}};\n",
+        parent.join(", "),
+        order.join(", "),
+    );
+    let _ = writeln!(
+        w,
+        "/// The analytical derivatives of recursive Newton-Euler (Carpentier and Mansard 2018)\n/// at zero accelerations: {k} terms per speed in ground coordinates ({}) into `__rt`,\n/// the inverse dynamics there `tau_0 = RNEA(q, u, 0) - Q` into `__tau0`, and the loads'\n/// own partials into `__rows`.\n{attrs}\npub fn inverse_dynamics_terms(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __rt: &mut [[f64; NV]; {k}], __tau0: &mut [f64; NV], __rows: &mut [[f64; NX]; NV]) {{\n    const _: () = assert!(::biomotion_runtime::rnea_derivatives::RNEA_TERMS == {k});\n{b}}}\n",
         layout.join(", "),
-        ordered = ordered,
+        fmp = cx.fmp,
+    );
+    let _ = writeln!(
+        w,
+        "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f`\n/// with respect to `q` and `u`, at acceleration `a`: [`inverse_dynamics_terms`],\n/// corrected for `a` and paired up by the runtime.\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n    let mut __rt = [[0.0; NV]; {k}];\n    let mut __tau0 = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __tau0, __rows);\n    ::biomotion_runtime::rnea_derivatives::partials_at(&mut __rt, &SPEEDS, __a, __m, __rows);\n}}\n\n/// [`inverse_dynamics_partials_rows`] at the model's own accelerations, solved with the\n/// mass matrix's factor, which it returns for the Jacobian's solve.\npub fn inverse_dynamics_partials_at_rates(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) -> Result<::biomotion_runtime::ldlt::Ldlt<NV>, ModelError> {{\n    let mut __rt = [[0.0; NV]; {k}];\n    let mut __tau0 = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __tau0, __rows);\n    let (chol, _) = ::biomotion_runtime::rnea_derivatives::partials_at_own_rates(__q, &mut __rt, &SPEEDS, &__tau0, __m, __rows)?;\n    Ok(chol)\n}}\n",
         fmp = cx.fmp,
     );
     e.ops
