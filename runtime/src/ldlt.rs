@@ -6,9 +6,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-/// Unit lower-triangular `L` (strictly lower part) and `1 / D`.
+/// Unit lower-triangular `L` (strictly lower part, by columns: `lc[k][i] = L_ik`) and
+/// `1 / D`.
 pub struct Ldlt<const N: usize> {
-    l: [[f64; N]; N],
+    lc: [[f64; N]; N],
     inv_d: [f64; N],
 }
 
@@ -17,7 +18,23 @@ impl<const N: usize> Ldlt<N> {
     /// positive and finite.
     #[inline]
     pub fn factor(m: &SMatrix<f64, N, N>) -> Option<Self> {
-        let mut l = [[0.0; N]; N];
+        if N <= BY_ROWS_MAX {
+            return Self::factor_by_rows(m);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if avx2_fma() {
+            // SAFETY: the features are present, checked on the line above.
+            return unsafe { Self::factor_by_columns_avx2(m) };
+        }
+        Self::factor_by_columns(m)
+    }
+
+    /// Row by row: entry `(i, j)` of `L D` is `m_ij` less the products of row `i`'s
+    /// entries before it with row `j`'s, in order.  Short chains of dependent
+    /// operations: the faster form for small matrices.
+    #[inline(always)]
+    fn factor_by_rows(m: &SMatrix<f64, N, N>) -> Option<Self> {
+        let mut lc = [[0.0; N]; N];
         let mut inv_d = [0.0; N];
         for i in 0..N {
             // w_j = L_ij D_j, built left to right
@@ -25,21 +42,54 @@ impl<const N: usize> Ldlt<N> {
             for j in 0..i {
                 let mut s = m[(i, j)];
                 for k in 0..j {
-                    s -= w[k] * l[j][k];
+                    s -= w[k] * lc[k][j];
                 }
                 w[j] = s;
-                l[i][j] = s * inv_d[j];
+                lc[j][i] = s * inv_d[j];
             }
             let mut d = m[(i, i)];
             for k in 0..i {
-                d -= w[k] * l[i][k];
+                d -= w[k] * lc[k][i];
             }
             if !(d > 0.0 && d.is_finite()) {
                 return None;
             }
             inv_d[i] = 1.0 / d;
         }
-        Some(Ldlt { l, inv_d })
+        Some(Ldlt { lc, inv_d })
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn factor_by_columns_avx2(m: &SMatrix<f64, N, N>) -> Option<Self> {
+        Self::factor_by_columns(m)
+    }
+
+    /// Column by column: column `j` of `L D` is column `j` of `m` less `L_jk` times
+    /// column `k` of `L D` for each `k < j`, whole columns at a time (independent
+    /// lanes), each entry's sum in the row-by-row order and unfused, so the factor is
+    /// [`Self::factor_by_rows`]'s to the bit.
+    #[inline(always)]
+    fn factor_by_columns(m: &SMatrix<f64, N, N>) -> Option<Self> {
+        let mut lc = [[0.0; N]; N];
+        // column k of L D (before the division by d_k)
+        let mut ldc = [[0.0; N]; N];
+        let mut inv_d = [0.0; N];
+        for j in 0..N {
+            let mut v: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
+            let pairs = (0..j).map(|k| (&ldc[k], &lc[k][j]));
+            update_from::<N, false>(&mut v, j, pairs);
+            let d = v[j];
+            if !(d > 0.0 && d.is_finite()) {
+                return None;
+            }
+            inv_d[j] = 1.0 / d;
+            for i in j + 1..N {
+                ldc[j][i] = v[i];
+                lc[j][i] = v[i] * inv_d[j];
+            }
+        }
+        Some(Ldlt { lc, inv_d })
     }
 
     /// `x` with `M x = b`.
@@ -50,9 +100,8 @@ impl<const N: usize> Ldlt<N> {
         x
     }
 
-    /// Overwrite `x` (length `N`) with `M^-1 x`.  Both substitutions run along rows
-    /// of `L` (contiguous), the backward one by subtracting each solved entry from
-    /// those above it.
+    /// Overwrite `x` (length `N`) with `M^-1 x`: forward substitution along `L`'s rows,
+    /// the backward one by subtracting each solved entry from those above it.
     #[inline]
     pub fn solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(
@@ -64,7 +113,7 @@ impl<const N: usize> Ldlt<N> {
         for i in 0..N {
             let mut s = x[i];
             for k in 0..i {
-                s -= self.l[i][k] * x[k];
+                s -= self.lc[k][i] * x[k];
             }
             x[i] = s;
         }
@@ -74,18 +123,19 @@ impl<const N: usize> Ldlt<N> {
         for i in (0..N).rev() {
             let xi = x[i];
             for k in 0..i {
-                x[k] -= self.l[i][k] * xi;
+                x[k] -= self.lc[k][i] * xi;
             }
         }
     }
 
     /// Overwrite `b` (`N` rows of `C` right-hand sides each, row by row) with
-    /// `M^-1 b`.  Each substitution keeps a block of a row's entries in registers
-    /// while it subtracts the multiples of the rows solved before it: `C` independent
-    /// lanes, where one column's solve is a chain of dependent operations.  On x86-64
-    /// with AVX2 and FMA (detected at run time, so the binary runs on any x86-64) the
-    /// same loops are compiled for those registers with fused multiply-adds, which
-    /// round once where the portable loops round twice.
+    /// `M^-1 b`.  Each substitution takes a block of rows by a block of columns into
+    /// registers and subtracts the multiples of the rows solved before it: every
+    /// solved row read is used for all the block's rows (so the loads do not bound
+    /// it), `C` independent lanes, and each entry's operations in the one-column
+    /// solve's order.  On x86-64 with AVX2 and FMA (detected at run time, so the
+    /// binary runs on any x86-64) the same loops are compiled for those registers with
+    /// fused multiply-adds, which round once where the portable loops round twice.
     pub fn solve_rows<const C: usize>(&self, b: &mut [[f64; C]; N]) {
         #[cfg(target_arch = "x86_64")]
         if avx2_fma() {
@@ -104,28 +154,122 @@ impl<const N: usize> Ldlt<N> {
 
     #[inline(always)]
     fn solve_rows_with<const C: usize, const FMA: bool>(&self, b: &mut [[f64; C]; N]) {
-        // forward: y_i = b_i - sum_{k<i} L_ik y_k
-        for i in 1..N {
-            let (done, rest) = b.split_at_mut(i);
-            block_update::<C, FMA>(&mut rest[0], done.iter().zip(self.l[i].iter()));
+        // forward: y_i = b_i - sum_{k<i} L_ik y_k, four rows at a time
+        let mut i0 = 0;
+        while i0 + ROWS <= N {
+            self.rows_block::<C, ROWS, FMA, true>(b, i0);
+            i0 += ROWS;
         }
+        self.rows_rest::<C, FMA, true>(b, i0, N - i0);
         for (row, &d) in b.iter_mut().zip(&self.inv_d) {
             for v in row.iter_mut() {
                 *v *= d;
             }
         }
-        // backward: x_k = z_k - sum_{i>k} L_ik x_i, i from the last down
-        for k in (0..N.saturating_sub(1)).rev() {
-            let (head, solved) = b.split_at_mut(k + 1);
-            let l = &self.l;
-            block_update::<C, FMA>(
-                &mut head[k],
-                solved
-                    .iter()
-                    .enumerate()
-                    .rev()
-                    .map(|(o, x)| (x, &l[k + 1 + o][k])),
-            );
+        // backward: x_k = z_k - sum_{i>k} L_ik x_i, i from the last down, the last
+        // rows first
+        let mut end = N;
+        while end >= ROWS {
+            self.rows_block::<C, ROWS, FMA, false>(b, end - ROWS);
+            end -= ROWS;
+        }
+        self.rows_rest::<C, FMA, false>(b, 0, end);
+    }
+
+    /// The `r < ROWS` rows from `i0` left over by the blocks of [`ROWS`].
+    #[inline(always)]
+    fn rows_rest<const C: usize, const FMA: bool, const FORWARD: bool>(
+        &self,
+        b: &mut [[f64; C]; N],
+        i0: usize,
+        r: usize,
+    ) {
+        match r {
+            0 => {}
+            1 => self.rows_block::<C, 1, FMA, FORWARD>(b, i0),
+            2 => self.rows_block::<C, 2, FMA, FORWARD>(b, i0),
+            _ => self.rows_block::<C, 3, FMA, FORWARD>(b, i0),
+        }
+    }
+
+    /// Rows `i0..i0 + R` of a substitution, every column, in blocks of columns.
+    #[inline(always)]
+    fn rows_block<const C: usize, const R: usize, const FMA: bool, const FORWARD: bool>(
+        &self,
+        b: &mut [[f64; C]; N],
+        i0: usize,
+    ) {
+        let mut c = 0;
+        while c + 8 <= C {
+            self.tile::<C, R, 8, FMA, FORWARD>(b, i0, c);
+            c += 8;
+        }
+        if c + 4 <= C {
+            self.tile::<C, R, 4, FMA, FORWARD>(b, i0, c);
+            c += 4;
+        }
+        while c < C {
+            self.tile::<C, R, 1, FMA, FORWARD>(b, i0, c);
+            c += 1;
+        }
+    }
+
+    /// Rows `i0..i0 + R` by columns `c..c + W` of a substitution, held in registers:
+    /// first the rows solved before the block (forward: above it, backward: below it),
+    /// then the block's own triangle.
+    #[inline(always)]
+    fn tile<
+        const C: usize,
+        const R: usize,
+        const W: usize,
+        const FMA: bool,
+        const FORWARD: bool,
+    >(
+        &self,
+        b: &mut [[f64; C]; N],
+        i0: usize,
+        c: usize,
+    ) {
+        let sub = |acc: &mut [f64; W], l: f64, x: &[f64; W]| {
+            for w in 0..W {
+                acc[w] = if FMA {
+                    (-l).mul_add(x[w], acc[w])
+                } else {
+                    acc[w] - l * x[w]
+                };
+            }
+        };
+        let mut acc: [[f64; W]; R] =
+            std::array::from_fn(|r| b[i0 + r][c..c + W].try_into().expect("inside"));
+        if FORWARD {
+            for k in 0..i0 {
+                let x: &[f64; W] = b[k][c..c + W].try_into().expect("inside");
+                for (r, a) in acc.iter_mut().enumerate() {
+                    sub(a, self.lc[k][i0 + r], x);
+                }
+            }
+            for r in 1..R {
+                for s in 0..r {
+                    let x = acc[s];
+                    sub(&mut acc[r], self.lc[i0 + s][i0 + r], &x);
+                }
+            }
+        } else {
+            for i in (i0 + R..N).rev() {
+                let x: &[f64; W] = b[i][c..c + W].try_into().expect("inside");
+                for (r, a) in acc.iter_mut().enumerate() {
+                    sub(a, self.lc[i0 + r][i], x);
+                }
+            }
+            for r in (0..R).rev() {
+                for s in (r + 1..R).rev() {
+                    let x = acc[s];
+                    sub(&mut acc[r], self.lc[i0 + r][i0 + s], &x);
+                }
+            }
+        }
+        for (r, a) in acc.iter().enumerate() {
+            b[i0 + r][c..c + W].copy_from_slice(a);
         }
     }
 
@@ -148,30 +292,39 @@ pub(crate) fn avx2_fma() -> bool {
     std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
 }
 
-/// `row -= sum l * src` over the pairs `(src, l)` in their order, blocks of entries
-/// at a time held in registers (fixed widths, so the blocks stay out of memory).
+/// Rows of a substitution taken into registers at a time.
+const ROWS: usize = 4;
+
+/// Up to this size the row-by-row factorisation is the faster (measured: 30 against
+/// 105 ns at 6, even at 12; 2.1 against 1.4 us at 30 without AVX2).
+const BY_ROWS_MAX: usize = 12;
+
+/// `row[i] -= sum l * src[i]` over the pairs `(src, l)` in their order, for the entries
+/// from `start` on (from the block of four that holds it), as few blocks of entries as
+/// fit the registers, so that the chains of dependent subtractions run side by side.
 #[inline(always)]
-fn block_update<'a, const C: usize, const FMA: bool>(
+fn update_from<'a, const C: usize, const FMA: bool>(
     row: &mut [f64; C],
+    start: usize,
     terms: impl Iterator<Item = (&'a [f64; C], &'a f64)> + Clone,
 ) {
-    let mut c = 0;
+    let mut c = start / 4 * 4;
     while c + 32 <= C {
         block::<C, 32, FMA>(row, c, terms.clone());
         c += 32;
     }
-    if c + 16 <= C {
-        block::<C, 16, FMA>(row, c, terms.clone());
-        c += 16;
+    let t = terms.clone();
+    match (C - c) / 4 {
+        0 => {}
+        1 => block::<C, 4, FMA>(row, c, t),
+        2 => block::<C, 8, FMA>(row, c, t),
+        3 => block::<C, 12, FMA>(row, c, t),
+        4 => block::<C, 16, FMA>(row, c, t),
+        5 => block::<C, 20, FMA>(row, c, t),
+        6 => block::<C, 24, FMA>(row, c, t),
+        _ => block::<C, 28, FMA>(row, c, t),
     }
-    if c + 8 <= C {
-        block::<C, 8, FMA>(row, c, terms.clone());
-        c += 8;
-    }
-    if c + 4 <= C {
-        block::<C, 4, FMA>(row, c, terms.clone());
-        c += 4;
-    }
+    c += (C - c) / 4 * 4;
     while c < C {
         block::<C, 1, FMA>(row, c, terms.clone());
         c += 1;
@@ -186,9 +339,6 @@ fn block<'a, const C: usize, const W: usize, const FMA: bool>(
 ) {
     let mut acc: [f64; W] = row[c..c + W].try_into().expect("block inside the row");
     for (src, &l) in terms {
-        if l == 0.0 {
-            continue;
-        }
         let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
         for w in 0..W {
             acc[w] = if FMA {
@@ -272,6 +422,35 @@ mod tests {
         f.solve_rows_with::<5, false>(&mut portable);
         let xp = SMatrix::<f64, 7, 5>::from_fn(|i, c| portable[i][c]);
         assert_eq!(xp, f.solve_matrix(&b));
+    }
+
+    /// The column-by-column factor is the row-by-row one to the bit, and the blocked
+    /// many-column solve the one-column solve's (without fused multiply-adds), at sizes
+    /// that leave remainders of every kind of block.
+    #[test]
+    fn both_factorisations_and_both_solves_agree_to_the_bit() {
+        fn check<const N: usize, const C: usize>() {
+            let mut seed = 0x51ed ^ N as u64;
+            let m = spd::<N>(&mut seed);
+            let rows = Ldlt::factor_by_rows(&m).unwrap();
+            let cols = Ldlt::factor_by_columns(&m).unwrap();
+            assert_eq!(rows.lc, cols.lc);
+            assert_eq!(rows.inv_d, cols.inv_d);
+            let b: [[f64; C]; N] =
+                std::array::from_fn(|i| std::array::from_fn(|c| ((i * C + c) as f64).cos()));
+            let mut x = b;
+            cols.solve_rows_with::<C, false>(&mut x);
+            let bm = SMatrix::<f64, N, C>::from_fn(|i, c| b[i][c]);
+            let xm = SMatrix::<f64, N, C>::from_fn(|i, c| x[i][c]);
+            assert_eq!(xm, cols.solve_matrix(&bm));
+            let mut fused = b;
+            cols.solve_rows(&mut fused);
+            let xf = SMatrix::<f64, N, C>::from_fn(|i, c| fused[i][c]);
+            assert!((m * xf - bm).norm() < 1e-10 * bm.norm());
+        }
+        check::<13, 27>();
+        check::<30, 60>();
+        check::<4, 3>();
     }
 
     #[test]

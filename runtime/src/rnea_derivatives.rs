@@ -32,6 +32,49 @@ pub const NO_PARENT: usize = usize::MAX;
 
 type V6 = [f64; 6];
 
+/// Run `$tile::<R, W>(i0, j0)` over tiles covering the `NV x NV` pairs: blocks of
+/// [`ROWS`] rows (then single rows) by blocks of 8 columns (then 4, then single).  A
+/// macro, not a function taking a closure: closures do not inherit the caller's target
+/// features, and the tiles must be compiled with them.
+macro_rules! for_each_tile {
+    ($nv:expr, $tile:ident) => {{
+        let nv = $nv;
+        let mut i0 = 0;
+        while i0 + ROWS <= nv {
+            let mut j0 = 0;
+            while j0 + 8 <= nv {
+                $tile!(ROWS, 8, i0, j0);
+                j0 += 8;
+            }
+            if j0 + 4 <= nv {
+                $tile!(ROWS, 4, i0, j0);
+                j0 += 4;
+            }
+            while j0 < nv {
+                $tile!(ROWS, 1, i0, j0);
+                j0 += 1;
+            }
+            i0 += ROWS;
+        }
+        while i0 < nv {
+            let mut j0 = 0;
+            while j0 + 8 <= nv {
+                $tile!(1, 8, i0, j0);
+                j0 += 8;
+            }
+            if j0 + 4 <= nv {
+                $tile!(1, 4, i0, j0);
+                j0 += 4;
+            }
+            while j0 < nv {
+                $tile!(1, 1, i0, j0);
+                j0 += 1;
+            }
+            i0 += 1;
+        }
+    }};
+}
+
 /// How a model's speeds hang together, for the pairing and the correction: `relation`
 /// (see [`assemble`]), each speed's parent speed ([`NO_PARENT`] at the ground), the
 /// speeds parents first, and whether that order is the speeds' own.
@@ -228,31 +271,86 @@ fn mass_matrix_with<const NV: usize, const FMA: bool>(
     for i in 0..NV {
         let ys: V6 = column(terms, YS, i);
         let end = if ordered { i + 1 } else { NV };
-        let mut put = |j: usize, v: f64| {
-            let e = if tree[i][j] == 1 {
-                v
-            } else if tree[j][i] == 1 {
-                m[(i, j)]
-            } else {
-                0.0
-            };
-            m[(i, j)] = e;
-            m[(j, i)] = e;
-        };
         let mut j = 0;
+        macro_rules! block {
+            ($w:expr) => {{
+                let mut acc = [0.0; $w];
+                for (k, &x) in ys.iter().enumerate() {
+                    let col: &[f64; $w] = terms[S + k][j..j + $w].try_into().expect("inside");
+                    for w in 0..$w {
+                        acc[w] = if FMA {
+                            x.mul_add(col[w], acc[w])
+                        } else {
+                            acc[w] + x * col[w]
+                        };
+                    }
+                }
+                for (o, v) in acc.into_iter().enumerate() {
+                    let j = j + o;
+                    let e = if tree[i][j] == 1 {
+                        v
+                    } else if tree[j][i] == 1 {
+                        m[(i, j)]
+                    } else {
+                        0.0
+                    };
+                    m[(i, j)] = e;
+                    m[(j, i)] = e;
+                }
+                j += $w;
+            }};
+        }
         while j + 8 <= end {
-            let mut acc = [0.0; 8];
-            gather::<NV, 8, FMA>(&mut acc, &ys, terms, S, j);
-            for (o, v) in acc.into_iter().enumerate() {
-                put(j + o, v);
-            }
-            j += 8;
+            block!(8);
+        }
+        if j + 4 <= end {
+            block!(4);
         }
         while j < end {
-            let mut acc = [0.0; 1];
-            gather::<NV, 1, FMA>(&mut acc, &ys, terms, S, j);
-            put(j, acc[0]);
-            j += 1;
+            block!(1);
+        }
+    }
+}
+
+/// Rows of a tile of the pair products.
+const ROWS: usize = 4;
+
+/// Whether any pair of the tile has relation `rel`.
+#[inline(always)]
+fn any<const NV: usize, const R: usize, const W: usize>(
+    tree: &[[u8; NV]; NV],
+    i0: usize,
+    j0: usize,
+    rel: u8,
+) -> bool {
+    (0..R).any(|r| tree[i0 + r][j0..j0 + W].contains(&rel))
+}
+
+/// `acc[r][w] += sum_k terms[a + k][i0 + r] * terms[b + k][j0 + w]` for `k < len`: a
+/// tile of a row speed's vectors against a column speed's, every column vector read
+/// used by all the tile's rows.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn tile_sum<const NV: usize, const R: usize, const W: usize, const FMA: bool>(
+    acc: &mut [[f64; W]; R],
+    terms: &[[f64; NV]; RNEA_TERMS],
+    a: usize,
+    b: usize,
+    len: usize,
+    i0: usize,
+    j0: usize,
+) {
+    for k in 0..len {
+        let col: &[f64; W] = terms[b + k][j0..j0 + W].try_into().expect("inside");
+        for (r, acc_r) in acc.iter_mut().enumerate() {
+            let x = terms[a + k][i0 + r];
+            for w in 0..W {
+                acc_r[w] = if FMA {
+                    x.mul_add(col[w], acc_r[w])
+                } else {
+                    acc_r[w] + x * col[w]
+                };
+            }
         }
     }
 }
@@ -277,7 +375,8 @@ pub fn assemble<const NV: usize, const NX: usize>(
         unsafe { assemble_fma(terms, tree, ordered, rows) };
         return;
     }
-    assemble_with::<NV, NX, false>(terms, tree, ordered, rows);
+    let _ = ordered;
+    assemble_with::<NV, NX, false>(terms, tree, rows);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -288,125 +387,189 @@ unsafe fn assemble_fma<const NV: usize, const NX: usize>(
     ordered: bool,
     rows: &mut [[f64; NX]; NV],
 ) {
-    assemble_with::<NV, NX, true>(terms, tree, ordered, rows);
-}
-
-/// `acc += sum_k a[k] * terms[start + k][j0..j0 + W]`, a block of columns.
-#[inline(always)]
-fn gather<const NV: usize, const W: usize, const FMA: bool>(
-    acc: &mut [f64; W],
-    a: &[f64],
-    terms: &[[f64; NV]; RNEA_TERMS],
-    start: usize,
-    j0: usize,
-) {
-    for (k, &ak) in a.iter().enumerate() {
-        let row: &[f64; W] = terms[start + k][j0..j0 + W]
-            .try_into()
-            .expect("block inside");
-        for w in 0..W {
-            acc[w] = if FMA {
-                ak.mul_add(row[w], acc[w])
-            } else {
-                acc[w] + ak * row[w]
-            };
-        }
-    }
-}
-
-/// Row `i`'s speed vectors: `S_i`, `Y_i S_i`, `2 Y_i S_i` (against `psi'`, for
-/// `psi_u = 2 psi'`) and the angular part of `B_i^T S_i`.
-struct RowTerms {
-    s: [f64; 6],
-    ys: [f64; 6],
-    ys2: [f64; 6],
-    bs: [f64; 3],
-}
-
-/// The entries `j0..j0 + W` of row `i` where `j`'s joint supports `i`'s:
-/// `S_i . (Y_i psi''_j + B_i psi'_j)`, and for `u` the same with `psi_u` and `S_j`.
-#[inline(always)]
-fn supported_block<const NV: usize, const NX: usize, const W: usize, const FMA: bool>(
-    r: &RowTerms,
-    i: usize,
-    j0: usize,
-    terms: &[[f64; NV]; RNEA_TERMS],
-    tree: &[[u8; NV]; NV],
-    rows: &mut [[f64; NX]; NV],
-) {
-    let (mut q1, mut u1) = ([0.0; W], [0.0; W]);
-    gather::<NV, W, FMA>(&mut q1, &r.ys, terms, PSI_DD, j0);
-    gather::<NV, W, FMA>(&mut q1, &r.bs, terms, PSI_D, j0);
-    gather::<NV, W, FMA>(&mut u1, &r.ys2, terms, PSI_D, j0);
-    gather::<NV, W, FMA>(&mut u1, &r.bs, terms, S, j0);
-    for o in 0..W {
-        let j = j0 + o;
-        if tree[i][j] == 1 {
-            rows[i][j] += q1[o];
-            rows[i][NV + j] += u1[o];
-        }
-    }
-}
-
-/// The entries `j0..j0 + W` of row `i` where `i`'s joint supports `j`'s: `S_i . G_j`.
-#[inline(always)]
-fn supporting_block<const NV: usize, const NX: usize, const W: usize, const FMA: bool>(
-    r: &RowTerms,
-    i: usize,
-    j0: usize,
-    terms: &[[f64; NV]; RNEA_TERMS],
-    tree: &[[u8; NV]; NV],
-    rows: &mut [[f64; NX]; NV],
-) {
-    let (mut q2, mut u2) = ([0.0; W], [0.0; W]);
-    gather::<NV, W, FMA>(&mut q2, &r.s, terms, G_Q, j0);
-    gather::<NV, W, FMA>(&mut u2, &r.s, terms, G_U, j0);
-    for o in 0..W {
-        let j = j0 + o;
-        if tree[i][j] == 2 {
-            rows[i][j] += q2[o];
-            rows[i][NV + j] += u2[o];
-        }
-    }
+    let _ = ordered;
+    assemble_with::<NV, NX, true>(terms, tree, rows);
 }
 
 #[inline(always)]
 fn assemble_with<const NV: usize, const NX: usize, const FMA: bool>(
     terms: &[[f64; NV]; RNEA_TERMS],
     tree: &[[u8; NV]; NV],
-    ordered: bool,
     rows: &mut [[f64; NX]; NV],
 ) {
-    for i in 0..NV {
-        let ys: V6 = column(terms, YS, i);
-        let r = RowTerms {
-            s: column(terms, S, i),
-            ys,
-            ys2: ys.map(|e| 2.0 * e),
-            bs: column(terms, BS, i),
+    macro_rules! tile {
+        ($r:expr, $w:expr, $i0:expr, $j0:expr) => {
+            pairs_tile::<NV, NX, { $r }, { $w }, FMA>(terms, tree, $i0, $j0, rows)
         };
-        let (ancestors, descendants) = if ordered {
-            (0..i + 1, i + 1..NV)
-        } else {
-            (0..NV, 0..NV)
+    }
+    for_each_tile!(NV, tile);
+}
+
+/// A tile of `d tau/d q` and `d tau/d u`: where `j`'s joint supports `i`'s,
+/// `S_i . (Y_i psi''_j + B_i psi'_j)` and for `u` the same with `psi_u = 2 psi'` and `S_j`
+/// (`Y` symmetric, so `(Y_i S_i) . psi''_j`; `B` acts on angular parts); where `i`'s
+/// supports `j`'s, `S_i . G_j`.
+#[inline(always)]
+fn pairs_tile<const NV: usize, const NX: usize, const R: usize, const W: usize, const FMA: bool>(
+    terms: &[[f64; NV]; RNEA_TERMS],
+    tree: &[[u8; NV]; NV],
+    i0: usize,
+    j0: usize,
+    rows: &mut [[f64; NX]; NV],
+) {
+    if any::<NV, R, W>(tree, i0, j0, 1) {
+        let (mut q, mut u) = ([[0.0; W]; R], [[0.0; W]; R]);
+        tile_sum::<NV, R, W, FMA>(&mut q, terms, YS, PSI_DD, 6, i0, j0);
+        tile_sum::<NV, R, W, FMA>(&mut q, terms, BS, PSI_D, 3, i0, j0);
+        tile_sum::<NV, R, W, FMA>(&mut u, terms, YS, PSI_D, 6, i0, j0);
+        for e in u.iter_mut().flatten() {
+            *e *= 2.0;
+        }
+        tile_sum::<NV, R, W, FMA>(&mut u, terms, BS, S, 3, i0, j0);
+        put::<NV, NX, R, W>(tree, 1, &q, &u, i0, j0, rows);
+    }
+    if any::<NV, R, W>(tree, i0, j0, 2) {
+        let (mut q, mut u) = ([[0.0; W]; R], [[0.0; W]; R]);
+        tile_sum::<NV, R, W, FMA>(&mut q, terms, S, G_Q, 6, i0, j0);
+        tile_sum::<NV, R, W, FMA>(&mut u, terms, S, G_U, 6, i0, j0);
+        put::<NV, NX, R, W>(tree, 2, &q, &u, i0, j0, rows);
+    }
+}
+
+/// Add a tile's `d tau/d q` and `d tau/d u` entries where the pair's relation is `rel`.
+#[inline(always)]
+fn put<const NV: usize, const NX: usize, const R: usize, const W: usize>(
+    tree: &[[u8; NV]; NV],
+    rel: u8,
+    q: &[[f64; W]; R],
+    u: &[[f64; W]; R],
+    i0: usize,
+    j0: usize,
+    rows: &mut [[f64; NX]; NV],
+) {
+    for r in 0..R {
+        for w in 0..W {
+            let (i, j) = (i0 + r, j0 + w);
+            if tree[i][j] == rel {
+                rows[i][j] += q[r][w];
+                rows[i][NV + j] += u[r][w];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const NV: usize = 7;
+
+    /// A branched tree declared out of order: 0 - 1 - 2 and 0 - 3 - 4, 5 on 2, 6 on 0,
+    /// with the relation the pairing reads.
+    fn branched() -> ([[u8; NV]; NV], [usize; NV]) {
+        let parent = [NO_PARENT, 0, 1, 0, 3, 2, 0];
+        let supports = |a: usize, mut b: usize| loop {
+            if a == b {
+                return true;
+            }
+            if parent[b] == NO_PARENT {
+                return false;
+            }
+            b = parent[b];
         };
-        let mut j = ancestors.start;
-        while j + 8 <= ancestors.end {
-            supported_block::<NV, NX, 8, FMA>(&r, i, j, terms, tree, rows);
-            j += 8;
+        let rel = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if supports(j, i) {
+                    1
+                } else if supports(i, j) {
+                    2
+                } else {
+                    0
+                }
+            })
+        });
+        (rel, parent)
+    }
+
+    fn random_terms(seed: &mut u64) -> [[f64; NV]; RNEA_TERMS] {
+        let mut next = || {
+            *seed ^= *seed << 13;
+            *seed ^= *seed >> 7;
+            *seed ^= *seed << 17;
+            (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        std::array::from_fn(|_| std::array::from_fn(|_| next()))
+    }
+
+    fn dot(t: &[[f64; NV]; RNEA_TERMS], a: usize, i: usize, b: usize, j: usize, n: usize) -> f64 {
+        (0..n).map(|k| t[a + k][i] * t[b + k][j]).sum()
+    }
+
+    /// The tiles give every pair's formula of the module's header, pair by pair.
+    #[test]
+    fn tiles_pair_up_like_the_formulas() {
+        let (rel, _) = branched();
+        let mut seed = 3;
+        let t = random_terms(&mut seed);
+        let loads: [[f64; 2 * NV]; NV] =
+            std::array::from_fn(|i| std::array::from_fn(|c| (i * 31 + c) as f64 * 1e-3));
+        let mut rows = loads;
+        let mut m = SMatrix::<f64, NV, NV>::zeros();
+        mass_matrix(&t, &rel, false, &mut m);
+        assemble(&t, &rel, false, &mut rows);
+        for i in 0..NV {
+            for j in 0..NV {
+                let (q, u, mij) = match rel[i][j] {
+                    1 => (
+                        dot(&t, YS, i, PSI_DD, j, 6) + dot(&t, BS, i, PSI_D, j, 3),
+                        2.0 * dot(&t, YS, i, PSI_D, j, 6) + dot(&t, BS, i, S, j, 3),
+                        dot(&t, YS, i, S, j, 6),
+                    ),
+                    2 => (
+                        dot(&t, S, i, G_Q, j, 6),
+                        dot(&t, S, i, G_U, j, 6),
+                        dot(&t, YS, j, S, i, 6),
+                    ),
+                    _ => (0.0, 0.0, 0.0),
+                };
+                assert!((rows[i][j] - loads[i][j] - q).abs() < 1e-14, "q ({i}, {j})");
+                assert!(
+                    (rows[i][NV + j] - loads[i][NV + j] - u).abs() < 1e-14,
+                    "u ({i}, {j})"
+                );
+                assert!((m[(i, j)] - mij).abs() < 1e-14, "M ({i}, {j})");
+            }
         }
-        while j < ancestors.end {
-            supported_block::<NV, NX, 1, FMA>(&r, i, j, terms, tree, rows);
-            j += 1;
+    }
+
+    /// The correction for the accelerations is linear in them, zero at zero, and moves
+    /// only `psi''` and `G_q`.
+    #[test]
+    fn the_correction_is_linear_in_the_accelerations() {
+        let (_, parent) = branched();
+        let order = [0, 1, 3, 6, 2, 4, 5];
+        let mut seed = 5;
+        let t = random_terms(&mut seed);
+        let a: [f64; NV] = std::array::from_fn(|i| (i as f64 - 2.5) * 0.7);
+        let at = |s: f64| {
+            let mut x = t;
+            accelerate(&mut x, &parent, &order, &a.map(|e| s * e));
+            x
+        };
+        let (t0, t1, t2) = (at(0.0), at(1.0), at(2.0));
+        assert_eq!(t0, t);
+        let mut changed = 0;
+        for (k, (r1, r2)) in t1.iter().zip(&t2).enumerate() {
+            for j in 0..NV {
+                let (d1, d2) = (r1[j] - t[k][j], r2[j] - t[k][j]);
+                assert!((d2 - 2.0 * d1).abs() < 1e-13, "term {k} of speed {j}");
+                if d1 != 0.0 {
+                    changed += 1;
+                    let moves = (PSI_DD..PSI_DD + 6).contains(&k) || (G_Q..G_Q + 6).contains(&k);
+                    assert!(moves, "term {k}");
+                }
+            }
         }
-        let mut j = descendants.start;
-        while j + 8 <= descendants.end {
-            supporting_block::<NV, NX, 8, FMA>(&r, i, j, terms, tree, rows);
-            j += 8;
-        }
-        while j < descendants.end {
-            supporting_block::<NV, NX, 1, FMA>(&r, i, j, terms, tree, rows);
-            j += 1;
-        }
+        assert!(changed > 0);
     }
 }
