@@ -1,13 +1,13 @@
 //! The analytical partial derivatives of the recursive inverse dynamics (Carpentier
 //! and Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018),
-//! written on the tape as per-speed terms, from which the runtime assembles
-//! `d tau/d q`, `d tau/d u` and the mass matrix with one dot product per pair of speeds
-//! (`biomotion_runtime::rnea_derivatives`).
-//!
-//! The terms are made at zero accelerations, with the inverse dynamics there
-//! (`tau_0`): the runtime solves `u' = -M^-1 tau_0` with the mass matrix it pairs up and
-//! adds what the accelerations change (they enter the terms linearly: each body's
-//! acceleration by `S a` along the chain, its subtree's force by `Y` times that), so the
+//! written on the tape as the per-speed quantities that need the model's kinematics:
+//! `S`, the subtree's composite `Y` and `B`, `psi'`, and `psi''` and the subtree's force
+//! `F` at zero accelerations, with the inverse dynamics there (`tau_0`).  The runtime
+//! (`biomotion_runtime::rnea_derivatives`, the same for every model, vectorised across
+//! speeds) does the rest: it solves `u' = -M^-1 tau_0` with the mass matrix it pairs up,
+//! adds what the accelerations change (linear in them: each body's acceleration by
+//! `S a` along the chain, its subtree's force by `Y` times that), forms the products
+//! below per speed and then the entries, one dot product per pair of speeds; so the
 //! Jacobian needs no articulated-body pass and shares the factor with its solve.
 //!
 //! Everything is in ground coordinates (Plücker, at the ground origin, angular part
@@ -49,19 +49,17 @@ type M3 = [[Atom; 3]; 3];
 /// accelerations, which the runtime's `accelerate` adds (they enter linearly), so the
 /// Jacobian needs no articulated-body pass of its own; `Y` is the subtree's composite
 /// inertia, for that correction.
-pub const TERMS: [(&str, usize); 8] = [
+pub const TERMS: [(&str, usize); 6] = [
     ("S", 6),
-    ("YS", 6),
-    ("BS", 3),
-    ("psi_dd", 6),
-    ("psi_d", 6),
-    ("G_q", 6),
-    ("G_u", 6),
     ("Y", 10),
+    ("B", 12),
+    ("psi_d", 6),
+    ("psi_dd", 6),
+    ("F", 6),
 ];
 
 /// Numbers per speed.
-pub const RNEA_TERMS: usize = 49;
+pub const RNEA_TERMS: usize = 46;
 
 /// Trees with fewer speeds keep the forward-mode partials alone: there they have
 /// fewer operations than the terms and their pairing (chain3d_1 to chain3d_4).
@@ -233,40 +231,6 @@ struct Velocity0 {
 }
 
 impl Velocity0 {
-    fn sym(&self) -> M3 {
-        let s = &self.sym;
-        [
-            [s[0].clone(), s[3].clone(), s[4].clone()],
-            [s[3].clone(), s[1].clone(), s[5].clone()],
-            [s[4].clone(), s[5].clone(), s[2].clone()],
-        ]
-    }
-
-    /// `B x = [T w_x; -2 p x w_x]`.
-    fn apply(&self, x: &[Atom]) -> V6 {
-        let w: V3 = [x[0].clone(), x[1].clone(), x[2].clone()];
-        let sw = mul3(&self.sym(), &w);
-        let lw = cross(&self.l, &w);
-        let pw = cross(&self.p, &w);
-        [
-            sw[0].clone() - lw[0].clone(),
-            sw[1].clone() - lw[1].clone(),
-            sw[2].clone() - lw[2].clone(),
-            Atom::num(-2) * pw[0].clone(),
-            Atom::num(-2) * pw[1].clone(),
-            Atom::num(-2) * pw[2].clone(),
-        ]
-    }
-
-    /// The angular part of `B^T x`: `T^T x_w + 2 p x x_n` (its linear part is zero).
-    fn apply_t(&self, x: &[Atom]) -> V3 {
-        let w: V3 = [x[0].clone(), x[1].clone(), x[2].clone()];
-        let sw = mul3(&self.sym(), &w);
-        let lw = cross(&self.l, &w);
-        let pn = cross(&self.p, &x[3..]);
-        std::array::from_fn(|i| sw[i].clone() + lw[i].clone() + Atom::num(2) * pn[i].clone())
-    }
-
     fn add(&self, o: &Velocity0) -> Velocity0 {
         Velocity0 {
             sym: std::array::from_fn(|k| self.sym[k].clone() + o.sym[k].clone()),
@@ -520,30 +484,22 @@ pub fn terms(
         for (j, &sp) in l.speeds.iter().enumerate() {
             let tag = format!("{}_{name}", j + 1);
             let s = &body.s[j];
-            let ys = name_n(tape, &format!("YS{tag}_"), y.apply(s));
-            let bs = name_n(tape, &format!("BS{tag}_"), bb.apply_t(s));
             let psi_d = name_n(tape, &format!("psid{tag}_"), cross_m(&vp, s));
             let axs = cross_m(&ap, s);
             let vpsi = cross_m(&vp, &psi_d);
             let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));
-            // psi_u = (v_p + v_j) x S_j = 2 psi'_j with one speed (S_j x S_j = 0), which
-            // the runtime doubles
-            let psi_u = psi_d.clone().map(|e| Atom::num(2) * e);
-            let sf = cross_f(s, &fc[b]);
-            let g_q = add6(&add6(&sf, &y.apply(&psi_dd)), &bb.apply(&psi_d));
-            let g_u = add6(&y.apply(&psi_u), &bb.apply(s));
             rnea[sp] = tape.define(&format!("tau_rest{tag}"), dot6(s, &fc[b]));
             let mut col: Vec<Atom> = Vec::with_capacity(RNEA_TERMS);
             col.extend(s.iter().cloned());
-            col.extend(ys);
-            col.extend(bs);
-            col.extend(psi_dd);
-            col.extend(psi_d);
-            col.extend(g_q);
-            col.extend(g_u);
             col.push(y.m.clone());
             col.extend(y.h.iter().cloned());
             col.extend(y.i.iter().cloned());
+            col.extend(bb.sym.iter().cloned());
+            col.extend(bb.l.iter().cloned());
+            col.extend(bb.p.iter().cloned());
+            col.extend(psi_d);
+            col.extend(psi_dd);
+            col.extend(fc[b].iter().cloned());
             debug_assert_eq!(col.len(), RNEA_TERMS);
             out[sp] = col;
         }

@@ -1,31 +1,40 @@
-//! The pair products of the analytical inverse-dynamics derivatives: the generated
-//! code computes, per speed, a few spatial vectors in ground coordinates (the
-//! generator's `spatial_derivatives.rs` says which and why) at zero accelerations;
-//! [`accelerate`] adds what the accelerations change (they enter linearly), and every
-//! entry of the mass matrix, `d tau/d q` and `d tau/d u` is then one or two dot
-//! products of a row speed's vectors with a column speed's.  Those `O(nv^2)` products
-//! and the `O(nv)` correction are the same for every model, so they live here, written
-//! over contiguous columns of terms (the generated layout `terms[component][speed]`)
-//! so the compiler vectorises them.
+//! The analytical inverse-dynamics derivatives' per-speed algebra and pair products.
+//! The generated code computes, per speed, what needs the model's kinematics, in ground
+//! coordinates at zero accelerations (the generator's `spatial_derivatives.rs` says
+//! which and why): the motion subspace, the subtree's composite inertia and velocity
+//! operator, `psi'`, `psi''` and the subtree's force.  The rest is the same for every
+//! model, so it lives here, over contiguous speeds (the layout `terms[component][speed]`,
+//! so the compiler vectorises across speeds): [`accelerate`] adds what the accelerations
+//! change (they enter linearly), the per-speed products `Y S`, `B^T S`, `G_q`, `G_u`
+//! follow, and every entry of the mass matrix, `d tau/d q` and `d tau/d u` is one or two
+//! dot products of a row speed's vectors with a column speed's, in tiles.
 
 use crate::ldlt::Ldlt;
 use crate::ModelError;
 use nalgebra::SMatrix;
 
-/// Numbers per speed, and where each vector starts among them: the motion subspace
-/// `S`, `Y S` and the angular part of `B^T S` (the subtree's composite inertia `Y` and
-/// velocity operator `B`), `psi''` and `psi'` (`psi'` whole: the speeds' `psi_u` is
-/// `2 psi'`), `G_q` and `G_u`, and the composite inertia `Y` itself (mass, first moment,
-/// rotational inertia about the origin `[xx, yy, zz, xy, xz, yz]`) for [`accelerate`].
-pub const RNEA_TERMS: usize = 49;
+/// Numbers per speed the generated code writes, and where each vector starts among
+/// them: the motion subspace `S`; the subtree's composite inertia `Y` (mass, first
+/// moment, rotational inertia about the origin `[xx, yy, zz, xy, xz, yz]`); its velocity
+/// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`); `psi'`,
+/// `psi''` at rest, and the subtree's force at rest.
+pub const RNEA_TERMS: usize = 46;
 const S: usize = 0;
-const YS: usize = 6;
-const BS: usize = 12;
-const PSI_DD: usize = 15;
-const PSI_D: usize = 21;
-const G_Q: usize = 27;
-const G_U: usize = 33;
-const Y: usize = 39;
+const Y: usize = 6;
+const B: usize = 16;
+const PSI_D: usize = 28;
+const PSI_DD: usize = 34;
+const F: usize = 40;
+/// Numbers per speed of the whole workspace: the generated terms, then what the
+/// runtime makes of them, `Y S`, the angular part of `B^T S`, `G_q` and `G_u`.
+pub const RNEA_WORK: usize = 67;
+const YS: usize = 46;
+const BS: usize = 52;
+const G_Q: usize = 55;
+const G_U: usize = 61;
+
+/// The per-speed workspace: the generated terms in its first [`RNEA_TERMS`] rows.
+pub type Terms<const NV: usize> = [[f64; NV]; RNEA_WORK];
 
 /// A speed without a parent speed (its joint's parent is the ground, or welded to it).
 pub const NO_PARENT: usize = usize::MAX;
@@ -88,15 +97,14 @@ pub struct SpeedTree<const NV: usize> {
 /// The mass matrix into `m` and the inverse dynamics' partials at the speeds' rates `a`
 /// added to `rows`, from the terms at zero accelerations.
 pub fn partials_at<const NV: usize, const NX: usize>(
-    terms: &mut [[f64; NV]; RNEA_TERMS],
+    terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
     a: &[f64; NV],
     m: &mut SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
 ) {
-    mass_matrix(terms, &tree.relation, tree.ordered, m);
-    accelerate(terms, &tree.parent, &tree.order, a);
-    assemble(terms, &tree.relation, tree.ordered, rows);
+    mass_stage(terms, tree, m);
+    rates_stage(terms, tree, a, rows);
 }
 
 /// [`partials_at`] at the model's own accelerations `u' = -M^-1 tau_0` (`tau_0` the
@@ -105,27 +113,97 @@ pub fn partials_at<const NV: usize, const NX: usize>(
 /// matrix that is not positive definite is an error naming `q`.
 pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     q: &[f64],
-    terms: &mut [[f64; NV]; RNEA_TERMS],
+    terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
     tau0: &[f64; NV],
     m: &mut SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
 ) -> Result<(Ldlt<NV>, [f64; NV]), ModelError> {
-    mass_matrix(terms, &tree.relation, tree.ordered, m);
+    mass_stage(terms, tree, m);
     let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     let mut a = tau0.map(|t| -t);
     chol.solve_in_place(&mut a);
-    accelerate(terms, &tree.parent, &tree.order, &a);
-    assemble(terms, &tree.relation, tree.ordered, rows);
+    rates_stage(terms, tree, &a, rows);
     Ok((chol, a))
 }
 
+/// `Y S` and the mass matrix.
+fn mass_stage<const NV: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    m: &mut SMatrix<f64, NV, NV>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::ldlt::avx2_fma() {
+        // SAFETY: both features are present, checked on the line above.
+        unsafe { mass_stage_fma(terms, tree, m) };
+        return;
+    }
+    mass_stage_with::<NV, false>(terms, tree, m);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn mass_stage_fma<const NV: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    m: &mut SMatrix<f64, NV, NV>,
+) {
+    mass_stage_with::<NV, true>(terms, tree, m);
+}
+
 #[inline(always)]
-fn column<const NV: usize, const K: usize>(
-    terms: &[[f64; NV]; RNEA_TERMS],
-    start: usize,
-    j: usize,
-) -> [f64; K] {
+fn mass_stage_with<const NV: usize, const FMA: bool>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    m: &mut SMatrix<f64, NV, NV>,
+) {
+    inertia_times_subspace(terms);
+    mass_matrix_with::<NV, FMA>(terms, &tree.relation, tree.ordered, m);
+}
+
+/// The correction for the rates `a`, the per-speed products and the pairs.
+fn rates_stage<const NV: usize, const NX: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    a: &[f64; NV],
+    rows: &mut [[f64; NX]; NV],
+) {
+    assert_eq!(NX, 2 * NV, "rows of {NX} for {NV} speeds");
+    #[cfg(target_arch = "x86_64")]
+    if crate::ldlt::avx2_fma() {
+        // SAFETY: both features are present, checked on the line above.
+        unsafe { rates_stage_fma(terms, tree, a, rows) };
+        return;
+    }
+    rates_stage_with::<NV, NX, false>(terms, tree, a, rows);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn rates_stage_fma<const NV: usize, const NX: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    a: &[f64; NV],
+    rows: &mut [[f64; NX]; NV],
+) {
+    rates_stage_with::<NV, NX, true>(terms, tree, a, rows);
+}
+
+#[inline(always)]
+fn rates_stage_with<const NV: usize, const NX: usize, const FMA: bool>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    a: &[f64; NV],
+    rows: &mut [[f64; NX]; NV],
+) {
+    accelerate(terms, &tree.parent, &tree.order, a);
+    operators(terms);
+    assemble_with::<NV, NX, FMA>(terms, &tree.relation, rows);
+}
+
+#[inline(always)]
+fn column<const NV: usize, const K: usize>(terms: &Terms<NV>, start: usize, j: usize) -> [f64; K] {
     std::array::from_fn(|k| terms[start + k][j])
 }
 
@@ -175,16 +253,19 @@ fn inertia_apply(y: &[f64; 10], x: &V6) -> V6 {
 
 /// Add to the terms, made at zero accelerations, what the speeds' rates `a` change:
 /// each body's acceleration by `da = da_p + S a` (ground coordinates need no
-/// transform), so `psi''_j` by `da_p x S_j`, the subtree's force by
-/// `dF_j = Y_j da_p + sum_{k in subtree} a_k Y_k S_k` and `G_q` by
-/// `S_j x* dF_j + Y_j (da_p x S_j)`.  `parent[j]` is the speed of the body `j`'s joint
-/// hangs from ([`NO_PARENT`] at the ground) and `order` the speeds parents first.
+/// transform), so `psi''_j` by `da_p x S_j` and the subtree's force by
+/// `dF_j = Y_j da_p + sum_{k in subtree} a_k Y_k S_k`.  `parent[j]` is the speed of
+/// the body `j`'s joint hangs from ([`NO_PARENT`] at the ground) and `order` the speeds
+/// parents first; `Y S` must be there ([`inertia_times_subspace`]).
+#[inline(always)]
 pub fn accelerate<const NV: usize>(
-    terms: &mut [[f64; NV]; RNEA_TERMS],
+    terms: &mut Terms<NV>,
     parent: &[usize; NV],
     order: &[usize; NV],
     a: &[f64; NV],
 ) {
+    // down the tree: each speed's body's change of acceleration; up: each subtree's
+    // sum of a_k Y_k S_k
     let mut da = [[0.0; 6]; NV];
     for &j in order {
         let s: V6 = column(terms, S, j);
@@ -195,40 +276,119 @@ pub fn accelerate<const NV: usize>(
         };
         da[j] = std::array::from_fn(|k| base[k] + s[k] * a[j]);
     }
-    let mut df = [[0.0; 6]; NV];
+    let mut z = [[0.0; 6]; NV];
     for &j in order.iter().rev() {
         let ys: V6 = column(terms, YS, j);
         for k in 0..6 {
-            df[j][k] += ys[k] * a[j];
+            z[j][k] += ys[k] * a[j];
         }
         if parent[j] != NO_PARENT {
-            let (p, z) = (parent[j], df[j]);
+            let (p, zj) = (parent[j], z[j]);
             for k in 0..6 {
-                df[p][k] += z[k];
+                z[p][k] += zj[k];
             }
         }
     }
+    // per speed, side by side: the parent's change, in components by speed
+    let mut dap = [[0.0; NV]; 6];
+    let mut zc = [[0.0; NV]; 6];
     for j in 0..NV {
-        if parent[j] == NO_PARENT {
-            // the ground does not accelerate: only the subtree's own rates change F
-            let s: V6 = column(terms, S, j);
-            let sf = cross_force(&s, &df[j]);
-            for k in 0..6 {
-                terms[G_Q + k][j] += sf[k];
-            }
-            continue;
+        for k in 0..6 {
+            dap[k][j] = if parent[j] == NO_PARENT {
+                0.0
+            } else {
+                da[parent[j]][k]
+            };
+            zc[k][j] = z[j][k];
         }
-        let dp = da[parent[j]];
+    }
+    for j in 0..NV {
+        let dp: V6 = std::array::from_fn(|k| dap[k][j]);
         let s: V6 = column(terms, S, j);
         let y: [f64; 10] = column(terms, Y, j);
         let yd = inertia_apply(&y, &dp);
-        let f: V6 = std::array::from_fn(|k| yd[k] + df[j][k]);
         let dpsi = cross_motion(&dp, &s);
-        let ypsi = inertia_apply(&y, &dpsi);
-        let sf = cross_force(&s, &f);
         for k in 0..6 {
+            terms[F + k][j] += yd[k] + zc[k][j];
             terms[PSI_DD + k][j] += dpsi[k];
-            terms[G_Q + k][j] += sf[k] + ypsi[k];
+        }
+    }
+}
+
+/// `Y S` per speed.
+#[inline(always)]
+fn inertia_times_subspace<const NV: usize>(terms: &mut Terms<NV>) {
+    for j in 0..NV {
+        let s: V6 = column(terms, S, j);
+        let y: [f64; 10] = column(terms, Y, j);
+        let ys = inertia_apply(&y, &s);
+        for k in 0..6 {
+            terms[YS + k][j] = ys[k];
+        }
+    }
+}
+
+/// `B x = [sym x_w - l x x_w; -2 p x x_w]` for the velocity operator `b`
+/// (`[sym, l, p]`).
+#[inline(always)]
+fn operator_apply(b: &[f64; 12], x: &V6) -> V6 {
+    let (sym, l, p) = (&b[..6], &b[6..9], &b[9..12]);
+    let sw = sym_apply(sym, &x[..3]);
+    let lw = cross3(l, &x[..3]);
+    let pw = cross3(p, &x[..3]);
+    [
+        sw[0] - lw[0],
+        sw[1] - lw[1],
+        sw[2] - lw[2],
+        -2.0 * pw[0],
+        -2.0 * pw[1],
+        -2.0 * pw[2],
+    ]
+}
+
+/// The angular part of `B^T x`: `sym x_w + l x x_w + 2 p x x_n` (its linear part is zero).
+#[inline(always)]
+fn operator_apply_t(b: &[f64; 12], x: &V6) -> [f64; 3] {
+    let (sym, l, p) = (&b[..6], &b[6..9], &b[9..12]);
+    let sw = sym_apply(sym, &x[..3]);
+    let lw = cross3(l, &x[..3]);
+    let pn = cross3(p, &x[3..]);
+    std::array::from_fn(|i| sw[i] + lw[i] + 2.0 * pn[i])
+}
+
+/// A symmetric `[xx, yy, zz, xy, xz, yz]` times a 3-vector.
+#[inline(always)]
+fn sym_apply(i: &[f64], x: &[f64]) -> [f64; 3] {
+    [
+        i[0] * x[0] + i[3] * x[1] + i[4] * x[2],
+        i[3] * x[0] + i[1] * x[1] + i[5] * x[2],
+        i[4] * x[0] + i[5] * x[1] + i[2] * x[2],
+    ]
+}
+
+/// Per speed, from the corrected terms: the angular part of `B^T S`,
+/// `G_q = S x* F + Y psi'' + B psi'` and `G_u = Y psi_u + B S` with `psi_u = 2 psi'`.
+#[inline(always)]
+fn operators<const NV: usize>(terms: &mut Terms<NV>) {
+    for j in 0..NV {
+        let s: V6 = column(terms, S, j);
+        let y: [f64; 10] = column(terms, Y, j);
+        let b: [f64; 12] = column(terms, B, j);
+        let psi_d: V6 = column(terms, PSI_D, j);
+        let psi_dd: V6 = column(terms, PSI_DD, j);
+        let f: V6 = column(terms, F, j);
+        let bs = operator_apply_t(&b, &s);
+        let sf = cross_force(&s, &f);
+        let ypdd = inertia_apply(&y, &psi_dd);
+        let bpd = operator_apply(&b, &psi_d);
+        let ypd = inertia_apply(&y, &psi_d);
+        let bsv = operator_apply(&b, &s);
+        for k in 0..3 {
+            terms[BS + k][j] = bs[k];
+        }
+        for k in 0..6 {
+            terms[G_Q + k][j] = sf[k] + ypdd[k] + bpd[k];
+            terms[G_U + k][j] = 2.0 * ypd[k] + bsv[k];
         }
     }
 }
@@ -236,7 +396,7 @@ pub fn accelerate<const NV: usize>(
 /// Write the mass matrix into `m`: `M_ij = (Y_i S_i) . S_j` where `j`'s joint is `i`'s
 /// or an ancestor of it (`tree[i][j] == 1`, see [`assemble`]), zero across branches.
 pub fn mass_matrix<const NV: usize>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     ordered: bool,
     m: &mut SMatrix<f64, NV, NV>,
@@ -253,7 +413,7 @@ pub fn mass_matrix<const NV: usize>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn mass_matrix_fma<const NV: usize>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     ordered: bool,
     m: &mut SMatrix<f64, NV, NV>,
@@ -263,7 +423,7 @@ unsafe fn mass_matrix_fma<const NV: usize>(
 
 #[inline(always)]
 fn mass_matrix_with<const NV: usize, const FMA: bool>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     ordered: bool,
     m: &mut SMatrix<f64, NV, NV>,
@@ -333,7 +493,7 @@ fn any<const NV: usize, const R: usize, const W: usize>(
 #[allow(clippy::too_many_arguments)]
 fn tile_sum<const NV: usize, const R: usize, const W: usize, const FMA: bool>(
     acc: &mut [[f64; W]; R],
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     a: usize,
     b: usize,
     len: usize,
@@ -363,7 +523,7 @@ fn tile_sum<const NV: usize, const R: usize, const W: usize, const FMA: bool>(
 /// speeds come after its ancestors' (then only `j <= i` can be 1 and only `j > i` can
 /// be 2, and the other half of the products is skipped).
 pub fn assemble<const NV: usize, const NX: usize>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     ordered: bool,
     rows: &mut [[f64; NX]; NV],
@@ -382,7 +542,7 @@ pub fn assemble<const NV: usize, const NX: usize>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn assemble_fma<const NV: usize, const NX: usize>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     ordered: bool,
     rows: &mut [[f64; NX]; NV],
@@ -393,7 +553,7 @@ unsafe fn assemble_fma<const NV: usize, const NX: usize>(
 
 #[inline(always)]
 fn assemble_with<const NV: usize, const NX: usize, const FMA: bool>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     rows: &mut [[f64; NX]; NV],
 ) {
@@ -411,7 +571,7 @@ fn assemble_with<const NV: usize, const NX: usize, const FMA: bool>(
 /// supports `j`'s, `S_i . G_j`.
 #[inline(always)]
 fn pairs_tile<const NV: usize, const NX: usize, const R: usize, const W: usize, const FMA: bool>(
-    terms: &[[f64; NV]; RNEA_TERMS],
+    terms: &Terms<NV>,
     tree: &[[u8; NV]; NV],
     i0: usize,
     j0: usize,
@@ -491,7 +651,7 @@ mod tests {
         (rel, parent)
     }
 
-    fn random_terms(seed: &mut u64) -> [[f64; NV]; RNEA_TERMS] {
+    fn random_terms(seed: &mut u64) -> Terms<NV> {
         let mut next = || {
             *seed ^= *seed << 13;
             *seed ^= *seed >> 7;
@@ -501,7 +661,7 @@ mod tests {
         std::array::from_fn(|_| std::array::from_fn(|_| next()))
     }
 
-    fn dot(t: &[[f64; NV]; RNEA_TERMS], a: usize, i: usize, b: usize, j: usize, n: usize) -> f64 {
+    fn dot(t: &Terms<NV>, a: usize, i: usize, b: usize, j: usize, n: usize) -> f64 {
         (0..n).map(|k| t[a + k][i] * t[b + k][j]).sum()
     }
 
@@ -543,7 +703,7 @@ mod tests {
     }
 
     /// The correction for the accelerations is linear in them, zero at zero, and moves
-    /// only `psi''` and `G_q`.
+    /// only `psi''` and the subtrees' forces.
     #[test]
     fn the_correction_is_linear_in_the_accelerations() {
         let (_, parent) = branched();
@@ -565,7 +725,7 @@ mod tests {
                 assert!((d2 - 2.0 * d1).abs() < 1e-13, "term {k} of speed {j}");
                 if d1 != 0.0 {
                     changed += 1;
-                    let moves = (PSI_DD..PSI_DD + 6).contains(&k) || (G_Q..G_Q + 6).contains(&k);
+                    let moves = (PSI_DD..PSI_DD + 6).contains(&k) || (F..F + 6).contains(&k);
                     assert!(moves, "term {k}");
                 }
             }
