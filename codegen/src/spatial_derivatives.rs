@@ -333,6 +333,7 @@ pub fn terms(
         r: M3,
         o: V3,
         s: Vec<V6>,
+        psi_d: Vec<V6>,
         v: V6,
         a: V6,
         y: Inertia0,
@@ -372,11 +373,16 @@ pub fn terms(
             v = add6(&v, &s[j].clone().map(|e| e * sy.u[sp].clone()));
         }
         let v = name_n(tape, &format!("v0_{name}_"), v);
-        // a = a_p + sum S a_s + v x S u_s (each S moves with the body), here at a_s = 0
+        // a = a_p + sum S a_s + v x S u_s (each S moves with the body), here at a_s = 0;
+        // with one speed v x S = v_p x S = psi' (S x S = 0), which the terms need too
+        let psi_d: Vec<V6> = s
+            .iter()
+            .enumerate()
+            .map(|(j, sj)| name_n(tape, &format!("psid{}_{name}_", j + 1), cross_m(&vp, sj)))
+            .collect();
         let mut a = ap.clone();
         for (j, &sp) in l.speeds.iter().enumerate() {
-            let vs = cross_m(&v, &s[j]);
-            a = std::array::from_fn(|i| a[i].clone() + vs[i].clone() * sy.u[sp].clone());
+            a = std::array::from_fn(|i| a[i].clone() + psi_d[j][i].clone() * sy.u[sp].clone());
         }
         let a = name_n(tape, &format!("a0_{name}_"), a);
         // inertia about the ground origin
@@ -432,6 +438,7 @@ pub fn terms(
             r,
             o,
             s,
+            psi_d,
             v,
             a,
             y,
@@ -484,7 +491,7 @@ pub fn terms(
         for (j, &sp) in l.speeds.iter().enumerate() {
             let tag = format!("{}_{name}", j + 1);
             let s = &body.s[j];
-            let psi_d = name_n(tape, &format!("psid{tag}_"), cross_m(&vp, s));
+            let psi_d = body.psi_d[j].clone();
             let axs = cross_m(&ap, s);
             let vpsi = cross_m(&vp, &psi_d);
             let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));

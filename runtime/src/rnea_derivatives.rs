@@ -607,9 +607,21 @@ fn put<const NV: usize, const NX: usize, const R: usize, const W: usize>(
     j0: usize,
     rows: &mut [[f64; NX]; NV],
 ) {
+    let whole = (0..R).all(|r| tree[i0 + r][j0..j0 + W].iter().all(|&t| t == rel));
     for r in 0..R {
+        let i = i0 + r;
+        if whole {
+            // the common case, without a test per entry
+            for w in 0..W {
+                rows[i][j0 + w] += q[r][w];
+            }
+            for w in 0..W {
+                rows[i][NV + j0 + w] += u[r][w];
+            }
+            continue;
+        }
         for w in 0..W {
-            let (i, j) = (i0 + r, j0 + w);
+            let j = j0 + w;
             if tree[i][j] == rel {
                 rows[i][j] += q[r][w];
                 rows[i][NV + j] += u[r][w];
