@@ -159,8 +159,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         };
         crate::spatial_derivatives::derive(&rec, true, &applied, &g, &sy, &mut tape)
     });
-    let (rnea_terms, rnea_at_rest, applied_dq, applied_du) = analytic
-        .map(|a| (a.terms, a.at_rest, a.applied_dq, a.applied_du))
+    let (rnea_terms, rnea_applied, applied_dq, applied_du) = analytic
+        .map(|a| (a.terms, a.applied, a.applied_dq, a.applied_du))
         .unwrap_or_default();
     let forward_mode = opts.jacobian
         && if rnea_terms.is_empty() {
@@ -234,7 +234,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rnea_terms,
             applied_dq,
             applied_du,
-            rnea_at_rest,
+            rnea_applied,
             gravity_forces: gravity,
             load_forces: per_load,
             muscle_forces: muscle_dynamics

@@ -71,7 +71,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             .chain(&r.applied_dq)
             .chain(&r.applied_du)
             .flatten()
-            .chain(&r.rnea_at_rest)
+            .chain(&r.rnea_applied)
             .copied()
             .collect();
         let analytic = emitted_ops(lw, terms) + 36 * nv * nv;
@@ -85,7 +85,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             r.dtau_dense = None;
         } else {
             r.rnea_terms.clear();
-            r.rnea_at_rest.clear();
+            r.rnea_applied.clear();
             r.applied_dq.clear();
             r.applied_du.clear();
         }
@@ -172,7 +172,7 @@ fn lower_best<'t>(d: &'t dynamics::Dynamics, map: &dyn Fn(&Atom) -> Atom) -> (Lo
             .chain(&r.applied_dq)
             .chain(&r.applied_du)
             .flatten()
-            .chain(&r.rnea_at_rest)
+            .chain(&r.rnea_applied)
             .copied()
             .collect();
         let jacobian = if partials.len() > r.mass.iter().flatten().count() {

@@ -78,10 +78,10 @@ pub struct Outputs<T> {
     /// `-dQ/du` (nv x nq, nv x nv), which `tau = RNEA - Q` adds
     pub applied_dq: Vec<Vec<T>>,
     pub applied_du: Vec<Vec<T>>,
-    /// with `rnea_terms`: the inverse dynamics at zero accelerations
-    /// `tau_0 = RNEA(q, u, 0) - Q` (nv), whose `-M^-1 tau_0` are the accelerations the
-    /// Jacobian's terms are corrected to
-    pub rnea_at_rest: Vec<T>,
+    /// with `rnea_terms`: the loads' generalized forces `Q` (nv), which the runtime
+    /// subtracts from the inverse dynamics at rest for the accelerations the Jacobian's
+    /// terms are corrected to
+    pub rnea_applied: Vec<T>,
     /// gravity's generalized forces `sum_b m_b V_bj . g` (nv), and each declared load's
     /// (per load, nv): with the muscles' `r F` and the rest (velocity products), the
     /// parts of `f` whose accelerations `M^-1 f_part` the runtime reports
@@ -169,7 +169,7 @@ impl<T> Outputs<T> {
             .map(|(name, r)| (name.clone(), r.iter().map(&mut *f).collect()))
             .collect();
         // last, so that the others keep their numbering
-        let rnea_at_rest = self.rnea_at_rest.iter().map(&mut *f).collect();
+        let rnea_applied = self.rnea_applied.iter().map(&mut *f).collect();
         Outputs {
             mass,
             forcing,
@@ -195,7 +195,7 @@ impl<T> Outputs<T> {
             rnea_terms,
             applied_dq,
             applied_du,
-            rnea_at_rest,
+            rnea_applied,
             gravity_forces,
             load_forces,
             muscle_forces,

@@ -1,14 +1,15 @@
 //! The analytical partial derivatives of the recursive inverse dynamics (Carpentier
 //! and Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018),
-//! written on the tape as the per-speed quantities that need the model's kinematics:
-//! `S`, the subtree's composite `Y` and `B`, `psi'`, and `psi''` and the subtree's force
-//! `F` at zero accelerations, with the inverse dynamics there (`tau_0`).  The runtime
+//! of which the tape holds what needs the model's kinematics, per speed at zero
+//! accelerations ([`TERMS`]): the motion subspace, the body's velocity and acceleration
+//! and its parent's, `psi'` and the body's inertia.  The runtime
 //! (`biomotion_runtime::rnea_derivatives`, the same for every model, vectorised across
-//! speeds) does the rest: it solves `u' = -M^-1 tau_0` with the mass matrix it pairs up,
-//! adds what the accelerations change (linear in them: each body's acceleration by
-//! `S a` along the chain, its subtree's force by `Y` times that), forms the products
-//! below per speed and then the entries, one dot product per pair of speeds; so the
-//! Jacobian needs no articulated-body pass and shares the factor with its solve.
+//! speeds) does the dynamics: the bodies' forces and velocity operators, the subtrees'
+//! composites, the inverse dynamics at rest `tau_0`, `u' = -M^-1 tau_0` with the mass
+//! matrix it pairs up, what the accelerations change (linear in them: each body's
+//! acceleration by `S a` along the chain, its subtree's force by `Y` times that), the
+//! products below per speed and the entries, one dot product per pair of speeds; so
+//! the Jacobian needs no articulated-body pass and shares the factor with its solve.
 //!
 //! Everything is in ground coordinates (Plücker, at the ground origin, angular part
 //! first), where moving the coordinate of joint `j` turns the whole subtree of `j` about
@@ -36,7 +37,7 @@
 //! other trees keep the forward-mode partials of the unrolled recursion.
 
 use crate::spatial::cross;
-use crate::spatial_recursive::{cross_f, cross_m, dot6, Link, Outward, V6};
+use crate::spatial_recursive::{cross_m, dot6, Link, Outward, V6};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use symbolica::atom::Atom;
@@ -45,17 +46,19 @@ type V3 = [Atom; 3];
 type M3 = [[Atom; 3]; 3];
 
 /// The per-speed terms, in the order the generated code stores them (a column of
-/// `RNEA_TERMS` numbers per speed) and the runtime reads them: all at zero
-/// accelerations, which the runtime's `accelerate` adds (they enter linearly), so the
-/// Jacobian needs no articulated-body pass of its own; `Y` is the subtree's composite
-/// inertia, for that correction.
-pub const TERMS: [(&str, usize); 6] = [
+/// `RNEA_TERMS` numbers per speed) and the runtime reads them: the kinematics at zero
+/// accelerations, the motion subspace, the body's velocity and acceleration and its
+/// parent's (gravity as the ground's acceleration), `psi'`, and the body's inertia
+/// about the ground origin with the bodies welded to it; the runtime's
+/// `rnea_derivatives` makes the dynamics of them.
+pub const TERMS: [(&str, usize); 7] = [
     ("S", 6),
-    ("Y", 10),
-    ("B", 12),
+    ("v", 6),
+    ("a", 6),
+    ("v_p", 6),
+    ("a_p", 6),
     ("psi_d", 6),
-    ("psi_dd", 6),
-    ("F", 6),
+    ("Y", 10),
 ];
 
 /// Numbers per speed.
@@ -96,13 +99,12 @@ pub struct Recursion<'a> {
     pub names: &'a [String],
 }
 
-/// The analytical derivatives' output: the terms per speed, the inverse dynamics at
-/// zero accelerations `tau_0 = RNEA(q, u, 0) - Q` (so `u' = -M^-1 tau_0`), and the
-/// loads' own partials `-dQ/dq` (nv x nq) and `-dQ/du` (nv x nv) that `tau = RNEA - Q`
-/// adds.
+/// The analytical derivatives' output: the terms per speed, the loads' generalized
+/// forces `Q` (`tau = RNEA - Q`, so the runtime's `u' = -M^-1 tau(a = 0)`), and their
+/// own partials `-dQ/dq` (nv x nq) and `-dQ/du` (nv x nv).
 pub struct Analytic {
     pub terms: Vec<Vec<Atom>>,
-    pub at_rest: Vec<Atom>,
+    pub applied: Vec<Atom>,
     pub applied_dq: Vec<Vec<Atom>>,
     pub applied_du: Vec<Vec<Atom>>,
 }
@@ -126,13 +128,7 @@ pub fn derive(
     {
         return None;
     }
-    let (terms, rnea) = self::terms(rec.links, rec.ob, rec.order, rec.names, sy, g, nv, tape);
-    let at_rest = rnea
-        .into_iter()
-        .zip(applied)
-        .enumerate()
-        .map(|(j, (r, q))| tape.define(&format!("tau0_{}", j + 1), r - q.clone()))
-        .collect();
+    let terms = self::terms(rec.links, rec.ob, rec.order, rec.names, sy, g, nv, tape);
     let (mut applied_dq, mut applied_du) = (Vec::new(), Vec::new());
     for q in applied {
         applied_dq.push(
@@ -144,7 +140,7 @@ pub fn derive(
     }
     Some(Analytic {
         terms,
-        at_rest,
+        applied: applied.to_vec(),
         applied_dq,
         applied_du,
     })
@@ -180,30 +176,6 @@ struct Inertia0 {
 }
 
 impl Inertia0 {
-    fn rot(&self) -> M3 {
-        let i = &self.i;
-        [
-            [i[0].clone(), i[3].clone(), i[4].clone()],
-            [i[3].clone(), i[1].clone(), i[5].clone()],
-            [i[4].clone(), i[5].clone(), i[2].clone()],
-        ]
-    }
-
-    /// `Y x` for a motion `x = [w; n]`: `[I w + h x n; m n - h x w]`.
-    fn apply(&self, x: &[Atom]) -> V6 {
-        let iw = mul3(&self.rot(), &[x[0].clone(), x[1].clone(), x[2].clone()]);
-        let hn = cross(&self.h, &x[3..]);
-        let hw = cross(&self.h, &x[..3]);
-        [
-            iw[0].clone() + hn[0].clone(),
-            iw[1].clone() + hn[1].clone(),
-            iw[2].clone() + hn[2].clone(),
-            self.m.clone() * x[3].clone() - hw[0].clone(),
-            self.m.clone() * x[4].clone() - hw[1].clone(),
-            self.m.clone() * x[5].clone() - hw[2].clone(),
-        ]
-    }
-
     fn add(&self, o: &Inertia0) -> Inertia0 {
         Inertia0 {
             m: self.m.clone() + o.m.clone(),
@@ -218,66 +190,6 @@ impl Inertia0 {
             h: name_n(tape, &format!("h0_{name}_"), self.h),
             i: name_n(tape, &format!("I0_{name}_"), self.i),
         }
-    }
-}
-
-/// The composite velocity-change operator of a subtree, `B = [T 0; -2 p~ 0]` with
-/// `T = sym - L~` (`sym` symmetric, `[Txx, Tyy, Tzz, Txy, Txz, Tyz]`).
-#[derive(Clone)]
-struct Velocity0 {
-    sym: [Atom; 6],
-    l: V3,
-    p: V3,
-}
-
-impl Velocity0 {
-    fn add(&self, o: &Velocity0) -> Velocity0 {
-        Velocity0 {
-            sym: std::array::from_fn(|k| self.sym[k].clone() + o.sym[k].clone()),
-            l: add3(&self.l, &o.l),
-            p: add3(&self.p, &o.p),
-        }
-    }
-
-    fn named(self, tape: &mut Tape, name: &str) -> Velocity0 {
-        Velocity0 {
-            sym: name_n(tape, &format!("Bs_{name}_"), self.sym),
-            l: name_n(tape, &format!("Bl_{name}_"), self.l),
-            p: name_n(tape, &format!("Bp_{name}_"), self.p),
-        }
-    }
-}
-
-/// A body's own `B` from its inertia `y` about the origin, velocity `v = [w; n]` and
-/// momentum `[L; p] = Y v`.
-fn velocity_operator(y: &Inertia0, v: &V6, mom: &V6) -> Velocity0 {
-    let w: V3 = [v[0].clone(), v[1].clone(), v[2].clone()];
-    let n: V3 = [v[3].clone(), v[4].clone(), v[5].clone()];
-    let i = y.rot();
-    // w~ I - I w~ (symmetric): entry (a, b) = sum_k eps(a, ., k) ... written out
-    let wx: M3 = [
-        [Atom::num(0), -w[2].clone(), w[1].clone()],
-        [w[2].clone(), Atom::num(0), -w[0].clone()],
-        [-w[1].clone(), w[0].clone(), Atom::num(0)],
-    ];
-    let comm = |a: usize, b: usize| -> Atom {
-        (0..3).fold(Atom::num(0), |s, k| {
-            s + wx[a][k].clone() * i[k][b].clone() - i[a][k].clone() * wx[k][b].clone()
-        })
-    };
-    let hn = dot3(&y.h, &n);
-    let outer = |a: usize, b: usize| -> Atom {
-        let mut e = n[a].clone() * y.h[b].clone() + y.h[a].clone() * n[b].clone();
-        if a == b {
-            e = e - Atom::num(2) * hn.clone();
-        }
-        e
-    };
-    let idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
-    Velocity0 {
-        sym: idx.map(|(a, b)| comm(a, b) - outer(a, b)),
-        l: [mom[0].clone(), mom[1].clone(), mom[2].clone()],
-        p: [mom[3].clone(), mom[4].clone(), mom[5].clone()],
     }
 }
 
@@ -314,7 +226,7 @@ pub fn terms(
     g: &V3,
     nv: usize,
     tape: &mut Tape,
-) -> (Vec<Vec<Atom>>, Vec<Atom>) {
+) -> Vec<Vec<Atom>> {
     let n = links.len();
     let zero3 = || -> V3 { std::array::from_fn(|_| Atom::num(0)) };
     let zero6 = || -> V6 { std::array::from_fn(|_| Atom::num(0)) };
@@ -337,8 +249,6 @@ pub fn terms(
         v: V6,
         a: V6,
         y: Inertia0,
-        f: V6,
-        b: Velocity0,
     }
     let mut bodies: Vec<Option<Body>> = (0..n).map(|_| None).collect();
     for &b in order {
@@ -429,11 +339,6 @@ pub fn terms(
             i: rot,
         }
         .named(tape, name);
-        let mom = name_n(tape, &format!("hm0_{name}_"), y.apply(&v));
-        let ya = y.apply(&a);
-        let vh = cross_f(&v, &mom);
-        let f = add6(&ya, &vh);
-        let b_own = velocity_operator(&y, &v, &mom);
         bodies[b] = Some(Body {
             r,
             o,
@@ -442,42 +347,24 @@ pub fn terms(
             v,
             a,
             y,
-            f,
-            b: b_own,
         });
     }
-    // --- inward: composites of each subtree -------------------------------------------
-    let mut yc: Vec<Option<Inertia0>> = (0..n).map(|_| None).collect();
-    let mut fc: Vec<V6> = (0..n)
-        .map(|b| bodies[b].as_ref().expect("placed").f.clone())
-        .collect();
-    let mut bc: Vec<Option<Velocity0>> = (0..n).map(|_| None).collect();
-    let mut y_acc: Vec<Inertia0> = (0..n)
-        .map(|b| bodies[b].as_ref().unwrap().y.clone())
-        .collect();
-    let mut b_acc: Vec<Velocity0> = (0..n)
-        .map(|b| bodies[b].as_ref().unwrap().b.clone())
+    // --- bodies without a speed (welded) move with their parent: their inertia joins
+    // the nearest body above them that has one ---------------------------------------
+    let mut merged: Vec<Inertia0> = (0..n)
+        .map(|b| bodies[b].as_ref().expect("placed").y.clone())
         .collect();
     for &b in order.iter().rev() {
-        let name = &names[b];
-        let y = y_acc[b].clone().named(tape, &format!("c_{name}"));
-        let bb = b_acc[b].clone().named(tape, &format!("c_{name}"));
-        let f = name_n(tape, &format!("F0_{name}_"), fc[b].clone());
-        if let Some(p) = links[b].parent {
-            y_acc[p] = y_acc[p].add(&y);
-            b_acc[p] = b_acc[p].add(&bb);
-            fc[p] = add6(&fc[p], &f);
+        if links[b].speeds.is_empty() {
+            if let Some(p) = links[b].parent {
+                merged[p] = merged[p].add(&merged[b]);
+            }
         }
-        fc[b] = f;
-        yc[b] = Some(y);
-        bc[b] = Some(bb);
     }
     // --- per speed -------------------------------------------------------------------
     let mut out = vec![Vec::new(); nv];
-    let mut rnea = vec![Atom::num(0); nv];
     for &b in order {
         let l = &links[b];
-        let name = &names[b];
         let body = bodies[b].as_ref().unwrap();
         let (vp, ap) = match l.parent {
             Some(p) => {
@@ -486,30 +373,21 @@ pub fn terms(
             }
             None => (zero6(), a0.clone()),
         };
-        let y = yc[b].as_ref().unwrap();
-        let bb = bc[b].as_ref().unwrap();
+        let y = &merged[b];
         for (j, &sp) in l.speeds.iter().enumerate() {
-            let tag = format!("{}_{name}", j + 1);
-            let s = &body.s[j];
-            let psi_d = body.psi_d[j].clone();
-            let axs = cross_m(&ap, s);
-            let vpsi = cross_m(&vp, &psi_d);
-            let psi_dd = name_n(tape, &format!("psidd{tag}_"), add6(&axs, &vpsi));
-            rnea[sp] = tape.define(&format!("tau_rest{tag}"), dot6(s, &fc[b]));
             let mut col: Vec<Atom> = Vec::with_capacity(RNEA_TERMS);
-            col.extend(s.iter().cloned());
+            col.extend(body.s[j].iter().cloned());
+            col.extend(body.v.iter().cloned());
+            col.extend(body.a.iter().cloned());
+            col.extend(vp.iter().cloned());
+            col.extend(ap.iter().cloned());
+            col.extend(body.psi_d[j].iter().cloned());
             col.push(y.m.clone());
             col.extend(y.h.iter().cloned());
             col.extend(y.i.iter().cloned());
-            col.extend(bb.sym.iter().cloned());
-            col.extend(bb.l.iter().cloned());
-            col.extend(bb.p.iter().cloned());
-            col.extend(psi_d);
-            col.extend(psi_dd);
-            col.extend(fc[b].iter().cloned());
             debug_assert_eq!(col.len(), RNEA_TERMS);
             out[sp] = col;
         }
     }
-    (out, rnea)
+    out
 }

@@ -1,37 +1,46 @@
-//! The analytical inverse-dynamics derivatives' per-speed algebra and pair products.
-//! The generated code computes, per speed, what needs the model's kinematics, in ground
-//! coordinates at zero accelerations (the generator's `spatial_derivatives.rs` says
-//! which and why): the motion subspace, the subtree's composite inertia and velocity
-//! operator, `psi'`, `psi''` and the subtree's force.  The rest is the same for every
-//! model, so it lives here, over contiguous speeds (the layout `terms[component][speed]`,
-//! so the compiler vectorises across speeds): [`accelerate`] adds what the accelerations
-//! change (they enter linearly), the per-speed products `Y S`, `B^T S`, `G_q`, `G_u`
-//! follow, and every entry of the mass matrix, `d tau/d q` and `d tau/d u` is one or two
-//! dot products of a row speed's vectors with a column speed's, in tiles.
+//! The analytical inverse-dynamics derivatives' dynamics and pair products.  The
+//! generated code computes, per speed, the kinematics, in ground coordinates at zero
+//! accelerations (the generator's `spatial_derivatives.rs` says which and why): the
+//! motion subspace, the body's velocity and acceleration and its parent's, `psi'`, and
+//! the body's inertia about the ground origin.  The rest is the same for every model, so
+//! it lives here, over contiguous speeds (the layout `terms[component][speed]`, so the
+//! compiler vectorises across speeds): each body's momentum, force and velocity
+//! operator, the subtrees' composites, the inverse dynamics at rest, [`accelerate`]'s
+//! correction for the accelerations (they enter linearly), the per-speed products
+//! `Y S`, `B^T S`, `G_q`, `G_u`, and every entry of the mass matrix, `d tau/d q` and
+//! `d tau/d u` as one or two dot products of a row speed's vectors with a column
+//! speed's, in tiles.
 
 use crate::ldlt::Ldlt;
 use crate::ModelError;
 use nalgebra::SMatrix;
 
 /// Numbers per speed the generated code writes, and where each vector starts among
-/// them: the motion subspace `S`; the subtree's composite inertia `Y` (mass, first
-/// moment, rotational inertia about the origin `[xx, yy, zz, xy, xz, yz]`); its velocity
-/// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`); `psi'`,
-/// `psi''` at rest, and the subtree's force at rest.
+/// them: the motion subspace `S`, the body's velocity `v` and acceleration at rest `a`,
+/// its parent's `v_p` and `a_p` (gravity as the ground's acceleration), `psi' = v_p x S`,
+/// and the body's inertia about the ground origin with the bodies welded to it (mass,
+/// first moment, rotational inertia `[xx, yy, zz, xy, xz, yz]`).
 pub const RNEA_TERMS: usize = 46;
 const S: usize = 0;
-const Y: usize = 6;
-const B: usize = 16;
-const PSI_D: usize = 28;
-const PSI_DD: usize = 34;
-const F: usize = 40;
+const V: usize = 6;
+const A: usize = 12;
+const V_P: usize = 18;
+const A_P: usize = 24;
+const PSI_D: usize = 30;
+const Y_BODY: usize = 36;
 /// Numbers per speed of the whole workspace: the generated terms, then what the
-/// runtime makes of them, `Y S`, the angular part of `B^T S`, `G_q` and `G_u`.
-pub const RNEA_WORK: usize = 67;
-const YS: usize = 46;
-const BS: usize = 52;
-const G_Q: usize = 55;
-const G_U: usize = 61;
+/// runtime makes of them: the subtree's composite inertia `Y` (as the body's), velocity
+/// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`) and force `F`,
+/// `psi''`, `Y S`, the angular part of `B^T S`, `G_q` and `G_u`.
+pub const RNEA_WORK: usize = 101;
+const Y: usize = 46;
+const B: usize = 56;
+const F: usize = 68;
+const PSI_DD: usize = 74;
+const YS: usize = 80;
+const BS: usize = 86;
+const G_Q: usize = 89;
+const G_U: usize = 95;
 
 /// The per-speed workspace: the generated terms in its first [`RNEA_TERMS`] rows.
 pub type Terms<const NV: usize> = [[f64; NV]; RNEA_WORK];
@@ -95,7 +104,7 @@ pub struct SpeedTree<const NV: usize> {
 }
 
 /// The mass matrix into `m` and the inverse dynamics' partials at the speeds' rates `a`
-/// added to `rows`, from the terms at zero accelerations.
+/// added to `rows`, from the generated terms.
 pub fn partials_at<const NV: usize, const NX: usize>(
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
@@ -107,19 +116,30 @@ pub fn partials_at<const NV: usize, const NX: usize>(
     rates_stage(terms, tree, a, rows);
 }
 
+/// The inverse dynamics at zero accelerations less the loads' generalized forces,
+/// `tau_0 = S . F - Q`, once [`partials_at`]'s first stage has made the composites.
+fn at_rest<const NV: usize>(terms: &Terms<NV>, applied: &[f64; NV]) -> [f64; NV] {
+    std::array::from_fn(|j| {
+        let s: V6 = column(terms, S, j);
+        let f: V6 = column(terms, F, j);
+        (0..6).map(|k| s[k] * f[k]).sum::<f64>() - applied[j]
+    })
+}
+
 /// [`partials_at`] at the model's own accelerations `u' = -M^-1 tau_0` (`tau_0` the
-/// inverse dynamics at zero accelerations, the loads' forces subtracted): the mass
-/// matrix's factor, which the Jacobian's solve reuses, and the accelerations; a mass
-/// matrix that is not positive definite is an error naming `q`.
+/// inverse dynamics at zero accelerations less the loads' generalized forces
+/// `applied`): the mass matrix's factor, which the Jacobian's solve reuses, and the
+/// accelerations; a mass matrix that is not positive definite is an error naming `q`.
 pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     q: &[f64],
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
-    tau0: &[f64; NV],
+    applied: &[f64; NV],
     m: &mut SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
 ) -> Result<(Ldlt<NV>, [f64; NV]), ModelError> {
     mass_stage(terms, tree, m);
+    let tau0 = at_rest(terms, applied);
     let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     let mut a = tau0.map(|t| -t);
     chol.solve_in_place(&mut a);
@@ -127,7 +147,7 @@ pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     Ok((chol, a))
 }
 
-/// `Y S` and the mass matrix.
+/// The bodies' dynamics, the composites, `psi''`, `Y S` and the mass matrix.
 fn mass_stage<const NV: usize>(
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
@@ -158,6 +178,8 @@ fn mass_stage_with<const NV: usize, const FMA: bool>(
     tree: &SpeedTree<NV>,
     m: &mut SMatrix<f64, NV, NV>,
 ) {
+    bodies(terms);
+    composites(terms, &tree.parent, &tree.order);
     inertia_times_subspace(terms);
     mass_matrix_with::<NV, FMA>(terms, &tree.relation, tree.ordered, m);
 }
@@ -249,6 +271,81 @@ fn inertia_apply(y: &[f64; 10], x: &V6) -> V6 {
         m * x[4] - hw[1],
         m * x[5] - hw[2],
     ]
+}
+
+/// Per speed, side by side: the body's momentum `Y v`, its force at rest
+/// `Y a + v x* (Y v)` and its velocity operator `B` (the change of its inertial force
+/// with its velocity, `B x = -Y (v x x) + x x* (Y v) + v x* (Y x)`, in ground
+/// coordinates `[T 0; -2 p~ 0]` with `T = w~ I - I w~ - (n h^T + h n^T - 2 (h . n) 1) - L~`,
+/// `[L; p] = Y v`, `v = [w; n]`), written as the subtree's before [`composites`]; `psi''`.
+#[inline(always)]
+fn bodies<const NV: usize>(terms: &mut Terms<NV>) {
+    for j in 0..NV {
+        let s: V6 = column(terms, S, j);
+        let v: V6 = column(terms, V, j);
+        let a: V6 = column(terms, A, j);
+        let vp: V6 = column(terms, V_P, j);
+        let ap: V6 = column(terms, A_P, j);
+        let psi_d: V6 = column(terms, PSI_D, j);
+        let y: [f64; 10] = column(terms, Y_BODY, j);
+        let mom = inertia_apply(&y, &v);
+        let ya = inertia_apply(&y, &a);
+        let vm = cross_force(&v, &mom);
+        let (w, n, h, i) = (&v[..3], &v[3..], &y[1..4], &y[4..10]);
+        // w~ I (its transpose is -I w~, so w~ I - I w~ is its symmetric part twice)
+        let wi = |r: usize, c: usize| -> f64 {
+            let col = |k: usize| match (k, c) {
+                (0, 0) => i[0],
+                (1, 1) => i[1],
+                (2, 2) => i[2],
+                (0, 1) | (1, 0) => i[3],
+                (0, 2) | (2, 0) => i[4],
+                _ => i[5],
+            };
+            match r {
+                0 => -w[2] * col(1) + w[1] * col(2),
+                1 => w[2] * col(0) - w[0] * col(2),
+                _ => -w[1] * col(0) + w[0] * col(1),
+            }
+        };
+        let hn = h[0] * n[0] + h[1] * n[1] + h[2] * n[2];
+        let idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+        for (e, &(r, c)) in idx.iter().enumerate() {
+            let mut outer = n[r] * h[c] + h[r] * n[c];
+            if r == c {
+                outer -= 2.0 * hn;
+            }
+            terms[B + e][j] = wi(r, c) + wi(c, r) - outer;
+        }
+        for k in 0..3 {
+            terms[B + 6 + k][j] = mom[k];
+            terms[B + 9 + k][j] = mom[3 + k];
+        }
+        for k in 0..10 {
+            terms[Y + k][j] = y[k];
+        }
+        let axs = cross_motion(&ap, &s);
+        let vpsi = cross_motion(&vp, &psi_d);
+        for k in 0..6 {
+            terms[F + k][j] = ya[k] + vm[k];
+            terms[PSI_DD + k][j] = axs[k] + vpsi[k];
+        }
+    }
+}
+
+/// Each subtree's inertia, velocity operator and force: the bodies' summed up the tree
+/// (in ground coordinates about one origin they add without transforms).
+#[inline(always)]
+fn composites<const NV: usize>(terms: &mut Terms<NV>, parent: &[usize; NV], order: &[usize; NV]) {
+    for &j in order.iter().rev() {
+        let p = parent[j];
+        if p == NO_PARENT {
+            continue;
+        }
+        for k in Y..F + 6 {
+            terms[k][p] += terms[k][j];
+        }
+    }
 }
 
 /// Add to the terms, made at zero accelerations, what the speeds' rates `a` change:

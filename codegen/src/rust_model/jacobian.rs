@@ -270,9 +270,9 @@ fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
             targets.push(format!("__rt[{c}][{sp}]"));
         }
     }
-    for (sp, &id) in roots.rnea_at_rest.iter().enumerate() {
+    for (sp, &id) in roots.rnea_applied.iter().enumerate() {
         ids.push(id);
-        targets.push(format!("__tau0[{sp}]"));
+        targets.push(format!("__applied[{sp}]"));
     }
     for (offset, m) in [("", &roots.applied_dq), ("NQ + ", &roots.applied_du)] {
         for (j, row) in m.iter().enumerate() {
@@ -327,13 +327,13 @@ fn analytic_partials(w: &mut String, cx: &Ctx) -> usize {
     );
     let _ = writeln!(
         w,
-        "/// The analytical derivatives of recursive Newton-Euler (Carpentier and Mansard 2018)\n/// at zero accelerations: {k} terms per speed in ground coordinates ({}) into `__rt`,\n/// the inverse dynamics there `tau_0 = RNEA(q, u, 0) - Q` into `__tau0`, and the loads'\n/// own partials into `__rows`.\n{attrs}\npub fn inverse_dynamics_terms(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __rt: &mut ::biomotion_runtime::rnea_derivatives::Terms<NV>, __tau0: &mut [f64; NV], __rows: &mut [[f64; NX]; NV]) {{\n    const _: () = assert!(::biomotion_runtime::rnea_derivatives::RNEA_TERMS == {k});\n{b}}}\n",
+        "/// What the analytical derivatives of recursive Newton-Euler (Carpentier and Mansard\n/// 2018) need of the kinematics, at zero accelerations: {k} terms per speed in ground\n/// coordinates ({}) into `__rt`, the loads' generalized forces `Q` into `__applied` and\n/// their own partials into `__rows`.\n{attrs}\npub fn inverse_dynamics_terms(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __rt: &mut ::biomotion_runtime::rnea_derivatives::Terms<NV>, __applied: &mut [f64; NV], __rows: &mut [[f64; NX]; NV]) {{\n    const _: () = assert!(::biomotion_runtime::rnea_derivatives::RNEA_TERMS == {k});\n{b}}}\n",
         layout.join(", "),
         fmp = cx.fmp,
     );
     let _ = writeln!(
         w,
-        "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f`\n/// with respect to `q` and `u`, at acceleration `a`: [`inverse_dynamics_terms`],\n/// corrected for `a` and paired up by the runtime.\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n    let mut __rt = [[0.0; NV]; ::biomotion_runtime::rnea_derivatives::RNEA_WORK];\n    let mut __tau0 = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __tau0, __rows);\n    ::biomotion_runtime::rnea_derivatives::partials_at(&mut __rt, &SPEEDS, __a, __m, __rows);\n}}\n\n/// [`inverse_dynamics_partials_rows`] at the model's own accelerations, solved with the\n/// mass matrix's factor, which it returns for the Jacobian's solve.\npub fn inverse_dynamics_partials_at_rates(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) -> Result<::biomotion_runtime::ldlt::Ldlt<NV>, ModelError> {{\n    let mut __rt = [[0.0; NV]; ::biomotion_runtime::rnea_derivatives::RNEA_WORK];\n    let mut __tau0 = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __tau0, __rows);\n    let (chol, _) = ::biomotion_runtime::rnea_derivatives::partials_at_own_rates(__q, &mut __rt, &SPEEDS, &__tau0, __m, __rows)?;\n    Ok(chol)\n}}\n",
+        "/// Mass matrix and the partial derivatives of the inverse dynamics `tau = M(q) a - f`\n/// with respect to `q` and `u`, at acceleration `a`: [`inverse_dynamics_terms`], whose\n/// dynamics, correction for `a` and pairs the runtime makes.\npub fn inverse_dynamics_partials_rows(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __a: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) {{\n    let mut __rt = [[0.0; NV]; ::biomotion_runtime::rnea_derivatives::RNEA_WORK];\n    let mut __applied = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __applied, __rows);\n    ::biomotion_runtime::rnea_derivatives::partials_at(&mut __rt, &SPEEDS, __a, __m, __rows);\n}}\n\n/// [`inverse_dynamics_partials_rows`] at the model's own accelerations, solved with the\n/// mass matrix's factor, which it returns for the Jacobian's solve.\npub fn inverse_dynamics_partials_at_rates(__p: &Params, __q: &[f64; NQ], __u: &[f64; NV], __inputs: &[f64; NI]{fmp}, __m: &mut SMatrix<f64, NV, NV>, __rows: &mut [[f64; NX]; NV]) -> Result<::biomotion_runtime::ldlt::Ldlt<NV>, ModelError> {{\n    let mut __rt = [[0.0; NV]; ::biomotion_runtime::rnea_derivatives::RNEA_WORK];\n    let mut __applied = [0.0; NV];\n    inverse_dynamics_terms(__p, __q, __u, __inputs{fm}, &mut __rt, &mut __applied, __rows);\n    let (chol, _) = ::biomotion_runtime::rnea_derivatives::partials_at_own_rates(__q, &mut __rt, &SPEEDS, &__applied, __m, __rows)?;\n    Ok(chol)\n}}\n",
         fmp = cx.fmp,
     );
     e.ops
