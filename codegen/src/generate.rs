@@ -41,6 +41,10 @@ pub const FRAME_ALGEBRA_MAX_COORDS: usize = 6;
 /// Models up to this many coordinates are also derived by the other method.
 pub const CROSS_CHECK_MAX_COORDS: usize = 10;
 
+/// What the analytical derivatives' per-speed work in the runtime is worth in emitted
+/// operations, when the generator weighs them against the forward-mode partials.
+const RUNTIME_OPS_PER_SPEED: usize = 150;
+
 /// Operations of the code the emitter would write for `ids`.
 fn emitted_ops(lw: &Lowerer, ids: Vec<u32>) -> usize {
     crate::emit::emit(&lw.dag, &ids, crate::emit::Syntax::Rust, &|_| "x".into()).ops
@@ -63,7 +67,10 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
     if !r.rnea_terms.is_empty() && !r.dtau_dq.is_empty() {
         // both forms of the partials (small trees): keep the one that costs less, the
         // analytical one's pair products (`36 nv^2` multiply-adds in the runtime)
-        // counted as one operation each
+        // counted as one operation each, and its per-speed dynamics in the runtime
+        // (about 550 multiply-adds per speed, side by side across speeds) as
+        // RUNTIME_OPS_PER_SPEED (measured: nlink5 is faster in the forward mode,
+        // chain3d_4 in the analytical form)
         let nv = r.rnea_terms.len();
         let terms = r
             .rnea_terms
@@ -74,7 +81,7 @@ fn lower_roots(lw: &mut Lowerer, d: &dynamics::Dynamics, map: &dyn Fn(&Atom) -> 
             .chain(&r.rnea_applied)
             .copied()
             .collect();
-        let analytic = emitted_ops(lw, terms) + 36 * nv * nv;
+        let analytic = emitted_ops(lw, terms) + 36 * nv * nv + RUNTIME_OPS_PER_SPEED * nv;
         let mut forward_ops = forward(&r, &r.dtau_dq, &r.dtau_du);
         if let Some((dq, du)) = &r.dtau_dense {
             forward_ops = forward_ops.min(forward(&r, dq, du));
