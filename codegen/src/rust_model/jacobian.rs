@@ -58,32 +58,9 @@ pub(super) fn jacobian(w: &mut String, cx: &Ctx) -> usize {
     } else {
         "let dl = length_partials(t, p, &q, inputs);"
     };
-    // the analytical derivatives solve the accelerations with the mass matrix they
-    // assemble, and the Jacobian reuses its factor; the forward-mode partials take the
-    // accelerations from the model's own solve
     let analytic = !roots.rnea_terms.is_empty();
-    let (partials, finish) = if analytic {
-        (
-            "let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    let chol = inverse_dynamics_partials_at_rates(p, &q, &u, inputs, &mut m, &mut rows)?;".to_string(),
-            format!("::biomotion_runtime::state_jacobian::factored_state_jacobian_into::<NQ, NV, NX>(&chol, &mut rows, {rates_arg}, out);\n    Ok(())"),
-        )
-    } else {
-        (
-            "let a = accelerations(p, &q, &u, inputs)?;\n    let mut a_arr = [0.0; NV];\n    a_arr.copy_from_slice(a.as_slice());\n    let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &mut m, &mut rows);".to_string(),
-            format!("::biomotion_runtime::state_jacobian::state_jacobian_into(&q, &m, &mut rows, {rates_arg}, out)"),
-        )
-    };
-    let (partials_muscles, finish_muscles) = if analytic {
-        (
-            "let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    let chol = inverse_dynamics_partials_at_rates(p, &q, &u, inputs, &fm, &mut m, &mut rows)?;".to_string(),
-            format!("::biomotion_runtime::state_jacobian::factored_state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(&chol, &rows, {rates_arg}, &muscles, out);\n    Ok(())"),
-        )
-    } else {
-        (
-            "let a = accelerations(p, &q, &u, inputs, &fm)?;\n    let mut a_arr = [0.0; NV];\n    a_arr.copy_from_slice(a.as_slice());\n    let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];\n    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs, &fm, &mut m, &mut rows);".to_string(),
-            format!("::biomotion_runtime::state_jacobian::state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(&q, &m, &rows, {rates_arg}, &muscles, out)"),
-        )
-    };
+    let (partials, finish) = partials_and_finish(analytic, false, rates_arg);
+    let (partials_muscles, finish_muscles) = partials_and_finish(analytic, true, rates_arg);
     if has_jac && cx.has_m {
         let _ = writeln!(
             w,
@@ -177,6 +154,36 @@ pub fn inverse_dynamics_partials(p: &Params, q: &[f64; NQ], u: &[f64; NV], a: &[
         }
     }
     ops_jac
+}
+
+/// The Jacobian's partials and its last call, with or without the muscle forces: the
+/// analytical derivatives solve the accelerations with the mass matrix they assemble and
+/// the Jacobian reuses its factor; the forward-mode partials take the accelerations from
+/// the model's own solve.
+fn partials_and_finish(analytic: bool, muscles: bool, rates_arg: &str) -> (String, String) {
+    let alloc = "let mut m = SMatrix::<f64, NV, NV>::zeros();\n    let mut rows = [[0.0; NX]; NV];";
+    let (fm, rows, extra) = if muscles {
+        (", &fm", "&rows", ", &muscles")
+    } else {
+        ("", "&mut rows", "")
+    };
+    let (jacobian, generics) = if muscles {
+        ("state_jacobian_with_muscles_into", "::<NQ, NV, NX, NS, NM>")
+    } else {
+        ("state_jacobian_into", "")
+    };
+    if analytic {
+        let generics = if muscles { generics } else { "::<NQ, NV, NX>" };
+        (
+            format!("{alloc}\n    let chol = inverse_dynamics_partials_at_rates(p, &q, &u, inputs{fm}, &mut m, &mut rows)?;"),
+            format!("::biomotion_runtime::state_jacobian::factored_{jacobian}{generics}(&chol, {rows}, {rates_arg}{extra}, out);\n    Ok(())"),
+        )
+    } else {
+        (
+            format!("let a = accelerations(p, &q, &u, inputs{fm})?;\n    let mut a_arr = [0.0; NV];\n    a_arr.copy_from_slice(a.as_slice());\n    {alloc}\n    inverse_dynamics_partials_rows(p, &q, &u, &a_arr, inputs{fm}, &mut m, &mut rows);"),
+            format!("::biomotion_runtime::state_jacobian::{jacobian}{generics}(&q, &m, {rows}, {rates_arg}{extra}, out)"),
+        )
+    }
 }
 
 /// For each pair of speeds `(i, j)`: 1 where `j`'s joint is `i`'s or one of its
