@@ -186,18 +186,24 @@ fn partials_and_finish(analytic: bool, muscles: bool, rates_arg: &str) -> (Strin
     }
 }
 
+/// Each speed's joint.
+fn speed_joints(model: &ir::Model) -> Vec<usize> {
+    let mut joint_of = vec![0; model.speeds.len()];
+    for (j, joint) in model.joints.iter().enumerate() {
+        for &s in &joint.speeds {
+            joint_of[s] = j;
+        }
+    }
+    joint_of
+}
+
 /// For each pair of speeds `(i, j)`: 1 where `j`'s joint is `i`'s or one of its
 /// ancestors, 2 where `i`'s joint is an ancestor of `j`'s, 0 where neither (other
 /// branches) -- which formula of the analytical derivatives gives the entry.
 fn speed_tree(model: &ir::Model) -> Vec<Vec<u8>> {
     let nv = model.speeds.len();
     let seg_joint = model.segment_joint();
-    let mut joint_of = vec![0; nv];
-    for (j, joint) in model.joints.iter().enumerate() {
-        for &s in &joint.speeds {
-            joint_of[s] = j;
-        }
-    }
+    let joint_of = speed_joints(model);
     // is joint a an ancestor of joint b, or b itself
     let supports = |a: usize, b: usize| {
         let mut k = Some(b);
@@ -233,12 +239,7 @@ fn speed_tree(model: &ir::Model) -> Vec<Vec<u8>> {
 fn speed_parents(model: &ir::Model) -> (Vec<Option<usize>>, Vec<usize>) {
     let nv = model.speeds.len();
     let seg_joint = model.segment_joint();
-    let mut joint_of = vec![0; nv];
-    for (j, joint) in model.joints.iter().enumerate() {
-        for &s in &joint.speeds {
-            joint_of[s] = j;
-        }
-    }
+    let joint_of = speed_joints(model);
     let parent: Vec<Option<usize>> = (0..nv)
         .map(|i| {
             let mut k = model.joints[joint_of[i]].parent.map(|p| seg_joint[p]);
