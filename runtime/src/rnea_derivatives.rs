@@ -51,44 +51,43 @@ pub const NO_PARENT: usize = usize::MAX;
 type V6 = [f64; 6];
 
 /// Run `$tile::<R, W>(i0, j0)` over tiles covering the `NV x NV` pairs: blocks of
-/// [`ROWS`] rows (then single rows) by blocks of 8 columns (then 4, then single).  A
+/// [`ROWS`] rows (then 2, then 1) by blocks of 8 columns (then 4, 2, 1).  A
 /// macro, not a function taking a closure: closures do not inherit the caller's target
 /// features, and the tiles must be compiled with them.
 macro_rules! for_each_tile {
     ($nv:expr, $tile:ident) => {{
         let nv = $nv;
+        macro_rules! columns {
+            ($r:expr, $i0:expr) => {{
+                let mut j0 = 0;
+                while j0 + 8 <= nv {
+                    $tile!($r, 8, $i0, j0);
+                    j0 += 8;
+                }
+                if j0 + 4 <= nv {
+                    $tile!($r, 4, $i0, j0);
+                    j0 += 4;
+                }
+                if j0 + 2 <= nv {
+                    $tile!($r, 2, $i0, j0);
+                    j0 += 2;
+                }
+                if j0 < nv {
+                    $tile!($r, 1, $i0, j0);
+                }
+            }};
+        }
         let mut i0 = 0;
         while i0 + ROWS <= nv {
-            let mut j0 = 0;
-            while j0 + 8 <= nv {
-                $tile!(ROWS, 8, i0, j0);
-                j0 += 8;
-            }
-            if j0 + 4 <= nv {
-                $tile!(ROWS, 4, i0, j0);
-                j0 += 4;
-            }
-            while j0 < nv {
-                $tile!(ROWS, 1, i0, j0);
-                j0 += 1;
-            }
+            columns!(ROWS, i0);
             i0 += ROWS;
         }
-        while i0 < nv {
-            let mut j0 = 0;
-            while j0 + 8 <= nv {
-                $tile!(1, 8, i0, j0);
-                j0 += 8;
-            }
-            if j0 + 4 <= nv {
-                $tile!(1, 4, i0, j0);
-                j0 += 4;
-            }
-            while j0 < nv {
-                $tile!(1, 1, i0, j0);
-                j0 += 1;
-            }
-            i0 += 1;
+        if i0 + 2 <= nv {
+            columns!(2, i0);
+            i0 += 2;
+        }
+        if i0 < nv {
+            columns!(1, i0);
         }
     }};
 }
