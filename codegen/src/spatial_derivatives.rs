@@ -46,26 +46,14 @@ type V3 = [Atom; 3];
 type M3 = [[Atom; 3]; 3];
 
 /// The per-speed terms, in the order the generated code stores them (a column of
-/// `RNEA_TERMS` numbers per speed) and the runtime reads them: the kinematics at zero
-/// accelerations, the motion subspace, the body's velocity and acceleration and its
-/// parent's (gravity as the ground's acceleration), `psi'`, and the body's inertia
-/// about the ground origin with the bodies welded to it; the runtime's
-/// `rnea_derivatives` makes the dynamics of them.
-pub const TERMS: [(&str, usize); 7] = [
-    ("S", 6),
-    ("v", 6),
-    ("a", 6),
-    ("v_p", 6),
-    ("a_p", 6),
-    ("psi_d", 6),
-    ("Y", 10),
-];
-
-/// Numbers per speed.
-pub const RNEA_TERMS: usize = 46;
+/// `RNEA_TERMS` numbers per speed) and the runtime reads them: the runtime owns the
+/// layout (the kinematics at zero accelerations: motion subspace, the body's velocity
+/// and acceleration and its parent's, `psi'`, the body's inertia with the bodies
+/// welded to it) and makes the dynamics of them.
+pub use biomotion_runtime::rnea_derivatives::{RNEA_TERMS, TERMS};
 
 /// Trees with fewer speeds keep the forward-mode partials alone: there they have
-/// fewer operations than the terms and their pairing (chain3d_1 to chain3d_4).
+/// fewer operations than the terms and their pairing (chain3d_1 to chain3d_3).
 pub const MIN_SPEEDS: usize = 4;
 
 /// Whether the analytical derivatives hold for these links: every coordinate is a

@@ -78,7 +78,7 @@ impl<const N: usize> Ldlt<N> {
         for j in 0..N {
             let mut v: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
             let pairs = (0..j).map(|k| (&ldc[k], &lc[k][j]));
-            update_from::<N, false>(&mut v, j, pairs);
+            update_from::<N>(&mut v, j, pairs);
             let d = v[j];
             if !(d > 0.0 && d.is_finite()) {
                 return None;
@@ -303,36 +303,36 @@ const BY_ROWS_MAX: usize = 12;
 /// from `start` on (from the block of four that holds it), as few blocks of entries as
 /// fit the registers, so that the chains of dependent subtractions run side by side.
 #[inline(always)]
-fn update_from<'a, const C: usize, const FMA: bool>(
+fn update_from<'a, const C: usize>(
     row: &mut [f64; C],
     start: usize,
     terms: impl Iterator<Item = (&'a [f64; C], &'a f64)> + Clone,
 ) {
     let mut c = start / 4 * 4;
     while c + 32 <= C {
-        block::<C, 32, FMA>(row, c, terms.clone());
+        block::<C, 32>(row, c, terms.clone());
         c += 32;
     }
     let t = terms.clone();
     match (C - c) / 4 {
         0 => {}
-        1 => block::<C, 4, FMA>(row, c, t),
-        2 => block::<C, 8, FMA>(row, c, t),
-        3 => block::<C, 12, FMA>(row, c, t),
-        4 => block::<C, 16, FMA>(row, c, t),
-        5 => block::<C, 20, FMA>(row, c, t),
-        6 => block::<C, 24, FMA>(row, c, t),
-        _ => block::<C, 28, FMA>(row, c, t),
+        1 => block::<C, 4>(row, c, t),
+        2 => block::<C, 8>(row, c, t),
+        3 => block::<C, 12>(row, c, t),
+        4 => block::<C, 16>(row, c, t),
+        5 => block::<C, 20>(row, c, t),
+        6 => block::<C, 24>(row, c, t),
+        _ => block::<C, 28>(row, c, t),
     }
     c += (C - c) / 4 * 4;
     while c < C {
-        block::<C, 1, FMA>(row, c, terms.clone());
+        block::<C, 1>(row, c, terms.clone());
         c += 1;
     }
 }
 
 #[inline(always)]
-fn block<'a, const C: usize, const W: usize, const FMA: bool>(
+fn block<'a, const C: usize, const W: usize>(
     row: &mut [f64; C],
     c: usize,
     terms: impl Iterator<Item = (&'a [f64; C], &'a f64)>,
@@ -341,11 +341,8 @@ fn block<'a, const C: usize, const W: usize, const FMA: bool>(
     for (src, &l) in terms {
         let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
         for w in 0..W {
-            acc[w] = if FMA {
-                (-l).mul_add(x[w], acc[w])
-            } else {
-                acc[w] - l * x[w]
-            };
+            // unfused: the factor keeps the row-by-row algorithm's bits
+            acc[w] -= l * x[w];
         }
     }
     row[c..c + W].copy_from_slice(&acc);

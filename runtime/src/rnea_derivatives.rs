@@ -15,11 +15,21 @@ use crate::ldlt::Ldlt;
 use crate::ModelError;
 use nalgebra::SMatrix;
 
-/// Numbers per speed the generated code writes, and where each vector starts among
-/// them: the motion subspace `S`, the body's velocity `v` and acceleration at rest `a`,
+/// What the generated code writes per speed, in order, with each vector's length (the
+/// generator reads this table), and where each starts among them: the motion subspace `S`, the body's velocity `v` and acceleration at rest `a`,
 /// its parent's `v_p` and `a_p` (gravity as the ground's acceleration), `psi' = v_p x S`,
 /// and the body's inertia about the ground origin with the bodies welded to it (mass,
 /// first moment, rotational inertia `[xx, yy, zz, xy, xz, yz]`).
+pub const TERMS: [(&str, usize); 7] = [
+    ("S", 6),
+    ("v", 6),
+    ("a", 6),
+    ("v_p", 6),
+    ("a_p", 6),
+    ("psi_d", 6),
+    ("Y", 10),
+];
+/// Numbers per speed the generated code writes.
 pub const RNEA_TERMS: usize = 46;
 const S: usize = 0;
 const V: usize = 6;
@@ -28,6 +38,18 @@ const V_P: usize = 18;
 const A_P: usize = 24;
 const PSI_D: usize = 30;
 const Y_BODY: usize = 36;
+// the offsets above are the table's running sums
+const _: () = {
+    let starts = [S, V, A, V_P, A_P, PSI_D, Y_BODY];
+    let mut at = 0;
+    let mut k = 0;
+    while k < TERMS.len() {
+        assert!(starts[k] == at);
+        at += TERMS[k].1;
+        k += 1;
+    }
+    assert!(at == RNEA_TERMS);
+};
 /// Numbers per speed of the whole workspace: the generated terms, then what the
 /// runtime makes of them: the subtree's composite inertia `Y` (as the body's), velocity
 /// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`) and force `F`,
@@ -93,7 +115,7 @@ macro_rules! for_each_tile {
 }
 
 /// How a model's speeds hang together, for the pairing and the correction: `relation`
-/// (see [`assemble`]), each speed's parent speed ([`NO_PARENT`] at the ground), the
+/// (see [`assemble_with`]), each speed's parent speed ([`NO_PARENT`] at the ground), the
 /// speeds parents first, and whether that order is the speeds' own.
 pub struct SpeedTree<const NV: usize> {
     pub relation: [[u8; NV]; NV],
@@ -127,8 +149,8 @@ fn at_rest<const NV: usize>(terms: &Terms<NV>, applied: &[f64; NV]) -> [f64; NV]
 
 /// [`partials_at`] at the model's own accelerations `u' = -M^-1 tau_0` (`tau_0` the
 /// inverse dynamics at zero accelerations less the loads' generalized forces
-/// `applied`): the mass matrix's factor, which the Jacobian's solve reuses, and the
-/// accelerations; a mass matrix that is not positive definite is an error naming `q`.
+/// `applied`), and the mass matrix's factor, which the Jacobian's solve reuses; a mass
+/// matrix that is not positive definite is an error naming `q`.
 pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     q: &[f64],
     terms: &mut Terms<NV>,
@@ -136,14 +158,14 @@ pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     applied: &[f64; NV],
     m: &mut SMatrix<f64, NV, NV>,
     rows: &mut [[f64; NX]; NV],
-) -> Result<(Ldlt<NV>, [f64; NV]), ModelError> {
+) -> Result<Ldlt<NV>, ModelError> {
     mass_stage(terms, tree, m);
     let tau0 = at_rest(terms, applied);
     let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
     let mut a = tau0.map(|t| -t);
     chol.solve_in_place(&mut a);
     rates_stage(terms, tree, &a, rows);
-    Ok((chol, a))
+    Ok(chol)
 }
 
 /// The bodies' dynamics, the composites, `psi''`, `Y S` and the mass matrix.
@@ -354,7 +376,7 @@ fn composites<const NV: usize>(terms: &mut Terms<NV>, parent: &[usize; NV], orde
 /// the body `j`'s joint hangs from ([`NO_PARENT`] at the ground) and `order` the speeds
 /// parents first; `Y S` must be there ([`inertia_times_subspace`]).
 #[inline(always)]
-pub fn accelerate<const NV: usize>(
+fn accelerate<const NV: usize>(
     terms: &mut Terms<NV>,
     parent: &[usize; NV],
     order: &[usize; NV],
@@ -489,34 +511,9 @@ fn operators<const NV: usize>(terms: &mut Terms<NV>) {
     }
 }
 
-/// Write the mass matrix into `m`: `M_ij = (Y_i S_i) . S_j` where `j`'s joint is `i`'s
-/// or an ancestor of it (`tree[i][j] == 1`, see [`assemble`]), zero across branches.
-pub fn mass_matrix<const NV: usize>(
-    terms: &Terms<NV>,
-    tree: &[[u8; NV]; NV],
-    ordered: bool,
-    m: &mut SMatrix<f64, NV, NV>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::ldlt::avx2_fma() {
-        // SAFETY: both features are present, checked on the line above.
-        unsafe { mass_matrix_fma(terms, tree, ordered, m) };
-        return;
-    }
-    mass_matrix_with::<NV, false>(terms, tree, ordered, m);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn mass_matrix_fma<const NV: usize>(
-    terms: &Terms<NV>,
-    tree: &[[u8; NV]; NV],
-    ordered: bool,
-    m: &mut SMatrix<f64, NV, NV>,
-) {
-    mass_matrix_with::<NV, true>(terms, tree, ordered, m);
-}
-
+/// The mass matrix into `m`: `M_ij = (Y_i S_i) . S_j` where `j`'s joint is `i`'s or an
+/// ancestor of it (`tree[i][j] == 1`, see [`SpeedTree`]), zero across branches; with
+/// `ordered` only `j <= i` is visited.
 #[inline(always)]
 fn mass_matrix_with<const NV: usize, const FMA: bool>(
     terms: &Terms<NV>,
@@ -613,40 +610,10 @@ fn tile_sum<const NV: usize, const R: usize, const W: usize, const FMA: bool>(
 
 /// Add the inverse dynamics' partials to `rows` (row `i` holds `d tau_i/d q` in its
 /// first `NV` entries and `d tau_i/d u` in the next `NV`, the loads' own partials
-/// already there) from the per-speed `terms` (after [`accelerate`]) and each pair's
-/// relation `tree[i][j]`: 1 where `j`'s joint is `i`'s or an ancestor of it, 2 where
-/// `i`'s joint is an ancestor of `j`'s, 0 otherwise.  `ordered` says that every joint's
-/// speeds come after its ancestors' (then only `j <= i` can be 1 and only `j > i` can
-/// be 2, and the other half of the products is skipped).
-pub fn assemble<const NV: usize, const NX: usize>(
-    terms: &Terms<NV>,
-    tree: &[[u8; NV]; NV],
-    ordered: bool,
-    rows: &mut [[f64; NX]; NV],
-) {
-    assert_eq!(NX, 2 * NV, "rows of {NX} for {NV} speeds");
-    #[cfg(target_arch = "x86_64")]
-    if crate::ldlt::avx2_fma() {
-        // SAFETY: both features are present, checked on the line above.
-        unsafe { assemble_fma(terms, tree, ordered, rows) };
-        return;
-    }
-    let _ = ordered;
-    assemble_with::<NV, NX, false>(terms, tree, rows);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn assemble_fma<const NV: usize, const NX: usize>(
-    terms: &Terms<NV>,
-    tree: &[[u8; NV]; NV],
-    ordered: bool,
-    rows: &mut [[f64; NX]; NV],
-) {
-    let _ = ordered;
-    assemble_with::<NV, NX, true>(terms, tree, rows);
-}
-
+/// already there) from the per-speed `terms` (after [`accelerate`] and [`operators`])
+/// and each pair's relation `tree[i][j]`: 1 where `j`'s joint is `i`'s or an ancestor
+/// of it, 2 where `i`'s joint is an ancestor of `j`'s, 0 otherwise; tiles wholly of
+/// other relations are skipped.
 #[inline(always)]
 fn assemble_with<const NV: usize, const NX: usize, const FMA: bool>(
     terms: &Terms<NV>,
@@ -783,8 +750,8 @@ mod tests {
             std::array::from_fn(|i| std::array::from_fn(|c| (i * 31 + c) as f64 * 1e-3));
         let mut rows = loads;
         let mut m = SMatrix::<f64, NV, NV>::zeros();
-        mass_matrix(&t, &rel, false, &mut m);
-        assemble(&t, &rel, false, &mut rows);
+        mass_matrix_with::<NV, false>(&t, &rel, false, &mut m);
+        assemble_with::<NV, { 2 * NV }, false>(&t, &rel, &mut rows);
         for i in 0..NV {
             for j in 0..NV {
                 let (q, u, mij) = match rel[i][j] {
