@@ -6,7 +6,7 @@ use crate::kinematics;
 use crate::outputs::Outputs;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use crate::{inverse_dynamics, kane, lagrange, loads};
+use crate::{bodies, inverse_dynamics, kane, lagrange, loads};
 use linkage_spec::ir::{self, Method};
 use symbolica::atom::Atom;
 
@@ -100,9 +100,13 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     };
 
     // --- energies ------------------------------------------------------------------
-    let kinetic = loads::kinetic_energy(model, &mut kin, &sy, &mut tape);
+    let bodies = kin.bodies(model, &sy, &mut tape);
+    let masses: Vec<Atom> = bodies.iter().map(|b| b.mass.clone()).collect();
+    let kinetic = bodies::kinetic_energy(&bodies, &kin.coms, &mut kin.frames, &mut tape);
     let kinetic = tape.define("kinetic_energy", kinetic);
-    let potential = loads::potential_energy(model, &kin, &sy, &mut tape);
+    let g = sy.vec2(&model.gravity, &mut tape);
+    let positions: Vec<&[Atom]> = kin.segments.iter().map(|k| &k.com.pos[..]).collect();
+    let potential = bodies::potential_energy(&masses, &positions, &g);
     let potential = tape.define("potential_energy", potential);
     // momentum: sum m v_com, and sum m (r x v)_z + I omega about the ground origin
     let mut momentum = vec![Atom::num(0), Atom::num(0), Atom::num(0)];
@@ -120,7 +124,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
 
     // gravity's generalized forces (Kane's equations add them to the loads'; an output
     // either way, for the accelerations each force induces)
-    let gravity = loads::gravity_forces(model, &mut kin, &sy, &mut tape);
+    let gravity = bodies::gravity_forces(&masses, &kin.coms, &mut kin.frames, &g, &mut tape);
 
     // --- equations of motion ---------------------------------------------------------
     let (mass, forcing) = match opts.method {
@@ -132,7 +136,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .zip(&g)
                 .map(|(a, b)| a.clone() + b.clone())
                 .collect();
-            kane::equations(model, &mut kin, &sy, &mut tape, &q)
+            let bodies = kin.bodies(model, &sy, &mut tape);
+            kane::equations(&bodies, &mut kin.coms, &mut kin.frames, &sy, &mut tape, &q)
         }
         Method::Lagrange => {
             lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)

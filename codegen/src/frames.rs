@@ -1,61 +1,77 @@
 //! Vectors kept in the frames they are fixed in, as SymPy's `physics.vector` and
-//! Autolev keep them: `v = sum_f R(theta_f) c_f` with `c_f` the components in frame
-//! `f`.  A dot product of parts in the same frame needs no trigonometry at all, and
-//! parts in two frames meet through the cosine and sine of the angle *between* the
-//! frames.  Expanding everything into ground components first instead leaves
+//! Autolev keep them: `v = sum_f R_f c_f` with `c_f` the components in frame `f` and
+//! `R_f` the frame's rotation (its components to the ground's).  One representation
+//! for planar and spatial models: a part's components are two or three, a frame's
+//! rotation a 2 x 2 or 3 x 3 matrix, its angular velocity one component (about the
+//! plane's normal) or three (in its own components).
+//!
+//! A dot product of parts in the same frame needs no trigonometry at all, and parts
+//! in two frames meet through the rotation *between* the frames, `R_f^T R_g`.
+//! Expanding everything into ground components first instead leaves
 //! `cos^2 + sin^2` and `cos a cos b + sin a sin b` in the mass matrix, which no
 //! generic simplifier folds back; this is where SymPy's smaller operation counts
-//! come from, and what this module gives the Kane and Lagrange paths.
+//! come from.  A vector of ground components is the special case of one part in the
+//! ground frame (index 0), so the same products serve both forms.
 //!
-//! The angle between two frames is not evaluated with a new `sin`/`cos` call: its
-//! cosine and sine are named quantities `c_g c_f + s_g s_f` and `s_g c_f - c_g s_f`
-//! of the frames' own (already computed) cosines and sines, 3 operations each.
+//! The rotation between two frames is not evaluated with new `sin`/`cos` calls:
+//! planar, its cosine and sine are named quantities `c_g c_f + s_g s_f` and
+//! `s_g c_f - c_g s_f` of the frames' own cosines and sines, 3 operations each;
+//! spatial, the nine entries of `R_f^T R_g`, named.
 
-use crate::kinematics::V2;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use std::collections::HashMap;
 use symbolica::atom::Atom;
 
-/// A frame orientation: absolute angle, its cosine, sine and angular velocity.
-pub struct FrameTrig {
-    pub angle: Atom,
-    pub cos: Atom,
-    pub sin: Atom,
-    pub omega: Atom,
+/// A frame's orientation.
+pub struct Orientation {
+    /// what identifies it (planar: the angle; spatial: the rotation's entries), so
+    /// that segments of one orientation share a frame
+    key: Vec<Atom>,
+    /// the rotation, frame components to ground (planar `[[cos, -sin], [sin, cos]]`)
+    pub r: Vec<Vec<Atom>>,
+    /// the frame's angular velocity in its own components (planar: about the normal)
+    pub omega: Vec<Atom>,
     pub name: String,
 }
 
 /// The distinct orientations of a model (index 0 is the ground) and the memoised
-/// cosines and sines of the angles between them.
+/// rotations between them.
 pub struct Frames {
-    pub frames: Vec<FrameTrig>,
-    between: HashMap<(usize, usize), (Atom, Atom)>,
+    pub frames: Vec<Orientation>,
+    between: HashMap<(usize, usize), Vec<Vec<Atom>>>,
 }
 
 /// A vector as parts fixed in frames: `(frame index, components in that frame)`,
 /// one part per frame, in frame order.
 #[derive(Clone, Default)]
 pub struct FVec {
-    pub parts: Vec<(usize, V2)>,
+    pub parts: Vec<(usize, Vec<Atom>)>,
 }
 
 impl Frames {
-    pub fn new() -> Frames {
+    /// The ground frame of a model of `dim` dimensions.
+    pub fn new(dim: usize) -> Frames {
+        let omega = if dim == 2 { 1 } else { 3 };
+        let key = if dim == 2 {
+            vec![Atom::num(0)]
+        } else {
+            flat(&identity(dim))
+        };
         Frames {
-            frames: vec![FrameTrig {
-                angle: Atom::num(0),
-                cos: Atom::num(1),
-                sin: Atom::num(0),
-                omega: Atom::num(0),
+            frames: vec![Orientation {
+                key,
+                r: identity(dim),
+                omega: vec![Atom::num(0); omega],
                 name: "ground".into(),
             }],
             between: HashMap::new(),
         }
     }
 
-    /// The frame of an orientation; segments that share an angle share a frame.
-    pub fn frame(
+    /// The frame of a planar orientation (absolute angle, its cosine and sine, angular
+    /// velocity); segments that share an angle share a frame.
+    pub fn planar(
         &mut self,
         name: &str,
         angle: &Atom,
@@ -63,56 +79,85 @@ impl Frames {
         sin: &Atom,
         omega: &Atom,
     ) -> usize {
-        if let Some(i) = self.frames.iter().position(|f| &f.angle == angle) {
+        let r = vec![
+            vec![cos.clone(), -sin.clone()],
+            vec![sin.clone(), cos.clone()],
+        ];
+        self.frame(name, vec![angle.clone()], r, vec![omega.clone()])
+    }
+
+    /// The frame of a spatial orientation (rotation to ground, body-fixed angular
+    /// velocity).
+    pub fn spatial(&mut self, name: &str, r: &[[Atom; 3]; 3], omega: &[Atom; 3]) -> usize {
+        let r: Vec<Vec<Atom>> = r.iter().map(|row| row.to_vec()).collect();
+        let key = r.iter().flatten().cloned().collect();
+        self.frame(name, key, r, omega.to_vec())
+    }
+
+    fn frame(&mut self, name: &str, key: Vec<Atom>, r: Vec<Vec<Atom>>, omega: Vec<Atom>) -> usize {
+        if let Some(i) = self.frames.iter().position(|f| f.key == key) {
             return i;
         }
-        self.frames.push(FrameTrig {
-            angle: angle.clone(),
-            cos: cos.clone(),
-            sin: sin.clone(),
-            omega: omega.clone(),
+        self.frames.push(Orientation {
+            key,
+            r,
+            omega,
             name: name.to_string(),
         });
         self.frames.len() - 1
     }
 
-    /// cos and sin of `theta_g - theta_f`, for `f < g`.
-    fn between(&mut self, f: usize, g: usize, tape: &mut Tape) -> (Atom, Atom) {
+    /// `R_f^T R_g`, for `f < g`: planar, `[[cos, -sin], [sin, cos]]` of the angle
+    /// `theta_g - theta_f`.
+    fn between(&mut self, f: usize, g: usize, tape: &mut Tape) -> Vec<Vec<Atom>> {
         debug_assert!(f < g);
-        if let Some(cs) = self.between.get(&(f, g)) {
-            return cs.clone();
+        if let Some(r) = self.between.get(&(f, g)) {
+            return r.clone();
         }
         let (a, b) = (&self.frames[f], &self.frames[g]);
-        let c = b.cos.clone() * a.cos.clone() + b.sin.clone() * a.sin.clone();
-        let s = b.sin.clone() * a.cos.clone() - b.cos.clone() * a.sin.clone();
         let name = format!("{}_{}", b.name, a.name);
-        let cs = (
-            tape.define(&format!("cos_{name}"), c),
-            tape.define(&format!("sin_{name}"), s),
-        );
-        self.between.insert((f, g), cs.clone());
-        cs
+        let r = if a.r.len() == 2 {
+            let (ca, sa, cb, sb) = (&a.r[0][0], &a.r[1][0], &b.r[0][0], &b.r[1][0]);
+            let c = cb.clone() * ca.clone() + sb.clone() * sa.clone();
+            let s = sb.clone() * ca.clone() - cb.clone() * sa.clone();
+            let c = tape.define(&format!("cos_{name}"), c);
+            let s = tape.define(&format!("sin_{name}"), s);
+            vec![vec![c.clone(), -s.clone()], vec![s, c]]
+        } else {
+            (0..3)
+                .map(|i| {
+                    (0..3)
+                        .map(|k| {
+                            let e = (0..3).fold(Atom::num(0), |acc, l| {
+                                acc + a.r[l][i].clone() * b.r[l][k].clone()
+                            });
+                            tape.define(&format!("R{}{}_{name}", i + 1, k + 1), e)
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        self.between.insert((f, g), r.clone());
+        r
     }
 
-    /// `a . b` with each pair of parts meeting through the angle between their frames:
-    /// `x^T R(theta_g - theta_f) y = cos (x . y) - sin (x cross y)`.
+    /// `a . b` with each pair of parts meeting through the rotation between their
+    /// frames, `x^T R_f^T R_g y`: planar, `cos (x . y) - sin (x cross y)`.
     pub fn dot(&mut self, a: &FVec, b: &FVec, tape: &mut Tape) -> Atom {
         let mut acc = Atom::num(0);
         for (f, x) in &a.parts {
             for (g, y) in &b.parts {
-                let d = dot2(x, y);
-                let c = cross2(x, y);
                 acc = acc
                     + match f.cmp(g) {
-                        std::cmp::Ordering::Equal => d,
+                        std::cmp::Ordering::Equal => dot(x, y),
                         std::cmp::Ordering::Less => {
-                            let (cs, sn) = self.between(*f, *g, tape);
-                            cs * d - sn * c
+                            let r = self.between(*f, *g, tape);
+                            rotated_dot(x, &r, y)
                         }
-                        // R(theta_g - theta_f) = R(theta_f - theta_g)^T
+                        // R_f^T R_g = (R_g^T R_f)^T
                         std::cmp::Ordering::Greater => {
-                            let (cs, sn) = self.between(*g, *f, tape);
-                            cs * d + sn * c
+                            let r = self.between(*g, *f, tape);
+                            transposed_dot(x, &r, y)
                         }
                     };
             }
@@ -120,17 +165,24 @@ impl Frames {
         acc
     }
 
-    /// Time derivative (at velocity level: `q' = u`, `u' = 0`):
-    /// `d/dt R_f c = R_f (c' + omega_f k x c)`.
+    /// Time derivative (at velocity level: `u' = 0`):
+    /// `d/dt R_f c = R_f (c' + omega_f x c)`.
     pub fn dt(&self, v: &FVec, sy: &Symbols, tape: &mut Tape) -> FVec {
         let dt = sy.dt();
         let mut out = FVec::default();
         for (f, c) in &v.parts {
             let w = &self.frames[*f].omega;
-            let d = [
-                tape.derive(&c[0], &dt) - w.clone() * c[1].clone(),
-                tape.derive(&c[1], &dt) + w.clone() * c[0].clone(),
-            ];
+            let d: Vec<Atom> = if c.len() == 2 {
+                vec![
+                    tape.derive(&c[0], &dt) - w[0].clone() * c[1].clone(),
+                    tape.derive(&c[1], &dt) + w[0].clone() * c[0].clone(),
+                ]
+            } else {
+                let wc = crate::spatial::cross(w, c);
+                (0..3)
+                    .map(|i| tape.derive(&c[i], &dt) + wc[i].clone())
+                    .collect()
+            };
             out.add_part(*f, d);
         }
         out
@@ -138,21 +190,27 @@ impl Frames {
 }
 
 impl FVec {
-    pub fn ground(c: V2) -> FVec {
+    /// Ground components.
+    pub fn ground(c: impl Into<Vec<Atom>>) -> FVec {
         let mut v = FVec::default();
         v.add_part(0, c);
         v
     }
 
     /// Add components `c` fixed in frame `f`.
-    pub fn add_part(&mut self, f: usize, c: V2) {
-        if c[0].is_zero() && c[1].is_zero() {
+    pub fn add_part(&mut self, f: usize, c: impl Into<Vec<Atom>>) {
+        let c: Vec<Atom> = c.into();
+        if c.iter().all(|x| x.is_zero()) {
             return;
         }
         match self.parts.binary_search_by_key(&f, |p| p.0) {
             Ok(i) => {
                 let p = &mut self.parts[i].1;
-                *p = [p[0].clone() + c[0].clone(), p[1].clone() + c[1].clone()];
+                *p = p
+                    .iter()
+                    .zip(&c)
+                    .map(|(a, b)| a.clone() + b.clone())
+                    .collect();
             }
             Err(i) => self.parts.insert(i, (f, c)),
         }
@@ -162,7 +220,7 @@ impl FVec {
     pub fn map(&self, mut op: impl FnMut(&Atom) -> Atom) -> FVec {
         let mut v = FVec::default();
         for (f, c) in &self.parts {
-            v.add_part(*f, [op(&c[0]), op(&c[1])]);
+            v.add_part(*f, c.iter().map(&mut op).collect::<Vec<Atom>>());
         }
         v
     }
@@ -172,10 +230,43 @@ impl FVec {
     }
 }
 
-fn dot2(x: &V2, y: &V2) -> Atom {
-    x[0].clone() * y[0].clone() + x[1].clone() * y[1].clone()
+fn identity(dim: usize) -> Vec<Vec<Atom>> {
+    (0..dim)
+        .map(|i| (0..dim).map(|k| Atom::num((i == k) as i64)).collect())
+        .collect()
 }
 
-fn cross2(x: &V2, y: &V2) -> Atom {
+fn flat(r: &[Vec<Atom>]) -> Vec<Atom> {
+    r.iter().flatten().cloned().collect()
+}
+
+/// `x . y` of components in one frame.
+pub fn dot(x: &[Atom], y: &[Atom]) -> Atom {
+    x.iter()
+        .zip(y)
+        .fold(Atom::num(0), |acc, (a, b)| acc + a.clone() * b.clone())
+}
+
+fn cross2(x: &[Atom], y: &[Atom]) -> Atom {
     x[0].clone() * y[1].clone() - x[1].clone() * y[0].clone()
+}
+
+/// `x^T R y`: planar (`R` a rotation by an angle) as `cos (x . y) - sin (x cross y)`.
+fn rotated_dot(x: &[Atom], r: &[Vec<Atom>], y: &[Atom]) -> Atom {
+    if x.len() == 2 {
+        r[0][0].clone() * dot(x, y) - r[1][0].clone() * cross2(x, y)
+    } else {
+        let ry: Vec<Atom> = r.iter().map(|row| dot(row, y)).collect();
+        dot(x, &ry)
+    }
+}
+
+/// `x^T R^T y`: planar as `cos (x . y) + sin (x cross y)`.
+fn transposed_dot(x: &[Atom], r: &[Vec<Atom>], y: &[Atom]) -> Atom {
+    if x.len() == 2 {
+        r[0][0].clone() * dot(x, y) + r[1][0].clone() * cross2(x, y)
+    } else {
+        let rx: Vec<Atom> = r.iter().map(|row| dot(row, x)).collect();
+        dot(&rx, y)
+    }
 }

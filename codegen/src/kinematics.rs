@@ -3,6 +3,7 @@
 //! velocities (time derivatives through the tape), and the partial velocities and
 //! partial angular velocities with respect to each generalized speed.
 
+use crate::bodies::{Body, CentreOfMass};
 use crate::frames::{FVec, Frames};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
@@ -64,30 +65,21 @@ pub struct SegmentKin {
     pub partial_omega: Vec<Atom>,
     pub com: PointKin,
     pub points: Vec<PointKin>,
-    /// the centre of mass with vectors kept in their frames (when asked for)
-    pub fcom: Option<FPointKin>,
-}
-
-/// A centre of mass in frame-fixed parts: position, velocity, partial velocities and
-/// the velocity-product acceleration (d/dt of the velocity at u' = 0).
-pub struct FPointKin {
-    pub pos: FVec,
-    pub vel: FVec,
-    pub partial: Vec<FVec>,
-    pub gamma: FVec,
 }
 
 pub struct Kinematics {
     pub segments: Vec<SegmentKin>,
+    /// the centres of mass as vectors in frames, for the dynamics (`bodies.rs`)
+    pub coms: Vec<CentreOfMass>,
     pub frames: Frames,
 }
 
-/// `with_frames`: also build the centres of mass in frame-fixed parts, from which
-/// the mass matrix, forcing and kinetic energy are then formed.
+/// `with_frames`: the centres of mass for the dynamics in frame-fixed parts, else in
+/// ground components.
 pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool) -> Kinematics {
     let n = model.coordinates.len();
     let mut frames: Vec<Option<Frame>> = (0..model.segments.len()).map(|_| None).collect();
-    let mut fr = Frames::new();
+    let mut fr = Frames::new(2);
     let dt = sy.dt();
     // --- frames, parent before child ---------------------------------------------
     for j in model.topological_joints() {
@@ -107,7 +99,7 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
             crate::joints::model(joint).place(parent, &at_g, &q, &mut origin_f, sy, tape);
         let (cos, sin) = tape.trig(seg, &angle);
         let omega = tape.derive(&angle, &dt);
-        let fidx = fr.frame(seg, &angle, &cos, &sin, &omega);
+        let fidx = fr.planar(seg, &angle, &cos, &sin, &omega);
         let origin = [
             tape.define(&format!("x_{seg}"), origin[0].clone()),
             tape.define(&format!("y_{seg}"), origin[1].clone()),
@@ -124,6 +116,7 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
 
     // --- velocities and partial velocities ---------------------------------------
     let mut segments = Vec::new();
+    let mut coms = Vec::new();
     for (s, seg) in model.segments.iter().enumerate() {
         let frame = frames[s].take().expect("every segment has a joint");
         let omega = tape.derive(&frame.angle, &dt);
@@ -144,23 +137,18 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
                 )
             })
             .collect();
-        let fcom = with_frames.then(|| {
+        let name = format!("{}_com", seg.name);
+        coms.push(if with_frames {
             let mut pos = frame.origin_f.clone();
             pos.add_part(frame.fidx, com_local.clone());
-            let vel = fr.dt(&pos, sy, tape);
-            let partial = (0..n)
-                .map(|j| {
-                    let d = sy.d_u(j);
-                    vel.map(|c| tape.derive(c, &d))
-                })
-                .collect();
-            let gamma = fr.dt(&vel, sy, tape);
-            FPointKin {
-                pos,
-                vel,
-                partial,
-                gamma,
-            }
+            CentreOfMass::in_frames(&name, pos, &fr, sy, tape)
+        } else {
+            CentreOfMass::ground(
+                &name,
+                &com.pos,
+                &com.vel,
+                &com.partial.iter().map(|p| p.to_vec()).collect::<Vec<_>>(),
+            )
         });
         segments.push(SegmentKin {
             frame,
@@ -168,12 +156,29 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
             partial_omega,
             com,
             points,
-            fcom,
         });
     }
     Kinematics {
         segments,
+        coms,
         frames: fr,
+    }
+}
+
+impl Kinematics {
+    /// Each segment's mass and rotation, for the dynamics.
+    pub fn bodies(&self, model: &ir::Model, sy: &Symbols, tape: &mut Tape) -> Vec<Body> {
+        model
+            .segments
+            .iter()
+            .zip(&self.segments)
+            .map(|(seg, k)| Body {
+                mass: sy.expr(&seg.mass, tape),
+                inertia: vec![sy.expr(&seg.inertia[0], tape)],
+                omega: vec![k.omega.clone()],
+                partial_omega: k.partial_omega.iter().map(|w| vec![w.clone()]).collect(),
+            })
+            .collect()
     }
 }
 
@@ -197,12 +202,4 @@ pub fn point_kin(name: &str, frame: &Frame, local: &V2, sy: &Symbols, tape: &mut
         })
         .collect();
     PointKin { pos, vel, partial }
-}
-
-pub fn dot(a: &V2, b: &V2) -> Atom {
-    a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone()
-}
-
-pub fn is_zero_v(a: &V2) -> bool {
-    a[0].is_zero() && a[1].is_zero()
 }

@@ -3,6 +3,7 @@
 //! plain Rust source.  Only the root build script and the single-threaded symbolic
 //! test binary may call into this crate (Symbolica runs one thread per user).
 
+pub mod bodies;
 pub mod contact;
 pub mod dag;
 pub mod dynamics;

@@ -1,9 +1,10 @@
 //! Generalized active forces of the declared loads, by partial velocities (virtual
 //! work): a force F at a point contributes `V_j . F`, a torque T on a segment
 //! `Omega_j T`, an action-reaction pair at a joint the difference of the two.
-//! Gravity is kept apart because Lagrange's method takes it from the potential.
+//! Gravity is kept apart (`bodies.rs`) because Lagrange's method takes it from the
+//! potential.
 
-use crate::frames::FVec;
+use crate::frames;
 use crate::kinematics::{self, Kinematics};
 use crate::symbols::Symbols;
 use crate::tape::Tape;
@@ -73,7 +74,7 @@ pub fn generalized_forces(
                 ];
                 contacts.push((load.name.clone(), contact_outputs(&cf, &fg, &pk.pos)));
                 for (j, qj) in q.iter_mut().enumerate() {
-                    *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
+                    *qj = qj.clone() + frames::dot(&pk.partial[j], &fg);
                 }
                 on_segments
                     .forces
@@ -113,7 +114,7 @@ pub fn generalized_forces(
                     tape.define(&format!("Fy_{}", load.name), fg[1].clone()),
                 ];
                 for (j, qj) in q.iter_mut().enumerate() {
-                    *qj = qj.clone() + kinematics::dot(&pk.partial[j], &fg);
+                    *qj = qj.clone() + frames::dot(&pk.partial[j], &fg);
                 }
                 on_segments
                     .forces
@@ -137,68 +138,4 @@ pub fn contact_outputs(
         .chain(force.iter().cloned())
         .chain(pos.iter().cloned())
         .collect()
-}
-
-/// Gravity's generalized forces `sum_b m_b V_bj . g`.
-pub fn gravity_forces(
-    model: &ir::Model,
-    kin: &mut Kinematics,
-    sy: &Symbols,
-    tape: &mut Tape,
-) -> Vec<Atom> {
-    let g = sy.vec2(&model.gravity, tape);
-    let gf = FVec::ground(g.clone());
-    let n = model.coordinates.len();
-    (0..n)
-        .map(|j| {
-            let mut acc = Atom::num(0);
-            for (b, seg) in model.segments.iter().enumerate() {
-                let m = sy.expr(&seg.mass, tape);
-                let k = &kin.segments[b];
-                let vg = match &k.fcom {
-                    Some(fc) => kin.frames.dot(&fc.partial[j], &gf, tape),
-                    None => kinematics::dot(&k.com.partial[j], &g),
-                };
-                acc = acc + m * vg;
-            }
-            acc
-        })
-        .collect()
-}
-
-/// Potential energy of gravity, zero at the ground origin: `-sum_b m_b g . r_b`.
-pub fn potential_energy(
-    model: &ir::Model,
-    kin: &Kinematics,
-    sy: &Symbols,
-    tape: &mut Tape,
-) -> Atom {
-    let g = sy.vec2(&model.gravity, tape);
-    let mut v = Atom::num(0);
-    for (b, seg) in model.segments.iter().enumerate() {
-        let m = sy.expr(&seg.mass, tape);
-        v = v - m * kinematics::dot(&kin.segments[b].com.pos, &g);
-    }
-    v
-}
-
-/// Kinetic energy `sum_b 1/2 m_b v_b.v_b + 1/2 I_b omega_b^2`.
-pub fn kinetic_energy(
-    model: &ir::Model,
-    kin: &mut Kinematics,
-    sy: &Symbols,
-    tape: &mut Tape,
-) -> Atom {
-    let mut t = Atom::num(0);
-    for (b, seg) in model.segments.iter().enumerate() {
-        let m = sy.expr(&seg.mass, tape);
-        let i = sy.expr(&seg.inertia[0], tape);
-        let k = &kin.segments[b];
-        let vv = match &k.fcom {
-            Some(fc) => kin.frames.dot(&fc.vel, &fc.vel, tape),
-            None => kinematics::dot(&k.com.vel, &k.com.vel),
-        };
-        t = t + m * vv / Atom::num(2) + i * k.omega.clone() * k.omega.clone() / Atom::num(2);
-    }
-    t
 }
