@@ -160,3 +160,35 @@ pub fn potential_energy(masses: &[Atom], positions: &[&[Atom]], g: &[Atom]) -> A
     }
     v
 }
+
+/// The linear momentum `sum m v` and the angular momentum about the ground origin
+/// `sum m r x v + R I omega`, in ground components (`r`, `v`: the centres of mass,
+/// `rot`: the bodies' rotations); planar `[p_x, p_y, H_z]`.
+pub fn momentum(
+    bodies: &[Body],
+    positions: &[&[Atom]],
+    velocities: &[&[Atom]],
+    rot: &[Vec<Vec<Atom>>],
+) -> Vec<Atom> {
+    let dim = positions.first().map_or(2, |p| p.len());
+    let mut lin = vec![Atom::num(0); dim];
+    let mut ang = vec![Atom::num(0); if dim == 2 { 1 } else { 3 }];
+    for (b, body) in bodies.iter().enumerate() {
+        let (m, r, v) = (&body.mass, positions[b], velocities[b]);
+        for i in 0..dim {
+            lin[i] = lin[i].clone() + m.clone() * v[i].clone();
+        }
+        let spin = body.inertia_mul(&body.omega);
+        if dim == 2 {
+            let orbit = r[0].clone() * v[1].clone() - r[1].clone() * v[0].clone();
+            ang[0] = ang[0].clone() + m.clone() * orbit + spin[0].clone();
+        } else {
+            let orbit = crate::spatial::cross(r, v);
+            for i in 0..3 {
+                let spin_i = frames::dot(&rot[b][i], &spin);
+                ang[i] = ang[i].clone() + (m.clone() * orbit[i].clone() + spin_i);
+            }
+        }
+    }
+    lin.into_iter().chain(ang).collect()
+}

@@ -108,19 +108,8 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let positions: Vec<&[Atom]> = kin.segments.iter().map(|k| &k.com.pos[..]).collect();
     let potential = bodies::potential_energy(&masses, &positions, &g);
     let potential = tape.define("potential_energy", potential);
-    // momentum: sum m v_com, and sum m (r x v)_z + I omega about the ground origin
-    let mut momentum = vec![Atom::num(0), Atom::num(0), Atom::num(0)];
-    for (b, seg) in model.segments.iter().enumerate() {
-        let m = sy.expr(&seg.mass, &mut tape);
-        let i = sy.expr(&seg.inertia[0], &mut tape);
-        let k = &kin.segments[b];
-        let (r, v) = (&k.com.pos, &k.com.vel);
-        momentum[0] = momentum[0].clone() + m.clone() * v[0].clone();
-        momentum[1] = momentum[1].clone() + m.clone() * v[1].clone();
-        momentum[2] = momentum[2].clone()
-            + m * (r[0].clone() * v[1].clone() - r[1].clone() * v[0].clone())
-            + i * k.omega.clone();
-    }
+    let velocities: Vec<&[Atom]> = kin.segments.iter().map(|k| &k.com.vel[..]).collect();
+    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames_rotations());
 
     // gravity's generalized forces (Kane's equations add them to the loads'; an output
     // either way, for the accelerations each force induces)

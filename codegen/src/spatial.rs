@@ -16,11 +16,13 @@
 //! inverse dynamics, whose partials give the Jacobian (`M a - f`'s too, up to 6 speeds,
 //! the smaller kept); above 24 degrees of freedom there is no symbolic `M`.
 
+use crate::bodies::{self, Body, CentreOfMass};
 use crate::dynamics::{Dynamics, Options};
+use crate::frames::Frames;
 use crate::outputs::Outputs;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
-use crate::{joints, lagrange};
+use crate::{joints, kane, lagrange};
 use linkage_spec::ir::{self, LoadKind, Method};
 use symbolica::atom::Atom;
 
@@ -332,7 +334,6 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // speeds (nv) index the equations; coordinates (nq) only the Jacobian's dq part
     let n = model.speeds.len();
     let nq = model.coordinates.len();
-    let dt = sy.dt();
 
     let (frames, quats, placed) = place_tree(model, &sy, &mut tape);
 
@@ -510,45 +511,32 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- masses, inertias, gravity, energies -------------------------------------------
     let g = vec3(&model.gravity, &sy, &mut tape);
     let (masses, inertias) = masses_and_inertias(model, &sy, &mut tape);
-    // gravity's generalized forces (an output: the accelerations gravity induces)
-    let gravity: Vec<Atom> = (0..n)
-        .map(|j| {
-            (0..model.segments.len()).fold(Atom::num(0), |acc, b| {
-                let vj = &coms[b].partial[j];
-                if is_zero3(vj) {
-                    acc
-                } else {
-                    acc + masses[b].clone() * dot(vj, &g)
-                }
-            })
+    let bodies: Vec<Body> = (0..model.segments.len())
+        .map(|b| Body {
+            mass: masses[b].clone(),
+            inertia: inertias[b].clone(),
+            omega: frames[b].omega.to_vec(),
+            partial_omega: partial_w[b].iter().map(|w| w.to_vec()).collect(),
         })
         .collect();
-    let mut kinetic = Atom::num(0);
-    let mut potential = Atom::num(0);
-    for b in 0..model.segments.len() {
-        let (m, w) = (&masses[b], &frames[b].omega);
-        kinetic = kinetic
-            + m.clone() * dot(&coms[b].vel, &coms[b].vel) / Atom::num(2)
-            + dot(w, &inertia_mul(&inertias[b], w)) / Atom::num(2);
-        potential = potential - m.clone() * dot(&coms[b].pos, &g);
-    }
+    let mut fr = Frames::new(3);
+    let mut centres: Vec<CentreOfMass> = model
+        .segments
+        .iter()
+        .zip(&coms)
+        .map(|(seg, c)| {
+            let partial: Vec<Vec<Atom>> = c.partial.iter().map(|p| p.to_vec()).collect();
+            CentreOfMass::ground(&format!("{}_com", seg.name), &c.pos, &c.vel, &partial)
+        })
+        .collect();
+    // gravity's generalized forces (an output: the accelerations gravity induces)
+    let gravity = bodies::gravity_forces(&masses, &centres, &mut fr, &g, &mut tape);
+    let kinetic = bodies::kinetic_energy(&bodies, &centres, &mut fr, &mut tape);
+    let positions: Vec<&[Atom]> = coms.iter().map(|c| &c.pos[..]).collect();
+    let potential = bodies::potential_energy(&masses, &positions, &g);
     let kinetic = tape.define("kinetic_energy", kinetic);
-    // momentum: sum m v_com, and sum m r x v + R I omega about the ground origin
-    let (mut lin, mut ang) = (zero3(), zero3());
-    for b in 0..model.segments.len() {
-        let (m, c) = (&masses[b], &coms[b]);
-        lin = add(&lin, &std::array::from_fn(|i| m.clone() * c.vel[i].clone()));
-        let spin = mul(&frames[b].r, &inertia_mul(&inertias[b], &frames[b].omega));
-        let orbit = cross(&c.pos, &c.vel);
-        ang = add(
-            &ang,
-            &add(
-                &std::array::from_fn(|i| m.clone() * orbit[i].clone()),
-                &spin,
-            ),
-        );
-    }
-    let momentum: Vec<Atom> = lin.into_iter().chain(ang).collect();
+    let velocities: Vec<&[Atom]> = coms.iter().map(|c| &c.vel[..]).collect();
+    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames_rotations());
     let potential = tape.define("potential_energy", potential);
 
     // --- the articulated-body algorithm (the recursive form) ------------------------------
@@ -576,59 +564,12 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             lagrange::equations(model, &sy, &mut tape, &kinetic, &potential, &q_loads)
         }
         Method::Kane => {
-            let mut gamma = Vec::new();
-            let mut alpha_rem = Vec::new();
-            let mut gyro = Vec::new();
-            for (b, seg) in model.segments.iter().enumerate() {
-                let c = &coms[b];
-                let ga: V3 = std::array::from_fn(|i| {
-                    let a = tape.derive(&c.vel[i], &dt);
-                    tape.define(&format!("a{}_{}_com", ["x", "y", "z"][i], seg.name), a)
-                });
-                let w = &frames[b].omega;
-                let ar: V3 = std::array::from_fn(|i| tape.derive(&w[i], &dt));
-                let iw = inertia_mul(&inertias[b], w);
-                gyro.push(cross(w, &iw));
-                gamma.push(ga);
-                alpha_rem.push(ar);
-            }
-            let mut mm = vec![vec![Atom::num(0); n]; n];
-            for j in 0..n {
-                for k in j..n {
-                    let mut acc = Atom::num(0);
-                    for b in 0..model.segments.len() {
-                        let (vj, vk) = (&coms[b].partial[j], &coms[b].partial[k]);
-                        if !is_zero3(vj) && !is_zero3(vk) {
-                            acc = acc + masses[b].clone() * dot(vj, vk);
-                        }
-                        let (wj, wk) = (&partial_w[b][j], &partial_w[b][k]);
-                        if !is_zero3(wj) && !is_zero3(wk) {
-                            acc = acc + dot(wj, &inertia_mul(&inertias[b], wk));
-                        }
-                    }
-                    let e = tape.define(&format!("M_{}_{}", j + 1, k + 1), acc);
-                    mm[j][k] = e.clone();
-                    mm[k][j] = e;
-                }
-            }
-            let mut f = Vec::with_capacity(n);
-            for j in 0..n {
-                let mut acc = q_loads[j].clone();
-                for b in 0..model.segments.len() {
-                    let vj = &coms[b].partial[j];
-                    if !is_zero3(vj) {
-                        acc = acc + masses[b].clone() * dot(vj, &g);
-                        acc = acc - masses[b].clone() * dot(vj, &gamma[b]);
-                    }
-                    let wj = &partial_w[b][j];
-                    if !is_zero3(wj) {
-                        let moment = add(&inertia_mul(&inertias[b], &alpha_rem[b]), &gyro[b]);
-                        acc = acc - dot(wj, &moment);
-                    }
-                }
-                f.push(tape.define(&format!("f_{}", j + 1), acc));
-            }
-            (mm, f)
+            let q: Vec<Atom> = q_loads
+                .iter()
+                .zip(&gravity)
+                .map(|(a, b)| a.clone() + b.clone())
+                .collect();
+            kane::equations(&bodies, &mut centres, &mut fr, &sy, &mut tape, &q)
         }
     };
 
