@@ -32,6 +32,10 @@ pub struct Orientation {
     pub r: Vec<Vec<Atom>>,
     /// the frame's angular velocity in its own components (planar: about the normal)
     pub omega: Vec<Atom>,
+    /// spatial: the frame it hangs from along the tree and the rotation relative to it
+    /// (its components to the parent's), from which the rotations between frames are
+    /// composed
+    parent: Option<(usize, Vec<Vec<Atom>>)>,
     pub name: String,
 }
 
@@ -63,6 +67,7 @@ impl Frames {
                 key,
                 r: identity(dim),
                 omega: vec![Atom::num(0); omega],
+                parent: None,
                 name: "ground".into(),
             }],
             between: HashMap::new(),
@@ -83,18 +88,33 @@ impl Frames {
             vec![cos.clone(), -sin.clone()],
             vec![sin.clone(), cos.clone()],
         ];
-        self.frame(name, vec![angle.clone()], r, vec![omega.clone()])
+        self.frame(name, vec![angle.clone()], r, vec![omega.clone()], None)
     }
 
-    /// The frame of a spatial orientation (rotation to ground, body-fixed angular
-    /// velocity).
-    pub fn spatial(&mut self, name: &str, r: &[[Atom; 3]; 3], omega: &[Atom; 3]) -> usize {
+    /// The frame of a spatial orientation: rotation to ground, body-fixed angular
+    /// velocity, and the frame it hangs from with the rotation relative to it.
+    pub fn spatial(
+        &mut self,
+        name: &str,
+        r: &[[Atom; 3]; 3],
+        omega: &[Atom; 3],
+        parent: usize,
+        rel: &[[Atom; 3]; 3],
+    ) -> usize {
         let r: Vec<Vec<Atom>> = r.iter().map(|row| row.to_vec()).collect();
         let key = r.iter().flatten().cloned().collect();
-        self.frame(name, key, r, omega.to_vec())
+        let rel = rel.iter().map(|row| row.to_vec()).collect();
+        self.frame(name, key, r, omega.to_vec(), Some((parent, rel)))
     }
 
-    fn frame(&mut self, name: &str, key: Vec<Atom>, r: Vec<Vec<Atom>>, omega: Vec<Atom>) -> usize {
+    fn frame(
+        &mut self,
+        name: &str,
+        key: Vec<Atom>,
+        r: Vec<Vec<Atom>>,
+        omega: Vec<Atom>,
+        parent: Option<(usize, Vec<Vec<Atom>>)>,
+    ) -> usize {
         if let Some(i) = self.frames.iter().position(|f| f.key == key) {
             return i;
         }
@@ -102,9 +122,23 @@ impl Frames {
             key,
             r,
             omega,
+            parent,
             name: name.to_string(),
         });
         self.frames.len() - 1
+    }
+
+    /// Whether frame `a` is `f` or one it hangs from.
+    fn hangs_from(&self, mut f: usize, a: usize) -> bool {
+        loop {
+            if f == a {
+                return true;
+            }
+            match &self.frames[f].parent {
+                Some((p, _)) => f = *p,
+                None => return false,
+            }
+        }
     }
 
     /// `R_f^T R_g`, for `f < g`: planar, `[[cos, -sin], [sin, cos]]` of the angle
@@ -123,13 +157,22 @@ impl Frames {
             let c = tape.define(&format!("cos_{name}"), c);
             let s = tape.define(&format!("sin_{name}"), s);
             vec![vec![c.clone(), -s.clone()], vec![s, c]]
+        } else if f == 0 {
+            b.r.clone()
         } else {
+            // composed down the tree where `f` is above `g` (the joints' own rotations,
+            // mostly zeros and ones), from the ground's otherwise
+            let (left, right) = match b.parent.clone() {
+                Some((p, rel)) if p == f => return self.remember(f, g, rel),
+                Some((p, rel)) if self.hangs_from(p, f) => (self.between(f, p, tape), rel),
+                _ => (transpose(&a.r), b.r.clone()),
+            };
             (0..3)
                 .map(|i| {
                     (0..3)
                         .map(|k| {
                             let e = (0..3).fold(Atom::num(0), |acc, l| {
-                                acc + a.r[l][i].clone() * b.r[l][k].clone()
+                                acc + left[i][l].clone() * right[l][k].clone()
                             });
                             tape.define(&format!("R{}{}_{name}", i + 1, k + 1), e)
                         })
@@ -137,6 +180,10 @@ impl Frames {
                 })
                 .collect()
         };
+        self.remember(f, g, r)
+    }
+
+    fn remember(&mut self, f: usize, g: usize, r: Vec<Vec<Atom>>) -> Vec<Vec<Atom>> {
         self.between.insert((f, g), r.clone());
         r
     }
@@ -233,6 +280,12 @@ impl FVec {
 fn identity(dim: usize) -> Vec<Vec<Atom>> {
     (0..dim)
         .map(|i| (0..dim).map(|k| Atom::num((i == k) as i64)).collect())
+        .collect()
+}
+
+fn transpose(r: &[Vec<Atom>]) -> Vec<Vec<Atom>> {
+    (0..r.len())
+        .map(|i| r.iter().map(|row| row[i].clone()).collect())
         .collect()
 }
 

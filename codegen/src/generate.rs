@@ -32,11 +32,13 @@ pub const JACOBIAN_MAX_COORDS: usize = 24;
 /// their mass matrix and forcing from the recursions alone (`recursive.rs`), not the
 /// symbolic forms, whose code grows as n^3 and more.
 pub const RECURSIVE_ONLY_ABOVE: usize = 20;
-/// Up to this many coordinates the model is derived both with vectors kept in their
-/// frames ([`crate::frames`], which folds `cos^2 + sin^2` and angle differences) and
-/// with ground components, and the form with fewer operations is kept.  Frame parts
-/// pair up as n^2 per dot product, so for long chains ground components (whose
-/// velocities are shared quantities) are smaller; by 5 links they already are.
+/// Up to this many degrees of freedom the model is derived both with vectors kept in
+/// their frames ([`crate::frames`], which folds `cos^2 + sin^2`, angle differences
+/// and, in 3-D, the rotations between frames composed from the joints' own) and with
+/// ground components, and the form with fewer operations is kept.  Frame parts pair
+/// up as n^2 per dot product, so for long chains ground components (whose velocities
+/// are shared quantities) are smaller: planar, by 5 links they already are; spatial,
+/// `chain3d_4` still gains (735 -> 615 operations), `chain3d_6` does not.
 pub const FRAME_ALGEBRA_MAX_COORDS: usize = 6;
 /// Models up to this many coordinates are also derived by the other method.
 pub const CROSS_CHECK_MAX_COORDS: usize = 10;
@@ -241,7 +243,6 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model)
     };
     let frames = !large
-        && model.dim == 2
         && n <= FRAME_ALGEBRA_MAX_COORDS
         && mass_forcing_ops(model, true) < mass_forcing_ops(model, false);
     let opts = Options {

@@ -18,7 +18,7 @@
 
 use crate::bodies::{self, Body, CentreOfMass};
 use crate::dynamics::{Dynamics, Options};
-use crate::frames::Frames;
+use crate::frames::{FVec, Frames};
 use crate::outputs::Outputs;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
@@ -250,6 +250,43 @@ fn place_tree(
         .map(|f| f.expect("every segment has a joint"))
         .collect();
     (frames, quats, placed)
+}
+
+/// The centres of mass as vectors kept in the bodies' frames ([`crate::frames`]): each
+/// body's origin is its parent's plus the joint's offset in the parent's frame, its
+/// centre of mass that plus the declared point in its own.
+fn centres_in_frames(
+    model: &ir::Model,
+    frames: &[Frame3],
+    placed: &[Option<Placed>],
+    fr: &mut Frames,
+    sy: &Symbols,
+    tape: &mut Tape,
+) -> Vec<CentreOfMass> {
+    let nb = model.segments.len();
+    let mut fidx = vec![0; nb];
+    let mut origin: Vec<FVec> = vec![FVec::default(); nb];
+    for j in model.topological_joints() {
+        let jt = &model.joints[j];
+        let b = jt.child;
+        let (rel, from_parent, _) = placed[b].as_ref().expect("every segment placed");
+        let (pf, mut o) = match jt.parent {
+            Some(p) => (fidx[p], origin[p].clone()),
+            None => (0, FVec::default()),
+        };
+        o.add_part(pf, from_parent.to_vec());
+        let name = &model.segments[b].name;
+        fidx[b] = fr.spatial(name, &frames[b].r, &frames[b].omega, pf, rel);
+        origin[b] = o;
+    }
+    (0..nb)
+        .map(|b| {
+            let seg = &model.segments[b];
+            let mut pos = origin[b].clone();
+            pos.add_part(fidx[b], vec3(&seg.com, sy, tape).to_vec());
+            CentreOfMass::in_frames(&format!("{}_com", seg.name), pos, fr, sy, tape)
+        })
+        .collect()
 }
 
 /// Each segment's mass and central inertia `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`.
@@ -520,15 +557,19 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         })
         .collect();
     let mut fr = Frames::new(3);
-    let mut centres: Vec<CentreOfMass> = model
-        .segments
-        .iter()
-        .zip(&coms)
-        .map(|(seg, c)| {
-            let partial: Vec<Vec<Atom>> = c.partial.iter().map(|p| p.to_vec()).collect();
-            CentreOfMass::ground(&format!("{}_com", seg.name), &c.pos, &c.vel, &partial)
-        })
-        .collect();
+    let mut centres: Vec<CentreOfMass> = if opts.frames {
+        centres_in_frames(model, &frames, &placed, &mut fr, &sy, &mut tape)
+    } else {
+        model
+            .segments
+            .iter()
+            .zip(&coms)
+            .map(|(seg, c)| {
+                let partial: Vec<Vec<Atom>> = c.partial.iter().map(|p| p.to_vec()).collect();
+                CentreOfMass::ground(&format!("{}_com", seg.name), &c.pos, &c.vel, &partial)
+            })
+            .collect()
+    };
     // gravity's generalized forces (an output: the accelerations gravity induces)
     let gravity = bodies::gravity_forces(&masses, &centres, &mut fr, &g, &mut tape);
     let kinetic = bodies::kinetic_energy(&bodies, &centres, &mut fr, &mut tape);
