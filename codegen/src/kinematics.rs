@@ -182,6 +182,53 @@ impl Kinematics {
     }
 }
 
+impl crate::loads::Placement for Kinematics {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn point(
+        &self,
+        segment: usize,
+        name: &str,
+        local: &[Atom],
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> crate::loads::Point {
+        let local = [local[0].clone(), local[1].clone()];
+        let p = point_kin(name, &self.segments[segment].frame, &local, sy, tape);
+        crate::loads::Point {
+            pos: p.pos.to_vec(),
+            vel: p.vel.to_vec(),
+            partial: p.partial.iter().map(|v| v.to_vec()).collect(),
+        }
+    }
+
+    fn to_ground(&self, segment: usize, v: &[Atom]) -> Vec<Atom> {
+        let v = [v[0].clone(), v[1].clone()];
+        self.segments[segment].frame.rotate(&v).to_vec()
+    }
+
+    fn to_body(&self, _segment: usize, v: &[Atom]) -> Vec<Atom> {
+        v.to_vec()
+    }
+
+    fn partial_omega(&self, segment: usize, j: usize) -> Vec<Atom> {
+        vec![self.segments[segment].partial_omega[j].clone()]
+    }
+
+    /// `W_child - W_parent`: the angles are relative or absolute.
+    fn joint_turn_partials(&self, joint: &ir::Joint) -> Vec<Atom> {
+        let child = &self.segments[joint.child].partial_omega;
+        (0..child.len())
+            .map(|j| match joint.parent {
+                Some(p) => child[j].clone() - self.segments[p].partial_omega[j].clone(),
+                None => child[j].clone(),
+            })
+            .collect()
+    }
+}
+
 /// Kinematics of a point fixed in `frame` at `local` (frame coordinates).
 pub fn point_kin(name: &str, frame: &Frame, local: &V2, sy: &Symbols, tape: &mut Tape) -> PointKin {
     let p = frame.point(local);

@@ -23,7 +23,7 @@ use crate::outputs::Outputs;
 use crate::symbols::Symbols;
 use crate::tape::Tape;
 use crate::{joints, kane, lagrange};
-use linkage_spec::ir::{self, LoadKind, Method};
+use linkage_spec::ir::{self, Method};
 use symbolica::atom::Atom;
 
 type V3 = [Atom; 3];
@@ -145,6 +145,58 @@ pub(crate) fn inertia_mul(i: &[Atom], w: &V3) -> V3 {
 /// components) and the joint's angular velocity (child components): what the
 /// recursions need of it.
 type Placed = (M3, V3, V3);
+
+/// The bodies' frames as the loads see them.
+struct Placement<'a> {
+    frames: &'a [Frame3],
+    partial_w: &'a [Vec<V3>],
+}
+
+impl crate::loads::Placement for Placement<'_> {
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn point(
+        &self,
+        segment: usize,
+        name: &str,
+        local: &[Atom],
+        sy: &Symbols,
+        tape: &mut Tape,
+    ) -> crate::loads::Point {
+        let local: V3 = std::array::from_fn(|i| local[i].clone());
+        let p = point(name, &self.frames[segment], &local, sy, tape);
+        crate::loads::Point {
+            pos: p.pos.to_vec(),
+            vel: p.vel.to_vec(),
+            partial: p.partial.iter().map(|v| v.to_vec()).collect(),
+        }
+    }
+
+    fn to_ground(&self, segment: usize, v: &[Atom]) -> Vec<Atom> {
+        let v: V3 = std::array::from_fn(|i| v[i].clone());
+        mul(&self.frames[segment].r, &v).to_vec()
+    }
+
+    fn to_body(&self, segment: usize, v: &[Atom]) -> Vec<Atom> {
+        let v: V3 = std::array::from_fn(|i| v[i].clone());
+        mul_t(&self.frames[segment].r, &v).to_vec()
+    }
+
+    fn partial_omega(&self, segment: usize, j: usize) -> Vec<Atom> {
+        self.partial_w[segment][j].to_vec()
+    }
+
+    /// The joint's own speed: a torque pair acts across one axis, whose rate the joint's
+    /// speed is.
+    fn joint_turn_partials(&self, joint: &ir::Joint) -> Vec<Atom> {
+        let n = self.partial_w.first().map_or(0, |w| w.len());
+        (0..n)
+            .map(|j| Atom::num((j == joint.speeds[0]) as i64))
+            .collect()
+    }
+}
 
 /// The segments' frames outward along the tree, their orientations as quaternions
 /// composed along it, and each body as placed on its joint.
@@ -427,111 +479,12 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         .collect();
 
     // --- generalized forces of the loads ----------------------------------------------
-    let mut per_load: Vec<Vec<Atom>> = Vec::new();
-    let mut contacts = Vec::new();
-    let mut on_segments = crate::reactions::Applied::default();
-    for load in &model.loads {
-        let mut q_loads: Vec<Atom> = vec![Atom::num(0); n];
-        match &load.kind {
-            LoadKind::JointTorque { joint, torque: v }
-            | LoadKind::JointForce { joint, force: v } => {
-                // the pair's power is the value times the joint's own rate, its speed
-                let t = sy.expr(v, &mut tape);
-                let t = tape.define(&load.name, t);
-                let k = model.joints[*joint].speeds[0];
-                q_loads[k] = q_loads[k].clone() + t;
-            }
-            LoadKind::JointLoads {
-                joint: _,
-                speeds,
-                values,
-            } => {
-                // the pair's power is the sum of each value times its speed
-                for (i, (&k, v)) in speeds.iter().zip(values).enumerate() {
-                    let t = sy.expr(v, &mut tape);
-                    let t = tape.define(&format!("{}_{}", load.name, i + 1), t);
-                    q_loads[k] = q_loads[k].clone() + t;
-                }
-            }
-            LoadKind::Force {
-                segment,
-                point: at,
-                force,
-                frame,
-            } => {
-                let local = vec3(at, &sy, &mut tape);
-                let pk = point(
-                    &format!("{}_at", load.name),
-                    &frames[*segment],
-                    &local,
-                    &sy,
-                    &mut tape,
-                );
-                let fv = vec3(force, &sy, &mut tape);
-                let fg = match frame {
-                    None => fv,
-                    Some(fr) => mul(&frames[*fr].r, &fv),
-                };
-                let fg: V3 = std::array::from_fn(|i| {
-                    tape.define(
-                        &format!("F{}_{}", ["x", "y", "z"][i], load.name),
-                        fg[i].clone(),
-                    )
-                });
-                for (j, qj) in q_loads.iter_mut().enumerate() {
-                    *qj = qj.clone() + dot(&pk.partial[j], &fg);
-                }
-                on_segments
-                    .forces
-                    .push((*segment, pk.pos.to_vec(), fg.to_vec()));
-            }
-            // along their paths, with the muscles' (muscles.rs)
-            LoadKind::Path { .. } => {}
-            LoadKind::Contact(c) => {
-                let local = vec3(&c.point, &sy, &mut tape);
-                let pk = point(
-                    &format!("{}_at", load.name),
-                    &frames[c.segment],
-                    &local,
-                    &sy,
-                    &mut tape,
-                );
-                let cf = crate::contact::force(c, &load.name, &pk.pos, &pk.vel, &sy, &mut tape);
-                let fg: V3 = std::array::from_fn(|i| {
-                    tape.define(
-                        &format!("F{}_{}", ["x", "y", "z"][i], load.name),
-                        cf.force[i].clone(),
-                    )
-                });
-                contacts.push((
-                    load.name.clone(),
-                    crate::loads::contact_outputs(&cf, &fg, &pk.pos),
-                ));
-                on_segments
-                    .forces
-                    .push((c.segment, pk.pos.to_vec(), fg.to_vec()));
-                for (j, qj) in q_loads.iter_mut().enumerate() {
-                    *qj = qj.clone() + dot(&pk.partial[j], &fg);
-                }
-            }
-            LoadKind::Torque { segment, torque } => {
-                // ground components, taken into the body's: W_j . R^T T
-                let tg = vec3(torque, &sy, &mut tape);
-                on_segments.torques.push((*segment, tg.to_vec()));
-                let tb = mul_t(&frames[*segment].r, &tg);
-                let tb: V3 = std::array::from_fn(|i| {
-                    tape.define(
-                        &format!("T{}_{}", ["x", "y", "z"][i], load.name),
-                        tb[i].clone(),
-                    )
-                });
-                for (j, qj) in q_loads.iter_mut().enumerate() {
-                    *qj = qj.clone() + dot(&partial_w[*segment][j], &tb);
-                }
-            }
-        }
-        per_load.push(q_loads);
-    }
+    let placement = Placement {
+        frames: &frames,
+        partial_w: &partial_w,
+    };
+    let (mut per_load, contacts, on_segments) =
+        crate::loads::generalized_forces(model, &placement, &sy, &mut tape);
     // --- ligaments and muscles along their lengths or paths ----------------------------
     crate::muscles::path_loads(model, &sy, &mut tape, &mut per_load);
     let mut q_loads = crate::muscles::sum_loads(&per_load, n);
