@@ -197,11 +197,7 @@ impl crate::loads::Placement for Kinematics {
     ) -> crate::loads::Point {
         let local = [local[0].clone(), local[1].clone()];
         let p = point_kin(name, &self.segments[segment].frame, &local, sy, tape);
-        crate::loads::Point {
-            pos: p.pos.to_vec(),
-            vel: p.vel.to_vec(),
-            partial: p.partial.iter().map(|v| v.to_vec()).collect(),
-        }
+        crate::loads::Point::new(&p.pos, &p.vel, &p.partial)
     }
 
     fn to_ground(&self, segment: usize, v: &[Atom]) -> Vec<Atom> {

@@ -18,6 +18,17 @@ pub struct Point {
     pub partial: Vec<Vec<Atom>>,
 }
 
+impl Point {
+    /// From a dimension's own arrays.
+    pub fn new<const D: usize>(pos: &[Atom; D], vel: &[Atom; D], partial: &[[Atom; D]]) -> Point {
+        Point {
+            pos: pos.to_vec(),
+            vel: vel.to_vec(),
+            partial: partial.iter().map(|v| v.to_vec()).collect(),
+        }
+    }
+}
+
 /// What the loads need of a model's kinematics, planar (`kinematics.rs`) or spatial
 /// (`spatial.rs`): the loads are written once on it.
 pub trait Placement {

@@ -167,11 +167,7 @@ impl crate::loads::Placement for Placement<'_> {
     ) -> crate::loads::Point {
         let local: V3 = std::array::from_fn(|i| local[i].clone());
         let p = point(name, &self.frames[segment], &local, sy, tape);
-        crate::loads::Point {
-            pos: p.pos.to_vec(),
-            vel: p.vel.to_vec(),
-            partial: p.partial.iter().map(|v| v.to_vec()).collect(),
-        }
+        crate::loads::Point::new(&p.pos, &p.vel, &p.partial)
     }
 
     fn to_ground(&self, segment: usize, v: &[Atom]) -> Vec<Atom> {
