@@ -35,7 +35,9 @@ pub const RECURSIVE_ONLY_ABOVE: usize = 20;
 /// Up to this many degrees of freedom the model is derived both with vectors kept in
 /// their frames ([`crate::frames`], which folds `cos^2 + sin^2`, angle differences
 /// and, in 3-D, the rotations between frames composed from the joints' own) and with
-/// ground components, and the form with fewer operations is kept.  Frame parts pair
+/// ground components, and the form whose mass matrix, forcing and Jacobian's partials
+/// take fewer operations is kept (the partials count too: the frame parts can shrink
+/// `M` and `f` and grow the partials, as for `custom_knee`).  Frame parts pair
 /// up as n^2 per dot product, so for long chains ground components (whose velocities
 /// are shared quantities) are smaller: planar, by 5 links they already are; spatial,
 /// `chain3d_4` still gains (735 -> 615 operations), `chain3d_6` does not.
@@ -146,20 +148,23 @@ fn ops_mass_forcing(lw: &Lowerer, roots: &Roots) -> usize {
     emitted_ops(lw, ids)
 }
 
-/// Operations of mass matrix + forcing derived one way or the other.
-fn mass_forcing_ops(model: &ir::Model, frames: bool) -> usize {
+/// Operations of mass matrix + forcing and the Jacobian's partials derived one way or
+/// the other.
+fn form_ops(model: &ir::Model, frames: bool) -> usize {
     let d = dynamics::derive(
         model,
         &Options {
             method: model.method,
-            jacobian: false,
+            jacobian: true,
             frames,
             mass_forcing: true,
-            recursive: false,
+            recursive: model.dim == 3 && !model.has_coupled_joints(),
         },
     );
     let (lw, roots) = lower_best(&d, &|a| a.clone());
-    ops_mass_forcing(&lw, &roots)
+    // as the emitter counts them for the stats
+    let (_, stats) = rust_model::generate(model, &lw, &roots, "");
+    stats.ops_mass_forcing + stats.ops_jacobian
 }
 
 /// The roots lowered with and without common factors taken out of sums
@@ -242,9 +247,8 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     } else {
         n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model)
     };
-    let frames = !large
-        && n <= FRAME_ALGEBRA_MAX_COORDS
-        && mass_forcing_ops(model, true) < mass_forcing_ops(model, false);
+    let frames =
+        !large && n <= FRAME_ALGEBRA_MAX_COORDS && form_ops(model, true) < form_ops(model, false);
     let opts = Options {
         frames,
         method: model.method,
