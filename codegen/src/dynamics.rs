@@ -82,13 +82,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     // --- muscles: length, moment arms -dL/dq (virtual work, eqs. 25-27), Q += r F --------
     crate::muscles::path_loads(model, &sy, &mut tape, &mut per_load);
     let mut q_loads = crate::muscles::sum_loads(&per_load, n);
-    let crate::muscles::Muscles {
-        lengths: muscle_lengths,
-        moment_arms,
-        excitations,
-        fields: muscle_fields,
-        dynamics: muscle_dynamics,
-    } = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
+    let muscles = crate::muscles::derive(model, &sy, &mut tape, &mut q_loads);
 
     let applied = q_loads.clone();
     // --- joint reactions (models of the symbolic size) ----------------------------------
@@ -188,68 +182,29 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         dtau_dense = Some((dq, du));
     }
 
-    let stops = model
-        .stops
-        .iter()
-        .map(|(_, e)| sy.expr(e, &mut tape))
-        .collect();
-    let events = model
-        .events
-        .iter()
-        .map(|(_, e)| sy.expr(e, &mut tape))
-        .collect();
-
-    let points = crate::outputs::named_points(model, &sy.points);
     Dynamics {
-        tape,
-        symbols: sy,
         out: Outputs {
             mass,
             forcing,
             kinetic,
             potential,
-            points,
             dtau_dq,
             dtau_du,
             dtau_dense,
-            muscle_lengths,
-            excitations,
-            moment_arms,
-            muscle_fields,
-            stops,
             applied,
             momentum,
-            coordinate_rates: Vec::new(),
-            rates_dq: Vec::new(),
-            rates_du: Vec::new(),
-            orientations: Vec::new(),
-            accelerations: Vec::new(),
-            inverse_dynamics: Vec::new(),
             rnea_terms,
             applied_dq,
             applied_du,
             rnea_applied,
             gravity_forces: gravity,
             load_forces: per_load,
-            muscle_forces: muscle_dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.forces.clone()),
-            muscle_rates: muscle_dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.rates.clone()),
-            muscle_partials: muscle_dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.partials.clone()),
-            length_dq: muscle_dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.length_dq.clone()),
-            root_terms: muscle_dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.root_terms.clone()),
             contacts,
-            events,
             reactions,
+            ..Outputs::common(model, &sy, &mut tape, muscles)
         },
+        tape,
+        symbols: sy,
         tau: taus,
     }
 }

@@ -95,6 +95,7 @@ pub struct Muscles {
 /// The muscles' equations as expressions of their own leaves (muscle-tendon lengths,
 /// muscle states, excitations; [`Leaf::MuscleLength`], ...), and what the state
 /// Jacobian composes them with.
+#[derive(Default)]
 pub struct MuscleDynamics {
     /// per muscle, the force along its path
     pub forces: Vec<Atom>,

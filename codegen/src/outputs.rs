@@ -6,6 +6,8 @@
 //! node numbering, so regenerating gives the same bytes).
 
 use crate::dag::NodeId;
+use crate::symbols::Symbols;
+use crate::tape::Tape;
 use linkage_spec::ir;
 use symbolica::atom::Atom;
 
@@ -105,6 +107,62 @@ pub struct Outputs<T> {
     /// `reactions::components` order), a function of the state, the accelerations `u'`
     /// and the muscle forces; empty above the symbolic size
     pub reactions: Vec<(String, Vec<T>)>,
+}
+
+impl Outputs<Atom> {
+    /// The outputs every derivation fills the same way, whatever its dimension: the
+    /// muscles', the declared stop conditions and events (derived here, last), and the
+    /// named points; the rest empty, for the derivation to fill.
+    pub fn common(
+        model: &ir::Model,
+        sy: &Symbols,
+        tape: &mut Tape,
+        muscles: crate::muscles::Muscles,
+    ) -> Outputs<Atom> {
+        let declared = |list: &[(String, ir::Expr)], tape: &mut Tape| -> Vec<Atom> {
+            list.iter().map(|(_, e)| sy.expr(e, tape)).collect()
+        };
+        let stops = declared(&model.stops, tape);
+        let events = declared(&model.events, tape);
+        let d = muscles.dynamics.unwrap_or_default();
+        Outputs {
+            mass: Vec::new(),
+            forcing: Vec::new(),
+            kinetic: Atom::num(0),
+            potential: Atom::num(0),
+            points: named_points(model, &sy.points),
+            dtau_dq: Vec::new(),
+            dtau_du: Vec::new(),
+            dtau_dense: None,
+            muscle_lengths: muscles.lengths,
+            excitations: muscles.excitations,
+            moment_arms: muscles.moment_arms,
+            muscle_fields: muscles.fields,
+            stops,
+            applied: Vec::new(),
+            momentum: Vec::new(),
+            coordinate_rates: Vec::new(),
+            rates_dq: Vec::new(),
+            rates_du: Vec::new(),
+            orientations: Vec::new(),
+            accelerations: Vec::new(),
+            inverse_dynamics: Vec::new(),
+            rnea_terms: Vec::new(),
+            applied_dq: Vec::new(),
+            applied_du: Vec::new(),
+            rnea_applied: Vec::new(),
+            gravity_forces: Vec::new(),
+            load_forces: Vec::new(),
+            muscle_forces: d.forces,
+            muscle_rates: d.rates,
+            muscle_partials: d.partials,
+            length_dq: d.length_dq,
+            root_terms: d.root_terms,
+            contacts: Vec::new(),
+            events,
+            reactions: Vec::new(),
+        }
+    }
 }
 
 impl<T> Outputs<T> {

@@ -628,17 +628,6 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
         (dtau_dq, dtau_du) = partials(&taus, &mut tape);
     }
-    let stops = model
-        .stops
-        .iter()
-        .map(|(_, e)| sy.expr(e, &mut tape))
-        .collect();
-    let events = model
-        .events
-        .iter()
-        .map(|(_, e)| sy.expr(e, &mut tape))
-        .collect();
-    let points = crate::outputs::named_points(model, &sy.points);
     let orientations = model
         .segments
         .iter()
@@ -669,22 +658,14 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
         }
     }
     Dynamics {
-        tape,
-        symbols: sy,
         out: Outputs {
             mass,
             forcing,
             kinetic,
             potential,
-            points,
             dtau_dq,
             dtau_du,
             dtau_dense,
-            muscle_lengths: muscles.lengths,
-            excitations: muscles.excitations,
-            moment_arms: muscles.moment_arms,
-            muscle_fields: muscles.fields,
-            stops,
             applied,
             momentum,
             coordinate_rates,
@@ -699,30 +680,12 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             rnea_applied,
             gravity_forces: gravity,
             load_forces: per_load,
-            muscle_forces: muscles
-                .dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.forces.clone()),
-            muscle_rates: muscles
-                .dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.rates.clone()),
-            muscle_partials: muscles
-                .dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.partials.clone()),
-            length_dq: muscles
-                .dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.length_dq.clone()),
-            root_terms: muscles
-                .dynamics
-                .as_ref()
-                .map_or(Vec::new(), |d| d.root_terms.clone()),
             contacts,
-            events,
             reactions,
+            ..Outputs::common(model, &sy, &mut tape, muscles)
         },
+        tape,
+        symbols: sy,
         tau: taus,
     }
 }
