@@ -129,6 +129,72 @@ fn kane_equals_lagrange(name: &str, frames_kane: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// A planar model and the same model lifted to three dimensions (`embed.rs`: the plane
+/// `z = 0`, axes along its normal), the one through the planar kinematics, the other
+/// through the spatial frames, give the same M, f (without the loads, which the lift
+/// leaves out) and kinetic energy at random parameters and states (numerically: the
+/// trigonometric normal form does not expand the planar angles' sums); `frames`: the
+/// lifted one with its vectors kept in the bodies' frames.
+fn lifted_equals_planar(name: &str, frames: bool) -> Result<(), String> {
+    let model = load(name);
+    let lifted = crate::embed::spatial(&model).ok_or(format!("{name}: not liftable"))?;
+    let planar = derive(&model, Method::Kane, false);
+    let spatial = derive(&lifted, Method::Kane, frames);
+    let n = model.coordinates.len();
+    let mut lp = crate::lower::Lowerer::new(&planar.tape);
+    let mut ls = crate::lower::Lowerer::new(&spatial.tape);
+    // (what each side computes, the planar forcing less its loads)
+    let mut pairs: Vec<(String, u32, u32)> = Vec::new();
+    for j in 0..n {
+        for c in 0..n {
+            let (a, b) = (&spatial.out.mass[j][c], &planar.out.mass[j][c]);
+            pairs.push((format!("M[{}][{}]", j + 1, c + 1), ls.lower(a), lp.lower(b)));
+        }
+        let f = planar.out.forcing[j].clone() - planar.out.applied[j].clone();
+        pairs.push((
+            format!("f[{}]", j + 1),
+            ls.lower(&spatial.out.forcing[j]),
+            lp.lower(&f),
+        ));
+    }
+    pairs.push((
+        "T".into(),
+        ls.lower(&spatial.out.kinetic),
+        lp.lower(&planar.out.kinetic),
+    ));
+    // a small linear congruential generator: the same points on every run
+    let mut seed: u64 = 0x9e3779b97f4a7c15;
+    let mut draw = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..5 {
+        let params: Vec<f64> = (0..model.params.len()).map(|_| 0.5 + draw()).collect();
+        let q: Vec<f64> = (0..n).map(|_| 6.0 * draw() - 3.0).collect();
+        let u: Vec<f64> = (0..n).map(|_| 4.0 * draw() - 2.0).collect();
+        let inputs: Vec<f64> = (0..model.inputs.len()).map(|_| draw()).collect();
+        let leaf = |l: &crate::dag::Leaf| match l {
+            crate::dag::Leaf::Param(i) => params[*i],
+            crate::dag::Leaf::Coord(i) => q[*i],
+            crate::dag::Leaf::Speed(i) => u[*i],
+            crate::dag::Leaf::Input(i) => inputs[*i],
+            crate::dag::Leaf::Pi => std::f64::consts::PI,
+            _ => 0.0,
+        };
+        for (what, s_id, p_id) in &pairs {
+            let (a, b) = (ls.dag.eval(*s_id, &leaf), lp.dag.eval(*p_id, &leaf));
+            if (a - b).abs() > 1e-12 * (1.0 + b.abs()) || !a.is_finite() {
+                return Err(format!(
+                    "{name} {what}: lifted {a}, planar {b} at q {q:?}, u {u:?}"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The recursive inverse dynamics the Jacobian differentiates equals `M a - f`
 /// identically (relative and absolute angles, a slider, a planar joint).
 fn inverse_dynamics_equals_mass_matrix_form(name: &str) -> Result<(), String> {
@@ -284,6 +350,29 @@ pub fn main() {
         (
             "kane_equals_lagrange_chain3d_3",
             Box::new(|| kane_equals_lagrange("chain3d_3", false)),
+        ),
+        // spatial, vectors kept in the bodies' frames (rotations between frames
+        // composed down the tree)
+        (
+            "kane_frames_equals_lagrange_chain3d_2",
+            Box::new(|| kane_equals_lagrange("chain3d_2", true)),
+        ),
+        (
+            "kane_frames_equals_lagrange_chain3d_3",
+            Box::new(|| kane_equals_lagrange("chain3d_3", true)),
+        ),
+        // one vector representation: a planar model through the spatial stages
+        (
+            "lifted_equals_planar_nlink3",
+            Box::new(|| lifted_equals_planar("nlink3", false)),
+        ),
+        (
+            "lifted_frames_equals_planar_nlink3",
+            Box::new(|| lifted_equals_planar("nlink3", true)),
+        ),
+        (
+            "lifted_frames_equals_planar_cart_pole",
+            Box::new(|| lifted_equals_planar("cart_pole", true)),
         ),
     ];
     let (mut passed, mut failed) = (0, 0);
