@@ -1,11 +1,8 @@
-//! The dynamics of a spatial (3-D) model by Kane's method, with body-fixed angular
-//! velocities: for each generalized speed `j`,
-//! `sum_b m_b V_bj . a_b + W_bj . (I_b alpha_b + omega_b x I_b omega_b) = Q_j`,
-//! where `V_bj = d v_b / d u_j` (ground components) and `W_bj = d omega_b / d u_j` (the
-//! body's own components, in which its central inertia `I_b` is constant).  So
-//! `M_jk = sum_b m_b V_bj . V_bk + W_bj . I_b W_bk` and
-//! `f_j = Q_j - sum_b m_b V_bj . gamma_b + W_bj . (I_b alpha_rem_b + omega_b x I_b omega_b)`,
-//! `gamma`, `alpha_rem` being the velocity-product parts of the accelerations.
+//! The kinematics of a spatial (3-D) model, for the stages both dimensions share: its
+//! bodies with body-fixed angular velocities and their partials, the centres of mass
+//! as vectors in frames (`bodies.rs`, ground components or parts in the bodies'
+//! frames), the loads' `Placement`; Kane's method (`kane.rs`, where the inertia tensor
+//! and the gyroscopic moment enter) or Lagrange's give `M` and `f`.
 //!
 //! Frames are built outward along the tree from the joint models
 //! ([`crate::joints::JointModel::place_spatial`]) and the joint frames in parent (P) and
