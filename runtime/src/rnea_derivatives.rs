@@ -16,10 +16,11 @@ use crate::ModelError;
 use nalgebra::SMatrix;
 
 /// What the generated code writes per speed, in order, with each vector's length (the
-/// generator reads this table), and where each starts among them: the motion subspace `S`, the body's velocity `v` and acceleration at rest `a`,
-/// its parent's `v_p` and `a_p` (gravity as the ground's acceleration), `psi' = v_p x S`,
-/// and the body's inertia about the ground origin with the bodies welded to it (mass,
-/// first moment, rotational inertia `[xx, yy, zz, xy, xz, yz]`).
+/// generator reads this table): the motion subspace `S`, the body's velocity `v` and
+/// acceleration at rest `a`, its parent's `v_p` and `a_p` (gravity as the ground's
+/// acceleration), `psi' = v_p x S`, and the body's inertia about the ground origin with
+/// the bodies welded to it (mass, first moment, rotational inertia
+/// `[xx, yy, zz, xy, xz, yz]`).
 pub const TERMS: [(&str, usize); 7] = [
     ("S", 6),
     ("v", 6),
@@ -29,40 +30,53 @@ pub const TERMS: [(&str, usize); 7] = [
     ("psi_d", 6),
     ("Y", 10),
 ];
-/// Numbers per speed the generated code writes.
-pub const RNEA_TERMS: usize = 46;
-const S: usize = 0;
-const V: usize = 6;
-const A: usize = 12;
-const V_P: usize = 18;
-const A_P: usize = 24;
-const PSI_D: usize = 30;
-const Y_BODY: usize = 36;
-// the offsets above are the table's running sums
-const _: () = {
-    let starts = [S, V, A, V_P, A_P, PSI_D, Y_BODY];
+/// What the runtime makes of them, after them in the workspace: the subtree's composite
+/// inertia `Y` (as the body's), velocity operator `B = [sym - l~, 0; -2 p~, 0]` (`sym`
+/// as `Y`'s, then `l`, `p`) and force `F`, `psi''`, `Y S`, the angular part of `B^T S`,
+/// `G_q` and `G_u`.
+const MADE: [(&str, usize); 8] = [
+    ("Y", 10),
+    ("B", 12),
+    ("F", 6),
+    ("psi_dd", 6),
+    ("YS", 6),
+    ("BS", 3),
+    ("G_q", 6),
+    ("G_u", 6),
+];
+
+/// Where entry `k` of a layout table starts: the lengths before it summed.
+const fn start(table: &[(&str, usize)], k: usize) -> usize {
     let mut at = 0;
-    let mut k = 0;
-    while k < TERMS.len() {
-        assert!(starts[k] == at);
-        at += TERMS[k].1;
-        k += 1;
+    let mut i = 0;
+    while i < k {
+        at += table[i].1;
+        i += 1;
     }
-    assert!(at == RNEA_TERMS);
-};
-/// Numbers per speed of the whole workspace: the generated terms, then what the
-/// runtime makes of them: the subtree's composite inertia `Y` (as the body's), velocity
-/// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`) and force `F`,
-/// `psi''`, `Y S`, the angular part of `B^T S`, `G_q` and `G_u`.
-pub const RNEA_WORK: usize = 101;
-const Y: usize = 46;
-const B: usize = 56;
-const F: usize = 68;
-const PSI_DD: usize = 74;
-const YS: usize = 80;
-const BS: usize = 86;
-const G_Q: usize = 89;
-const G_U: usize = 95;
+    at
+}
+
+/// Numbers per speed the generated code writes.
+pub const RNEA_TERMS: usize = start(&TERMS, TERMS.len());
+const S: usize = start(&TERMS, 0);
+const V: usize = start(&TERMS, 1);
+const A: usize = start(&TERMS, 2);
+const V_P: usize = start(&TERMS, 3);
+const A_P: usize = start(&TERMS, 4);
+const PSI_D: usize = start(&TERMS, 5);
+const Y_BODY: usize = start(&TERMS, 6);
+/// Numbers per speed of the whole workspace: the generated terms, then [`MADE`].
+pub const RNEA_WORK: usize = RNEA_TERMS + start(&MADE, MADE.len());
+const Y: usize = RNEA_TERMS + start(&MADE, 0);
+const B: usize = RNEA_TERMS + start(&MADE, 1);
+const F: usize = RNEA_TERMS + start(&MADE, 2);
+const PSI_DD: usize = RNEA_TERMS + start(&MADE, 3);
+const YS: usize = RNEA_TERMS + start(&MADE, 4);
+const BS: usize = RNEA_TERMS + start(&MADE, 5);
+const G_Q: usize = RNEA_TERMS + start(&MADE, 6);
+const G_U: usize = RNEA_TERMS + start(&MADE, 7);
+// the generated code asserts 46; the workspace's rows are 101
+const _: () = assert!(RNEA_TERMS == 46 && RNEA_WORK == 101);
 
 /// The per-speed workspace: the generated terms in its first [`RNEA_TERMS`] rows.
 pub type Terms<const NV: usize> = [[f64; NV]; RNEA_WORK];
