@@ -58,12 +58,17 @@ impl Body {
 
 impl CentreOfMass {
     /// The centre of mass of ground components (position, velocity, partials).
-    pub fn ground(name: &str, pos: &[Atom], vel: &[Atom], partial: &[Vec<Atom>]) -> CentreOfMass {
+    pub fn ground<const D: usize>(
+        name: &str,
+        pos: &[Atom; D],
+        vel: &[Atom; D],
+        partial: &[[Atom; D]],
+    ) -> CentreOfMass {
         CentreOfMass {
             name: name.to_string(),
             pos: FVec::ground(pos.to_vec()),
             vel: FVec::ground(vel.to_vec()),
-            partial: partial.iter().map(|p| FVec::ground(p.clone())).collect(),
+            partial: partial.iter().map(|p| FVec::ground(p.to_vec())).collect(),
             gamma: None,
         }
     }
@@ -163,12 +168,13 @@ pub fn potential_energy(masses: &[Atom], positions: &[&[Atom]], g: &[Atom]) -> A
 
 /// The linear momentum `sum m v` and the angular momentum about the ground origin
 /// `sum m r x v + R I omega`, in ground components (`r`, `v`: the centres of mass,
-/// `rot`: the bodies' rotations); planar `[p_x, p_y, H_z]`.
+/// `segment_frames`: each body's origin and rotation, [`Symbols::frames`]); planar
+/// `[p_x, p_y, H_z]`.
 pub fn momentum(
     bodies: &[Body],
     positions: &[&[Atom]],
     velocities: &[&[Atom]],
-    rot: &[Vec<Vec<Atom>>],
+    segment_frames: &[(Vec<Atom>, Vec<Vec<Atom>>)],
 ) -> Vec<Atom> {
     let dim = positions.first().map_or(2, |p| p.len());
     let mut lin = vec![Atom::num(0); dim];
@@ -185,7 +191,7 @@ pub fn momentum(
         } else {
             let orbit = crate::spatial::cross(r, v);
             for i in 0..3 {
-                let spin_i = frames::dot(&rot[b][i], &spin);
+                let spin_i = frames::dot(&segment_frames[b].1[i], &spin);
                 ang[i] = ang[i].clone() + (m.clone() * orbit[i].clone() + spin_i);
             }
         }

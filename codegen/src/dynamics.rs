@@ -103,7 +103,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let potential = bodies::potential_energy(&masses, &positions, &g);
     let potential = tape.define("potential_energy", potential);
     let velocities: Vec<&[Atom]> = kin.segments.iter().map(|k| &k.com.vel[..]).collect();
-    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames_rotations());
+    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames);
 
     // gravity's generalized forces (Kane's equations add them to the loads'; an output
     // either way, for the accelerations each force induces)
@@ -119,7 +119,6 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
                 .zip(&g)
                 .map(|(a, b)| a.clone() + b.clone())
                 .collect();
-            let bodies = kin.bodies(model, &sy, &mut tape);
             kane::equations(&bodies, &mut kin.coms, &mut kin.frames, &sy, &mut tape, &q)
         }
         Method::Lagrange => {

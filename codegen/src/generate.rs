@@ -148,21 +148,10 @@ fn ops_mass_forcing(lw: &Lowerer, roots: &Roots) -> usize {
     emitted_ops(lw, ids)
 }
 
-/// Operations of mass matrix + forcing and the Jacobian's partials derived one way or
-/// the other.
-fn form_ops(model: &ir::Model, frames: bool) -> usize {
-    let d = dynamics::derive(
-        model,
-        &Options {
-            method: model.method,
-            jacobian: true,
-            frames,
-            mass_forcing: true,
-            recursive: model.dim == 3 && !model.has_coupled_joints(),
-        },
-    );
-    let (lw, roots) = lower_best(&d, &|a| a.clone());
-    // as the emitter counts them for the stats
+/// Operations of mass matrix + forcing and the Jacobian's partials of a derivation, as
+/// the emitter counts them for the stats.
+fn form_ops(model: &ir::Model, d: &dynamics::Dynamics) -> usize {
+    let (lw, roots) = lower_best(d, &|a| a.clone());
     let (_, stats) = rust_model::generate(model, &lw, &roots, "");
     stats.ops_mass_forcing + stats.ops_jacobian
 }
@@ -247,9 +236,7 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
     } else {
         n > RECURSIVE_ONLY_ABOVE && crate::recursive::supported(model)
     };
-    let frames =
-        !large && n <= FRAME_ALGEBRA_MAX_COORDS && form_ops(model, true) < form_ops(model, false);
-    let opts = Options {
+    let options = |frames: bool| Options {
         frames,
         method: model.method,
         // with muscles the state Jacobian composes the skeleton's partials at given
@@ -263,7 +250,18 @@ pub fn generate(model: &ir::Model, source: &str) -> Generated {
         // whichever form of the accelerations costs fewer operations
         recursive: spatial_recursive,
     };
-    let d = dynamics::derive(model, &opts);
+    // small models: derived both ways, the form with fewer operations kept
+    let (d, frames) = if !large && n <= FRAME_ALGEBRA_MAX_COORDS {
+        let in_frames = dynamics::derive(model, &options(true));
+        let in_ground = dynamics::derive(model, &options(false));
+        if form_ops(model, &in_frames) < form_ops(model, &in_ground) {
+            (in_frames, true)
+        } else {
+            (in_ground, false)
+        }
+    } else {
+        (dynamics::derive(model, &options(false)), false)
+    };
     let (lw, roots) = lower_best(&d, &|a| a.clone());
     let filled = initial_muscle_lengths(model, &lw, &roots);
     let model = &filled;

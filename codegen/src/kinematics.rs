@@ -143,12 +143,7 @@ pub fn build(model: &ir::Model, sy: &Symbols, tape: &mut Tape, with_frames: bool
             pos.add_part(frame.fidx, com_local.clone());
             CentreOfMass::in_frames(&name, pos, &fr, sy, tape)
         } else {
-            CentreOfMass::ground(
-                &name,
-                &com.pos,
-                &com.vel,
-                &com.partial.iter().map(|p| p.to_vec()).collect::<Vec<_>>(),
-            )
+            CentreOfMass::ground(&name, &com.pos, &com.vel, &com.partial)
         });
         segments.push(SegmentKin {
             frame,

@@ -511,8 +511,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
             .iter()
             .zip(&coms)
             .map(|(seg, c)| {
-                let partial: Vec<Vec<Atom>> = c.partial.iter().map(|p| p.to_vec()).collect();
-                CentreOfMass::ground(&format!("{}_com", seg.name), &c.pos, &c.vel, &partial)
+                CentreOfMass::ground(&format!("{}_com", seg.name), &c.pos, &c.vel, &c.partial)
             })
             .collect()
     };
@@ -523,7 +522,7 @@ pub fn derive(model: &ir::Model, opts: &Options) -> Dynamics {
     let potential = bodies::potential_energy(&masses, &positions, &g);
     let kinetic = tape.define("kinetic_energy", kinetic);
     let velocities: Vec<&[Atom]> = coms.iter().map(|c| &c.vel[..]).collect();
-    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames_rotations());
+    let momentum = bodies::momentum(&bodies, &positions, &velocities, &sy.frames);
     let potential = tape.define("potential_energy", potential);
 
     // --- the articulated-body algorithm (the recursive form) ------------------------------

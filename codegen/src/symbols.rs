@@ -228,11 +228,6 @@ impl Symbols {
         }
     }
 
-    /// Each segment's rotation (of [`Symbols::frames`]).
-    pub fn frames_rotations(&self) -> Vec<Vec<Vec<Atom>>> {
-        self.frames.iter().map(|(_, r)| r.clone()).collect()
-    }
-
     pub fn vec2(&self, v: &ir::Vector, tape: &mut Tape) -> [Atom; 2] {
         [self.expr(&v[0], tape), self.expr(&v[1], tape)]
     }
