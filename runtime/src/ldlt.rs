@@ -4,6 +4,7 @@
 //! loops unroll into straight-line code for the small matrices of generated models.
 //! A pivot that is not positive means `M` is not positive definite: no factor.
 
+use crate::lanes::{self, Lanes};
 use nalgebra::{SMatrix, SVector};
 
 /// Unit lower-triangular `L` (strictly lower part, by columns: `lc[k][i] = L_ik`) and
@@ -18,24 +19,43 @@ impl<const N: usize> Ldlt<N> {
     /// positive and finite.
     #[inline]
     pub fn factor(m: &SMatrix<f64, N, N>) -> Option<Self> {
+        let mut f = Self::zeroed();
+        f.factor_into(m).then_some(f)
+    }
+
+    /// A factor of nothing yet, to be filled by [`Self::factor_into`].
+    #[inline]
+    pub fn zeroed() -> Self {
+        Ldlt {
+            lc: [[0.0; N]; N],
+            inv_d: [0.0; N],
+        }
+    }
+
+    /// Overwrite `self` with the factor of `m`, in place (the factor is as large as
+    /// `m`: building it elsewhere and moving it costs more than a small solve); `false`
+    /// unless every pivot is positive and finite (`self` is then unusable).
+    #[inline]
+    pub fn factor_into(&mut self, m: &SMatrix<f64, N, N>) -> bool {
         if N <= BY_ROWS_MAX {
-            return Self::factor_by_rows(m);
+            return self.factor_by_rows(m);
         }
-        #[cfg(target_arch = "x86_64")]
-        if avx2_fma() {
-            // SAFETY: the features are present, checked on the line above.
-            return unsafe { Self::factor_by_columns_avx2(m) };
+        match lanes::widest() {
+            // SAFETY (both): `widest` found the tier's features on this CPU.
+            #[cfg(target_arch = "x86_64")]
+            Lanes::Avx512 => unsafe { self.factor_by_columns_avx512(m) },
+            #[cfg(target_arch = "x86_64")]
+            Lanes::Avx2 => unsafe { self.factor_by_columns_avx2(m) },
+            _ => self.factor_by_columns(m),
         }
-        Self::factor_by_columns(m)
     }
 
     /// Row by row: entry `(i, j)` of `L D` is `m_ij` less the products of row `i`'s
     /// entries before it with row `j`'s, in order.  Short chains of dependent
     /// operations: the faster form for small matrices.
     #[inline(always)]
-    fn factor_by_rows(m: &SMatrix<f64, N, N>) -> Option<Self> {
-        let mut lc = [[0.0; N]; N];
-        let mut inv_d = [0.0; N];
+    fn factor_by_rows(&mut self, m: &SMatrix<f64, N, N>) -> bool {
+        let Ldlt { lc, inv_d } = self;
         for i in 0..N {
             // w_j = L_ij D_j, built left to right
             let mut w = [0.0; N];
@@ -52,17 +72,23 @@ impl<const N: usize> Ldlt<N> {
                 d -= w[k] * lc[k][i];
             }
             if !(d > 0.0 && d.is_finite()) {
-                return None;
+                return false;
             }
             inv_d[i] = 1.0 / d;
         }
-        Some(Ldlt { lc, inv_d })
+        true
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn factor_by_columns_avx2(m: &SMatrix<f64, N, N>) -> Option<Self> {
-        Self::factor_by_columns(m)
+    unsafe fn factor_by_columns_avx2(&mut self, m: &SMatrix<f64, N, N>) -> bool {
+        self.factor_by_columns(m)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    unsafe fn factor_by_columns_avx512(&mut self, m: &SMatrix<f64, N, N>) -> bool {
+        self.factor_by_columns(m)
     }
 
     /// Column by column: column `j` of `L D` is column `j` of `m` less `L_jk` times
@@ -70,26 +96,60 @@ impl<const N: usize> Ldlt<N> {
     /// lanes), each entry's sum in the row-by-row order and unfused, so the factor is
     /// [`Self::factor_by_rows`]'s to the bit.
     #[inline(always)]
-    fn factor_by_columns(m: &SMatrix<f64, N, N>) -> Option<Self> {
-        let mut lc = [[0.0; N]; N];
-        // column k of L D (before the division by d_k)
+    fn factor_by_columns(&mut self, m: &SMatrix<f64, N, N>) -> bool {
+        let Ldlt { lc, inv_d } = self;
+        // column k of L D (before the division by d_k); only entries below the
+        // diagonal are read
         let mut ldc = [[0.0; N]; N];
-        let mut inv_d = [0.0; N];
-        for j in 0..N {
-            let mut v: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
-            let pairs = (0..j).map(|k| (&ldc[k], &lc[k][j]));
-            update_from::<N>(&mut v, j, pairs);
+        // column j's pivot, then its columns of L D and L
+        #[inline(always)]
+        fn finish<const N: usize>(
+            j: usize,
+            v: &[f64; N],
+            ldc: &mut [[f64; N]; N],
+            lc: &mut [[f64; N]; N],
+            inv_d: &mut [f64; N],
+        ) -> bool {
             let d = v[j];
             if !(d > 0.0 && d.is_finite()) {
-                return None;
+                return false;
             }
             inv_d[j] = 1.0 / d;
             for i in j + 1..N {
                 ldc[j][i] = v[i];
                 lc[j][i] = v[i] * inv_d[j];
             }
+            true
         }
-        Some(Ldlt { lc, inv_d })
+        // two columns at a time: every column of L D read serves both, and their
+        // chains of subtractions run side by side; the second then takes the first's
+        let mut j = 0;
+        while j + 2 <= N {
+            let mut v0: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
+            let mut v1: [f64; N] = std::array::from_fn(|i| m[(i, j + 1)]);
+            let pairs = (0..j).map(|k| (&ldc[k], lc[k][j], lc[k][j + 1]));
+            update_two_from::<N>(&mut v0, &mut v1, j, pairs);
+            if !finish(j, &v0, &mut ldc, lc, inv_d) {
+                return false;
+            }
+            let l = lc[j][j + 1];
+            for i in j + 1..N {
+                v1[i] -= l * ldc[j][i];
+            }
+            if !finish(j + 1, &v1, &mut ldc, lc, inv_d) {
+                return false;
+            }
+            j += 2;
+        }
+        if j < N {
+            let mut v: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
+            let pairs = (0..j).map(|k| (&ldc[k], &lc[k][j]));
+            update_from::<N>(&mut v, j, pairs);
+            if !finish(j, &v, &mut ldc, lc, inv_d) {
+                return false;
+            }
+        }
+        true
     }
 
     /// `x` with `M x = b`.
@@ -133,34 +193,47 @@ impl<const N: usize> Ldlt<N> {
     /// registers and subtracts the multiples of the rows solved before it: every
     /// solved row read is used for all the block's rows (so the loads do not bound
     /// it), `C` independent lanes, and each entry's operations in the one-column
-    /// solve's order.  On x86-64 with AVX2 and FMA (detected at run time, so the
-    /// binary runs on any x86-64) the same loops are compiled for those registers with
-    /// fused multiply-adds, which round once where the portable loops round twice.
+    /// solve's order.  The same loops are compiled for each of [`crate::lanes`]'
+    /// tiers, with fused multiply-adds where the CPU has them (which round once where
+    /// the portable loops round twice); blocks of 16 columns in 512-bit registers
+    /// (measured at 30 speeds: 1.77 us in 256-bit tiles of 8, 1.45 in 512-bit tiles of
+    /// 8, 1.13 in tiles of 16; 8 rows by 16 spilled, 10.9 us).
     pub fn solve_rows<const C: usize>(&self, b: &mut [[f64; C]; N]) {
-        #[cfg(target_arch = "x86_64")]
-        if avx2_fma() {
-            // SAFETY: both features are present, checked on the line above.
-            unsafe { self.solve_rows_fma(b) };
-            return;
+        match lanes::widest() {
+            // SAFETY (both): `widest` found the tier's features on this CPU.
+            #[cfg(target_arch = "x86_64")]
+            Lanes::Avx512 => unsafe { self.solve_rows_avx512(b) },
+            #[cfg(target_arch = "x86_64")]
+            Lanes::Avx2 => unsafe { self.solve_rows_avx2(b) },
+            _ => self.solve_rows_with::<C, false, 8>(b),
         }
-        self.solve_rows_with::<C, false>(b);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn solve_rows_fma<const C: usize>(&self, b: &mut [[f64; C]; N]) {
-        self.solve_rows_with::<C, true>(b);
+    unsafe fn solve_rows_avx2<const C: usize>(&self, b: &mut [[f64; C]; N]) {
+        self.solve_rows_with::<C, true, 8>(b);
+    }
+
+    /// Tiles twice as wide: 32 registers of eight lanes hold them.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    unsafe fn solve_rows_avx512<const C: usize>(&self, b: &mut [[f64; C]; N]) {
+        self.solve_rows_with::<C, true, 16>(b);
     }
 
     #[inline(always)]
-    fn solve_rows_with<const C: usize, const FMA: bool>(&self, b: &mut [[f64; C]; N]) {
+    fn solve_rows_with<const C: usize, const FMA: bool, const WIDE: usize>(
+        &self,
+        b: &mut [[f64; C]; N],
+    ) {
         // forward: y_i = b_i - sum_{k<i} L_ik y_k, four rows at a time
         let mut i0 = 0;
         while i0 + ROWS <= N {
-            self.rows_block::<C, ROWS, FMA, true>(b, i0);
+            self.rows_block::<C, ROWS, FMA, true, WIDE>(b, i0);
             i0 += ROWS;
         }
-        self.rows_rest::<C, FMA, true>(b, i0, N - i0);
+        self.rows_rest::<C, FMA, true, WIDE>(b, i0, N - i0);
         for (row, &d) in b.iter_mut().zip(&self.inv_d) {
             for v in row.iter_mut() {
                 *v *= d;
@@ -170,15 +243,15 @@ impl<const N: usize> Ldlt<N> {
         // rows first
         let mut end = N;
         while end >= ROWS {
-            self.rows_block::<C, ROWS, FMA, false>(b, end - ROWS);
+            self.rows_block::<C, ROWS, FMA, false, WIDE>(b, end - ROWS);
             end -= ROWS;
         }
-        self.rows_rest::<C, FMA, false>(b, 0, end);
+        self.rows_rest::<C, FMA, false, WIDE>(b, 0, end);
     }
 
     /// The `r < ROWS` rows from `i0` left over by the blocks of [`ROWS`].
     #[inline(always)]
-    fn rows_rest<const C: usize, const FMA: bool, const FORWARD: bool>(
+    fn rows_rest<const C: usize, const FMA: bool, const FORWARD: bool, const WIDE: usize>(
         &self,
         b: &mut [[f64; C]; N],
         i0: usize,
@@ -186,20 +259,32 @@ impl<const N: usize> Ldlt<N> {
     ) {
         match r {
             0 => {}
-            1 => self.rows_block::<C, 1, FMA, FORWARD>(b, i0),
-            2 => self.rows_block::<C, 2, FMA, FORWARD>(b, i0),
-            _ => self.rows_block::<C, 3, FMA, FORWARD>(b, i0),
+            1 => self.rows_block::<C, 1, FMA, FORWARD, WIDE>(b, i0),
+            2 => self.rows_block::<C, 2, FMA, FORWARD, WIDE>(b, i0),
+            _ => self.rows_block::<C, 3, FMA, FORWARD, WIDE>(b, i0),
         }
     }
 
     /// Rows `i0..i0 + R` of a substitution, every column, in blocks of columns.
     #[inline(always)]
-    fn rows_block<const C: usize, const R: usize, const FMA: bool, const FORWARD: bool>(
+    fn rows_block<
+        const C: usize,
+        const R: usize,
+        const FMA: bool,
+        const FORWARD: bool,
+        const WIDE: usize,
+    >(
         &self,
         b: &mut [[f64; C]; N],
         i0: usize,
     ) {
         let mut c = 0;
+        if WIDE >= 16 {
+            while c + 16 <= C {
+                self.tile::<C, R, 16, FMA, FORWARD>(b, i0, c);
+                c += 16;
+            }
+        }
         while c + 8 <= C {
             self.tile::<C, R, 8, FMA, FORWARD>(b, i0, c);
             c += 8;
@@ -283,15 +368,6 @@ impl<const N: usize> Ldlt<N> {
     }
 }
 
-/// Whether this x86-64 CPU has AVX2 and FMA, for which the kernels of the many-column
-/// solves (here and `rnea_derivatives.rs`) are compiled a second time (the detection
-/// is cached by std).
-#[cfg(target_arch = "x86_64")]
-#[inline]
-pub(crate) fn avx2_fma() -> bool {
-    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-}
-
 /// Rows of a substitution taken into registers at a time.
 const ROWS: usize = 4;
 
@@ -346,6 +422,56 @@ fn block<'a, const C: usize, const W: usize>(
         }
     }
     row[c..c + W].copy_from_slice(&acc);
+}
+
+/// [`update_from`] for two rows at once, each pair `(src, l0, l1)` subtracting
+/// `l0 src` from the first and `l1 src` from the second, in blocks of at most 16
+/// entries (two rows' accumulators then fit the registers).
+#[inline(always)]
+fn update_two_from<'a, const C: usize>(
+    row0: &mut [f64; C],
+    row1: &mut [f64; C],
+    start: usize,
+    terms: impl Iterator<Item = (&'a [f64; C], f64, f64)> + Clone,
+) {
+    let mut c = start / 4 * 4;
+    while c + 16 <= C {
+        block_two::<C, 16>(row0, row1, c, terms.clone());
+        c += 16;
+    }
+    let t = terms.clone();
+    match (C - c) / 4 {
+        0 => {}
+        1 => block_two::<C, 4>(row0, row1, c, t),
+        2 => block_two::<C, 8>(row0, row1, c, t),
+        _ => block_two::<C, 12>(row0, row1, c, t),
+    }
+    c += (C - c) / 4 * 4;
+    while c < C {
+        block_two::<C, 1>(row0, row1, c, terms.clone());
+        c += 1;
+    }
+}
+
+#[inline(always)]
+fn block_two<'a, const C: usize, const W: usize>(
+    row0: &mut [f64; C],
+    row1: &mut [f64; C],
+    c: usize,
+    terms: impl Iterator<Item = (&'a [f64; C], f64, f64)>,
+) {
+    let mut a0: [f64; W] = row0[c..c + W].try_into().expect("block inside the row");
+    let mut a1: [f64; W] = row1[c..c + W].try_into().expect("block inside the row");
+    for (src, l0, l1) in terms {
+        let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
+        for w in 0..W {
+            // unfused, as in `block`
+            a0[w] -= l0 * x[w];
+            a1[w] -= l1 * x[w];
+        }
+    }
+    row0[c..c + W].copy_from_slice(&a0);
+    row1[c..c + W].copy_from_slice(&a1);
 }
 
 #[cfg(test)]
@@ -416,7 +542,7 @@ mod tests {
         assert!((m * x - b).norm() < 1e-10 * b.norm());
         assert!((x - f.solve_matrix(&b)).norm() < 1e-12 * x.norm());
         // without fused multiply-adds: the one-column solve's numbers, to the bit
-        f.solve_rows_with::<5, false>(&mut portable);
+        f.solve_rows_with::<5, false, 8>(&mut portable);
         let xp = SMatrix::<f64, 7, 5>::from_fn(|i, c| portable[i][c]);
         assert_eq!(xp, f.solve_matrix(&b));
     }
@@ -429,14 +555,17 @@ mod tests {
         fn check<const N: usize, const C: usize>() {
             let mut seed = 0x51ed ^ N as u64;
             let m = spd::<N>(&mut seed);
-            let rows = Ldlt::factor_by_rows(&m).unwrap();
-            let cols = Ldlt::factor_by_columns(&m).unwrap();
+            let (mut rows, mut cols) = (Ldlt::zeroed(), Ldlt::zeroed());
+            assert!(rows.factor_by_rows(&m) && cols.factor_by_columns(&m));
             assert_eq!(rows.lc, cols.lc);
             assert_eq!(rows.inv_d, cols.inv_d);
+            // and as this CPU's widest registers compile it
+            let widest = Ldlt::factor(&m).expect("positive definite");
+            assert_eq!((widest.lc, widest.inv_d), (cols.lc, cols.inv_d));
             let b: [[f64; C]; N] =
                 std::array::from_fn(|i| std::array::from_fn(|c| ((i * C + c) as f64).cos()));
             let mut x = b;
-            cols.solve_rows_with::<C, false>(&mut x);
+            cols.solve_rows_with::<C, false, 8>(&mut x);
             let bm = SMatrix::<f64, N, C>::from_fn(|i, c| b[i][c]);
             let xm = SMatrix::<f64, N, C>::from_fn(|i, c| x[i][c]);
             assert_eq!(xm, cols.solve_matrix(&bm));
@@ -444,6 +573,17 @@ mod tests {
             cols.solve_rows(&mut fused);
             let xf = SMatrix::<f64, N, C>::from_fn(|i, c| fused[i][c]);
             assert!((m * xf - bm).norm() < 1e-10 * bm.norm());
+            // the fused solve gives the same bits in 256- and 512-bit registers
+            #[cfg(target_arch = "x86_64")]
+            if lanes::runs(Lanes::Avx512) {
+                let (mut x2, mut x5) = (b, b);
+                // SAFETY: the CPU runs both tiers, checked above.
+                unsafe {
+                    cols.solve_rows_avx2(&mut x2);
+                    cols.solve_rows_avx512(&mut x5);
+                }
+                assert_eq!(x2, x5);
+            }
         }
         check::<13, 27>();
         check::<30, 60>();

@@ -36,6 +36,7 @@ pub mod induced;
 pub mod inertia;
 pub mod input_table;
 pub mod integrate;
+pub mod lanes;
 pub mod ldlt;
 pub mod model;
 pub mod muscle;

@@ -11,6 +11,7 @@
 //! `d tau/d u` as one or two dot products of a row speed's vectors with a column
 //! speed's, in tiles.
 
+use crate::lanes::{self, Lanes};
 use crate::ldlt::Ldlt;
 use crate::ModelError;
 use nalgebra::SMatrix;
@@ -30,12 +31,12 @@ pub const TERMS: [(&str, usize); 7] = [
     ("psi_d", 6),
     ("Y", 10),
 ];
-/// What the runtime makes of them, after them in the workspace: the subtree's composite
-/// inertia `Y` (as the body's), velocity operator `B = [sym - l~, 0; -2 p~, 0]` (`sym`
-/// as `Y`'s, then `l`, `p`) and force `F`, `psi''`, `Y S`, the angular part of `B^T S`,
+/// What the runtime makes of them, after them in the workspace: the subtree's velocity
+/// operator `B = [sym - l~, 0; -2 p~, 0]` (`sym` as `Y`'s, then `l`, `p`) and force
+/// `F` (with `Y`, the last of the terms, which [`composites`] turns from the body's
+/// inertia into the subtree's in place), `psi''`, `Y S`, the angular part of `B^T S`,
 /// `G_q` and `G_u`.
-const MADE: [(&str, usize); 8] = [
-    ("Y", 10),
+const MADE: [(&str, usize); 7] = [
     ("B", 12),
     ("F", 6),
     ("psi_dd", 6),
@@ -64,19 +65,20 @@ const A: usize = start(&TERMS, 2);
 const V_P: usize = start(&TERMS, 3);
 const A_P: usize = start(&TERMS, 4);
 const PSI_D: usize = start(&TERMS, 5);
-const Y_BODY: usize = start(&TERMS, 6);
+/// the body's inertia, then (after [`composites`]) its subtree's
+const Y: usize = start(&TERMS, 6);
 /// Numbers per speed of the whole workspace: the generated terms, then [`MADE`].
 pub const RNEA_WORK: usize = RNEA_TERMS + start(&MADE, MADE.len());
-const Y: usize = RNEA_TERMS + start(&MADE, 0);
-const B: usize = RNEA_TERMS + start(&MADE, 1);
-const F: usize = RNEA_TERMS + start(&MADE, 2);
-const PSI_DD: usize = RNEA_TERMS + start(&MADE, 3);
-const YS: usize = RNEA_TERMS + start(&MADE, 4);
-const BS: usize = RNEA_TERMS + start(&MADE, 5);
-const G_Q: usize = RNEA_TERMS + start(&MADE, 6);
-const G_U: usize = RNEA_TERMS + start(&MADE, 7);
-// the generated code asserts 46; the workspace's rows are 101
-const _: () = assert!(RNEA_TERMS == 46 && RNEA_WORK == 101);
+const B: usize = RNEA_TERMS + start(&MADE, 0);
+const F: usize = RNEA_TERMS + start(&MADE, 1);
+const PSI_DD: usize = RNEA_TERMS + start(&MADE, 2);
+const YS: usize = RNEA_TERMS + start(&MADE, 3);
+const BS: usize = RNEA_TERMS + start(&MADE, 4);
+const G_Q: usize = RNEA_TERMS + start(&MADE, 5);
+const G_U: usize = RNEA_TERMS + start(&MADE, 6);
+// the generated code asserts 46; the workspace's rows are 91; the composites add `Y`,
+// `B` and `F` up the tree as one run of rows
+const _: () = assert!(RNEA_TERMS == 46 && RNEA_WORK == 91 && Y + 10 == B && B + 12 == F);
 
 /// The per-speed workspace: the generated terms in its first [`RNEA_TERMS`] rows.
 pub type Terms<const NV: usize> = [[f64; NV]; RNEA_WORK];
@@ -163,23 +165,27 @@ fn at_rest<const NV: usize>(terms: &Terms<NV>, applied: &[f64; NV]) -> [f64; NV]
 
 /// [`partials_at`] at the model's own accelerations `u' = -M^-1 tau_0` (`tau_0` the
 /// inverse dynamics at zero accelerations less the loads' generalized forces
-/// `applied`), and the mass matrix's factor, which the Jacobian's solve reuses; a mass
-/// matrix that is not positive definite is an error naming `q`.
+/// `applied`), with the mass matrix's factor into `chol`, which the Jacobian's solve
+/// reuses; a mass matrix that is not positive definite is an error naming `q`.
+#[allow(clippy::too_many_arguments)]
 pub fn partials_at_own_rates<const NV: usize, const NX: usize>(
     q: &[f64],
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
     applied: &[f64; NV],
     m: &mut SMatrix<f64, NV, NV>,
+    chol: &mut Ldlt<NV>,
     rows: &mut [[f64; NX]; NV],
-) -> Result<Ldlt<NV>, ModelError> {
+) -> Result<(), ModelError> {
     mass_stage(terms, tree, m);
     let tau0 = at_rest(terms, applied);
-    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
+    if !chol.factor_into(m) {
+        return Err(ModelError::SingularMassMatrix { q: q.to_vec() });
+    }
     let mut a = tau0.map(|t| -t);
     chol.solve_in_place(&mut a);
     rates_stage(terms, tree, &a, rows);
-    Ok(chol)
+    Ok(())
 }
 
 /// The bodies' dynamics, the composites, `psi''`, `Y S` and the mass matrix.
@@ -188,18 +194,29 @@ fn mass_stage<const NV: usize>(
     tree: &SpeedTree<NV>,
     m: &mut SMatrix<f64, NV, NV>,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::ldlt::avx2_fma() {
-        // SAFETY: both features are present, checked on the line above.
-        unsafe { mass_stage_fma(terms, tree, m) };
-        return;
+    match lanes::widest() {
+        // SAFETY (both): `widest` found the tier's features on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx512 => unsafe { mass_stage_avx512(terms, tree, m) },
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx2 => unsafe { mass_stage_avx2(terms, tree, m) },
+        _ => mass_stage_with::<NV, false>(terms, tree, m),
     }
-    mass_stage_with::<NV, false>(terms, tree, m);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn mass_stage_fma<const NV: usize>(
+unsafe fn mass_stage_avx2<const NV: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    m: &mut SMatrix<f64, NV, NV>,
+) {
+    mass_stage_with::<NV, true>(terms, tree, m);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn mass_stage_avx512<const NV: usize>(
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
     m: &mut SMatrix<f64, NV, NV>,
@@ -227,18 +244,30 @@ fn rates_stage<const NV: usize, const NX: usize>(
     rows: &mut [[f64; NX]; NV],
 ) {
     assert_eq!(NX, 2 * NV, "rows of {NX} for {NV} speeds");
-    #[cfg(target_arch = "x86_64")]
-    if crate::ldlt::avx2_fma() {
-        // SAFETY: both features are present, checked on the line above.
-        unsafe { rates_stage_fma(terms, tree, a, rows) };
-        return;
+    match lanes::widest() {
+        // SAFETY (both): `widest` found the tier's features on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx512 => unsafe { rates_stage_avx512(terms, tree, a, rows) },
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx2 => unsafe { rates_stage_avx2(terms, tree, a, rows) },
+        _ => rates_stage_with::<NV, NX, false>(terms, tree, a, rows),
     }
-    rates_stage_with::<NV, NX, false>(terms, tree, a, rows);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn rates_stage_fma<const NV: usize, const NX: usize>(
+unsafe fn rates_stage_avx2<const NV: usize, const NX: usize>(
+    terms: &mut Terms<NV>,
+    tree: &SpeedTree<NV>,
+    a: &[f64; NV],
+    rows: &mut [[f64; NX]; NV],
+) {
+    rates_stage_with::<NV, NX, true>(terms, tree, a, rows);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn rates_stage_avx512<const NV: usize, const NX: usize>(
     terms: &mut Terms<NV>,
     tree: &SpeedTree<NV>,
     a: &[f64; NV],
@@ -322,7 +351,7 @@ fn bodies<const NV: usize>(terms: &mut Terms<NV>) {
         let vp: V6 = column(terms, V_P, j);
         let ap: V6 = column(terms, A_P, j);
         let psi_d: V6 = column(terms, PSI_D, j);
-        let y: [f64; 10] = column(terms, Y_BODY, j);
+        let y: [f64; 10] = column(terms, Y, j);
         let mom = inertia_apply(&y, &v);
         let ya = inertia_apply(&y, &a);
         let vm = cross_force(&v, &mom);
@@ -355,9 +384,6 @@ fn bodies<const NV: usize>(terms: &mut Terms<NV>) {
         for k in 0..3 {
             terms[B + 6 + k][j] = mom[k];
             terms[B + 9 + k][j] = mom[3 + k];
-        }
-        for k in 0..10 {
-            terms[Y + k][j] = y[k];
         }
         let axs = cross_motion(&ap, &s);
         let vpsi = cross_motion(&vp, &psi_d);
@@ -787,6 +813,61 @@ mod tests {
                     "u ({i}, {j})"
                 );
                 assert!((m[(i, j)] - mij).abs() < 1e-14, "M ({i}, {j})");
+            }
+        }
+    }
+
+    /// The stages give the same bits in 256- and 512-bit registers (where the CPU has
+    /// both), and the portable ones agree with them to rounding.
+    #[test]
+    fn the_fused_tiers_agree_to_the_bit() {
+        let (relation, parent) = branched();
+        let order = [0, 1, 3, 6, 2, 4, 5];
+        let tree = SpeedTree {
+            relation,
+            parent,
+            order,
+            ordered: false,
+        };
+        let mut seed = 11;
+        let t = random_terms(&mut seed);
+        let a: [f64; NV] = std::array::from_fn(|i| (i as f64 - 3.0) * 0.3);
+        let run = |tier: Lanes| {
+            let (mut x, mut m) = (t, SMatrix::<f64, NV, NV>::zeros());
+            let mut rows = [[0.0; 2 * NV]; NV];
+            match tier {
+                // SAFETY (both): called only where the CPU runs the tier.
+                #[cfg(target_arch = "x86_64")]
+                Lanes::Avx512 => unsafe {
+                    mass_stage_avx512(&mut x, &tree, &mut m);
+                    rates_stage_avx512(&mut x, &tree, &a, &mut rows);
+                },
+                #[cfg(target_arch = "x86_64")]
+                Lanes::Avx2 => unsafe {
+                    mass_stage_avx2(&mut x, &tree, &mut m);
+                    rates_stage_avx2(&mut x, &tree, &a, &mut rows);
+                },
+                _ => {
+                    mass_stage_with::<NV, false>(&mut x, &tree, &mut m);
+                    rates_stage_with::<NV, { 2 * NV }, false>(&mut x, &tree, &a, &mut rows);
+                }
+            }
+            (m, rows)
+        };
+        let (m0, r0) = run(Lanes::Portable);
+        let close = |(m, r): &(SMatrix<f64, NV, NV>, [[f64; 2 * NV]; NV])| {
+            assert!((m - m0).amax() < 1e-13);
+            for (a, b) in r.iter().flatten().zip(r0.iter().flatten()) {
+                assert!((a - b).abs() < 1e-13, "{a} against {b}");
+            }
+        };
+        if lanes::runs(Lanes::Avx2) {
+            let r2 = run(Lanes::Avx2);
+            close(&r2);
+            if lanes::runs(Lanes::Avx512) {
+                let r5 = run(Lanes::Avx512);
+                assert_eq!(r5.0, r2.0);
+                assert_eq!(r5.1, r2.1);
             }
         }
     }

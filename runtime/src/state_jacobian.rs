@@ -24,7 +24,10 @@ pub fn state_jacobian_into<const NQ: usize, const NV: usize, const NX: usize>(
     rates: Option<RatePartials<'_, NQ, NV>>,
     out: &mut [f64],
 ) -> Result<(), ModelError> {
-    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
+    let mut chol = Ldlt::zeroed();
+    if !chol.factor_into(m) {
+        return Err(ModelError::SingularMassMatrix { q: q.to_vec() });
+    }
     factored_state_jacobian_into(&chol, rows, rates, out);
     Ok(())
 }
@@ -103,7 +106,10 @@ pub fn state_jacobian_with_muscles_into<
     muscles: &MusclePartials<'_, NQ, NV, NM>,
     out: &mut [f64],
 ) -> Result<(), ModelError> {
-    let chol = Ldlt::factor(m).ok_or_else(|| ModelError::SingularMassMatrix { q: q.to_vec() })?;
+    let mut chol = Ldlt::zeroed();
+    if !chol.factor_into(m) {
+        return Err(ModelError::SingularMassMatrix { q: q.to_vec() });
+    }
     factored_state_jacobian_with_muscles_into::<NQ, NV, NX, NS, NM>(
         &chol, rows, rates, muscles, out,
     );
