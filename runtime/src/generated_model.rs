@@ -49,7 +49,10 @@ macro_rules! impl_model {
             fn mass_matrix(&self, x: &[f64], out: &mut ::nalgebra::DMatrix<f64>) -> Result<(), $crate::ModelError> {
                 let (q, _) = split_state(&state_of(x)?);
                 let m = mass_matrix(&self.params, &q);
-                out.resize_mut(NV, NV, 0.0);
+                // resizing to the same shape still copies the matrix
+                if out.shape() != (NV, NV) {
+                    out.resize_mut(NV, NV, 0.0);
+                }
                 out.copy_from(&m);
                 Ok(())
             }

@@ -160,8 +160,8 @@ impl<const N: usize> Ldlt<N> {
         x
     }
 
-    /// Overwrite `x` (length `N`) with `M^-1 x`: forward substitution along `L`'s rows,
-    /// the backward one by subtracting each solved entry from those above it.
+    /// Overwrite `x` (length `N`) with `M^-1 x`: both substitutions by subtracting each
+    /// solved entry from the entries still to solve.
     #[inline]
     pub fn solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(
@@ -170,12 +170,14 @@ impl<const N: usize> Ldlt<N> {
             "right-hand side of length {} for a {N}x{N} matrix",
             x.len()
         );
-        for i in 0..N {
-            let mut s = x[i];
-            for k in 0..i {
-                s -= self.lc[k][i] * x[k];
+        // forward, by L's columns: each solved entry subtracted from those below it
+        // (the entries' subtractions in the same order as along L's rows, but the
+        // chains run side by side instead of one after another)
+        for k in 0..N {
+            let xk = x[k];
+            for i in k + 1..N {
+                x[i] -= self.lc[k][i] * xk;
             }
-            x[i] = s;
         }
         for i in 0..N {
             x[i] *= self.inv_d[i];

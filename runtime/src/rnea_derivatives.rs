@@ -422,9 +422,10 @@ fn accelerate<const NV: usize>(
     order: &[usize; NV],
     a: &[f64; NV],
 ) {
-    // down the tree: each speed's body's change of acceleration; up: each subtree's
-    // sum of a_k Y_k S_k
+    // down the tree: each speed's body's change of acceleration, and its parent's (by
+    // component, as the per-speed products below read it)
     let mut da = [[0.0; 6]; NV];
+    let mut dap = [[0.0; NV]; 6];
     for &j in order {
         let s: V6 = column(terms, S, j);
         let base = if parent[j] == NO_PARENT {
@@ -432,32 +433,22 @@ fn accelerate<const NV: usize>(
         } else {
             da[parent[j]]
         };
+        for k in 0..6 {
+            dap[k][j] = base[k];
+        }
         da[j] = std::array::from_fn(|k| base[k] + s[k] * a[j]);
     }
-    let mut z = [[0.0; 6]; NV];
+    // up: each subtree's sum of a_k Y_k S_k, by component
+    let mut zc = [[0.0; NV]; 6];
     for &j in order.iter().rev() {
-        let ys: V6 = column(terms, YS, j);
         for k in 0..6 {
-            z[j][k] += ys[k] * a[j];
+            zc[k][j] += terms[YS + k][j] * a[j];
         }
         if parent[j] != NO_PARENT {
-            let (p, zj) = (parent[j], z[j]);
+            let p = parent[j];
             for k in 0..6 {
-                z[p][k] += zj[k];
+                zc[k][p] += zc[k][j];
             }
-        }
-    }
-    // per speed, side by side: the parent's change, in components by speed
-    let mut dap = [[0.0; NV]; 6];
-    let mut zc = [[0.0; NV]; 6];
-    for j in 0..NV {
-        for k in 0..6 {
-            dap[k][j] = if parent[j] == NO_PARENT {
-                0.0
-            } else {
-                da[parent[j]][k]
-            };
-            zc[k][j] = z[j][k];
         }
     }
     for j in 0..NV {

@@ -10,9 +10,9 @@ pub(super) fn model_impl(w: &mut String, cx: &Ctx) {
     let has_jac = cx.has_jac;
     let fma = cx.fma;
     let jac_impl = if has_jac && has_m {
-        "jac.resize_mut(NS, NS, 0.0);\n        jacobian_into(&self.params, _t, &x, &i, jac.as_mut_slice())?;\n        Ok(true)"
+        "// resizing to the same shape still copies the matrix\n        if jac.shape() != (NS, NS) {\n            jac.resize_mut(NS, NS, 0.0);\n        }\n        jacobian_into(&self.params, _t, &x, &i, jac.as_mut_slice())?;\n        Ok(true)"
     } else if has_jac {
-        "jac.resize_mut(NX, NX, 0.0);\n        jacobian_into(&self.params, &x, &i, jac.as_mut_slice())?;\n        Ok(true)"
+        "// resizing to the same shape still copies the matrix\n        if jac.shape() != (NX, NX) {\n            jac.resize_mut(NX, NX, 0.0);\n        }\n        jacobian_into(&self.params, &x, &i, jac.as_mut_slice())?;\n        Ok(true)"
     } else {
         "let _ = (x, i, jac);\n        Ok(false)"
     };
