@@ -102,7 +102,7 @@ impl Frames {
         rel: &[[Atom; 3]; 3],
     ) -> usize {
         let r: Vec<Vec<Atom>> = r.iter().map(|row| row.to_vec()).collect();
-        let key = r.iter().flatten().cloned().collect();
+        let key = flat(&r);
         let rel = rel.iter().map(|row| row.to_vec()).collect();
         self.frame(name, key, r, omega.to_vec(), Some((parent, rel)))
     }

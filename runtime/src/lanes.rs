@@ -24,10 +24,12 @@ pub enum Lanes {
 pub fn widest() -> Lanes {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::is_x86_feature_detected!("avx512f") {
+        // the AVX-512 kernels are compiled with AVX2 and FMA as well
+        let avx2 = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        if avx2 && std::is_x86_feature_detected!("avx512f") {
             return Lanes::Avx512;
         }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if avx2 {
             return Lanes::Avx2;
         }
     }

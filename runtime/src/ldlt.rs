@@ -141,10 +141,12 @@ impl<const N: usize> Ldlt<N> {
             }
             j += 2;
         }
+        // an odd last column alone, beside a row nothing reads
         if j < N {
             let mut v: [f64; N] = std::array::from_fn(|i| m[(i, j)]);
-            let pairs = (0..j).map(|k| (&ldc[k], &lc[k][j]));
-            update_from::<N>(&mut v, j, pairs);
+            let mut unused = [0.0; N];
+            let pairs = (0..j).map(|k| (&ldc[k], lc[k][j], 0.0));
+            update_two_from::<N>(&mut v, &mut unused, j, pairs);
             if !finish(j, &v, &mut ldc, lc, inv_d) {
                 return false;
             }
@@ -377,58 +379,10 @@ const ROWS: usize = 4;
 /// 105 ns at 6, even at 12; 2.1 against 1.4 us at 30 without AVX2).
 const BY_ROWS_MAX: usize = 12;
 
-/// `row[i] -= sum l * src[i]` over the pairs `(src, l)` in their order, for the entries
-/// from `start` on (from the block of four that holds it), as few blocks of entries as
-/// fit the registers, so that the chains of dependent subtractions run side by side.
-#[inline(always)]
-fn update_from<'a, const C: usize>(
-    row: &mut [f64; C],
-    start: usize,
-    terms: impl Iterator<Item = (&'a [f64; C], &'a f64)> + Clone,
-) {
-    let mut c = start / 4 * 4;
-    while c + 32 <= C {
-        block::<C, 32>(row, c, terms.clone());
-        c += 32;
-    }
-    let t = terms.clone();
-    match (C - c) / 4 {
-        0 => {}
-        1 => block::<C, 4>(row, c, t),
-        2 => block::<C, 8>(row, c, t),
-        3 => block::<C, 12>(row, c, t),
-        4 => block::<C, 16>(row, c, t),
-        5 => block::<C, 20>(row, c, t),
-        6 => block::<C, 24>(row, c, t),
-        _ => block::<C, 28>(row, c, t),
-    }
-    c += (C - c) / 4 * 4;
-    while c < C {
-        block::<C, 1>(row, c, terms.clone());
-        c += 1;
-    }
-}
-
-#[inline(always)]
-fn block<'a, const C: usize, const W: usize>(
-    row: &mut [f64; C],
-    c: usize,
-    terms: impl Iterator<Item = (&'a [f64; C], &'a f64)>,
-) {
-    let mut acc: [f64; W] = row[c..c + W].try_into().expect("block inside the row");
-    for (src, &l) in terms {
-        let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
-        for w in 0..W {
-            // unfused: the factor keeps the row-by-row algorithm's bits
-            acc[w] -= l * x[w];
-        }
-    }
-    row[c..c + W].copy_from_slice(&acc);
-}
-
-/// [`update_from`] for two rows at once, each pair `(src, l0, l1)` subtracting
-/// `l0 src` from the first and `l1 src` from the second, in blocks of at most 16
-/// entries (two rows' accumulators then fit the registers).
+/// `row0[i] -= sum l0 * src[i]` and `row1[i] -= sum l1 * src[i]` over the triples
+/// `(src, l0, l1)` in their order, for the entries from `start` on (from the block of
+/// four that holds it), in blocks of at most 16 entries (two rows' accumulators then
+/// fit the registers), so that the chains of dependent subtractions run side by side.
 #[inline(always)]
 fn update_two_from<'a, const C: usize>(
     row0: &mut [f64; C],
@@ -467,7 +421,7 @@ fn block_two<'a, const C: usize, const W: usize>(
     for (src, l0, l1) in terms {
         let x: &[f64; W] = src[c..c + W].try_into().expect("block inside the row");
         for w in 0..W {
-            // unfused, as in `block`
+            // unfused: the factor keeps the row-by-row algorithm's bits
             a0[w] -= l0 * x[w];
             a1[w] -= l1 * x[w];
         }
