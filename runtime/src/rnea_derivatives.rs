@@ -863,6 +863,32 @@ mod tests {
         }
     }
 
+    /// Bodies without mass give a mass matrix that is not positive definite: an error
+    /// naming the coordinates, not a factor of it.
+    #[test]
+    fn a_massless_tree_is_an_error_naming_q() {
+        let (relation, parent) = branched();
+        let tree = SpeedTree {
+            relation,
+            parent,
+            order: [0, 1, 3, 6, 2, 4, 5],
+            ordered: false,
+        };
+        let mut seed = 7;
+        let mut t = random_terms(&mut seed);
+        for row in &mut t[Y..Y + 10] {
+            row.fill(0.0);
+        }
+        let q = [0.5; NV];
+        let (mut m, mut chol) = (SMatrix::<f64, NV, NV>::zeros(), Ldlt::zeroed());
+        let mut rows = [[0.0; 2 * NV]; NV];
+        let r = partials_at_own_rates(&q, &mut t, &tree, &[0.0; NV], &mut m, &mut chol, &mut rows);
+        match r {
+            Err(ModelError::SingularMassMatrix { q: at }) => assert_eq!(at, q.to_vec()),
+            other => panic!("{other:?}"),
+        }
+    }
+
     /// The correction for the accelerations is linear in them, zero at zero, and moves
     /// only `psi''` and the subtrees' forces.
     #[test]
