@@ -66,8 +66,37 @@ pub enum ModelError {
         t: f64,
         state: NamedState,
     },
+    /// An input table was read outside its time range: the run outlasts the
+    /// table, which no shorter step changes.
+    #[error("{0}")]
+    InputTable(String),
     #[error("{0}")]
     Other(String),
+}
+
+impl ModelError {
+    /// Whether the error is the model refusing the state it was given (a muscle
+    /// outside its curves, a coordinate outside a length's range, a singular mass
+    /// matrix, a non-finite result), which a solver meeting it at a trial state
+    /// (a Runge-Kutta stage, a Newton iterate) answers with a shorter step, as
+    /// CVODE does with a right-hand side's recoverable error.  The others (wrong
+    /// lengths, bad parameters) hold at every state, so no step can help.
+    pub fn is_state_refusal(&self) -> bool {
+        match self {
+            ModelError::SingularMassMatrix { .. }
+            | ModelError::Eccentric { .. }
+            | ModelError::OutsideValidRange { .. }
+            | ModelError::NonFiniteOutput { .. }
+            | ModelError::Other(_) => true,
+            ModelError::UnknownParameter { .. }
+            | ModelError::NonFiniteParameter { .. }
+            | ModelError::StateLength { .. }
+            | ModelError::InputLength { .. }
+            | ModelError::InputTable(_)
+            | ModelError::InvalidMuscleParameter { .. }
+            | ModelError::InvalidParameter { .. } => false,
+        }
+    }
 }
 
 /// A state with its component names, printed as `name = value, ...` so an error
@@ -157,6 +186,25 @@ pub enum StepFailure {
     },
     #[error("more than {max_steps} steps")]
     TooManySteps { max_steps: usize },
+    /// The right-hand side refused the trial states of every attempt down to the
+    /// smallest step (see [`ModelError::is_state_refusal`]): the last refusal.
+    #[error("the model refused the trial states of every step down to h = {h:e} (minimum {h_min:e}): {cause}")]
+    Refused {
+        h: f64,
+        h_min: f64,
+        cause: Box<ModelError>,
+    },
+}
+
+impl StepFailure {
+    /// The model's refusal of a trial state, if this failure is one: what a solver
+    /// answers with a shorter step.
+    pub fn refusal(self) -> Result<ModelError, StepFailure> {
+        match self {
+            StepFailure::Model(e) if e.is_state_refusal() => Ok(e),
+            other => Err(other),
+        }
+    }
 }
 
 /// States larger than this in magnitude are reported as a blow-up, not as a

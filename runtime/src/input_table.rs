@@ -196,10 +196,10 @@ fn inputs_list(inputs: &[String]) -> String {
 }
 
 /// A table error inside a right-hand side (an out-of-range time) becomes
-/// [`ModelError::Other`] carrying the full message.
+/// [`ModelError::InputTable`] carrying the full message.
 impl From<InputTableError> for ModelError {
     fn from(e: InputTableError) -> Self {
-        ModelError::Other(e.to_string())
+        ModelError::InputTable(e.to_string())
     }
 }
 

@@ -762,10 +762,10 @@ fn run_fixed(
             Some(h_last) if k > n_full => (h_last, t_end),
             _ => (h, t0 + k as f64 * h),
         };
-        x_new.copy_from_slice(&x);
-        if let Err(cause) = stepper.step(system, t, h_k, &mut x_new) {
-            return Err(run.fail(k, t, h_k, &x, cause));
-        }
+        let split = match fixed_step(stepper, system, t, h_k, &x, &mut x_new, run.opts.h_min) {
+            Ok(split) => split,
+            Err(cause) => return Err(run.fail(k, t, h_k, &x, cause)),
+        };
         if !all_finite(&x_new) {
             let cause = run.non_finite(t_new, &x_new);
             return Err(run.fail(k, t, h_k, &x, cause));
@@ -778,7 +778,8 @@ fn run_fixed(
         let grid_inside = matches!(&output, FixedOutput::Grid(g) if g.inside(t_new));
         let interpolate = crossed || grid_inside;
         if interpolate {
-            match stepper.start_derivative() {
+            // after a split step the method's start derivative is its last half's
+            match stepper.start_derivative().filter(|_| !split) {
                 Some(d) => f0.copy_from_slice(d),
                 None if f1_current => f0.copy_from_slice(&f1),
                 None => system
@@ -855,6 +856,78 @@ fn run_fixed(
         stepper,
         StopReason::EndTime,
     ))
+}
+
+/// One step of a fixed-step method from `(t, x)` into `x_new`; whether it was split.
+///
+/// A trial state the model refuses ([`crate::ModelError::is_state_refusal`]: a stage
+/// or Newton iterate that overshoots into a state a muscle cannot take) makes the
+/// method cross the step in sub-steps instead, as an adaptive method shortens a
+/// step: a refused sub-step is halved (down to `h_min`, then [`StepFailure::Refused`]),
+/// an accepted one lets the next double, and the step still ends at `t + h`.  A
+/// sub-step must also end at a state the model takes (Euler does not evaluate its
+/// end), except the last, whose end is the next step's start.
+fn fixed_step(
+    stepper: &mut dyn FixedStepper,
+    system: &dyn OdeSystem,
+    t: f64,
+    h: f64,
+    x: &[f64],
+    x_new: &mut [f64],
+    h_min: f64,
+) -> Result<bool, StepFailure> {
+    x_new.copy_from_slice(x);
+    let mut cause = match stepper.step(system, t, h, x_new) {
+        Ok(()) => return Ok(false),
+        Err(e) => e.refusal()?,
+    };
+    // A refused start state is an accepted state the model no longer takes (a
+    // method that does not evaluate its end point stepped there): no shorter
+    // step helps, so the run ends naming the state itself.
+    let mut dx = vec![0.0; x.len()];
+    system.rhs(t, x, &mut dx).map_err(StepFailure::Model)?;
+    let t_end = t + h;
+    let (mut t_sub, mut x_sub) = (t, x.to_vec());
+    let mut s = 0.5 * h;
+    loop {
+        if s < h_min || t_sub + s == t_sub {
+            return Err(StepFailure::Refused {
+                h: s,
+                h_min,
+                cause: Box::new(cause),
+            });
+        }
+        let last = t_sub + s >= t_end;
+        let s_k = if last { t_end - t_sub } else { s };
+        x_new.copy_from_slice(&x_sub);
+        let outcome = stepper.step(system, t_sub, s_k, x_new).and_then(|()| {
+            if !all_finite(x_new) {
+                return Err(StepFailure::NonFinite {
+                    t: t_sub + s_k,
+                    state: crate::error::NamedState::new(&system.state_names(), x_new),
+                });
+            }
+            system.project(x_new);
+            if !last {
+                system
+                    .rhs(t_sub + s_k, x_new, &mut dx)
+                    .map_err(StepFailure::Model)?;
+            }
+            Ok(())
+        });
+        match outcome {
+            Ok(()) if last => return Ok(true),
+            Ok(()) => {
+                t_sub += s_k;
+                x_sub.copy_from_slice(x_new);
+                s *= 2.0;
+            }
+            Err(e) => {
+                cause = e.refusal()?;
+                s *= 0.5;
+            }
+        }
+    }
 }
 
 /// Adaptive loop (any [`AdaptiveStepper`]).  Steps are clamped only to land on

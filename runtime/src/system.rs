@@ -150,7 +150,7 @@ pub enum Inputs<'a> {
     VecFn(VecInputFn<'a>),
     /// `u(t)` interpolated from a measured table ([`crate::input_table`]).  Time
     /// only, so the model's analytic Jacobian stays valid; a time outside the
-    /// table's range makes `rhs` fail with [`ModelError::Other`] naming the time
+    /// table's range makes `rhs` fail with [`ModelError::InputTable`] naming the time
     /// and the range.
     Table(BoundTable),
 }

@@ -95,6 +95,40 @@ impl OdeSystem for HarmonicOscillator {
     }
 }
 
+/// Saturating decay `x' = -k tanh x`, exact `sinh x = sinh x0 exp(-k t)`: a
+/// strongly nonlinear problem on which Newton's first iterate from a large `x0`
+/// overshoots far past zero (the Jacobian `-k sech^2 x0` is nearly zero there),
+/// while the solution decays monotonically to 0.  With [`Refusing`] it makes an
+/// implicit method meet a refused Newton iterate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TanhDecay {
+    pub k: f64,
+    pub x0: f64,
+}
+
+impl TanhDecay {
+    pub fn exact(&self, t: f64) -> Vec<f64> {
+        vec![(self.x0.sinh() * (-self.k * t).exp()).asinh()]
+    }
+}
+
+impl OdeSystem for TanhDecay {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        dx[0] = -self.k * x[0].tanh();
+        Ok(())
+    }
+    fn jacobian(&self, _t: f64, x: &[f64], jac: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        jac[(0, 0)] = -self.k / x[0].cosh().powi(2);
+        Ok(true)
+    }
+    fn state_names(&self) -> Vec<String> {
+        vec!["x".into()]
+    }
+}
+
 /// Stiff relaxation onto a moving target: `x' = -lambda (x - cos t)`.
 /// Exact: `x = (lambda^2 cos t + lambda sin t) / (lambda^2 + 1) + C exp(-lambda t)`
 /// with `C = x0 - lambda^2 / (lambda^2 + 1)`.  Explicit methods need
@@ -279,6 +313,57 @@ impl<S: OdeSystem> OdeSystem for NoJacobian<S> {
     }
     fn state_names(&self) -> Vec<String> {
         self.0.state_names()
+    }
+}
+
+/// The wrapped system, refusing every state whose component `component` lies
+/// outside `[lo, hi]` (as a muscle refuses a fiber length beyond its curves): for
+/// problems whose solution stays inside while a solver's trial states (stages that
+/// overshoot, Newton iterates) do not.  Counts its refusals.
+#[derive(Debug)]
+pub struct Refusing<S> {
+    pub inner: S,
+    pub component: usize,
+    pub lo: f64,
+    pub hi: f64,
+    pub refusals: std::cell::Cell<usize>,
+}
+
+impl<S> Refusing<S> {
+    pub fn new(inner: S, component: usize, lo: f64, hi: f64) -> Self {
+        Refusing {
+            inner,
+            component,
+            lo,
+            hi,
+            refusals: std::cell::Cell::new(0),
+        }
+    }
+}
+
+impl<S: OdeSystem> OdeSystem for Refusing<S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn n_coordinates(&self) -> usize {
+        self.inner.n_coordinates()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ModelError> {
+        let v = x[self.component];
+        if !(self.lo..=self.hi).contains(&v) {
+            self.refusals.set(self.refusals.get() + 1);
+            return Err(ModelError::Other(format!(
+                "x{} = {v} is outside [{}, {}]",
+                self.component, self.lo, self.hi
+            )));
+        }
+        self.inner.rhs(t, x, dx)
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) -> Result<bool, ModelError> {
+        self.inner.jacobian(t, x, jac)
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.inner.state_names()
     }
 }
 

@@ -136,10 +136,16 @@ fn a_right_hand_side_error_is_reported_for_every_solver() {
         let err = simulate(&FailsAbove(2.05), solver, &[0.0], 0.0, &opts, &mut traj)
             .expect_err("x = t passes 2.05");
         let e = err.step_error().expect("a step error");
-        assert!(
-            matches!(e.cause, StepFailure::Model(ModelError::Other(_))),
-            "{solver}: {err}"
-        );
+        // Either the step's start state itself is refused (Euler stepped past
+        // 2.05 without evaluating its end) or every shorter trial was, down to
+        // the smallest step: both name the model's message.
+        let refusal = match &e.cause {
+            StepFailure::Model(m) => m,
+            StepFailure::Refused { cause, .. } => cause.as_ref(),
+            other => panic!("{solver}: {other}"),
+        };
+        assert!(matches!(refusal, ModelError::Other(_)), "{solver}: {err}");
+        assert!(err.to_string().contains("beyond the model's range"), "{err}");
         // The failing evaluation is at x > 2.05, within a step of t = 2.05
         // (dopri5's steps grow large on this trivial problem).
         let t_min = if solver.is_adaptive() { 0.0 } else { 1.9 };

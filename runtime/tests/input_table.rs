@@ -687,7 +687,7 @@ fn running_past_the_end_of_the_table_fails_naming_the_time_and_range() {
     // rhs itself: a ModelError carrying the table's message.
     let e = sys.rhs(2.5, &[0.0, 0.0], &mut [0.0; 2]).unwrap_err();
     assert!(
-        matches!(&e, ModelError::Other(m) if m.contains("time 2.5 is outside the table's range [0, 2]")),
+        matches!(&e, ModelError::InputTable(m) if m.contains("time 2.5 is outside the table's range [0, 2]")),
         "{e:?}"
     );
     let mut traj = Trajectory::new();
@@ -705,7 +705,7 @@ fn running_past_the_end_of_the_table_fails_naming_the_time_and_range() {
     // tolerance); the next one needs t = 2.005.
     assert!((step.t - 2.0).abs() < 1e-12, "failed from t = {}", step.t);
     assert!(
-        matches!(&step.cause, StepFailure::Model(ModelError::Other(m)) if m.contains("outside the table's range [0, 2]")),
+        matches!(&step.cause, StepFailure::Model(ModelError::InputTable(m)) if m.contains("outside the table's range [0, 2]")),
         "{e}"
     );
     // Samples up to the table's end were delivered.

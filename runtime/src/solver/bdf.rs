@@ -65,13 +65,15 @@
 //! order and the older points.  A larger change, or a step that does not continue
 //! the last one in time, restarts at order 1 from `f(t, x)`.
 //!
-//! Failures: an error of the right-hand side, a non-finite `f` at a state the method
-//! restarts from, and a non-finite Jacobian are hard errors; non-finite values
-//! during Newton and singular iteration matrices shrink the step; a step below
-//! `h_min` is a [`StepFailure::StepSizeUnderflow`].  A step does not allocate: the
+//! Failures: an error of the right-hand side at a state the method restarts from, a
+//! non-finite `f` there, and a non-finite Jacobian are hard errors; non-finite values
+//! during Newton, Newton iterates the model refuses
+//! ([`crate::ModelError::is_state_refusal`]) and singular iteration matrices shrink
+//! the step; a step below `h_min` is a [`StepFailure::StepSizeUnderflow`], or
+//! [`StepFailure::Refused`] naming the model's refusal where that was the last cause.  A step does not allocate: the
 //! LU is computed in place in a preallocated matrix.
 
-use super::{all_finite, check_derivative, max_abs, AcceptedStep, SolverOptions};
+use super::{all_finite, check_derivative, underflow, AcceptedStep, SolverOptions};
 use crate::error::StepFailure;
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::DMatrix;
@@ -175,6 +177,8 @@ pub struct Bdf {
     pub error_rejections: usize,
     /// Restarts at order 1 after the first step (a changed state or time).
     pub restarts: usize,
+    /// The model's refusal of a Newton iterate in the current attempt, if any.
+    refused: Option<crate::ModelError>,
 }
 
 impl std::fmt::Debug for Bdf {
@@ -244,6 +248,7 @@ impl Bdf {
             newton_failures: 0,
             error_rejections: 0,
             restarts: 0,
+            refused: None,
         };
         s.set_coefficients();
         s
@@ -312,7 +317,14 @@ impl Bdf {
         for i in 0..n {
             self.y[i] = x0[i] + h0 * self.f0[i];
         }
-        system.rhs(t0 + h0, &self.y, &mut self.fbuf)?;
+        if let Err(e) = system.rhs(t0 + h0, &self.y, &mut self.fbuf) {
+            // the Euler step's state is refused: start from that small step
+            return if e.is_state_refusal() {
+                Ok(h0.max(self.h_min))
+            } else {
+                Err(e.into())
+            };
+        }
         let d2 = rms(&mut (0..n).map(|i| (self.fbuf[i] - self.f0[i]) / sc(x0[i]))) / h0;
         let dmax = d1.max(d2);
         let h1 = if dmax <= 1e-15 || !dmax.is_finite() {
@@ -531,7 +543,11 @@ impl Bdf {
         let mut rate = 0.0;
         let mut dy_old = 0.0;
         for iter in 1..=NEWTON_MAXITER {
-            system.rhs(t_new, &self.y, &mut self.fbuf)?;
+            if let Err(e) = system.rhs(t_new, &self.y, &mut self.fbuf) {
+                // a refused iterate: retried shorter, as a diverged iteration
+                self.refused = Some(StepFailure::from(e).refusal()?);
+                return Ok(Newton::Failed { diverged: true });
+            }
             if !all_finite(&self.fbuf) {
                 return Ok(Newton::Failed { diverged: true });
             }
@@ -610,14 +626,10 @@ impl Bdf {
         let mut rejected = 0usize;
         let mut singular = 0usize;
         let mut last_error = f64::NAN;
+        self.refused = None;
         loop {
             if h.is_nan() || h < self.h_min || 0.1 * h <= t.abs() * f64::EPSILON {
-                return Err(StepFailure::StepSizeUnderflow {
-                    h,
-                    h_min: self.h_min,
-                    error_estimate: last_error,
-                    max_abs_state: max_abs(x),
-                });
+                return Err(underflow(h, self.h_min, last_error, x, self.refused.take()));
             }
             if !self.jac_valid {
                 self.compute_jacobian(system, t, x)?;
@@ -641,6 +653,7 @@ impl Bdf {
                 continue;
             }
             self.predict();
+            self.refused = None;
             for i in 0..n {
                 self.scale[i] = self.atol + self.rtol * self.y_pred[i].abs().max(x[i].abs());
             }

@@ -13,14 +13,18 @@
 //! step may not grow again until a step is accepted.
 //!
 //! A non-finite error estimate (the solution blew up inside the step) is a
-//! rejection; an error returned by the right-hand side is a hard error (models
-//! signal invalid states that way, and shrinking the step would hide it), and so
-//! is a non-finite derivative at the current state itself.  A step-size underflow
+//! rejection, and so is a trial stage the model refuses
+//! ([`crate::ModelError::is_state_refusal`]: a muscle pushed off its curves by a
+//! stage that overshoots), retried with the smallest factor as CVODE retries a
+//! right-hand side's recoverable error; the step fails only below its minimum,
+//! naming the last refusal ([`StepFailure::Refused`]).  A refusal of the current
+//! state itself, any other error of the right-hand side and a non-finite
+//! derivative at the current state are hard errors: no step can avoid them.  A step-size underflow
 //! reports the size of the state, so that a blown-up solution (|x| beyond
 //! [`crate::error::BLOW_UP_MAGNITUDE`]) is not mistaken for a singularity.
 
 pub use super::AcceptedStep;
-use super::{check_derivative, max_abs, AdaptiveStepper, SolverOptions};
+use super::{check_derivative, underflow, AdaptiveStepper, SolverOptions};
 use crate::error::StepFailure;
 use crate::system::OdeSystem;
 
@@ -139,7 +143,14 @@ impl Dopri5 {
         for i in 0..n {
             self.stage[i] = x[i] + h0 * self.k[0][i];
         }
-        system.rhs(t + h0, &self.stage, &mut self.k[1])?;
+        if let Err(e) = system.rhs(t + h0, &self.stage, &mut self.k[1]) {
+            // the Euler step's state is refused: start from that small step
+            return if e.is_state_refusal() {
+                Ok(h0)
+            } else {
+                Err(e.into())
+            };
+        }
         let d2 =
             rms(&mut (0..n).map(|i| (self.k[1][i] - self.k[0][i]) / self.scale(x[i], 0.0))) / h0;
         let dmax = d1.max(d2);
@@ -172,17 +183,23 @@ impl Dopri5 {
         }
         let mut h = h.min(self.h_max);
         let mut rejected = 0;
+        // the model's refusal of the last attempt's trial stages, if it refused
+        let mut refused = None;
         loop {
             // Underflow: the step no longer changes t, or is below the user's minimum.
             if h < self.h_min || t + h == t {
-                return Err(StepFailure::StepSizeUnderflow {
-                    h,
-                    h_min: self.h_min,
-                    error_estimate: f64::NAN,
-                    max_abs_state: max_abs(x),
-                });
+                return Err(underflow(h, self.h_min, f64::NAN, x, refused));
             }
-            let err = self.attempt(system, t, x, h)?;
+            let err = match self.attempt(system, t, x, h) {
+                Ok(err) => {
+                    refused = None;
+                    err
+                }
+                Err(e) => {
+                    refused = Some(e.refusal()?);
+                    f64::INFINITY
+                }
+            };
             if err <= 1.0 {
                 let mut factor = if err == 0.0 {
                     self.max_factor
@@ -208,12 +225,7 @@ impl Dopri5 {
             };
             let h_new = h * factor;
             if h_new < self.h_min || t + h_new == t {
-                return Err(StepFailure::StepSizeUnderflow {
-                    h: h_new,
-                    h_min: self.h_min,
-                    error_estimate: err,
-                    max_abs_state: max_abs(x),
-                });
+                return Err(underflow(h_new, self.h_min, err, x, refused));
             }
             h = h_new;
         }

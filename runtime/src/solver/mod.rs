@@ -414,6 +414,30 @@ pub(crate) fn check_jacobian(
     })
 }
 
+/// The step fell below its minimum: refused by the model ([`StepFailure::Refused`])
+/// if the last attempt's trial stages were, else a [`StepFailure::StepSizeUnderflow`].
+pub(crate) fn underflow(
+    h: f64,
+    h_min: f64,
+    error_estimate: f64,
+    x: &[f64],
+    refused: Option<crate::ModelError>,
+) -> StepFailure {
+    match refused {
+        Some(cause) => StepFailure::Refused {
+            h,
+            h_min,
+            cause: Box::new(cause),
+        },
+        None => StepFailure::StepSizeUnderflow {
+            h,
+            h_min,
+            error_estimate,
+            max_abs_state: max_abs(x),
+        },
+    }
+}
+
 /// Largest `|x_i|` (for reporting how large a state has grown).
 pub(crate) fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0, |m, v| f64::max(m, v.abs()))

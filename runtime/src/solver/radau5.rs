@@ -11,12 +11,14 @@
 //! As in RADAU5 the tolerances become `rtol' = 0.1 rtol^(2/3)`, `atol' = atol rtol'/rtol`
 //! (the error estimate is only of order 3; the global error then comes out near `rtol`),
 //! and Newton stops relative to them (`SolverOptions::newton_tol` is not used).
-//! Newton failures, non-finite stage derivatives and singular matrices shrink the step
-//! and retry; a non-finite `f` or Jacobian at the step's start is a hard error.  A step
+//! Newton failures, non-finite stage derivatives, stages the model refuses
+//! ([`crate::ModelError::is_state_refusal`]) and singular matrices shrink the step
+//! and retry (a step below `h_min` after a refusal names it, [`StepFailure::Refused`]);
+//! an error or a non-finite `f` or Jacobian at the step's start is a hard error.  A step
 //! allocates only when it factorises (nalgebra's LU takes its matrix by value).
 
 use super::dopri5::AcceptedStep;
-use super::{all_finite, check_derivative, max_abs, SolverOptions};
+use super::{all_finite, check_derivative, underflow, SolverOptions};
 use crate::error::StepFailure;
 use crate::system::{finite_difference_jacobian, OdeSystem};
 use nalgebra::{Complex, DMatrix, DVector, Dyn, LU};
@@ -151,6 +153,9 @@ pub struct Radau5 {
     /// Attempts abandoned because Newton diverged, converged too slowly, or met a
     /// singular matrix or non-finite stage derivatives (each retried with a smaller step).
     pub newton_failures: usize,
+    /// The model's refusal of a trial state in the current attempt, if any (the
+    /// attempt is then retried shorter, see [`StepFailure::Refused`]).
+    refused: Option<crate::ModelError>,
 }
 
 impl std::fmt::Debug for Radau5 {
@@ -227,6 +232,7 @@ impl Radau5 {
             jacobian_evaluations: 0,
             fd_jacobians: 0,
             newton_failures: 0,
+            refused: None,
         }
     }
 
@@ -258,7 +264,14 @@ impl Radau5 {
         for i in 0..n {
             self.y_stage[i] = x0[i] + h0 * self.f0[i];
         }
-        system.rhs(t0 + h0, &self.y_stage, &mut self.f[0])?;
+        if let Err(e) = system.rhs(t0 + h0, &self.y_stage, &mut self.f[0]) {
+            // the Euler step's state is refused: start from that small step
+            return if e.is_state_refusal() {
+                Ok(h0.max(self.h_min))
+            } else {
+                Err(e.into())
+            };
+        }
         let d2 = rms(&mut (0..n).map(|i| (self.f[0][i] - self.f0[i]) / sc(x0[i]))) / h0;
         let dmax = d1.max(d2);
         let h1 = if dmax <= 1e-15 || !dmax.is_finite() {
@@ -338,14 +351,10 @@ impl Radau5 {
         // Error estimate of the last failed attempt: NaN if there was none, infinite if
         // the attempt gave non-finite values.
         let mut last_error = f64::NAN;
+        self.refused = None;
         loop {
             if h.is_nan() || h < self.h_min || 0.1 * h <= t.abs() * f64::EPSILON {
-                return Err(StepFailure::StepSizeUnderflow {
-                    h,
-                    h_min: self.h_min,
-                    error_estimate: last_error,
-                    max_abs_state: max_abs(x),
-                });
+                return Err(underflow(h, self.h_min, last_error, x, self.refused.take()));
             }
             if !self.jac_valid {
                 self.compute_jacobian(system, t, x)?;
@@ -366,6 +375,7 @@ impl Radau5 {
                 continue;
             }
             self.starting_values(h);
+            self.refused = None;
             let newt = match self.newton(system, t, x, h)? {
                 Newton::Converged { iterations } => iterations,
                 Newton::Retry { factor, diverged } => {
@@ -548,7 +558,11 @@ impl Radau5 {
                 for i in 0..n {
                     self.y_stage[i] = x[i] + self.z[k][i];
                 }
-                system.rhs(t + cs[k] * h, &self.y_stage, &mut self.f[k])?;
+                if let Err(e) = system.rhs(t + cs[k] * h, &self.y_stage, &mut self.f[k]) {
+                    // a refused stage: retried shorter, as a diverged iteration
+                    self.refused = Some(StepFailure::from(e).refusal()?);
+                    return diverged();
+                }
                 if !all_finite(&self.f[k]) {
                     return diverged();
                 }
@@ -650,7 +664,10 @@ impl Radau5 {
             for i in 0..n {
                 self.y_stage[i] = x[i] + self.err_v[i];
             }
-            system.rhs(t, &self.y_stage, &mut self.f[0])?;
+            if let Err(e) = system.rhs(t, &self.y_stage, &mut self.f[0]) {
+                self.refused = Some(StepFailure::from(e).refusal()?);
+                return Ok(f64::INFINITY);
+            }
             if !all_finite(&self.f[0]) {
                 return Ok(f64::INFINITY);
             }
