@@ -61,7 +61,7 @@ linkage! {
         BRA: thelen { path: [r_humerus.BRA_P1, r_humerus.TRI, r_ulna_radius_hand.BRA_P2], max_isometric_force: 987.26, optimal_fiber_length: 0.0858, tendon_slack_length: 0.0535, pennation_angle_at_optimal: 0.0, max_contraction_velocity: 10.0, activation_time_constant: 0.01, deactivation_time_constant: 0.04, fmax_tendon_strain: 0.033, fmax_muscle_strain: 0.6, kshape_active: 0.5, kshape_passive: 4.0, af: 0.3, flen: 1.8, excitation: e_BRA }
     }
 
-    initial {  }
+    initial { TRIlong_A: 0.05, TRIlong_L_CE: 0.1, TRIlat_A: 0.05, TRIlat_L_CE: 0.1, TRImed_A: 0.05, TRImed_L_CE: 0.1, BIClong_A: 0.05, BIClong_L_CE: 0.1, BICshort_A: 0.05, BICshort_L_CE: 0.1, BRA_A: 0.05, BRA_L_CE: 0.1 }
 
-    simulate { solver: rk4, step: 0.0001, t_end: 0.3 }
+    simulate { solver: dopri5, step: 0.0001, t_end: 0.3 }
 }

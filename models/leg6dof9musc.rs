@@ -91,7 +91,7 @@ linkage! {
         tib_ant_r: thelen { path: [tibia_r.tib_ant_r_P1, tibia_r.tib_ant_r_P2, calcn_r.tib_ant_r_P3], max_isometric_force: 1759.0, optimal_fiber_length: 0.11005277, tendon_slack_length: 0.25042619, pennation_angle_at_optimal: 0.08726646, max_contraction_velocity: 10.0, activation_time_constant: 0.01, deactivation_time_constant: 0.04, fmax_tendon_strain: 0.033, fmax_muscle_strain: 0.6, kshape_active: 0.5, kshape_passive: 4.0, af: 0.3, flen: 1.8, excitation: e_tib_ant_r }
     }
 
-    initial { pelvis_tilt: 0.0200194, pelvis_tx: 0.05768549, pelvis_ty: 1.06004667, hip_flexion_r: -0.17539924, knee_angle_r: -0.6469763, ankle_angle_r: 0.09735134 }
+    initial { pelvis_tilt: 0.0200194, pelvis_tx: 0.05768549, pelvis_ty: 1.06004667, hip_flexion_r: -0.17539924, knee_angle_r: -0.6469763, ankle_angle_r: 0.09735134, bifemlh_r_A: 0.05, bifemlh_r_L_CE: 0.1, bifemsh_r_A: 0.05, bifemsh_r_L_CE: 0.1, glut_max2_r_A: 0.05, glut_max2_r_L_CE: 0.1, psoas_r_A: 0.05, psoas_r_L_CE: 0.1, rect_fem_r_A: 0.05, rect_fem_r_L_CE: 0.1, vas_int_r_A: 0.05, vas_int_r_L_CE: 0.1, med_gas_r_A: 0.05, med_gas_r_L_CE: 0.1, soleus_r_A: 0.05, soleus_r_L_CE: 0.1, tib_ant_r_A: 0.05, tib_ant_r_L_CE: 0.1 }
 
-    simulate { solver: rk4, step: 0.0001, t_end: 0.3 }
+    simulate { solver: dopri5, step: 0.0001, t_end: 0.3 }
 }

@@ -29,7 +29,8 @@ Plain Python (xml.etree only; OpenSim is not needed).  What it reads and how it 
   `conditional(SEG.POINT, COORD, MIN, MAX)`; MovingPathPoint -> a point whose
   coordinates are splines of a coordinate clamped to that coordinate's range (OpenSim's
   MovingPathPoint::getLocation clamps it).  Its excitation is an input `e_NAME`.
-- Default coordinate values -> `initial`; gravity; the model's credits are kept.
+- Default coordinate values and each muscle's default activation and fiber length (OpenSim's
+  0.05 and 0.1 m where the file gives none) -> `initial`; gravity; the model's credits are kept.
 
 - WrapCylinder -> a `cylinder` surface of its body (centre, radius, length; its axis
   and the side of a `quadrant` are the wrap frame's z and x/y axes, from
@@ -370,7 +371,11 @@ class Model:
             if t is not None:
                 values.append((ours, num(float(t))))
         self.inputs.append(f"e_{name}")
-        return {"name": name, "path": path, "wraps": wraps, "props": values}
+        # OpenSim's Muscle defaults where the file gives none (default_activation 0.05,
+        # default_fiber_length 0.1 m): the state its Manager starts from
+        defaults = {"A": float(m.findtext("default_activation") or 0.05),
+                    "L_CE": float(m.findtext("default_fiber_length") or 0.1)}
+        return {"name": name, "path": path, "wraps": wraps, "props": values, "defaults": defaults}
 
     # ---- merging welded bodies that are not rigid bodies on their own -------------
     def merge_degenerate_welds(self):
@@ -487,9 +492,13 @@ class Model:
         w.append("    }")
         w.append("")
         init = [f"{c}: {num(v[0])}" for c, v in self.coords.items() if c not in self.subst and v[0] != 0]
+        prefix = (lambda m: f"{m['name']}_") if len(self.muscles) > 1 else (lambda m: "")
+        init += [f"{prefix(m)}{k}: {num(v)}" for m in self.muscles for k, v in m["defaults"].items()]
         w.append("    initial { " + ", ".join(init) + " }")
         w.append("")
-        w.append("    simulate { solver: rk4, step: 0.0001, t_end: 0.3 }")
+        # adaptive: from OpenSim's default fiber lengths the fibers' first transient is
+        # stiff (rk4 needs h <= 5e-5 on leg6dof9musc)
+        w.append("    simulate { solver: dopri5, step: 0.0001, t_end: 0.3 }")
         w.append("}")
         return "\n".join(w) + "\n"
 

@@ -9,7 +9,10 @@
 //! per state (zeros).  `q` has the model's `nq` coordinates and `u` its `nv` speeds
 //! (fewer than the coordinates by one per unit quaternion of a ball or free joint).
 //! Models with states beyond `[q, u]` take them from an optional `extra` array
-//! (default: the declared initial values).
+//! (default: the declared initial values): each muscle's `L_CE` (positive, metres)
+//! and, with activation dynamics, `A` (in `[0, 1]`), in the order of the model's
+//! state names.  A state is held to the rules a run's initial state keeps: a ball or
+//! free joint's quaternion of unit length (within 1e-9), physical muscle states.
 //!
 //! Output: `{"model", "coordinates", "speeds", "results": [{"mass_matrix" (nv x nv),
 //! "forcing", "accelerations" (u'), "kinetic_energy", "potential_energy",
@@ -101,8 +104,19 @@ pub enum DynamicsError {
     },
     #[error("\"states\" is empty: give at least one state")]
     NoStates,
+    #[error("the results of {states} states would be about {} MB, more than the limit of {} MB; raise --max-output-mb or give fewer states", crate::number::rounded(*megabytes, 3), crate::number::number(*limit))]
+    TooLarge {
+        states: usize,
+        megabytes: f64,
+        limit: f64,
+    },
+    #[error("writing the results failed: {0}")]
+    Output(String),
     #[error("states[{index}]: {cause}")]
     Model { index: usize, cause: ModelError },
+    /// a state a run would refuse to start from (a quaternion not of unit length)
+    #[error("states[{index}]: {message}")]
+    State { index: usize, message: String },
     #[error("states[{index}]: {what} is not finite ({value}) at {state}; the state is out of the model's range")]
     NonFinite {
         index: usize,
@@ -141,6 +155,28 @@ pub fn evaluate(
     model: &dyn Model,
     states: &[StateInput],
 ) -> Result<DynamicsResponse, DynamicsError> {
+    let mut results = Vec::with_capacity(states.len());
+    evaluate_each(model, states, |r| {
+        results.push(r);
+        Ok(())
+    })?;
+    let names = model.state_names();
+    let (n, nv) = (model.n_coordinates(), model.n_speeds());
+    Ok(DynamicsResponse {
+        model: model.name().to_string(),
+        coordinates: names[..n].to_vec(),
+        speeds: names[n..n + nv].to_vec(),
+        results,
+    })
+}
+
+/// [`evaluate`], handing each state's result to `each` as soon as it is computed
+/// (so that a long list of states is never held as results).
+pub fn evaluate_each(
+    model: &dyn Model,
+    states: &[StateInput],
+    mut each: impl FnMut(DynamicsResult) -> Result<(), DynamicsError>,
+) -> Result<(), DynamicsError> {
     if states.is_empty() {
         return Err(DynamicsError::NoStates);
     }
@@ -166,7 +202,6 @@ pub fn evaluate(
         },
     };
 
-    let mut results = Vec::with_capacity(states.len());
     let mut mass = DMatrix::zeros(nv, nv);
     let mut dx = vec![0.0; nx];
     for (index, s) in states.iter().enumerate() {
@@ -217,6 +252,15 @@ pub fn evaluate(
             }
         }
         let model_err = |cause| DynamicsError::Model { index, cause };
+        // the rules a run's initial state keeps: unit quaternions, physical muscle states
+        let system = crate::runtime::ModelSystem::new(
+            model,
+            crate::runtime::Inputs::Constant(inputs.clone()),
+        )
+        .map_err(model_err)?;
+        crate::runtime::OdeSystem::check_manifold(&system, &x)
+            .map_err(|message| DynamicsError::State { index, message })?;
+        crate::runtime::muscle::physical_state::check(model, &x).map_err(model_err)?;
         model.mass_matrix(&x, &mut mass).map_err(model_err)?;
         let mut forcing = vec![0.0; nv];
         model
@@ -297,14 +341,9 @@ pub fn evaluate(
                 state,
             });
         }
-        results.push(result);
+        each(result)?;
     }
-    Ok(DynamicsResponse {
-        model: model.name().to_string(),
-        coordinates: state_names[..n].to_vec(),
-        speeds: state_names[n..ne].to_vec(),
-        results,
-    })
+    Ok(())
 }
 
 /// JSON text in, pretty JSON text out.
@@ -312,4 +351,77 @@ pub fn evaluate_json(model_name: &str, json: &str) -> Result<String, DynamicsErr
     let request = parse_request(json)?;
     let response = evaluate_by_name(model_name, &request)?;
     serde_json::to_string_pretty(&response).map_err(DynamicsError::Json)
+}
+
+/// JSON text in, the response written to `out` a state at a time: compact (one
+/// result per line) or `pretty`.  Refused before anything is written when the first
+/// result's size times the number of states exceeds `max_output_mb` megabytes.
+pub fn write_json(
+    model_name: &str,
+    json: &str,
+    out: &mut dyn std::io::Write,
+    pretty: bool,
+    max_output_mb: f64,
+) -> Result<(), DynamicsError> {
+    let request = parse_request(json)?;
+    let mut model = model_by_name(model_name)?;
+    apply_params(
+        model.as_mut(),
+        request.params.iter().map(|(k, v)| (k.as_str(), *v)),
+    )?;
+    let names = model.state_names();
+    let (n, nv) = (model.n_coordinates(), model.n_speeds());
+    let text = |v: &dyn erased::Serialize| -> Result<String, DynamicsError> {
+        erased::to_string(v, pretty)
+    };
+    let head = format!(
+        "{{\"model\": {}, \"coordinates\": {}, \"speeds\": {}, \"results\": [",
+        text(&model.name())?,
+        text(&names[..n].to_vec())?,
+        text(&names[n..n + nv].to_vec())?
+    );
+    let io = |e: std::io::Error| DynamicsError::Output(e.to_string());
+    let total = request.states.len();
+    let mut written = 0usize;
+    evaluate_each(model.as_ref(), &request.states, |r| {
+        let body = text(&r)?;
+        if written == 0 {
+            let estimate = (head.len() + (body.len() + 2) * total) as f64 / 1e6;
+            if estimate > max_output_mb {
+                return Err(DynamicsError::TooLarge {
+                    states: total,
+                    megabytes: estimate,
+                    limit: max_output_mb,
+                });
+            }
+            out.write_all(head.as_bytes()).map_err(io)?;
+        }
+        let sep = if written == 0 { "\n" } else { ",\n" };
+        out.write_all(sep.as_bytes()).map_err(io)?;
+        out.write_all(body.as_bytes()).map_err(io)?;
+        written += 1;
+        Ok(())
+    })?;
+    out.write_all(b"\n]}\n").map_err(io)?;
+    out.flush().map_err(io)
+}
+
+/// Serializing values of different types through one closure.
+mod erased {
+    use super::DynamicsError;
+    pub trait Serialize {
+        fn json(&self, pretty: bool) -> serde_json::Result<String>;
+    }
+    impl<T: serde::Serialize> Serialize for T {
+        fn json(&self, pretty: bool) -> serde_json::Result<String> {
+            if pretty {
+                serde_json::to_string_pretty(self)
+            } else {
+                serde_json::to_string(self)
+            }
+        }
+    }
+    pub fn to_string(v: &dyn Serialize, pretty: bool) -> Result<String, DynamicsError> {
+        v.json(pretty).map_err(DynamicsError::Json)
+    }
 }

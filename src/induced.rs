@@ -5,7 +5,8 @@
 
 use crate::plot::{Figure, FigurePanel};
 use crate::runtime::induced::induced_accelerations;
-use crate::runtime::{simulate, Inputs, Model, ModelSystem, SolverKind, SolverOptions, Trajectory};
+use crate::runtime::{simulate, Trajectory};
+use crate::simulation::{PreparedRun, RunRequest};
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 
@@ -17,22 +18,35 @@ pub struct InducedTable {
     pub values: Vec<Vec<Vec<f64>>>,
 }
 
-/// Runs `model` from `x0` with constant `inputs` (its declared solver and step, to
-/// `t_end`, sampled every `dt_out`) and splits the acceleration at every sample.
-pub fn along_run(
-    model: &dyn Model,
-    x0: &[f64],
-    inputs: Vec<f64>,
-    t_end: f64,
-    dt_out: f64,
-) -> Result<InducedTable> {
-    let settings = model.default_settings();
-    let solver = SolverKind::from_name(settings.solver)?;
-    let sys = ModelSystem::new(model, Inputs::Constant(inputs.clone()))?;
-    let mut opts = SolverOptions::new(settings.step, t_end);
-    opts.output_interval = Some(dt_out);
+/// The run `simulate` makes of `request` (its solver, steps, stop conditions, input
+/// table and equilibrated muscles), sampled every `request.dt_out` (default: a
+/// hundredth of the run), with the acceleration split at every sample.  The samples
+/// before a failure are still split, and the failure reported.
+pub fn along_run(request: &RunRequest) -> Result<InducedTable> {
+    let mut request = request.clone();
+    if request.dt_out.is_none() {
+        let t_end = match request.t_end {
+            Some(t) => t,
+            None => {
+                crate::setup::model_by_name(&request.model)?
+                    .default_settings()
+                    .t_end
+            }
+        };
+        request.dt_out = Some(t_end / 100.0);
+    }
+    let prepared = PreparedRun::new(&request)?;
+    let model = prepared.model.as_ref();
+    let system = prepared.system()?;
     let mut traj = Trajectory::new();
-    let run = simulate(&sys, solver, x0, 0.0, &opts, &mut traj);
+    let run = simulate(
+        &system,
+        prepared.solver,
+        &prepared.x0,
+        0.0,
+        &prepared.options,
+        &mut traj,
+    );
     let mut table = InducedTable {
         speeds: model.state_names()
             [model.n_coordinates()..model.n_coordinates() + model.n_speeds()]
@@ -41,9 +55,9 @@ pub fn along_run(
         times: Vec::new(),
         values: Vec::new(),
     };
-    // the samples written before a failure are still split (and the failure reported)
     for (t, x) in traj.times.iter().zip(&traj.states) {
-        let Some(parts) = induced_accelerations(model, *t, x, &inputs)? else {
+        let parts = system.with_inputs(*t, x, |u| induced_accelerations(model, *t, x, u))?;
+        let Some(parts) = parts else {
             bail!("model `{}` does not split its forces", model.name());
         };
         if table.sources.is_empty() {
@@ -70,14 +84,14 @@ impl InducedTable {
         }
         writeln!(w, "{}", head.join(","))?;
         for (t, v) in self.times.iter().zip(&self.values) {
-            let mut row = vec![format!("{t}")];
+            let mut row = vec![format!("{t:?}")];
             for k in 0..self.speeds.len() {
                 let mut total = 0.0;
                 for part in v {
-                    row.push(format!("{}", part[k]));
+                    row.push(format!("{:?}", part[k]));
                     total += part[k];
                 }
-                row.push(format!("{total}"));
+                row.push(format!("{total:?}"));
             }
             writeln!(w, "{}", row.join(","))?;
         }

@@ -20,6 +20,7 @@ pub mod hand;
 pub mod hand_check;
 pub mod induced;
 pub mod moment_arms;
+pub mod number;
 pub mod plot;
 pub mod reactions;
 pub mod setup;

@@ -53,11 +53,27 @@ pub struct Sweep {
     pub muscles: Vec<String>,
     /// per muscle, per value
     pub lengths: Vec<Vec<f64>>,
+    /// about the swept coordinate
     pub arms: Vec<Vec<f64>>,
+    /// per muscle, its arms about the other coordinates it crosses (with
+    /// [`sweep_about`] and [`About::Crossed`]), each named
+    pub others: Vec<Vec<(String, Vec<f64>)>>,
+}
+
+/// Which moment arms a sweep reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum About {
+    /// about the swept coordinate only
+    Swept,
+    /// also about every other coordinate a muscle crosses (its arm not zero
+    /// everywhere on the sweep), as OpenSim's MuscleAnalysis reports them: a
+    /// biarticular muscle's arm about its other joint as this one moves
+    Crossed,
 }
 
 /// Sweep `coordinate` over `steps` values from `from` to `to` (the other states as
-/// declared initially) for the muscle `muscle`, or all of them.
+/// declared initially) for the muscle `muscle`, or all of them: the arms about the
+/// swept coordinate.
 pub fn sweep(
     model: &dyn Model,
     muscle: Option<&str>,
@@ -65,6 +81,19 @@ pub fn sweep(
     from: f64,
     to: f64,
     steps: usize,
+) -> Result<Sweep, MomentArmError> {
+    sweep_about(model, muscle, coordinate, from, to, steps, About::Swept)
+}
+
+/// [`sweep`], with the arms `about` asks for.
+pub fn sweep_about(
+    model: &dyn Model,
+    muscle: Option<&str>,
+    coordinate: &str,
+    from: f64,
+    to: f64,
+    steps: usize,
+    about: About,
 ) -> Result<Sweep, MomentArmError> {
     let names = model.output_names();
     let all = model.muscle_names();
@@ -121,6 +150,25 @@ pub fn sweep(
                 speeds: model.state_names()[nq..nq + model.n_speeds()].join(", "),
             }
         })?;
+    // the arms about the other coordinates (about the speeds, with quaternions)
+    let nq = model.n_coordinates();
+    let speeds = model.state_names()[nq..nq + model.n_speeds()].to_vec();
+    let other_idx: Vec<Vec<(String, usize)>> = chosen
+        .iter()
+        .map(|m| match about {
+            About::Swept => Vec::new(),
+            About::Crossed => speeds
+                .iter()
+                .map(|s| s.strip_suffix("_dot").unwrap_or(s).to_string())
+                .filter(|c| c != coordinate)
+                .filter_map(|c| Some((c.clone(), index(format!("{}moment_arm_{c}", prefix(m)))?)))
+                .collect(),
+        })
+        .collect();
+    let mut others: Vec<Vec<(String, Vec<f64>)>> = other_idx
+        .iter()
+        .map(|v| v.iter().map(|(c, _)| (c.clone(), Vec::new())).collect())
+        .collect();
     let inputs = vec![0.0; model.input_names().len()];
     let mut x = model.default_state();
     let mut out = vec![0.0; names.len()];
@@ -160,7 +208,14 @@ pub fn sweep(
         for (m, (&li, &ri)) in l_idx.iter().zip(&r_idx).enumerate() {
             lengths[m].push(out[li]);
             arms[m].push(out[ri]);
+            for (j, (_, oi)) in other_idx[m].iter().enumerate() {
+                others[m][j].1.push(out[*oi]);
+            }
         }
+    }
+    // a muscle crosses the coordinates its arm about is not zero everywhere
+    for o in &mut others {
+        o.retain(|(_, v)| v.iter().any(|&r| r != 0.0));
     }
     Ok(Sweep {
         model: model.name().into(),
@@ -170,6 +225,7 @@ pub fn sweep(
         muscles: chosen,
         lengths,
         arms,
+        others,
     })
 }
 
@@ -181,12 +237,18 @@ impl Sweep {
             header.push(format!("{m}_L_m"));
             header.push(format!("{m}_moment_arm_{}", self.coordinate));
         }
+        for (m, o) in self.muscles.iter().zip(&self.others) {
+            header.extend(o.iter().map(|(c, _)| format!("{m}_moment_arm_{c}")));
+        }
         writeln!(w, "{}", header.join(","))?;
         for (i, v) in self.values.iter().enumerate() {
-            let mut row = vec![format!("{v}")];
+            let mut row = vec![format!("{v:?}")];
             for m in 0..self.muscles.len() {
-                row.push(format!("{}", self.lengths[m][i]));
-                row.push(format!("{}", self.arms[m][i]));
+                row.push(format!("{:?}", self.lengths[m][i]));
+                row.push(format!("{:?}", self.arms[m][i]));
+            }
+            for o in &self.others {
+                row.extend(o.iter().map(|(_, v)| format!("{:?}", v[i])));
             }
             writeln!(w, "{}", row.join(","))?;
         }

@@ -35,6 +35,8 @@ pub enum SetupError {
     },
     #[error("model `{model}`: {cause}")]
     Model { model: String, cause: ModelError },
+    #[error("model `{model}`: the initial state's {cause}")]
+    InitialState { model: String, cause: ModelError },
 }
 
 /// The model called `name`, with its default parameters.
@@ -114,6 +116,13 @@ pub fn initial_state<'a>(
             })?;
         x[i] = value;
     }
+    // fiber lengths positive, activations in [0, 1]
+    crate::runtime::muscle::physical_state::check(model, &x).map_err(|cause| {
+        SetupError::InitialState {
+            model: model.name().to_string(),
+            cause,
+        }
+    })?;
     Ok(x)
 }
 

@@ -183,7 +183,8 @@ fn positive(name: &str, v: f64) -> Result<f64, RunError> {
         Ok(v)
     } else {
         Err(RunError::Option(format!(
-            "{name} must be a positive number, got {v}"
+            "{name} must be a positive number, got {}",
+            crate::number::number(v)
         )))
     }
 }
@@ -231,7 +232,8 @@ impl PreparedRun {
                     Ok(v)
                 } else {
                     Err(RunError::Option(format!(
-                        "{name} must be a non-negative number, got {v}"
+                        "{name} must be a non-negative number, got {}",
+                        crate::number::number(v)
                     )))
                 }
             };
@@ -241,7 +243,10 @@ impl PreparedRun {
         let fixed_steps = fixed_step_count(t_end, step);
         if !solver.is_adaptive() && fixed_steps as f64 > 1e10 {
             return Err(RunError::Option(format!(
-                "t_end / h = {fixed_steps:e} steps is too many; use a larger --h"
+                "t_end / h = {} / {} = {:e} steps is too many; use a larger --h",
+                crate::number::number(t_end),
+                crate::number::number(step),
+                t_end / step
             )));
         }
         // --- what is written: every step, every k-th, or on a time grid

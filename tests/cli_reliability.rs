@@ -225,6 +225,11 @@ fn chapter_muscle_models_run_with_every_solver() {
         ("knee_extension", "backward-euler", Some("0.01")),
         ("muscle_ramp", "rk4", None),
         ("knee_extension", "rk4", Some("0.001")),
+        // the stiff ones cross the isometric equilibrium by their error (issue 35)
+        ("muscle_ramp", "radau5", None),
+        ("muscle_ramp", "bdf", None),
+        ("knee_extension", "radau5", None),
+        ("knee_extension", "bdf", None),
     ] {
         let csv = dir.join(format!("{model}-{solver}.csv"));
         let mut args = vec!["simulate", model, "--solver", solver, "--out", s(&csv)];
@@ -234,6 +239,25 @@ fn chapter_muscle_models_run_with_every_solver() {
         let out = success(&run(&args));
         assert!(!out.contains("eccentric"), "{model} {solver}: {out}");
     }
+    // at a loose tolerance radau5's accepted states are eccentric by more than a solver's
+    // error: the run ends naming the listing's rule, not a NaN output
+    let csv = dir.join("loose.csv");
+    let e = failure(&run(&[
+        "simulate",
+        "muscle_ramp",
+        "--solver",
+        "radau5",
+        "--rtol",
+        "1e-3",
+        "--atol",
+        "1e-3",
+        "--out",
+        s(&csv),
+    ]));
+    assert!(
+        e.contains("exceeds the isometric force") && !e.contains("not finite"),
+        "{e}"
+    );
 }
 
 #[test]

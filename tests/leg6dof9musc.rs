@@ -49,23 +49,12 @@ fn muscle_lengths_and_moment_arms_equal_opensims() {
     for (_, sweep) in g["sweeps"].as_object().unwrap() {
         cases.extend(sweep.as_array().unwrap());
     }
-    let (mut worst_l, mut worst_r, mut compared, mut skipped) = (0.0f64, 0.0f64, 0, 0);
-    // A moving point's coordinate is clamped to its range (OpenSim's MovingPathPoint);
-    // exactly at a range end our moment arm takes half the point's motion (the clamp's
-    // switch is `step`, 1/2 at 0) and OpenSim's all of it (it differentiates without
-    // the clamp): those arms are left out.
-    let at_clamp = |muscle: &str, c: usize, q: &[f64; leg::NQ]| {
-        let moving = g["moving_points"][muscle].as_array().is_some_and(|p| {
-            p.iter().any(|pt| {
-                pt["coordinates"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .any(|n| n == leg::COORDINATES[c])
-            })
-        });
+    let (mut worst_l, mut worst_r, mut compared, mut at_range_end) = (0.0f64, 0.0f64, 0, 0);
+    // the sweeps end exactly at each coordinate's range, where a moving point's
+    // clamped coordinate switches (OpenSim differentiates it as inside the range)
+    let range_end = |c: usize, q: &[f64; leg::NQ]| {
         let range = common::fixtures::floats(&g["ranges"][leg::COORDINATES[c]]);
-        moving && range.iter().any(|end| (q[c] - end).abs() < 1e-9)
+        range.iter().any(|end| (q[c] - end).abs() < 1e-9)
     };
     for case in cases {
         let q = by_name(&case["q"]);
@@ -80,16 +69,16 @@ fn muscle_lengths_and_moment_arms_equal_opensims() {
             worst_l = worst_l.max((l[i] - theirs).abs());
             let arms = common::fixtures::floats(&case["moment_arms"][name.as_str()]);
             for (k, &c) in about.iter().enumerate() {
-                if at_clamp(name, c, &q) {
-                    skipped += 1;
-                    continue;
-                }
+                at_range_end += usize::from(range_end(c, &q));
                 worst_r = worst_r.max((r[i][c] - arms[k]).abs());
             }
         }
     }
     assert!(compared > 1000, "{compared} muscle cases");
-    assert!(skipped <= 4, "{skipped} moment arms at a clamp");
+    assert!(
+        at_range_end >= 5 * muscles.len(),
+        "{at_range_end} moment arms at a range's end"
+    );
     eprintln!("leg6dof9musc geometry: {compared} muscle cases, lengths within {worst_l:.2e} m, moment arms within {worst_r:.2e} m");
     // the issue asks 1e-6 m; the same file, evaluated by the same formulas, agrees to round-off
     assert!(worst_l < 1e-12, "length differs by {worst_l:e} m");
@@ -296,5 +285,123 @@ fn equilibrated_muscles_equal_opensims_and_rest() {
         );
         // OpenSim's tolerance, 1e-8 F_max of force error, leaves about 1e-8 m/s
         assert!(dx[k].abs() < 1e-6, "{name}: fiber velocity {}", dx[k]);
+    }
+}
+
+/// `moment-arms --all-coordinates`: sweeping the knee over OpenSim's sweep, each
+/// muscle's arms about the hip and ankle it crosses (a biarticular muscle's other
+/// joint) equal OpenSim's at every value, ends included; a muscle does not report
+/// a coordinate it does not cross.
+#[test]
+fn a_sweep_reports_the_arms_about_every_coordinate_a_muscle_crosses() {
+    use biomotion::moment_arms::{sweep_about, About};
+    let g = fixture("geometry");
+    let cases = g["sweeps"]["knee_angle_r"].as_array().unwrap();
+    let knee = coordinate("knee_angle_r");
+    let values: Vec<f64> = cases.iter().map(|c| by_name(&c["q"])[knee]).collect();
+    let (from, to) = (values[0], *values.last().unwrap());
+    let s = sweep_about(
+        &leg::Model::default(),
+        None,
+        "knee_angle_r",
+        from,
+        to,
+        values.len(),
+        About::Crossed,
+    )
+    .unwrap();
+    let about: Vec<String> = g["moment_arm_coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap().to_string())
+        .collect();
+    let mut compared = 0;
+    for (m, name) in s.muscles.iter().enumerate() {
+        let crossed: Vec<&str> = s.others[m].iter().map(|(c, _)| c.as_str()).collect();
+        for (k, c) in about
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| *c != "knee_angle_r")
+        {
+            let theirs: Vec<f64> = cases
+                .iter()
+                .map(|case| common::fixtures::floats(&case["moment_arms"][name.as_str()])[k])
+                .collect();
+            match s.others[m].iter().find(|(o, _)| o == c) {
+                Some((_, ours)) => {
+                    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+                        assert!((values[i] - s.values[i]).abs() < 1e-12);
+                        assert!(
+                            (a - b).abs() < 1e-12,
+                            "{name} about {c} at knee {}: {a} vs OpenSim {b}",
+                            values[i]
+                        );
+                        compared += 1;
+                    }
+                }
+                None => assert!(
+                    theirs.iter().all(|&r| r.abs() < 1e-12),
+                    "{name} crosses {c} (OpenSim: {theirs:?}) but reports only {crossed:?}"
+                ),
+            }
+        }
+    }
+    // rect_fem_r crosses the hip, med_gas_r the ankle
+    assert!(
+        s.others[s.muscles.iter().position(|m| m == "rect_fem_r").unwrap()]
+            .iter()
+            .any(|(c, _)| c == "hip_flexion_r")
+    );
+    assert!(compared >= 2 * values.len(), "{compared} arms compared");
+}
+
+/// Issue 33's runs: the model's default state and a start of hip 0.3, knee -0.8,
+/// ankle 0 with every excitation and activation 0.3 and the fibers equilibrated,
+/// integrated by every solver (dopri5 at the three accuracies OpenSim ran), each
+/// within 0.5 degree of OpenSim's tight reference over 0.3 s.  Trial stages that
+/// overshoot the muscles' curves are refused and retried, not run-ending.
+#[test]
+fn every_solver_follows_opensims_forward_runs_at_three_accuracies() {
+    use common::forward_accuracy::{compare, Run};
+    let f = fixture("forward_accuracy");
+    let runs = [
+        Run {
+            solver: SolverKind::Dopri5,
+            setting: 1e-4,
+        },
+        Run {
+            solver: SolverKind::Dopri5,
+            setting: 1e-6,
+        },
+        Run {
+            solver: SolverKind::Dopri5,
+            setting: 1e-8,
+        },
+        // From OpenSim's default fiber lengths (0.1 m, every tendon far from slack or
+        // taut) bifemsh_r's first transient is stiff: at h = 2e-5 rk4 overshoots its
+        // equilibrium into a slack tendon and follows another path (0.95 degree off
+        // at the knee); at 1e-5 it converges.
+        Run {
+            solver: SolverKind::Rk4,
+            setting: 1e-5,
+        },
+        Run {
+            solver: SolverKind::Radau5,
+            setting: 1e-6,
+        },
+        Run {
+            solver: SolverKind::Bdf,
+            setting: 1e-6,
+        },
+    ];
+    for c in compare(&locked::Model::default(), &f, &runs) {
+        // the issue's rule: within 0.5 degree of OpenSim at the same accuracy
+        assert!(c.vs_same_accuracy < 0.5, "{c:?}");
+        // and at 1e-6 and tighter as close to OpenSim's reference as OpenSim is, give or
+        // take a factor for two methods' different error controls
+        if c.run.solver.is_adaptive() && c.run.setting <= 1e-6 {
+            assert!(c.vs_reference < 0.02, "{c:?}");
+        }
     }
 }

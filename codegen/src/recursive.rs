@@ -46,7 +46,7 @@ pub(crate) fn rust(e: &Expr, model: &ir::Model) -> String {
             Func::Pow => format!("{}.powf({})", r(&a[0]), r(&a[1])),
             Func::Min => format!("{}.min({})", r(&a[0]), r(&a[1])),
             Func::Max => format!("{}.max({})", r(&a[0]), r(&a[1])),
-            Func::Step => format!("(0.5 + 0.5 * {}.signum())", r(&a[0])),
+            Func::Step => format!("(if {} < 0.0 {{ 0.0 }} else {{ 1.0 }})", r(&a[0])),
             // written out as its pieces (a spline of parameters: rare enough)
             Func::Spline => {
                 let num = |e: &Expr| match e {

@@ -202,17 +202,10 @@ impl Symbols {
                     Func::Pow => a[0].clone().pow(a[1].clone()),
                     Func::Abs => tape.abs(a[0].clone()),
                     Func::Atan2 => tape.atan2(a[0].clone(), a[1].clone()),
-                    // min/max through |a - b|, whose derivative rule the tape knows
-                    Func::Min => {
-                        let d = tape.abs(a[0].clone() - a[1].clone());
-                        (a[0].clone() + a[1].clone() - d) / Atom::num(2)
-                    }
-                    Func::Max => {
-                        let d = tape.abs(a[0].clone() - a[1].clone());
-                        (a[0].clone() + a[1].clone() + d) / Atom::num(2)
-                    }
-                    // (1 + sign(x)) / 2: the sign's derivative is zero
-                    Func::Step => (Atom::num(1) + tape.sign(a[0].clone())) / Atom::num(2),
+                    // switches whose tie takes the varying side (see Tape::extremum)
+                    Func::Min => tape.extremum(a[0].clone(), a[1].clone(), true),
+                    Func::Max => tape.extremum(a[0].clone(), a[1].clone(), false),
+                    Func::Step => tape.step(a[0].clone()),
                     Func::Spline => {
                         let num = |e: &Expr| match e {
                             Expr::Num(v) => *v,

@@ -293,6 +293,34 @@ impl Tape {
         self.push("select", e, Some(Rule::Select { cond, a, b }))
     }
 
+    /// `min(a, b)` (`min`) or `max(a, b)` as a switch.  Where the two are equal the
+    /// value is either's, but the derivative is the branch's in force: a tie takes
+    /// the side of the argument that is not a number, so a coordinate clamped to its
+    /// range (`max(min(q, hi), lo)`, OpenSim's MovingPathPoint) moves with `q` at
+    /// either end of the range, as it does inside.
+    pub fn extremum(&mut self, a: Atom, b: Atom, min: bool) -> Atom {
+        // `varying` wins the tie: it is the branch taken where the condition is not > 0
+        let (fixed, varying) = if matches!(b.as_view(), AtomView::Num(_)) {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        // min: the fixed one where varying - fixed > 0; max: where fixed - varying > 0
+        let cond = if min {
+            varying.clone() - fixed.clone()
+        } else {
+            fixed.clone() - varying.clone()
+        };
+        self.select(cond, fixed, varying)
+    }
+
+    /// The unit step, 1 where `x >= 0` (either zero) and 0 where `x < 0`, as a
+    /// switch (derivative zero): a conditional path point is on its path at both
+    /// ends of its range, as OpenSim's `ConditionalPathPoint::isActive` has it.
+    pub fn step(&mut self, x: Atom) -> Atom {
+        self.select(-x, Atom::num(0), Atom::num(1))
+    }
+
     /// The length of a piece wrapped at run time (part 0 of its jet, see [`Rule::Jet`])
     /// and its flags (`+-1`): the piece wraps, both ends are outside.  `name` names
     /// the quantities (`L_name`, `dL_name_d1`, ...).

@@ -66,6 +66,15 @@ pub enum ModelError {
         t: f64,
         state: NamedState,
     },
+    /// A muscle state outside what it can physically be (a fiber length that is not
+    /// positive, an initial activation outside [0, 1]), named as the state vector
+    /// names it.  At a solver's trial state, a refusal the solver retries.
+    #[error("muscle state `{state}` = {value} {requirement}")]
+    MuscleState {
+        state: String,
+        value: f64,
+        requirement: &'static str,
+    },
     /// An input table was read outside its time range: the run outlasts the
     /// table, which no shorter step changes.
     #[error("{0}")]
@@ -87,6 +96,7 @@ impl ModelError {
             | ModelError::Eccentric { .. }
             | ModelError::OutsideValidRange { .. }
             | ModelError::NonFiniteOutput { .. }
+            | ModelError::MuscleState { .. }
             | ModelError::Other(_) => true,
             ModelError::UnknownParameter { .. }
             | ModelError::NonFiniteParameter { .. }

@@ -93,7 +93,7 @@ pub enum InputTableError {
         column: String,
         text: String,
     },
-    #[error("{at}: column `{column}`: value {value} is not finite")]
+    #[error("{at}: column `{column}`: value {value} is not finite{}", if value.is_infinite() { " (its text overflows the largest double, 1.8e308)" } else { "" })]
     NonFinite {
         at: Location,
         column: String,

@@ -816,12 +816,14 @@ fn run_fixed(
         };
         run.events.advance();
         let t_stop = stop.as_ref().map(|s| s.0);
-        match &mut output {
+        let emitted = match &mut output {
             FixedOutput::Every(every) => {
                 if let Some(ts) = t_stop.filter(|&ts| ts < t_new) {
-                    run.emit(ts, &x_event)?;
+                    run.emit(ts, &x_event)
                 } else if k % *every == 0 || k == n_steps || t_stop.is_some() {
-                    run.emit(t_new, &x_new)?;
+                    run.emit(t_new, &x_new)
+                } else {
+                    Ok(())
                 }
             }
             FixedOutput::Grid(grid) => {
@@ -830,12 +832,26 @@ fn run_fixed(
                     _ => (t_new, &x_new),
                 };
                 let stopped = t_stop.is_some();
-                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut buf)?;
-                let at_end = k == n_steps || stopped;
-                if at_end && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt) {
-                    run.emit(t_last, x_last)?;
-                }
+                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut buf)
+                    .and_then(|()| {
+                        let at_end = k == n_steps || stopped;
+                        if at_end
+                            && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt)
+                        {
+                            run.emit(t_last, x_last)
+                        } else {
+                            Ok(())
+                        }
+                    })
             }
+        };
+        if let Err(e) = emitted {
+            // a sample the sink refuses (a muscle's output NaN where the listing's rule
+            // aborts) is that rule's failure first
+            if t_stop.is_none() && k < n_steps {
+                run.check_accepted(system, k + 1, t_new, h, &x_new)?;
+            }
+            return Err(e);
         }
         progress.update(t_stop.unwrap_or(t_new));
         if let Some((ts, stop)) = stop {
@@ -1029,17 +1045,31 @@ fn run_adaptive(
             Some(ts) if ts < t_new => (ts, &x_event),
             _ => (t_new, &x),
         };
-        match &mut grid {
-            None => run.emit(t_last, x_last)?,
+        let emitted = match &mut grid {
+            None => run.emit(t_last, x_last),
             Some(grid) => {
                 let stopped = t_stop.is_some();
-                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut dense)?;
-                // The end of the run is always sampled.
-                let at_end = t_new == t_end || stopped;
-                if at_end && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt) {
-                    run.emit(t_last, x_last)?;
-                }
+                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut dense)
+                    .and_then(|()| {
+                        // The end of the run is always sampled.
+                        let at_end = t_new == t_end || stopped;
+                        if at_end
+                            && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt)
+                        {
+                            run.emit(t_last, x_last)
+                        } else {
+                            Ok(())
+                        }
+                    })
             }
+        };
+        if let Err(e) = emitted {
+            // a sample the sink refuses (a muscle's output NaN where the listing's rule
+            // aborts) is that rule's failure first
+            if t_stop.is_none() && t_new < t_end {
+                run.check_accepted(system, steps + 1, t_new, h, &x)?;
+            }
+            return Err(e);
         }
         progress.update(t_last);
         if let Some((ts, stop)) = stop {

@@ -145,7 +145,10 @@ fn a_right_hand_side_error_is_reported_for_every_solver() {
             other => panic!("{solver}: {other}"),
         };
         assert!(matches!(refusal, ModelError::Other(_)), "{solver}: {err}");
-        assert!(err.to_string().contains("beyond the model's range"), "{err}");
+        assert!(
+            err.to_string().contains("beyond the model's range"),
+            "{err}"
+        );
         // The failing evaluation is at x > 2.05, within a step of t = 2.05
         // (dopri5's steps grow large on this trivial problem).
         let t_min = if solver.is_adaptive() { 0.0 } else { 1.9 };

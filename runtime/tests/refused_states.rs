@@ -24,14 +24,36 @@ fn a_refused_stage_splits_a_fixed_step_into_the_sub_steps_it_takes() {
     // it must equal rk4 at h = 0.075 on the same problem without the bound.
     let sys = decay();
     let mut traj = Trajectory::new();
-    let split = simulate(&sys, SolverKind::Rk4, &[1.0], 0.0, &SolverOptions::new(0.15, 0.6), &mut traj)
-        .expect("rk4 with refused stages");
-    assert!(sys.refusals.get() >= 4, "refused {} stages", sys.refusals.get());
-    assert_eq!(traj.len(), 5, "samples at the steps' ends, not the sub-steps'");
+    let split = simulate(
+        &sys,
+        SolverKind::Rk4,
+        &[1.0],
+        0.0,
+        &SolverOptions::new(0.15, 0.6),
+        &mut traj,
+    )
+    .expect("rk4 with refused stages");
+    assert!(
+        sys.refusals.get() >= 4,
+        "refused {} stages",
+        sys.refusals.get()
+    );
+    assert_eq!(
+        traj.len(),
+        5,
+        "samples at the steps' ends, not the sub-steps'"
+    );
     let plain = ExponentialDecay { k: 10.0, x0: 1.0 };
     let mut half = Trajectory::new();
-    let reference = simulate(&plain, SolverKind::Rk4, &[1.0], 0.0, &SolverOptions::new(0.075, 0.6), &mut half)
-        .unwrap();
+    let reference = simulate(
+        &plain,
+        SolverKind::Rk4,
+        &[1.0],
+        0.0,
+        &SolverOptions::new(0.075, 0.6),
+        &mut half,
+    )
+    .unwrap();
     let (a, b) = (split.x_final[0], reference.x_final[0]);
     assert!(relative_error(a, b) < 1e-12, "split {a:e}, h/2 {b:e}");
     assert!(traj.states.iter().all(|x| x[0] > 0.0));
@@ -54,7 +76,10 @@ fn a_refused_stage_shortens_an_adaptive_step() {
         assert!(traj.states.iter().all(|x| x[0] >= 0.0), "{solver}");
         let exact = sys.inner.exact(1.0)[0];
         let got = summary.x_final[0];
-        assert!(relative_error(got, exact) < 1e-6, "{solver}: x(1) = {got:e}, exact {exact:e}");
+        assert!(
+            relative_error(got, exact) < 1e-6,
+            "{solver}: x(1) = {got:e}, exact {exact:e}"
+        );
     }
 }
 
@@ -63,14 +88,21 @@ fn implicit_methods_retry_refused_newton_iterates() {
     // x' = -tanh x from 3: Newton's first iterate for h >= 4 lands near -0.8 and
     // below (the Jacobian at 3 is -0.0099), refused below -0.5; the solution
     // decays monotonically to 0.18 at t = 4 and stays positive.
-    for solver in [SolverKind::BackwardEuler, SolverKind::Radau5, SolverKind::Bdf] {
+    for solver in [
+        SolverKind::BackwardEuler,
+        SolverKind::Radau5,
+        SolverKind::Bdf,
+    ] {
         let sys = Refusing::new(TanhDecay { k: 1.0, x0: 3.0 }, 0, -0.5, f64::INFINITY);
         let opts = SolverOptions::new(4.0, 4.0).with_tolerances(1e-10, 1e-10);
         let mut traj = Trajectory::new();
         let summary = simulate(&sys, solver, &[3.0], 0.0, &opts, &mut traj)
             .unwrap_or_else(|e| panic!("{solver}: {e}"));
         assert_eq!(summary.t_final, 4.0, "{solver}");
-        assert!(sys.refusals.get() > 0, "{solver}: no Newton iterate was refused");
+        assert!(
+            sys.refusals.get() > 0,
+            "{solver}: no Newton iterate was refused"
+        );
         let got = summary.x_final[0];
         // Backward Euler's refused step of 4 is crossed as two of 2 (the second
         // half is the rest of the step): it equals the method at h = 2 unbounded.
@@ -78,12 +110,22 @@ fn implicit_methods_retry_refused_newton_iterates() {
             sys.inner.exact(4.0)[0]
         } else {
             let mut plain = Trajectory::new();
-            simulate(&sys.inner, solver, &[3.0], 0.0, &SolverOptions::new(2.0, 4.0), &mut plain)
-                .unwrap()
-                .x_final[0]
+            simulate(
+                &sys.inner,
+                solver,
+                &[3.0],
+                0.0,
+                &SolverOptions::new(2.0, 4.0),
+                &mut plain,
+            )
+            .unwrap()
+            .x_final[0]
         };
         let tol = if solver.is_adaptive() { 1e-6 } else { 1e-12 };
-        assert!(relative_error(got, expected) < tol, "{solver}: x(4) = {got}, expected {expected}");
+        assert!(
+            relative_error(got, expected) < tol,
+            "{solver}: x(4) = {got}, expected {expected}"
+        );
         assert!(got > 0.0, "{solver}");
     }
 }
@@ -98,7 +140,9 @@ fn a_solution_that_must_leave_the_region_fails_naming_the_refusal() {
         let err = simulate(&sys, solver, &[1.0], 0.0, &opts, &mut traj)
             .expect_err(&format!("{solver} must fail"));
         let msg = err.to_string();
-        let step = err.step_error().unwrap_or_else(|| panic!("{solver}: {msg}"));
+        let step = err
+            .step_error()
+            .unwrap_or_else(|| panic!("{solver}: {msg}"));
         // Euler evaluates accepted states only: it stepped past the bound and its
         // next start is refused; the others retried ever shorter steps.
         match &step.cause {
@@ -111,7 +155,10 @@ fn a_solution_that_must_leave_the_region_fails_naming_the_refusal() {
             }
             StepFailure::Refused { cause, h, h_min } => {
                 assert!(cause.to_string().contains("outside [0.5, inf]"), "{msg}");
-                assert!(h < h_min, "{solver}: gave up at h = {h:e} above the minimum {h_min:e}");
+                assert!(
+                    h < h_min,
+                    "{solver}: gave up at h = {h:e} above the minimum {h_min:e}"
+                );
                 assert!(msg.contains("refused"), "{msg}");
             }
             other => panic!("{solver}: {other}"),
@@ -123,6 +170,9 @@ fn a_solution_that_must_leave_the_region_fails_naming_the_refusal() {
             "{solver}: failed at t = {} (the solution reaches 0.5 at {t_cross})",
             step.t
         );
-        assert!(msg.contains(&format!("t = {}", step.t)), "{solver}: `{msg}`");
+        assert!(
+            msg.contains(&format!("t = {}", step.t)),
+            "{solver}: `{msg}`"
+        );
     }
 }

@@ -188,8 +188,14 @@ impl Func {
             Func::Pow => args[0].powf(args[1]),
             Func::Min => args[0].min(args[1]),
             Func::Max => args[0].max(args[1]),
-            // as the generated code computes it: (1 + sign(x)) / 2, sign(+0) = 1
-            Func::Step => 0.5 + 0.5 * args[0].signum(),
+            // 1 at either zero, as the generated switch (`Tape::step`)
+            Func::Step => {
+                if args[0] < 0.0 {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
             Func::Spline => {
                 let (xs, ys) = spline_knots(args);
                 crate::spline::value(xs, ys, args[0], 0)

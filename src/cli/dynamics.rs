@@ -1,7 +1,7 @@
 //! `biomotion dynamics MODEL --input FILE.json` (or `-` for stdin)
 
 use anyhow::{Context, Result};
-use biomotion::dynamics_json::evaluate_json;
+use biomotion::dynamics_json::write_json;
 use std::io::Read;
 use std::path::PathBuf;
 
@@ -10,9 +10,17 @@ use std::path::PathBuf;
 pub struct Args {
     /// Model name (see `biomotion list`).
     pub model: String,
-    /// JSON file `{"params": {..}, "states": [{"q": [..], "u": [..], "inputs": [..]}]}`, or `-` for stdin.
+    /// JSON file `{"params": {..}, "states": [{"q": [..], "u": [..], "inputs": [..], "extra": [..]}]}`,
+    /// or `-` for stdin.  `extra`: the states after `q` and `u` (each muscle's `L_CE` in
+    /// metres, positive, and `A` in [0, 1]), by default the model's initial ones.
     #[arg(long, value_name = "FILE.json")]
     pub input: PathBuf,
+    /// Indent the JSON (default: compact, one state's results per line).
+    #[arg(long)]
+    pub pretty: bool,
+    /// Refuse states whose results would be larger than this many megabytes.
+    #[arg(long, value_name = "MB", default_value_t = biomotion::simulation::DEFAULT_MAX_OUTPUT_MB)]
+    pub max_output_mb: f64,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -26,7 +34,9 @@ pub fn run(a: Args) -> Result<()> {
         std::fs::read_to_string(&a.input)
             .with_context(|| format!("cannot read `{}`", a.input.display()))?
     };
-    let out = evaluate_json(&a.model, &text).with_context(|| {
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    write_json(&a.model, &text, &mut out, a.pretty, a.max_output_mb).with_context(|| {
         let source = if a.input.as_os_str() == "-" {
             "stdin".to_string()
         } else {
@@ -34,6 +44,5 @@ pub fn run(a: Args) -> Result<()> {
         };
         format!("dynamics of `{}` from {source}", a.model)
     })?;
-    println!("{out}");
     Ok(())
 }

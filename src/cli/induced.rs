@@ -1,5 +1,6 @@
-//! `biomotion induced-accelerations MODEL [--input NAME=VALUE].. [--t-end T] [--dt-out DT]
-//! [--out FILE.csv] [--plot FILE.png]`
+//! `biomotion induced-accelerations MODEL [--set NAME=VALUE].. [--init NAME=VALUE]..
+//! [--input NAME=VALUE].. [--equilibrate] [--t-end T] [--dt-out DT] [--out FILE.csv]
+//! [--plot FILE.png]`: the run is `simulate`'s (solver, stops, equilibrated muscles).
 
 use anyhow::{Context, Result};
 use biomotion::induced::along_run;
@@ -11,10 +12,19 @@ use std::path::PathBuf;
 pub struct Args {
     /// Model name (see `biomotion list`).
     pub model: String,
+    /// Set a parameter, e.g. `--set m2=2.0` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub set: Vec<(String, f64)>,
+    /// Set an initial state entry (repeatable).
+    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
+    pub init: Vec<(String, f64)>,
     /// A constant input `NAME=VALUE` (default 0; repeatable).
-    #[arg(long = "input", value_parser = super::assignment)]
+    #[arg(long = "input", value_name = "NAME=VALUE", value_parser = super::assignment)]
     pub inputs: Vec<(String, f64)>,
-    /// End time (default: the model's).
+    /// Start every muscle in static equilibrium (as `simulate --equilibrate`).
+    #[arg(long)]
+    pub equilibrate: bool,
+    /// End time (default: the model's; the run ends earlier where a stop condition holds).
     #[arg(long)]
     pub t_end: Option<f64>,
     /// Sample spacing (default: t_end / 100).
@@ -29,20 +39,26 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let model = biomotion::setup::model_by_name(&a.model)?;
-    let inputs = biomotion::setup::constant_inputs(
-        model.as_ref(),
-        a.inputs.iter().map(|(n, v)| (n.as_str(), *v)),
-    )?;
-    let t_end = a.t_end.unwrap_or(model.default_settings().t_end);
-    let dt_out = a.dt_out.unwrap_or(t_end / 100.0);
-    let table = along_run(
-        model.as_ref(),
-        &model.default_state(),
-        inputs,
-        t_end,
-        dt_out,
-    )?;
+    let outputs: Vec<(&str, &std::path::Path)> = [("--out", &a.out), ("--plot", &a.plot)]
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect();
+    super::paths::distinct(&[], &outputs)?;
+    if let Some(p) = &a.plot {
+        biomotion::plot::image_format(p)?;
+    }
+    // the run is `simulate`'s: its solver, steps and stop conditions
+    let request = biomotion::simulation::RunRequest {
+        model: a.model.clone(),
+        t_end: a.t_end,
+        params: a.set,
+        init: a.init,
+        inputs: a.inputs,
+        dt_out: a.dt_out,
+        equilibrate: a.equilibrate,
+        ..Default::default()
+    };
+    let table = along_run(&request)?;
     match &a.out {
         Some(path) => {
             let mut f = std::io::BufWriter::new(

@@ -18,8 +18,8 @@ pub fn run(_: Args) -> Result<()> {
                 name.to_string(),
                 m.n_speeds().to_string(),
                 s.solver.to_string(),
-                format!("{}", s.step),
-                format!("{}", s.t_end),
+                biomotion::number::number(s.step),
+                biomotion::number::number(s.t_end),
                 m.title().to_string(),
             ])
         })

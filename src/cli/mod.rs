@@ -8,6 +8,7 @@ mod induced;
 mod javelin;
 mod list;
 mod moment_arms;
+mod paths;
 mod plot;
 mod reactions;
 mod simulate;

@@ -1,8 +1,8 @@
 //! `biomotion moment-arms MODEL [--muscle NAME] --coordinate Q [--from A --to B --steps N]
-//! [--out FILE.csv] [--plot FILE.png]`
+//! [--all-coordinates] [--out FILE.csv] [--plot FILE.png]`
 
 use anyhow::{Context, Result};
-use biomotion::moment_arms::sweep;
+use biomotion::moment_arms::{sweep_about, About};
 use biomotion::plot::plot_figure;
 use std::path::PathBuf;
 
@@ -26,6 +26,11 @@ pub struct Args {
     /// Number of values, ends included.
     #[arg(long, default_value_t = 21)]
     pub steps: usize,
+    /// Also each muscle's moment arms about every other coordinate it crosses (its
+    /// arm not zero over the whole sweep), as OpenSim's MuscleAnalysis reports them;
+    /// their columns follow the swept coordinate's.
+    #[arg(long)]
+    pub all_coordinates: bool,
     /// Write the CSV here instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -35,6 +40,11 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    let outputs: Vec<(&str, &std::path::Path)> = [("--out", &a.out), ("--plot", &a.plot)]
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect();
+    super::paths::distinct(&[], &outputs)?;
     let model = biomotion::setup::model_by_name(&a.model)?;
     let coords = model.state_names()[..model.n_coordinates()].to_vec();
     let coordinate = match a.coordinate {
@@ -49,13 +59,19 @@ pub fn run(a: Args) -> Result<()> {
         .iter()
         .position(|c| *c == coordinate)
         .map_or(0.0, |k| x0[k]);
-    let s = sweep(
+    let about = if a.all_coordinates {
+        About::Crossed
+    } else {
+        About::Swept
+    };
+    let s = sweep_about(
         model.as_ref(),
         a.muscle.as_deref(),
         &coordinate,
         a.from.unwrap_or(centre - 1.0),
         a.to.unwrap_or(centre + 1.0),
         a.steps,
+        about,
     )?;
     match &a.out {
         Some(path) => {

@@ -18,6 +18,10 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    super::paths::distinct(
+        &[("the CSV", a.csv.as_path())],
+        &[("--out", a.out.as_path())],
+    )?;
     let model = model_by_name(&a.model)?;
     let text = std::fs::read_to_string(&a.csv)
         .with_context(|| format!("cannot read `{}`", a.csv.display()))?;

@@ -60,6 +60,14 @@ fn frame(s: &str) -> Result<ReactionFrame, String> {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    let outputs: Vec<(&str, &std::path::Path)> = [
+        ("--out", Some(a.out.as_path())),
+        ("--plot", a.plot.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| Some((f, p?)))
+    .collect();
+    super::paths::distinct(&[], &outputs)?;
     // a plot that cannot be written is refused before the run, not after it
     if let Some(p) = &a.plot {
         biomotion::plot::image_format(p)?;

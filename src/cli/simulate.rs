@@ -121,6 +121,13 @@ fn statistics(s: &RunSummary) -> String {
 }
 
 pub fn run(a: Args) -> Result<()> {
+    let inputs: Vec<(&str, &std::path::Path)> =
+        a.inputs.iter().map(|p| ("--inputs", p.as_path())).collect();
+    let outputs: Vec<(&str, &std::path::Path)> = [("--out", &a.out), ("--plot", &a.plot)]
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect();
+    super::paths::distinct(&inputs, &outputs)?;
     let request = RunRequest {
         model: a.model.clone(),
         solver: a.solver,

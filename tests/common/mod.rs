@@ -4,6 +4,7 @@
 
 pub mod cli;
 pub mod fixtures;
+pub mod forward_accuracy;
 pub mod jacobian;
 pub mod outputs;
 

@@ -16,7 +16,7 @@ use symbolica::atom::Atom;
 /// The runtime's `ECCENTRIC_CAP_FRACTION`.
 const CAP: f64 = 0.95;
 /// The runtime's `ABORT_TOLERANCE`.
-const ABORT_TOLERANCE: f64 = 1e-9;
+const ABORT_TOLERANCE: f64 = 1e-4;
 /// The runtime's `Eccentric::DEFAULT_HYPERBOLA`.
 const DEFAULT_HYPERBOLA: (f64, f64) = (1.5, 2.0);
 

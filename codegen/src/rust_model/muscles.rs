@@ -228,6 +228,12 @@ pub fn state_derivative(p: &Params, t: f64, x: &[f64; NS], inputs: &[f64; NI]) -
     let e = excitations(t, p, inputs);
     let mut xm = [0.0; NMS];
     xm.copy_from_slice(&x[NX..]);
+    // no fiber is shorter than zero: a solver's trial state there is refused (and retried)
+    for &(k, _) in &MUSCLE_STATES {{
+        if !(x[k] > 0.0) {{
+            return Err(ModelError::MuscleState {{ state: STATE_NAMES[k].to_string(), value: x[k], requirement: "must be positive" }});
+        }}
+    }}
     let vr = muscle_roots(p, &l, &xm, &e)?;
     let (fm, rm) = muscle_dynamics(p, &l, &xm, &e, &vr);
     if !fm.iter().chain(&rm).all(|v| v.is_finite()) {{

@@ -45,10 +45,13 @@ use crate::error::ModelError;
 pub const ECCENTRIC_CAP_FRACTION: f64 = 0.95;
 
 /// With [`Eccentric::Abort`], `G` may exceed `A F0` by this fraction of
-/// `A (F0 + a)` before it is an error: at an isometric equilibrium (e.g. one
-/// from [`crate::muscle::HillMuscle::isometric_length`]) rounding alone puts
-/// `G` a few ulps above `A F0`.  Eq. (20) is used in that sliver (v ~ 1e-9 b).
-pub const ABORT_TOLERANCE: f64 = 1e-9;
+/// `A (F0 + a)` before it is an error: the muscle is then loaded eccentrically by
+/// more than a solver's error at an isometric equilibrium.  There rounding alone puts
+/// `G` a few ulps above `A F0`, and an adaptive solver's accepted states cross the
+/// equilibrium by up to its tolerance (radau5 at 1e-4 on `muscle_ramp`: 6e-5 of it;
+/// with 1e-9 here, radau5 and bdf aborted that chapter run at every tolerance down to
+/// 1e-10).  Eq. (20) is used in that sliver (a lengthening of at most 1e-4 b).
+pub const ABORT_TOLERANCE: f64 = 1e-4;
 
 /// What the CE does when loaded beyond its isometric force `A F0`.
 #[derive(Clone, Copy, Debug, PartialEq)]

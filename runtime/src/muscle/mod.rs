@@ -12,6 +12,7 @@
 //! - [`degroote`]: [`DeGroote2016`], De Groote et al. (2016) (elastic tendon, constant-thickness
 //!   pennation, fiber damping, smooth first-order activation dynamics), as SymPy's
 //!   `MusculotendonDeGroote2016` computes it.
+//! - [`physical_state`]: the rule a given (initial) muscle state must keep.
 //! - [`valid_range`]: [`ValidRange`], the coordinates' ranges a fitted length holds over.
 //! - [`element`]: [`MuscleElement`], the one interface generated models call, over
 //!   the muscle models above.
@@ -27,6 +28,7 @@ pub mod element;
 pub mod force_length;
 pub mod force_velocity;
 pub mod hill;
+pub mod physical_state;
 pub mod thelen;
 pub mod valid_range;
 

@@ -547,6 +547,20 @@ fn path_point(e: &Expr, scope: &Scope, usage: &str) -> Result<PathPoint> {
     }
     let at = expr::point_ref(&c.args[0], scope, cusage)?;
     let coord = ir::Expr::Coord(coordinate(&c.args[1], scope, cusage)?);
+    // constant bounds must make a range (as `valid` ranges must); bounds of parameters
+    // are the parameters' business
+    let place = "a conditional path point's range";
+    if let (Ok(from), Ok(to)) = (
+        expr::constant(&c.args[2], scope, place),
+        expr::constant(&c.args[3], scope, place),
+    ) {
+        if from >= to {
+            return Err(Error::new_spanned(
+                c,
+                format!("an empty range: from {from} to {to}, so the point is never on the path; {cusage}"),
+            ));
+        }
+    }
     let bound = |e: &Expr| {
         expr::convert(
             e,
