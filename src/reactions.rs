@@ -80,10 +80,14 @@ fn reactions_at(
     inputs: &[f64],
 ) -> Result<Vec<JointReaction>, ModelError> {
     model.joint_reactions(t, x, inputs)?.ok_or_else(|| {
-        ModelError::Other(format!(
-            "model `{}` has no joint reactions (derived for models up to the symbolic size)",
-            model.name()
-        ))
+        ModelError::Other(if model.n_coordinates() == 0 {
+            format!("model `{}` has no joints, so no joint reactions", model.name())
+        } else {
+            format!(
+                "model `{}` has no joint reactions (they are derived for models up to the symbolic size)",
+                model.name()
+            )
+        })
     })
 }
 

@@ -243,10 +243,10 @@ impl PreparedRun {
         let fixed_steps = fixed_step_count(t_end, step);
         if !solver.is_adaptive() && fixed_steps as f64 > 1e10 {
             return Err(RunError::Option(format!(
-                "t_end / h = {} / {} = {:e} steps is too many; use a larger --h",
+                "t_end / h = {} / {} = {} steps is too many; use a larger --h",
                 crate::number::number(t_end),
                 crate::number::number(step),
-                t_end / step
+                crate::number::rounded(t_end / step, 3)
             )));
         }
         // --- what is written: every step, every k-th, or on a time grid
@@ -270,7 +270,9 @@ impl PreparedRun {
                 let dt = positive("--dt-out", dt)?;
                 if !solver.is_adaptive() && ((dt / step).round() * step - dt).abs() > 1e-9 * dt {
                     return Err(RunError::Option(format!(
-                        "--dt-out {dt} is not a multiple of the step {step} of the fixed-step solver {solver}; use a multiple, or --every"
+                        "--dt-out {} is not a multiple of the step {} of the fixed-step solver {solver}; use a multiple of it",
+                        crate::number::number(dt),
+                        crate::number::number(step)
                     )));
                 }
                 options.output_interval = Some(dt);

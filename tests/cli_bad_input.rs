@@ -175,3 +175,83 @@ fn dynamics_streams_compact_json_and_bounds_its_output() {
     );
     assert!(stdout(&o).is_empty());
 }
+
+#[test]
+fn messages_name_the_real_cause() {
+    // LaTeX says what the text says where the equations are not expanded
+    for model in ["chain3d_30", "nlink50"] {
+        let tex = success(&run(&["equations", model, "--latex"]));
+        let text = success(&run(&["equations", model]));
+        assert!(
+            text.contains("too many to expand symbolically"),
+            "{model}: {text}"
+        );
+        assert!(
+            tex.contains("too many to expand symbolically"),
+            "{model}: {tex}"
+        );
+        assert!(
+            !tex.contains("\\begin{aligned}\n\\end{aligned}"),
+            "{model}: an empty block"
+        );
+    }
+    // a model without joints has no reactions for that reason
+    let dir = scratch("messages");
+    let e = failure(&run(&[
+        "reactions",
+        "muscle_ramp",
+        "--out",
+        s(&dir.join("r.csv")),
+    ]));
+    assert!(e.contains("has no joints"), "{e}");
+    // a non-unit quaternion is the initial state's fault, not a solver option's
+    let e = failure(&run(&[
+        "simulate",
+        "top",
+        "--init",
+        "qw=2",
+        "--out",
+        s(&dir.join("t.csv")),
+    ]));
+    assert!(
+        e.contains("initial state") && !e.contains("solver option"),
+        "{e}"
+    );
+    // a diverged run says so, whatever the model then refuses
+    let e = failure(&run(&[
+        "simulate",
+        "chain3d_30",
+        "--init",
+        "q1_dot=1e8",
+        "--out",
+        s(&dir.join("c.csv")),
+    ]));
+    assert!(e.contains("diverged") || e.contains("blew up"), "{e}");
+    // an overflowing table cell
+    let table = dir.join("big.csv");
+    std::fs::write(&table, "t,M_elbow\n0,0\n1,1e400\n").unwrap();
+    let e = failure(&run(&[
+        "simulate",
+        "arm",
+        "--inputs",
+        s(&table),
+        "--out",
+        s(&dir.join("a.csv")),
+    ]));
+    assert!(e.contains("M_elbow") && e.contains("overflows"), "{e}");
+    // a saturated step count is not printed as 1.8e19
+    let e = failure(&run(&[
+        "simulate",
+        "arm",
+        "--h",
+        "1e-300",
+        "--out",
+        s(&dir.join("b.csv")),
+    ]));
+    assert!(
+        e.contains("1e-300")
+            && e.contains("2e300 steps")
+            && !e.contains("1.8446744073709551615e19"),
+        "{e}"
+    );
+}

@@ -162,24 +162,45 @@ pub fn render(
             let _ = writeln!(text);
         }
     }
-    if roots.spatial_recursive_only() {
-        let _ = writeln!(
-            text,
-            "u' is computed by the articulated-body algorithm, M and f by recursive Newton-Euler\n({} degrees of freedom: too many to expand symbolically); see the generated module.\n",
-            model.speeds.len()
-        );
+    // the same words in both forms where the equations are not expanded
+    let recursive = if roots.spatial_recursive_only() {
+        Some((
+            "u' is computed by the articulated-body algorithm, M and f by recursive Newton-Euler",
+            "$\\dot u$ is computed by the articulated-body algorithm, $M$ and $f$ by recursive Newton-Euler",
+            format!("{} degrees of freedom", model.speeds.len()),
+        ))
     } else if roots.recursive_only() {
+        Some((
+            "M and f are computed by the composite-rigid-body and recursive Newton-Euler algorithms",
+            "$M$ and $f$ are computed by the composite-rigid-body and recursive Newton-Euler algorithms",
+            format!("{} coordinates", model.coordinates.len()),
+        ))
+    } else {
+        None
+    };
+    let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
+    if let Some((plain, latex, size)) = &recursive {
         let _ = writeln!(
             text,
-            "M and f are computed by the composite-rigid-body and recursive Newton-Euler algorithms\n({} coordinates: too many to expand symbolically); see the generated module.\n",
-            model.coordinates.len()
+            "{plain}\n({size}: too many to expand symbolically); see the generated module.\n"
+        );
+        let _ = writeln!(
+            tex,
+            "\\noindent {latex} ({size}: too many to expand symbolically); see the generated module.\n"
         );
     }
-    let _ = writeln!(tex, "% Model `{}`: {} ({method})", model.name, model.title);
     let (ids, labels) = entries(model, roots);
     for (syntax, out) in [(Syntax::Text, &mut text), (Syntax::Latex, &mut tex)] {
         let names = leaf_name(model, syntax);
         let e = emit::emit(&lw.dag, &ids, syntax, &names);
+        if syntax == Syntax::Latex
+            && e.locals.is_empty()
+            && e.roots.is_empty()
+            && expanded.is_none()
+        {
+            // nothing to align (the paragraph above says why)
+            continue;
+        }
         if syntax == Syntax::Latex {
             let _ = writeln!(out, "\\begin{{aligned}}");
         } else if !e.locals.is_empty() {

@@ -217,6 +217,26 @@ impl StepFailure {
     }
 }
 
+/// A state component beyond this (in SI units: metres, radians, seconds) is no
+/// movement a model describes but a diverged run.
+pub const DIVERGED_MAGNITUDE: f64 = 1e15;
+
+/// What a failure at a state beyond [`DIVERGED_MAGNITUDE`] means: the run diverged
+/// before the model refused a state (a singular mass matrix at `q = 1e111` is the
+/// divergence's symptom, not its cause).  A step-size underflow says so itself.
+fn diverged(state: &NamedState, cause: &StepFailure) -> String {
+    let largest = state.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let says_so = matches!(
+        cause,
+        StepFailure::StepSizeUnderflow { .. } | StepFailure::NonFinite { .. }
+    );
+    if !says_so && !(largest <= DIVERGED_MAGNITUDE) {
+        format!(" (the run diverged: the state has grown to |x| = {largest:e}; check the initial state, the step and the tolerances)")
+    } else {
+        String::new()
+    }
+}
+
 /// States larger than this in magnitude are reported as a blow-up, not as a
 /// singularity, when dopri5's step size underflows.
 pub const BLOW_UP_MAGNITUDE: f64 = 1e100;
@@ -331,6 +351,9 @@ pub struct UnknownSolver {
 pub enum SimulationError {
     #[error("invalid solver options: {0}")]
     InvalidOptions(String),
+    /// An initial state a run refuses to start from (a quaternion not of unit length).
+    #[error("invalid initial state: {0}")]
+    InitialState(String),
     #[error("initial state has {got} entries, the system needs {expected}")]
     StateLength { expected: usize, got: usize },
     #[error("initial state is not finite ({}): {state}", .state.non_finite().join(", "))]
@@ -348,7 +371,7 @@ pub enum SimulationError {
 
 /// Where and why a step failed.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("{solver} failed in step {step} from t = {t} with h = {h:e}: {cause}; state at t: {state}")]
+#[error("{solver} failed in step {step} from t = {t} with h = {h:e}: {cause}{}; state at t: {state}", diverged(.state, .cause))]
 pub struct StepError {
     pub solver: &'static str,
     /// Number of the failing step (1-based: the first step is step 1).

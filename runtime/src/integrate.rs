@@ -608,7 +608,7 @@ pub fn validate_options(
         });
     }
     if let Err(why) = system.check_manifold(x0) {
-        return bad(format!("initial state: {why}"));
+        return Err(SimulationError::InitialState(why));
     }
     if !t0.is_finite() || !opts.t_end.is_finite() || opts.t_end < t0 {
         return bad(format!(

@@ -372,7 +372,8 @@ fn abort_reports_eccentric_error() {
         }
         other => panic!("expected the eccentric error, got {other:?}"),
     }
-    // Rounding at the isometric force is tolerated, a real excess is not.
+    // A solver's error at the isometric force is tolerated (ABORT_TOLERANCE of
+    // A (F0 + a)), a real excess is not.
     let p = fv(1.0, l_ce);
     assert!(
         p.velocity("vastus", FMAX * (1.0 + 1e-12), Eccentric::Abort)
@@ -380,8 +381,12 @@ fn abort_reports_eccentric_error() {
             .abs()
             < 1e-12
     );
+    let v = p
+        .velocity("vastus", FMAX * (1.0 + 1e-5), Eccentric::Abort)
+        .unwrap();
+    assert!(v > 0.0 && v < 1e-4 * 2.5 * L_OPT, "a slow lengthening: {v}");
     assert!(p
-        .velocity("vastus", FMAX * (1.0 + 1e-7), Eccentric::Abort)
+        .velocity("vastus", FMAX * (1.0 + 1e-3), Eccentric::Abort)
         .is_err());
     // Below F0 it is fine (shortening).
     assert!(m.eval(l_m_for(7000.0), l_ce, 1.0).unwrap().v_ce < 0.0);
