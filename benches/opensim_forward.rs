@@ -143,6 +143,16 @@ fn opensim_forward(c: &mut Criterion) {
                     summary += &format!("{model_name} {name}, {run}: fails: {err}\n");
                     continue;
                 }
+                // the same run again in this process must complete too (arm26's wrap
+                // jets are cached per thread: a repeated run can differ in the last bits)
+                let repeated = (0..3).find_map(|_| {
+                    simulate(&sys, run.solver, &x0, 0.0, &opts, &mut Trajectory::new()).err()
+                });
+                if let Some(err) = repeated {
+                    summary +=
+                        &format!("{model_name} {name}, {run}: completes once, then fails: {err}\n");
+                    continue;
+                }
                 let error = deviation_deg(
                     model.as_ref(),
                     &angles,

@@ -255,3 +255,25 @@ fn messages_name_the_real_cause() {
         "{e}"
     );
 }
+
+#[test]
+fn a_huge_sweep_is_refused_before_any_work() {
+    let e = failure(&run(&[
+        "moment-arms",
+        "leg6dof9musc",
+        "--coordinate",
+        "knee_angle_r",
+        "--steps",
+        "100000000",
+    ]));
+    assert!(e.contains("--max-output-mb") && e.contains("MB"), "{e}");
+    let out = success(&run(&[
+        "moment-arms",
+        "leg6dof9musc",
+        "--coordinate",
+        "knee_angle_r",
+        "--steps",
+        "3",
+    ]));
+    assert_eq!(out.lines().count(), 4);
+}

@@ -1,8 +1,12 @@
 //! A [`SampleSink`] that writes CSV: a header, then one row per sample.
 //!
-//! Every row is formatted into one buffer and handed to the writer with a single
-//! `write_all`, then flushed, so if the simulation fails (or the process dies)
-//! every sample computed so far is already in the file.  Numbers use Rust's
+//! Rows are formatted into a buffer of whole rows that goes to the writer in one
+//! `write_all` and a flush when it reaches 64 KiB or 10 ms after the last write,
+//! and whenever the run ends ([`SampleSink::flush`], which [`crate::simulate`] calls
+//! on success and failure alike) or the sink is dropped (a panic unwinding): so if
+//! the simulation fails every sample computed so far is in the file, and a killed
+//! process loses at most the last 10 ms.  (A write and a flush per row cost more than
+//! the step of a small model: 3000 rows took 3 ms of a 5 ms run.)  Numbers use Rust's
 //! shortest round-trip formatting (`{:?}`): the file reads back to exactly the
 //! simulated values.
 //!
@@ -66,14 +70,20 @@ type TruncateFn<W> = fn(&mut W, u64) -> std::io::Result<()>;
 
 /// CSV writer: columns `t`, the state columns, then any output columns.
 pub struct CsvSink<'a, W: Write> {
-    writer: W,
+    /// `None` only once [`CsvSink::into_inner`] has taken it.
+    writer: Option<W>,
     state_columns: Vec<String>,
     output_columns: Vec<String>,
     outputs: Option<OutputFn<'a>>,
     out_buf: Vec<f64>,
     /// The row being written.
     line: Vec<u8>,
+    /// Rows handed to the sink.
     rows: usize,
+    /// Whole rows not yet written, and how many.
+    pending: Vec<u8>,
+    pending_rows: usize,
+    last_write: std::time::Instant,
     /// Bytes of the header and the complete rows written so far.
     complete_bytes: u64,
     truncate: Option<TruncateFn<W>>,
@@ -150,13 +160,16 @@ impl<'a, W: Write> CsvSink<'a, W> {
             .into_inner()
             .map_err(|e| SinkError::Other(format!("formatting the CSV header: {e}")))?;
         let mut sink = CsvSink {
-            writer,
+            writer: Some(writer),
             state_columns: state_columns.to_vec(),
             output_columns: output_columns.to_vec(),
             outputs,
             out_buf: vec![0.0; output_columns.len()],
             line,
             rows: 0,
+            pending: Vec::with_capacity(BLOCK_BYTES),
+            pending_rows: 0,
+            last_write: std::time::Instant::now(),
             complete_bytes: 0,
             truncate,
         };
@@ -164,7 +177,7 @@ impl<'a, W: Write> CsvSink<'a, W> {
         Ok(sink)
     }
 
-    /// Data rows written so far.
+    /// Data rows written so far (some may still be in the block buffer).
     pub fn rows(&self) -> usize {
         self.rows
     }
@@ -175,22 +188,50 @@ impl<'a, W: Write> CsvSink<'a, W> {
         self.complete_bytes
     }
 
-    /// Flush and return the underlying writer.
+    /// Write what is held back, flush, and return the underlying writer.
     pub fn into_inner(mut self) -> Result<W, SinkError> {
-        self.writer.flush()?;
-        Ok(self.writer)
+        self.write_pending()?;
+        let mut w = self.writer.take().expect("the writer is taken only here");
+        w.flush()?;
+        Ok(w)
     }
 
-    /// Write `self.line` (row `row`, 0 = the header) with one `write_all` and
-    /// flush it; on failure cut the output back to the last complete row.
+    /// Write the header (`self.line`) with one `write_all` and flush it; on failure
+    /// cut the output back to empty.
     fn write_line(&mut self, row: usize) -> Result<(), SinkError> {
-        let written = self
-            .writer
-            .write_all(&self.line)
-            .and_then(|()| self.writer.flush());
-        let source = match written {
+        let line = std::mem::take(&mut self.line);
+        let result = self.write_block(&line, row, 0);
+        self.line = line;
+        result
+    }
+
+    /// Write the whole rows held back, if any.
+    fn write_pending(&mut self) -> Result<(), SinkError> {
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        let block = std::mem::take(&mut self.pending);
+        let (first, rows) = (self.rows - self.pending_rows + 1, self.pending_rows);
+        self.pending_rows = 0;
+        let result = self.write_block(&block, first, rows);
+        if result.is_err() {
+            // the failed block's rows are not in the output
+            self.rows -= rows;
+        }
+        self.pending = block;
+        self.pending.clear();
+        self.last_write = std::time::Instant::now();
+        result
+    }
+
+    /// `block` (`rows` whole rows from row `first`; the header is row 0) with one
+    /// `write_all` and a flush; on failure cut the output back to the last complete
+    /// row before it.
+    fn write_block(&mut self, block: &[u8], first: usize, rows: usize) -> Result<(), SinkError> {
+        let w = self.writer.as_mut().expect("a sink in use has its writer");
+        let source = match w.write_all(block).and_then(|()| w.flush()) {
             Ok(()) => {
-                self.complete_bytes += self.line.len() as u64;
+                self.complete_bytes += block.len() as u64;
                 return Ok(());
             }
             Err(e) => e,
@@ -198,16 +239,16 @@ impl<'a, W: Write> CsvSink<'a, W> {
         let bytes = self.complete_bytes;
         let rollback = match self.truncate {
             None => Rollback::Unsupported,
-            Some(cut) => match cut(&mut self.writer, bytes) {
+            Some(cut) => match cut(w, bytes) {
                 Ok(()) => Rollback::Done {
-                    rows: self.rows,
+                    rows: self.rows - rows - self.pending_rows,
                     bytes,
                 },
                 Err(error) => Rollback::Failed { bytes, error },
             },
         };
         Err(SinkError::Write {
-            row,
+            row: first,
             source,
             rollback,
         })
@@ -320,10 +361,33 @@ impl<W: Write> SampleSink for CsvSink<'_, W> {
             write!(self.line, "{v:?}").expect("formatting into a Vec cannot fail");
         }
         self.line.push(b'\n');
-        // One write and a flush per row: a later failure must not lose what was
-        // computed, and a failed write is cut back to the rows before it.
-        self.write_line(self.rows + 1)?;
+        // Whole rows go out in blocks (module doc); a failed write is cut back to
+        // the rows before it.
+        self.pending.extend_from_slice(&self.line);
+        self.pending_rows += 1;
         self.rows += 1;
+        if self.pending.len() >= BLOCK_BYTES || self.last_write.elapsed() >= BLOCK_INTERVAL {
+            self.write_pending()?;
+        }
         Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), SinkError> {
+        self.write_pending()
+    }
+}
+
+/// Rows are written when this many bytes of them are held back ...
+const BLOCK_BYTES: usize = 64 * 1024;
+/// ... or this long after the last write.
+const BLOCK_INTERVAL: std::time::Duration = std::time::Duration::from_millis(10);
+
+impl<W: Write> Drop for CsvSink<'_, W> {
+    /// A sink dropped without [`SampleSink::flush`] (a panic unwinding) still writes
+    /// its whole rows.
+    fn drop(&mut self) {
+        if self.writer.is_some() {
+            let _ = self.write_pending();
+        }
     }
 }

@@ -39,6 +39,12 @@ use crate::system::{Counted, OdeSystem};
 /// Receives samples `(t, x)` as the run produces them.
 pub trait SampleSink {
     fn sample(&mut self, t: f64, x: &[f64]) -> Result<(), SinkError>;
+    /// Push out what the sink holds back (a file sink writes its rows in blocks);
+    /// [`simulate`] calls it when a run ends, failed or not, so that the samples
+    /// before a failure are in the file when the error is reported.
+    fn flush(&mut self) -> Result<(), SinkError> {
+        Ok(())
+    }
 }
 
 /// Keeps every sample in memory.
@@ -110,6 +116,11 @@ impl SampleSink for Tee<'_> {
     fn sample(&mut self, t: f64, x: &[f64]) -> Result<(), SinkError> {
         self.0.sample(t, x)?;
         self.1.sample(t, x)
+    }
+    fn flush(&mut self) -> Result<(), SinkError> {
+        let first = self.0.flush();
+        self.1.flush()?;
+        first
     }
 }
 
@@ -512,6 +523,26 @@ impl LoopEnd {
 /// event that holds there ends the run at `t0`) and at every step end; a located
 /// one's crossing is found on the solver's interpolant (see [`crate::events`]).
 pub fn simulate(
+    system: &dyn OdeSystem,
+    solver: SolverKind,
+    x0: &[f64],
+    t0: f64,
+    opts: &SolverOptions,
+    sink: &mut dyn SampleSink,
+) -> Result<RunSummary, SimulationError> {
+    let result = simulate_unflushed(system, solver, x0, t0, opts, &mut *sink);
+    let flushed = sink.flush();
+    match (result, flushed) {
+        (Ok(summary), Err(source)) => Err(SimulationError::Sink {
+            t: summary.t_final,
+            source,
+        }),
+        // a failed run's own error comes first
+        (result, _) => result,
+    }
+}
+
+fn simulate_unflushed(
     system: &dyn OdeSystem,
     solver: SolverKind,
     x0: &[f64],

@@ -34,6 +34,9 @@ pub struct Args {
     /// Write the CSV here instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Refuse a sweep whose CSV would be larger than this many megabytes.
+    #[arg(long, value_name = "MB", default_value_t = biomotion::simulation::DEFAULT_MAX_OUTPUT_MB)]
+    pub max_output_mb: f64,
     /// Also plot moment arms and lengths (.png or .svg).
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
@@ -46,6 +49,23 @@ pub fn run(a: Args) -> Result<()> {
         .collect();
     super::paths::distinct(&[], &outputs)?;
     let model = biomotion::setup::model_by_name(&a.model)?;
+    // before any work: a row is the value and, per muscle, its length and one arm per
+    // coordinate at most, each up to 24 characters
+    let muscles = if a.muscle.is_some() {
+        1
+    } else {
+        model.muscle_names().len()
+    };
+    let row = 25 * (1 + muscles * (1 + model.n_speeds()));
+    let megabytes = a.steps as f64 * row as f64 / 1e6;
+    if megabytes > a.max_output_mb {
+        anyhow::bail!(
+            "--steps {} would write up to {} MB, more than --max-output-mb {}; give fewer steps or raise the limit",
+            a.steps,
+            biomotion::number::rounded(megabytes, 3),
+            biomotion::number::number(a.max_output_mb)
+        );
+    }
     let coords = model.state_names()[..model.n_coordinates()].to_vec();
     let coordinate = match a.coordinate {
         Some(c) => c,
