@@ -6,9 +6,9 @@
 //! on success and failure alike) or the sink is dropped (a panic unwinding): so if
 //! the simulation fails every sample computed so far is in the file, and a killed
 //! process loses at most the last 10 ms.  (A write and a flush per row cost more than
-//! the step of a small model: 3000 rows took 3 ms of a 5 ms run.)  Numbers use Rust's
-//! shortest round-trip formatting (`{:?}`): the file reads back to exactly the
-//! simulated values.
+//! the step of a small model.)  Numbers are the shortest text that reads back as the
+//! same double (ryu; exponents for tiny and huge values): the file reads back to
+//! exactly the simulated values.
 //!
 //! Whole rows or none: a sink over a writer that can be cut back ([`Truncate`]:
 //! [`File`], `Vec<u8>`), made with [`CsvSink::create`], [`CsvSink::for_model_file`]
@@ -348,6 +348,7 @@ impl<W: Write> SampleSink for CsvSink<'_, W> {
             }
         }
         self.line.clear();
+        let mut digits = ryu::Buffer::new();
         for (i, v) in std::iter::once(&t)
             .chain(x)
             .chain(&self.out_buf)
@@ -356,9 +357,9 @@ impl<W: Write> SampleSink for CsvSink<'_, W> {
             if i > 0 {
                 self.line.push(b',');
             }
-            // Debug is shortest round-trip and switches to exponents for tiny/huge
-            // values; its output never needs CSV quoting.
-            write!(self.line, "{v:?}").expect("formatting into a Vec cannot fail");
+            // shortest round-trip, with exponents for tiny and huge values; never needs
+            // CSV quoting
+            self.line.extend_from_slice(digits.format(*v).as_bytes());
         }
         self.line.push(b'\n');
         // Whole rows go out in blocks (module doc); a failed write is cut back to

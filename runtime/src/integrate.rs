@@ -422,6 +422,26 @@ impl OutputGrid {
         }
         Ok(())
     }
+
+    /// The grid's samples through a step ending at `(t1, x1)` ([`Grid::emit_through`]),
+    /// and `(t1, x1)` itself `at_end` of the run, which is always sampled.
+    #[allow(clippy::too_many_arguments)]
+    fn emit_step(
+        &mut self,
+        run: &mut Run<'_>,
+        t1: f64,
+        x1: &[f64],
+        before_event: bool,
+        at_end: bool,
+        interp: &mut dyn FnMut(f64, &mut [f64]),
+        buf: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        self.emit_through(run, t1, x1, before_event, interp, buf)?;
+        if at_end && (before_event || (t1 - run.last_sample_t).abs() > 1e-9 * self.dt) {
+            run.emit(t1, x1)?;
+        }
+        Ok(())
+    }
 }
 
 /// State shared by the fixed-step and adaptive loops.
@@ -479,6 +499,26 @@ impl Run<'_> {
         system
             .check_accepted(t, x)
             .map_err(|e| self.fail(next_step, t, h, x, StepFailure::Model(e)))
+    }
+
+    /// A sample the sink refused at the step's end `(t, x)`: where the rules of accepted
+    /// states apply there (`check`) their failure comes first (a muscle's output is NaN
+    /// where the listing's rule aborts, and the rule is the cause).
+    #[allow(clippy::too_many_arguments)]
+    fn refused_sample(
+        &self,
+        system: &dyn OdeSystem,
+        refused: SimulationError,
+        check: bool,
+        next_step: usize,
+        t: f64,
+        h: f64,
+        x: &[f64],
+    ) -> SimulationError {
+        match check.then(|| self.check_accepted(system, next_step, t, h, x)) {
+            Some(Err(rule)) => rule,
+            _ => refused,
+        }
     }
 
     fn record_step(&mut self, h: f64) {
@@ -863,26 +903,13 @@ fn run_fixed(
                     _ => (t_new, &x_new),
                 };
                 let stopped = t_stop.is_some();
-                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut buf)
-                    .and_then(|()| {
-                        let at_end = k == n_steps || stopped;
-                        if at_end
-                            && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt)
-                        {
-                            run.emit(t_last, x_last)
-                        } else {
-                            Ok(())
-                        }
-                    })
+                let at_end = k == n_steps || stopped;
+                grid.emit_step(run, t_last, x_last, stopped, at_end, &mut interp, &mut buf)
             }
         };
         if let Err(e) = emitted {
-            // a sample the sink refuses (a muscle's output NaN where the listing's rule
-            // aborts) is that rule's failure first
-            if t_stop.is_none() && k < n_steps {
-                run.check_accepted(system, k + 1, t_new, h, &x_new)?;
-            }
-            return Err(e);
+            let check = t_stop.is_none() && k < n_steps;
+            return Err(run.refused_sample(system, e, check, k + 1, t_new, h, &x_new));
         }
         progress.update(t_stop.unwrap_or(t_new));
         if let Some((ts, stop)) = stop {
@@ -1080,27 +1107,21 @@ fn run_adaptive(
             None => run.emit(t_last, x_last),
             Some(grid) => {
                 let stopped = t_stop.is_some();
-                grid.emit_through(run, t_last, x_last, stopped, &mut interp, &mut dense)
-                    .and_then(|()| {
-                        // The end of the run is always sampled.
-                        let at_end = t_new == t_end || stopped;
-                        if at_end
-                            && (stopped || (t_last - run.last_sample_t).abs() > 1e-9 * grid.dt)
-                        {
-                            run.emit(t_last, x_last)
-                        } else {
-                            Ok(())
-                        }
-                    })
+                let at_end = t_new == t_end || stopped;
+                grid.emit_step(
+                    run,
+                    t_last,
+                    x_last,
+                    stopped,
+                    at_end,
+                    &mut interp,
+                    &mut dense,
+                )
             }
         };
         if let Err(e) = emitted {
-            // a sample the sink refuses (a muscle's output NaN where the listing's rule
-            // aborts) is that rule's failure first
-            if t_stop.is_none() && t_new < t_end {
-                run.check_accepted(system, steps + 1, t_new, h, &x)?;
-            }
-            return Err(e);
+            let check = t_stop.is_none() && t_new < t_end;
+            return Err(run.refused_sample(system, e, check, steps + 1, t_new, h, &x));
         }
         progress.update(t_last);
         if let Some((ts, stop)) = stop {

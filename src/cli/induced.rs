@@ -12,24 +12,8 @@ use std::path::PathBuf;
 pub struct Args {
     /// Model name (see `biomotion list`).
     pub model: String,
-    /// Set a parameter, e.g. `--set m2=2.0` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub set: Vec<(String, f64)>,
-    /// Set an initial state entry (repeatable).
-    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub init: Vec<(String, f64)>,
-    /// A constant input `NAME=VALUE` (default 0; repeatable).
-    #[arg(long = "input", value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub inputs: Vec<(String, f64)>,
-    /// Start every muscle in static equilibrium (as `simulate --equilibrate`).
-    #[arg(long)]
-    pub equilibrate: bool,
-    /// End time (default: the model's; the run ends earlier where a stop condition holds).
-    #[arg(long)]
-    pub t_end: Option<f64>,
-    /// Sample spacing (default: t_end / 100).
-    #[arg(long)]
-    pub dt_out: Option<f64>,
+    #[command(flatten)]
+    pub run: super::run_args::RunArgs,
     /// Write the CSV here instead of standard output.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -48,16 +32,7 @@ pub fn run(a: Args) -> Result<()> {
         biomotion::plot::image_format(p)?;
     }
     // the run is `simulate`'s: its solver, steps and stop conditions
-    let request = biomotion::simulation::RunRequest {
-        model: a.model.clone(),
-        t_end: a.t_end,
-        params: a.set,
-        init: a.init,
-        inputs: a.inputs,
-        dt_out: a.dt_out,
-        equilibrate: a.equilibrate,
-        ..Default::default()
-    };
+    let request = a.run.request(&a.model);
     let table = along_run(&request)?;
     match &a.out {
         Some(path) => {

@@ -11,6 +11,7 @@ mod moment_arms;
 mod paths;
 mod plot;
 mod reactions;
+mod run_args;
 mod simulate;
 
 use clap::{Parser, Subcommand};

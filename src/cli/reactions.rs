@@ -13,24 +13,8 @@ use std::path::PathBuf;
 pub struct Args {
     /// Model name (see `biomotion list`).
     pub model: String,
-    /// Set a parameter, e.g. `--set m2=2.0` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub set: Vec<(String, f64)>,
-    /// Set an initial state entry (repeatable).
-    #[arg(long, value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub init: Vec<(String, f64)>,
-    /// A constant input `NAME=VALUE` (default 0; repeatable).
-    #[arg(long = "input", value_name = "NAME=VALUE", value_parser = super::assignment)]
-    pub inputs: Vec<(String, f64)>,
-    /// Start every muscle in static equilibrium (as `simulate --equilibrate`).
-    #[arg(long)]
-    pub equilibrate: bool,
-    /// End time (default: the model's).
-    #[arg(long)]
-    pub t_end: Option<f64>,
-    /// Sample spacing (default: the solver's steps).
-    #[arg(long)]
-    pub dt_out: Option<f64>,
+    #[command(flatten)]
+    pub run: super::run_args::RunArgs,
     /// The reaction on the child (at the joint's centre on it) or on the parent (at the
     /// joint's centre on the parent), as OpenSim's `apply_on_bodies` (default child).
     #[arg(long, default_value = "child", value_parser = on_body)]
@@ -72,16 +56,8 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(p) = &a.plot {
         biomotion::plot::image_format(p)?;
     }
-    let request = biomotion::simulation::RunRequest {
-        model: a.model.clone(),
-        t_end: a.t_end,
-        params: a.set,
-        init: a.init,
-        inputs: a.inputs,
-        dt_out: a.dt_out,
-        equilibrate: a.equilibrate,
-        ..Default::default()
-    };
+    // sampled every step by default
+    let request = a.run.request(&a.model);
     let table = biomotion::reactions::along_run(&request, a.on, a.frame, &a.out)?;
     if let Some(p) = &a.plot {
         plot_figure(&table.figure(&a.model), p)
