@@ -320,7 +320,7 @@ impl Printer<'_> {
             }
             Node::Leaf(_) => (self.named(id).unwrap(), Prec::Atom),
             Node::Add(terms) => {
-                let mut out = String::new();
+                let mut parts = Vec::with_capacity(terms.len());
                 for (i, t) in terms.iter().enumerate() {
                     let (neg, mut body) = self.signed_term(*t);
                     // a negated term that itself starts with a minus: `-(-x)`, not `--x`
@@ -328,17 +328,17 @@ impl Printer<'_> {
                         body = format!("({body})");
                     }
                     if i == 0 {
-                        if neg {
-                            out.push('-');
-                        }
-                        out.push_str(&body);
+                        parts.push(if neg { format!("-{body}") } else { body });
                     } else {
                         self.ops += 1;
-                        out.push_str(if neg { " - " } else { " + " });
-                        out.push_str(&body);
+                        parts.push(format!("{}{body}", if neg { " - " } else { " + " }));
                     }
                 }
-                (out, Prec::Sum)
+                if self.syntax == Syntax::Rust && parts.len() > LONG_SUM {
+                    (long_sum(&parts), Prec::Atom)
+                } else {
+                    (parts.concat(), Prec::Sum)
+                }
             }
             Node::Mul(_) => {
                 let (neg, body) = self.signed_body(id);
@@ -621,6 +621,26 @@ impl Printer<'_> {
         }
         (false, self.expr(id, Prec::Product, false))
     }
+}
+
+/// Terms of a sum written in one expression at most; a longer sum is a block of
+/// statements that add `LONG_SUM` terms each.  rustc recurses into a chain of binary
+/// operators: a load of 10,000 terms written as one expression overflowed its stack.
+const LONG_SUM: usize = 64;
+
+/// `parts` (the first term, then each later one with its ` + ` or ` - `) as a block
+/// that adds them in the same order, `LONG_SUM` to a statement, a statement a line:
+/// the same value to the bit as the one expression.
+fn long_sum(parts: &[String]) -> String {
+    let mut out = String::from("({\n        let mut __sum = ");
+    for (k, chunk) in parts.chunks(LONG_SUM).enumerate() {
+        if k > 0 {
+            out.push_str(";\n        __sum = __sum");
+        }
+        out.push_str(&chunk.concat());
+    }
+    out.push_str(";\n        __sum\n    })");
+    out
 }
 
 fn text_fun(f: Fun) -> &'static str {
