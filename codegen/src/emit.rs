@@ -335,7 +335,8 @@ impl Printer<'_> {
                     }
                 }
                 if self.syntax == Syntax::Rust && parts.len() > LONG_SUM {
-                    (long_sum(&parts), Prec::Atom)
+                    // parenthesized where a sum would be (not where it is assigned)
+                    (long_sum(&parts), Prec::Sum)
                 } else {
                     (parts.concat(), Prec::Sum)
                 }
@@ -632,14 +633,14 @@ const LONG_SUM: usize = 64;
 /// that adds them in the same order, `LONG_SUM` to a statement, a statement a line:
 /// the same value to the bit as the one expression.
 fn long_sum(parts: &[String]) -> String {
-    let mut out = String::from("({\n        let mut __sum = ");
+    let mut out = String::from("{\n        let mut __sum = ");
     for (k, chunk) in parts.chunks(LONG_SUM).enumerate() {
         if k > 0 {
             out.push_str(";\n        __sum = __sum");
         }
         out.push_str(&chunk.concat());
     }
-    out.push_str(";\n        __sum\n    })");
+    out.push_str(";\n        __sum\n    }");
     out
 }
 
