@@ -142,12 +142,23 @@ pub fn evaluate_by_name(
     model_name: &str,
     request: &DynamicsRequest,
 ) -> Result<DynamicsResponse, DynamicsError> {
+    evaluate(
+        model_with_params(model_name, request)?.as_ref(),
+        &request.states,
+    )
+}
+
+/// The model called `model_name` with the request's parameters.
+fn model_with_params(
+    model_name: &str,
+    request: &DynamicsRequest,
+) -> Result<Box<dyn Model>, DynamicsError> {
     let mut model = model_by_name(model_name)?;
     apply_params(
         model.as_mut(),
         request.params.iter().map(|(k, v)| (k.as_str(), *v)),
     )?;
-    evaluate(model.as_ref(), &request.states)
+    Ok(model)
 }
 
 /// Evaluate the dynamics of `model` (with its current parameters) at `states`.
@@ -204,6 +215,13 @@ pub fn evaluate_each(
 
     let mut mass = DMatrix::zeros(nv, nv);
     let mut dx = vec![0.0; nx];
+    // the system whose manifold rule (unit quaternions) a state must keep; its inputs
+    // play no part in it
+    let rules = crate::runtime::ModelSystem::new(
+        model,
+        crate::runtime::Inputs::Constant(vec![0.0; n_inputs]),
+    )
+    .map_err(|cause| DynamicsError::Model { index: 0, cause })?;
     for (index, s) in states.iter().enumerate() {
         if s.q.len() != n {
             return Err(length(index, "q", n, s.q.len(), &state_names[..n]));
@@ -253,12 +271,7 @@ pub fn evaluate_each(
         }
         let model_err = |cause| DynamicsError::Model { index, cause };
         // the rules a run's initial state keeps: unit quaternions, physical muscle states
-        let system = crate::runtime::ModelSystem::new(
-            model,
-            crate::runtime::Inputs::Constant(inputs.clone()),
-        )
-        .map_err(model_err)?;
-        crate::runtime::OdeSystem::check_manifold(&system, &x)
+        crate::runtime::OdeSystem::check_manifold(&rules, &x)
             .map_err(|message| DynamicsError::State { index, message })?;
         crate::runtime::muscle::physical_state::check(model, &x).map_err(model_err)?;
         model.mass_matrix(&x, &mut mass).map_err(model_err)?;
@@ -364,16 +377,10 @@ pub fn write_json(
     max_output_mb: f64,
 ) -> Result<(), DynamicsError> {
     let request = parse_request(json)?;
-    let mut model = model_by_name(model_name)?;
-    apply_params(
-        model.as_mut(),
-        request.params.iter().map(|(k, v)| (k.as_str(), *v)),
-    )?;
+    let model = model_with_params(model_name, &request)?;
     let names = model.state_names();
     let (n, nv) = (model.n_coordinates(), model.n_speeds());
-    let text = |v: &dyn erased::Serialize| -> Result<String, DynamicsError> {
-        erased::to_string(v, pretty)
-    };
+    let text = |v: &dyn JsonText| v.json(pretty).map_err(DynamicsError::Json);
     let head = format!(
         "{{\"model\": {}, \"coordinates\": {}, \"speeds\": {}, \"results\": [",
         text(&model.name())?,
@@ -406,22 +413,18 @@ pub fn write_json(
     out.flush().map_err(io)
 }
 
-/// Serializing values of different types through one closure.
-mod erased {
-    use super::DynamicsError;
-    pub trait Serialize {
-        fn json(&self, pretty: bool) -> serde_json::Result<String>;
-    }
-    impl<T: serde::Serialize> Serialize for T {
-        fn json(&self, pretty: bool) -> serde_json::Result<String> {
-            if pretty {
-                serde_json::to_string_pretty(self)
-            } else {
-                serde_json::to_string(self)
-            }
+/// JSON text of any serializable value, compact or pretty (one closure serves the
+/// header's values and the results).
+trait JsonText {
+    fn json(&self, pretty: bool) -> serde_json::Result<String>;
+}
+
+impl<T: Serialize> JsonText for T {
+    fn json(&self, pretty: bool) -> serde_json::Result<String> {
+        if pretty {
+            serde_json::to_string_pretty(self)
+        } else {
+            serde_json::to_string(self)
         }
-    }
-    pub fn to_string(v: &dyn Serialize, pretty: bool) -> Result<String, DynamicsError> {
-        v.json(pretty).map_err(DynamicsError::Json)
     }
 }

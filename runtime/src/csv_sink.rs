@@ -173,7 +173,7 @@ impl<'a, W: Write> CsvSink<'a, W> {
             complete_bytes: 0,
             truncate,
         };
-        sink.write_line(0)?;
+        sink.write_header()?;
         Ok(sink)
     }
 
@@ -198,9 +198,9 @@ impl<'a, W: Write> CsvSink<'a, W> {
 
     /// Write the header (`self.line`) with one `write_all` and flush it; on failure
     /// cut the output back to empty.
-    fn write_line(&mut self, row: usize) -> Result<(), SinkError> {
+    fn write_header(&mut self) -> Result<(), SinkError> {
         let line = std::mem::take(&mut self.line);
-        let result = self.write_block(&line, row, 0);
+        let result = self.write_block(&line, 0, 0);
         self.line = line;
         result
     }

@@ -19,8 +19,8 @@
 //! right-hand side's recoverable error; the step fails only below its minimum,
 //! naming the last refusal ([`StepFailure::Refused`]).  A refusal of the current
 //! state itself, any other error of the right-hand side and a non-finite
-//! derivative at the current state are hard errors: no step can avoid them.  A step-size underflow
-//! reports the size of the state, so that a blown-up solution (|x| beyond
+//! derivative at the current state are hard errors: no step can avoid them.  A
+//! step-size underflow reports the size of the state, so that a blown-up solution (|x| beyond
 //! [`crate::error::BLOW_UP_MAGNITUDE`]) is not mistaken for a singularity.
 
 pub use super::AcceptedStep;
@@ -144,12 +144,7 @@ impl Dopri5 {
             self.stage[i] = x[i] + h0 * self.k[0][i];
         }
         if let Err(e) = system.rhs(t + h0, &self.stage, &mut self.k[1]) {
-            // the Euler step's state is refused: start from that small step
-            return if e.is_state_refusal() {
-                Ok(h0)
-            } else {
-                Err(e.into())
-            };
+            return super::first_step_after(e, h0);
         }
         let d2 =
             rms(&mut (0..n).map(|i| (self.k[1][i] - self.k[0][i]) / self.scale(x[i], 0.0))) / h0;

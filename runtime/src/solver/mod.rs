@@ -414,6 +414,17 @@ pub(crate) fn check_jacobian(
     })
 }
 
+/// The initial-step heuristic's Euler step `h0` ended at a state the right-hand side
+/// refused (`e`): a refusal starts the run from that small step (the first attempt
+/// then shortens it as any refused step), any other error is the run's.
+pub(crate) fn first_step_after(e: crate::ModelError, h0: f64) -> Result<f64, StepFailure> {
+    if e.is_state_refusal() {
+        Ok(h0)
+    } else {
+        Err(e.into())
+    }
+}
+
 /// The step fell below its minimum: refused by the model ([`StepFailure::Refused`])
 /// if the last attempt's trial stages were, else a [`StepFailure::StepSizeUnderflow`].
 pub(crate) fn underflow(

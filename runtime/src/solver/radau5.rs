@@ -265,12 +265,7 @@ impl Radau5 {
             self.y_stage[i] = x0[i] + h0 * self.f0[i];
         }
         if let Err(e) = system.rhs(t0 + h0, &self.y_stage, &mut self.f[0]) {
-            // the Euler step's state is refused: start from that small step
-            return if e.is_state_refusal() {
-                Ok(h0.max(self.h_min))
-            } else {
-                Err(e.into())
-            };
+            return super::first_step_after(e, h0.max(self.h_min));
         }
         let d2 = rms(&mut (0..n).map(|i| (self.f[0][i] - self.f0[i]) / sc(x0[i]))) / h0;
         let dmax = d1.max(d2);
